@@ -1,0 +1,43 @@
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mpar/runtime/node.hpp"
+
+namespace mpar::rt {
+
+using ComponentFactory = std::function<std::shared_ptr<Node>(const NodeOptions&)>;
+
+/// Process-wide registry filled by MPAR_REGISTER_COMPONENT when a component library loads.
+void register_component(const std::string& class_name, ComponentFactory factory);
+/// Null if no loaded library registered `class_name`.
+ComponentFactory find_component(const std::string& class_name);
+std::vector<std::string> registered_components();
+
+template <class T>
+struct ComponentRegistrar {
+  explicit ComponentRegistrar(const char* class_name) {
+    register_component(class_name, [](const NodeOptions& o) { return std::make_shared<T>(o); });
+  }
+};
+
+/// Loads (dlopen) the library that the component index names for `class_name` unless the
+/// class is registered already. Throws std::runtime_error naming the class and the index.
+void load_component_library(const std::string& class_name);
+
+/// Directory of the running executable.
+std::string executable_dir();
+/// The package share directory: <prefix>/share/mpar next to the executable's bin/.
+std::string share_dir();
+
+}  // namespace mpar::rt
+
+/// Registers a component class (a Node subclass with a `(const NodeOptions&)` constructor)
+/// under its fully qualified name. Put it once at the end of the component's .cpp.
+#define MPAR_REGISTER_COMPONENT(CLASS) \
+  namespace {                          \
+  const ::mpar::rt::ComponentRegistrar<CLASS> mpar_component_registrar_instance(#CLASS); \
+  }

@@ -1,0 +1,105 @@
+#pragma once
+
+#include <atomic>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include "mpar/runtime/context.hpp"
+#include "mpar/runtime/executable.hpp"
+#include "mpar/runtime/logger.hpp"
+#include "mpar/runtime/qos.hpp"
+#include "mpar/runtime/type_support.hpp"
+
+namespace mpar::rt {
+
+/// The type-independent part of a subscription: a keep-last queue of shared messages fed by
+/// local publishers and by a DDS reader (which ignores writers of this same process, so no
+/// message arrives twice), drained by an executor.
+class SubscriptionBase : public Executable,
+                         public IntraProcessSink,
+                         public std::enable_shared_from_this<SubscriptionBase>,
+                         private eprosima::fastdds::dds::DataReaderListener {
+ public:
+  SubscriptionBase(std::shared_ptr<Context> context, std::string topic, std::string ros_type,
+                   eprosima::fastdds::dds::TypeSupport type, const QoS& qos, Logger logger);
+  ~SubscriptionBase() override;
+  SubscriptionBase(const SubscriptionBase&) = delete;
+  SubscriptionBase& operator=(const SubscriptionBase&) = delete;
+
+  /// Must be called once the object is owned by a shared_ptr (Node does it).
+  void start();
+
+  const std::string& topic() const { return topic_; }
+  const std::string& ros_type() const override { return ros_type_; }
+  const QoS& qos() const override { return qos_; }
+  std::size_t publisher_count() const;
+  bool wait_for_publishers(std::size_t n, std::chrono::milliseconds timeout) const;
+  std::uint64_t received_count() const { return received_.load(); }
+  /// Messages dropped because the queue was full (keep-last) before the callback ran.
+  std::uint64_t dropped_count() const { return dropped_.load(); }
+  /// Callbacks that threw; the exception was logged and the message dropped.
+  std::uint64_t failed_count() const { return failed_.load(); }
+
+  void deliver(const std::shared_ptr<const void>& msg) override;
+  bool ready(std::int64_t now_ns, std::int64_t& next_deadline_ns) override;
+  void execute() override;
+
+ protected:
+  /// Takes one sample from the reader into a new message; nullptr when none is left.
+  virtual std::shared_ptr<void> take_one(eprosima::fastdds::dds::DataReader* reader,
+                                         eprosima::fastdds::dds::SampleInfo& info) = 0;
+  virtual void invoke(const std::shared_ptr<const void>& msg) = 0;
+
+ private:
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader* reader,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& info) override;
+
+  std::shared_ptr<Context> context_;
+  std::string topic_;
+  std::string ros_type_;
+  QoS qos_;
+  Logger logger_;
+  eprosima::fastdds::dds::TypeSupport type_;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  mutable std::mutex mutex_;
+  mutable std::condition_variable matched_cv_;
+  std::deque<std::shared_ptr<const void>> queue_;
+  std::size_t remote_publishers_ = 0;
+  std::atomic<std::uint64_t> received_{0};
+  std::atomic<std::uint64_t> dropped_{0};
+  std::atomic<std::uint64_t> failed_{0};
+};
+
+template <class T>
+class Subscription : public SubscriptionBase {
+ public:
+  using Callback = std::function<void(const std::shared_ptr<const T>&)>;
+
+  Subscription(std::shared_ptr<Context> context, std::string topic, const QoS& qos, Callback callback, Logger logger)
+      : SubscriptionBase(std::move(context), std::move(topic), TypeSupport<T>::ros_name(),
+                         eprosima::fastdds::dds::TypeSupport(new typename TypeSupport<T>::PubSubType()), qos,
+                         std::move(logger)),
+        callback_(std::move(callback)) {}
+
+ protected:
+  std::shared_ptr<void> take_one(eprosima::fastdds::dds::DataReader* reader,
+                                 eprosima::fastdds::dds::SampleInfo& info) override {
+    auto msg = std::make_shared<T>();
+    if (reader->take_next_sample(msg.get(), &info) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) return nullptr;
+    return msg;
+  }
+  void invoke(const std::shared_ptr<const void>& msg) override { callback_(std::static_pointer_cast<const T>(msg)); }
+
+ private:
+  Callback callback_;
+};
+
+}  // namespace mpar::rt

@@ -1,0 +1,44 @@
+#pragma once
+
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace mpar::launch {
+
+class LaunchError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// One process the launcher starts: a standalone component or a container.
+struct ProcessSpec {
+  std::string label;
+  std::vector<std::string> argv;
+  bool respawn = false;
+  double respawn_delay_s = 1.0;
+  /// For containers: the component spec file the launcher writes before starting it.
+  std::string spec_path;
+  std::string spec_content;
+};
+
+struct LaunchPlan {
+  std::vector<ProcessSpec> processes;
+  std::map<std::string, std::string> args;  ///< resolved launch arguments
+};
+
+struct LaunchEnvironment {
+  std::string bin_dir;    ///< where executables of package 'mpar' live
+  std::string share_dir;  ///< $(find-pkg-share mpar)
+  std::string scratch_dir;  ///< where container spec files are written
+};
+
+/// Reads a bringup YAML in the spirit of ROS 2 YAML launch files: a `launch` list of `arg`,
+/// `node` and `node_container` (with `composable_node`) entries; `param` (from a file or
+/// name/value), `remap`, `namespace`, `respawn`; substitutions $(var x), $(env X [default]),
+/// $(find-pkg-share mpar), $(dirname). Throws LaunchError naming the file and the entry.
+LaunchPlan load_launch_file(const std::string& path, const std::map<std::string, std::string>& cli_args,
+                            const LaunchEnvironment& env);
+
+}  // namespace mpar::launch

@@ -1,0 +1,85 @@
+#include "mpar/runtime/publisher.hpp"
+
+#include <stdexcept>
+
+#include <fastdds/rtps/common/InstanceHandle.h>
+
+#include "dds_qos.hpp"
+#include "mpar/runtime/names.hpp"
+
+namespace mpar::rt {
+namespace dds = eprosima::fastdds::dds;
+
+PublisherBase::PublisherBase(std::shared_ptr<Context> context, std::string topic, std::string ros_type,
+                             dds::TypeSupport type, const QoS& qos)
+    : context_(std::move(context)), topic_(std::move(topic)), ros_type_(std::move(ros_type)), qos_(qos) {
+  dds::Topic* t = context_->topic(dds_topic_name(topic_), type);
+  writer_ = context_->dds_publisher()->create_datawriter(t, to_writer_qos(qos_), this,
+                                                         dds::StatusMask::publication_matched());
+  if (!writer_) throw std::runtime_error("DDS: cannot create a writer for '" + topic_ + "' (" + qos_.to_string() + ")");
+  context_->intra_process().add_source(topic_, this);
+}
+
+PublisherBase::~PublisherBase() {
+  context_->intra_process().remove_source(topic_, this);
+  writer_->set_listener(nullptr);
+  context_->dds_publisher()->delete_datawriter(writer_);
+}
+
+void PublisherBase::publish_erased(const std::shared_ptr<const void>& msg, const void* raw) {
+  if (!msg) throw std::invalid_argument("publish on '" + topic_ + "': message is null");
+  const bool latched = qos_.durability == QoS::Durability::kTransientLocal;
+  if (latched) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    latched_.push_back(msg);
+    while (latched_.size() > std::max<std::size_t>(qos_.depth, 1)) latched_.pop_front();
+  }
+  for (const auto& sink : context_->intra_process().sinks(topic_, ros_type_, qos_)) sink->deliver(msg);
+  // Serialising a 1080p image costs milliseconds: only do it when another process listens.
+  // Transient-local samples are always written so that late remote readers get them.
+  if (latched || remote_count_.load() > 0) {
+    writer_->write(const_cast<void*>(raw));
+  }
+  published_.fetch_add(1);
+}
+
+void PublisherBase::on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& info) {
+  eprosima::fastrtps::rtps::GUID_t guid;
+  eprosima::fastrtps::rtps::iHandle2GUID(guid, info.last_subscription_handle);
+  if (guid.guidPrefix == context_->guid_prefix()) return;  // our own readers ignore us
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (info.current_count_change > 0) {
+      remote_readers_.insert(info.last_subscription_handle);
+    } else if (info.current_count_change < 0) {
+      remote_readers_.erase(info.last_subscription_handle);
+    }
+    remote_count_.store(remote_readers_.size());
+  }
+  matched_cv_.notify_all();
+}
+
+std::size_t PublisherBase::remote_subscription_count() const { return remote_count_.load(); }
+
+std::size_t PublisherBase::local_subscription_count() const {
+  return context_->intra_process().sinks(topic_, ros_type_, qos_).size();
+}
+
+bool PublisherBase::wait_for_subscriptions(std::size_t n, std::chrono::milliseconds timeout) const {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (subscription_count() < n) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) return false;
+    // Remote matches notify; local subscriptions are looked at again at each short wake-up.
+    std::unique_lock<std::mutex> lock(mutex_);
+    matched_cv_.wait_until(lock, std::min(deadline, now + std::chrono::milliseconds(20)));
+  }
+  return true;
+}
+
+std::vector<std::shared_ptr<const void>> PublisherBase::latched() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return {latched_.begin(), latched_.end()};
+}
+
+}  // namespace mpar::rt

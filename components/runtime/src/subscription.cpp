@@ -1,0 +1,128 @@
+#include "mpar/runtime/subscription.hpp"
+
+#include <exception>
+#include <stdexcept>
+
+#include <fastdds/rtps/common/InstanceHandle.h>
+
+#include "dds_qos.hpp"
+#include "mpar/runtime/names.hpp"
+#include "mpar/runtime/time.hpp"
+
+namespace mpar::rt {
+namespace dds = eprosima::fastdds::dds;
+
+SubscriptionBase::SubscriptionBase(std::shared_ptr<Context> context, std::string topic, std::string ros_type,
+                                   dds::TypeSupport type, const QoS& qos, Logger logger)
+    : context_(std::move(context)),
+      topic_(std::move(topic)),
+      ros_type_(std::move(ros_type)),
+      qos_(qos),
+      logger_(std::move(logger)),
+      type_(std::move(type)) {}
+
+void SubscriptionBase::start() {
+  if (reader_) return;
+  dds::Topic* t = context_->topic(dds_topic_name(topic_), type_);
+  reader_ = context_->dds_subscriber()->create_datareader(
+      t, to_reader_qos(qos_), this, dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
+  if (!reader_) throw std::runtime_error("DDS: cannot create a reader for '" + topic_ + "' (" + qos_.to_string() + ")");
+  context_->intra_process().add_sink(topic_, shared_from_this());
+}
+
+SubscriptionBase::~SubscriptionBase() {
+  context_->intra_process().remove_sink(topic_, this);
+  if (reader_) {
+    reader_->set_listener(nullptr);
+    context_->dds_subscriber()->delete_datareader(reader_);
+  }
+}
+
+void SubscriptionBase::deliver(const std::shared_ptr<const void>& msg) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (qos_.history == QoS::History::kKeepLast && queue_.size() >= std::max<std::size_t>(qos_.depth, 1)) {
+      queue_.pop_front();
+      dropped_.fetch_add(1);
+    }
+    queue_.push_back(msg);
+  }
+  received_.fetch_add(1);
+  context_->notifier()->notify();
+}
+
+bool SubscriptionBase::ready(std::int64_t, std::int64_t&) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return !queue_.empty();
+}
+
+void SubscriptionBase::execute() {
+  std::shared_ptr<const void> msg;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (queue_.empty()) return;
+    msg = std::move(queue_.front());
+    queue_.pop_front();
+  }
+  try {
+    invoke(msg);
+  } catch (const std::exception& e) {
+    failed_.fetch_add(1);
+    logger_.error("callback on '%s' threw: %s (message dropped)", topic_.c_str(), e.what());
+  } catch (...) {
+    failed_.fetch_add(1);
+    logger_.error("callback on '%s' threw a non-standard exception (message dropped)", topic_.c_str());
+  }
+}
+
+void SubscriptionBase::on_data_available(dds::DataReader* reader) {
+  dds::SampleInfo info;
+  while (true) {
+    std::shared_ptr<void> msg;
+    try {
+      msg = take_one(reader, info);
+    } catch (const std::exception& e) {
+      logger_.error("cannot decode a sample on '%s': %s", topic_.c_str(), e.what());
+      continue;
+    }
+    if (!msg) break;
+    if (!info.valid_data) continue;
+    // This process's own samples were already delivered intra-process.
+    if (info.sample_identity.writer_guid().guidPrefix == context_->guid_prefix()) continue;
+    deliver(msg);
+  }
+}
+
+void SubscriptionBase::on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& info) {
+  eprosima::fastrtps::rtps::GUID_t guid;
+  eprosima::fastrtps::rtps::iHandle2GUID(guid, info.last_publication_handle);
+  if (guid.guidPrefix == context_->guid_prefix()) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (info.current_count_change > 0) ++remote_publishers_;
+    if (info.current_count_change < 0 && remote_publishers_ > 0) --remote_publishers_;
+  }
+  matched_cv_.notify_all();
+}
+
+std::size_t SubscriptionBase::publisher_count() const {
+  std::size_t remote;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    remote = remote_publishers_;
+  }
+  return remote + context_->intra_process().source_count(topic_, ros_type_, qos_);
+}
+
+bool SubscriptionBase::wait_for_publishers(std::size_t n, std::chrono::milliseconds timeout) const {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (publisher_count() < n) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) return false;
+    std::unique_lock<std::mutex> lock(mutex_);
+    matched_cv_.wait_until(lock, std::min(deadline, now + std::chrono::milliseconds(20)));
+  }
+  return true;
+}
+
+}  // namespace mpar::rt

@@ -1,0 +1,13 @@
+mpar_add_component(mpar_rt_test_talker CLASS mpar::rt_test::Talker EXECUTABLE rt_test_talker SOURCES components/talker.cpp)
+mpar_add_component(mpar_rt_test_relay CLASS mpar::rt_test::Relay EXECUTABLE rt_test_relay SOURCES components/relay.cpp)
+mpar_add_component(mpar_rt_test_faulty CLASS mpar::rt_test::Faulty EXECUTABLE rt_test_faulty SOURCES components/faulty.cpp)
+add_executable(rt_test_peer peer_main.cpp)
+target_link_libraries(rt_test_peer PRIVATE mpar::runtime mpar::defaults)
+
+mpar_add_gtest(test_runtime_names SOURCES test_names.cpp LIBS mpar::runtime)
+mpar_add_gtest(test_runtime_parameters SOURCES test_parameters.cpp LIBS mpar::runtime)
+mpar_add_gtest(test_runtime_messages SOURCES test_type_names.cpp test_cdr_golden.cpp LIBS mpar::runtime)
+mpar_add_gtest(test_runtime_intra_process SOURCES test_intra_process.cpp LIBS mpar::runtime)
+add_dependencies(test_runtime_intra_process rt_test_peer)
+mpar_add_gtest(test_runtime_localhost SOURCES test_localhost.cpp LIBS mpar::runtime)
+mpar_add_gtest(test_runtime_executor SOURCES test_executor.cpp LIBS mpar::runtime)

@@ -1,0 +1,65 @@
+#include <gtest/gtest.h>
+
+#include <condition_variable>
+#include <mutex>
+
+#include <mpar/msgs/std_msgs/Header.hpp>
+#include <mpar/runtime/executor.hpp>
+
+using namespace mpar::rt;
+using namespace std::chrono_literals;
+
+TEST(Executor, TimerFiresAndCallbacksThatThrowAreContained) {
+  NodeOptions o;
+  o.name = "exec_test";
+  auto node = std::make_shared<Node>(o);
+  std::mutex m;
+  std::condition_variable cv;
+  int ticks = 0;
+  int received = 0;
+  auto timer = node->create_wall_timer(5ms, [&] {
+    std::lock_guard<std::mutex> l(m);
+    ++ticks;
+    cv.notify_all();
+  });
+  auto sub = node->create_subscription<std_msgs::msg::Header>("h", QoS().keep_last(10), [&](const auto& msg) {
+    if (msg->frame_id() == "throw") throw std::runtime_error("bad frame");
+    std::lock_guard<std::mutex> l(m);
+    ++received;
+    cv.notify_all();
+  });
+  auto pub = node->create_publisher<std_msgs::msg::Header>("h", QoS());
+  Executor executor(2);
+  executor.add_node(node);
+  executor.start();
+  std_msgs::msg::Header bad, good;
+  bad.frame_id("throw");
+  good.frame_id("ok");
+  pub->publish(bad);
+  pub->publish(good);
+  {
+    std::unique_lock<std::mutex> l(m);
+    EXPECT_TRUE(cv.wait_for(l, 5s, [&] { return ticks >= 3 && received == 1; }));
+  }
+  executor.stop();
+  EXPECT_EQ(sub->failed_count(), 1u);
+}
+
+TEST(Executor, KeepLastDropsOldestWhenTheCallbackFallsBehind) {
+  NodeOptions o;
+  o.name = "keep_last";
+  auto node = std::make_shared<Node>(o);
+  std::vector<std::string> seen;
+  auto sub = node->create_subscription<std_msgs::msg::Header>("k", QoS().keep_last(3),
+                                                              [&](const auto& msg) { seen.push_back(msg->frame_id()); });
+  auto pub = node->create_publisher<std_msgs::msg::Header>("k", QoS());
+  for (int i = 0; i < 10; ++i) {
+    std_msgs::msg::Header h;
+    h.frame_id(std::to_string(i));
+    pub->publish(h);
+  }
+  // Nothing spins yet: the queue holds the last three.
+  EXPECT_EQ(sub->dropped_count(), 7u);
+  for (int i = 0; i < 3; ++i) sub->execute();
+  EXPECT_EQ(seen, (std::vector<std::string>{"7", "8", "9"}));
+}
