@@ -1,0 +1,3 @@
+relay:
+  ros__parameters:
+    gain: 3.0
