@@ -3,3 +3,4 @@ mpar_add_gtest(test_launch SOURCES launch/test_launch.cpp LIBS mpar::runtime TIM
 target_compile_definitions(test_launch PRIVATE MPAR_TEST_LAUNCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}/launch")
 add_dependencies(test_launch mpar_launch mpar_container rt_test_talker rt_test_relay rt_test_faulty
                  mpar_rt_test_talker mpar_rt_test_relay mpar_rt_test_faulty)
+add_subdirectory(cyclone_interop)
