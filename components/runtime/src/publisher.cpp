@@ -22,6 +22,10 @@ PublisherBase::PublisherBase(std::shared_ptr<Context> context, std::string topic
 
 PublisherBase::~PublisherBase() {
   context_->intra_process().remove_source(topic_, this);
+  {
+    std::lock_guard<std::mutex> lock(listener_mutex_);
+    listening_ = false;
+  }
   writer_->set_listener(nullptr);
   context_->dds_publisher()->delete_datawriter(writer_);
 }
@@ -44,6 +48,8 @@ void PublisherBase::publish_erased(const std::shared_ptr<const void>& msg, const
 }
 
 void PublisherBase::on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& info) {
+  std::lock_guard<std::mutex> gate(listener_mutex_);
+  if (!listening_) return;
   eprosima::fastrtps::rtps::GUID_t guid;
   eprosima::fastrtps::rtps::iHandle2GUID(guid, info.last_subscription_handle);
   if (guid.guidPrefix == context_->guid_prefix()) return;  // our own readers ignore us

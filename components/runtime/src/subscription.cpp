@@ -27,16 +27,27 @@ void SubscriptionBase::start() {
   reader_ = context_->dds_subscriber()->create_datareader(
       t, to_reader_qos(qos_), this, dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
   if (!reader_) throw std::runtime_error("DDS: cannot create a reader for '" + topic_ + "' (" + qos_.to_string() + ")");
+  {
+    std::lock_guard<std::mutex> lock(listener_mutex_);
+    listening_ = true;
+  }
   context_->intra_process().add_sink(topic_, shared_from_this());
 }
 
-SubscriptionBase::~SubscriptionBase() {
+void SubscriptionBase::stop() {
   context_->intra_process().remove_sink(topic_, this);
+  {
+    std::lock_guard<std::mutex> lock(listener_mutex_);
+    listening_ = false;
+  }
   if (reader_) {
     reader_->set_listener(nullptr);
     context_->dds_subscriber()->delete_datareader(reader_);
+    reader_ = nullptr;
   }
 }
+
+SubscriptionBase::~SubscriptionBase() { stop(); }
 
 void SubscriptionBase::deliver(const std::shared_ptr<const void>& msg) {
   {
@@ -76,6 +87,8 @@ void SubscriptionBase::execute() {
 }
 
 void SubscriptionBase::on_data_available(dds::DataReader* reader) {
+  std::lock_guard<std::mutex> gate(listener_mutex_);
+  if (!listening_) return;
   dds::SampleInfo info;
   while (true) {
     std::shared_ptr<void> msg;
@@ -94,6 +107,8 @@ void SubscriptionBase::on_data_available(dds::DataReader* reader) {
 }
 
 void SubscriptionBase::on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& info) {
+  std::lock_guard<std::mutex> gate(listener_mutex_);
+  if (!listening_) return;
   eprosima::fastrtps::rtps::GUID_t guid;
   eprosima::fastrtps::rtps::iHandle2GUID(guid, info.last_publication_handle);
   if (guid.guidPrefix == context_->guid_prefix()) return;

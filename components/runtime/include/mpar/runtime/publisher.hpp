@@ -55,6 +55,8 @@ class PublisherBase : public IntraProcessSource, private eprosima::fastdds::dds:
   std::string ros_type_;
   QoS qos_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  std::mutex listener_mutex_;  // held by DDS callbacks; the destructor closes the gate under it
+  bool listening_ = true;
   mutable std::mutex mutex_;
   mutable std::condition_variable matched_cv_;
   std::set<eprosima::fastrtps::rtps::InstanceHandle_t> remote_readers_;

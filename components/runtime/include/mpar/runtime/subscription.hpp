@@ -35,6 +35,9 @@ class SubscriptionBase : public Executable,
 
   /// Must be called once the object is owned by a shared_ptr (Node does it).
   void start();
+  /// Detaches from DDS; no listener callback runs after it returns. Derived destructors call
+  /// it, so that DDS never calls into a half-destroyed object.
+  void stop();
 
   const std::string& topic() const { return topic_; }
   const std::string& ros_type() const override { return ros_type_; }
@@ -69,6 +72,8 @@ class SubscriptionBase : public Executable,
   Logger logger_;
   eprosima::fastdds::dds::TypeSupport type_;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  std::mutex listener_mutex_;  // held by DDS callbacks; stop() closes the gate under it
+  bool listening_ = false;
   mutable std::mutex mutex_;
   mutable std::condition_variable matched_cv_;
   std::deque<std::shared_ptr<const void>> queue_;
@@ -88,6 +93,7 @@ class Subscription : public SubscriptionBase {
                          eprosima::fastdds::dds::TypeSupport(new typename TypeSupport<T>::PubSubType()), qos,
                          std::move(logger)),
         callback_(std::move(callback)) {}
+  ~Subscription() override { stop(); }
 
  protected:
   std::shared_ptr<void> take_one(eprosima::fastdds::dds::DataReader* reader,
