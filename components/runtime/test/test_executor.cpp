@@ -63,3 +63,28 @@ TEST(Executor, KeepLastDropsOldestWhenTheCallbackFallsBehind) {
   for (int i = 0; i < 3; ++i) sub->execute();
   EXPECT_EQ(seen, (std::vector<std::string>{"7", "8", "9"}));
 }
+
+#include <mpar/msgs/rosgraph_msgs/Clock.hpp>
+
+TEST(Executor, UseSimTimeFollowsTheClockTopic) {
+  NodeOptions sim;
+  sim.name = "sim_clock_user";
+  sim.parameter_overrides = {{"use_sim_time", "true"}};
+  auto node = std::make_shared<Node>(sim);
+  NodeOptions src;
+  src.name = "clock_source";
+  auto source = std::make_shared<Node>(src);
+  auto pub = source->create_publisher<rosgraph_msgs::msg::Clock>("/clock", QoS());
+  EXPECT_EQ(node->now().ns, 0);
+  rosgraph_msgs::msg::Clock c;
+  c.clock(Time{12'500'000'000}.to_msg());
+  pub->publish(c);
+  // Intra-process delivery queued the message on the node's clock subscription: run it here.
+  auto executables = node->executables();
+  ASSERT_EQ(executables.size(), 1u);
+  std::int64_t deadline = 0;
+  ASSERT_TRUE(executables[0]->ready(0, deadline));
+  executables[0]->execute();
+  EXPECT_EQ(node->now().ns, 12'500'000'000);
+  EXPECT_GT(source->now().ns, 1'600'000'000'000'000'000);  // the source uses the system clock
+}
