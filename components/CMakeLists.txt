@@ -2,6 +2,7 @@
 # node over it, tests, and a README).
 add_subdirectory(runtime)
 add_subdirectory(conversions)
+add_subdirectory(projector_output)
 
 # Each component's node library, standalone executable and index entry come from
 # mpar_add_component(); the index is written once every component has registered.

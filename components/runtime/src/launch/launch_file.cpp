@@ -150,6 +150,11 @@ void read_respawn(const YAML::Node& n, const Ctx& c, const std::string& where, P
     p.respawn = v == "true";
   }
   if (n["respawn_delay"]) p.respawn_delay_s = std::stod(str(n["respawn_delay"], c, where + ".respawn_delay"));
+  if (n["on_exit"]) {
+    const std::string v = str(n["on_exit"], c, where + ".on_exit");
+    if (v != "shutdown") throw LaunchError(where + ".on_exit: only 'shutdown' is supported, got '" + v + "'");
+    p.shutdown_on_exit = true;
+  }
 }
 
 // Quotes a string for the container spec file.
@@ -200,7 +205,7 @@ LaunchPlan load_launch_file(const std::string& path, const std::map<std::string,
         throw LaunchError(path + ": launch argument '" + name + "' is required (give " + name + ":=value)");
       }
     } else if (kind == "node") {
-      check_keys(n, {"pkg", "exec", "name", "namespace", "param", "remap", "respawn", "respawn_delay", "output", "args"}, w);
+      check_keys(n, {"pkg", "exec", "name", "namespace", "param", "remap", "respawn", "respawn_delay", "on_exit", "output", "args"}, w);
       ProcessSpec p;
       p.argv.push_back(executable(n, c, w));
       if (n["args"]) {
@@ -220,7 +225,7 @@ LaunchPlan load_launch_file(const std::string& path, const std::map<std::string,
       read_respawn(n, c, w, p);
       plan.processes.push_back(std::move(p));
     } else if (kind == "node_container") {
-      check_keys(n, {"pkg", "exec", "name", "namespace", "composable_node", "respawn", "respawn_delay", "output", "threads"}, w);
+      check_keys(n, {"pkg", "exec", "name", "namespace", "composable_node", "respawn", "respawn_delay", "on_exit", "output", "threads"}, w);
       ProcessSpec p;
       p.argv.push_back(executable(n, c, w));
       const Wiring wiring = read_wiring(n, c, w);

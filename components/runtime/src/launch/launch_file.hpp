@@ -18,6 +18,9 @@ struct ProcessSpec {
   std::vector<std::string> argv;
   bool respawn = false;
   double respawn_delay_s = 1.0;
+  /// `on_exit: shutdown`: when this process ends, everything stops (exit code 0 if it ended
+  /// with 0), as ROS 2's OnProcessExit/Shutdown does.
+  bool shutdown_on_exit = false;
   /// For containers: the component spec file the launcher writes before starting it.
   std::string spec_path;
   std::string spec_content;

@@ -125,7 +125,10 @@ int supervise(const LaunchPlan& plan, double stop_timeout_s) {
           std::fprintf(stderr, "[launch] %s (pid %d) died of signal %d\n", c.spec->label.c_str(), pid, WTERMSIG(status));
         }
         if (stopping) break;
-        if (c.spec->respawn) {
+        if (c.spec->shutdown_on_exit) {
+          if (failed) exit_code = 1;
+          begin_stop((c.spec->label + " ended (on_exit: shutdown)").c_str());
+        } else if (c.spec->respawn) {
           c.respawn_at = now_s() + c.spec->respawn_delay_s;
           std::fprintf(stderr, "[launch] respawning %s in %.1f s\n", c.spec->label.c_str(), c.spec->respawn_delay_s);
         } else if (failed) {

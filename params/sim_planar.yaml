@@ -1,0 +1,52 @@
+# Parameters of the simulated planar demo (bringup/sim_planar*.launch.yaml): the paper's
+# experiment 3 layout, the rig sweeping 90-140 cm and -30..+30 deg in front of the tag poster.
+# Relative paths are resolved against the package share directory.
+/**:
+  ros__parameters:
+    use_sim_time: true
+
+sim_rig:
+  ros__parameters:
+    scene_file: params/scene_planar_wall.yaml
+    rig_file: params/sim_rig.yaml
+    mode: lockstep
+    rate_hz: 30.0
+    lockstep_timeout_s: 1.0
+    publish_depth: false
+
+apriltag_detector:
+  ros__parameters:
+    family: tag36h11
+    quad_decimate: 2.0
+    quad_sigma_px: 0.8
+    nthreads: 1
+    refine_edges: true
+    max_hamming: 2
+
+planar_pose:
+  ros__parameters:
+    tag_map_file: params/tag_map_wall.yaml
+    method: refined
+
+planar_pose_homography:
+  ros__parameters:
+    tag_map_file: params/tag_map_wall.yaml
+    method: homography
+
+projection_planar:
+  ros__parameters:
+    content_file: params/content_planar.yaml
+    max_pose_age_s: 0.15
+    fallback: dark
+
+projector_output:
+  ros__parameters:
+    sink: "null"
+
+projection_evaluator:
+  ros__parameters:
+    scene_file: params/scene_planar_wall.yaml
+    content_file: params/content_planar.yaml
+    tracking_topics: [pose/tracking, homography/pose/tracking]
+    frames: 300
+    png_every_n: 100
