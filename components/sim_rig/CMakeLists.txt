@@ -1,0 +1,44 @@
+# mpar_sim_rig: middleware-free core of the simulated camera–projector–depth rig (scene and rig
+# files, ray-cast ground truth, trajectories, noise, closed-loop rendering). The DDS node wraps it.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
+find_package(Eigen3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(apriltag REQUIRED)
+find_package(assimp REQUIRED)
+
+add_library(mpar_sim_rig
+  src/noise.cpp
+  src/ray_caster.cpp
+  src/rig.cpp
+  src/rig_loader.cpp
+  src/scene.cpp
+  src/scene_loader.cpp
+  src/scene_meshes.cpp
+  src/sim_rig.cpp
+  src/tag_family.cpp
+  src/trajectory.cpp
+  src/yaml_params.cpp)
+add_library(mpar::sim_rig ALIAS mpar_sim_rig)
+target_include_directories(mpar_sim_rig PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(mpar_sim_rig
+  PUBLIC mpar::renderer Eigen3::Eigen opencv_core mpar::defaults
+  PRIVATE opencv_imgproc yaml-cpp apriltag::apriltag assimp::assimp)
+
+if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
+  mpar_add_gtest(test_sim_rig
+    SOURCES test/test_scene_files.cpp test/test_rig_files.cpp test/test_ray_caster.cpp test/test_trajectory.cpp
+            test/test_apriltag_view.cpp test/test_sim_rig.cpp
+    LIBS mpar::sim_rig apriltag::apriltag opencv_imgproc opencv_calib3d yaml-cpp)
+  target_compile_definitions(test_sim_rig PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
+endif()
+
+if(MPAR_BUILD_BENCHMARKS)
+  add_executable(bench_sim_rig bench/bench_sim_rig.cpp)
+  target_link_libraries(bench_sim_rig PRIVATE mpar::sim_rig mpar::defaults)
+  target_compile_definitions(bench_sim_rig PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
+endif()
+
+# The DDS node over the core: same topics as a hardware rig.
+mpar_add_component(mpar_sim_rig_component CLASS mpar::sim_rig::SimRigComponent EXECUTABLE sim_rig
+  SOURCES src/sim_rig_component.cpp LIBS mpar::sim_rig mpar::conversions opencv_imgproc)

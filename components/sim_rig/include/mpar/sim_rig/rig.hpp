@@ -1,0 +1,113 @@
+#pragma once
+
+#include <mpar/renderer/camera_model.hpp>
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace mpar::sim_rig {
+
+/// Intrinsics and extrinsics of the rig. Extrinsics follow DESIGN §4: T_camera_projector maps
+/// projector-optical coordinates into camera-optical coordinates.
+struct RigCalibration {
+  render::PinholeIntrinsics rgb_camera;
+  render::PinholeIntrinsics depth_camera;
+  render::PinholeIntrinsics projector;
+  Eigen::Isometry3d T_camera_projector = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_camera_depth = Eigen::Isometry3d::Identity();
+
+  std::vector<std::string> violations(const std::string& key_prefix) const;
+};
+
+struct RigLighting {
+  double ambient = 0.35;               ///< ambient irradiance relative to white
+  double projector_brightness = 0.8;  ///< projector white irradiance relative to white
+};
+
+/// Camera image formation after rendering: exposure scales irradiance (in the shader, before the
+/// 8-bit clamp), then Gaussian optical blur, then additive Gaussian sensor noise, then rounding.
+struct ImageNoise {
+  double exposure = 1.0;
+  double blur_sigma_px = 0.0;   ///< 0 = no blur
+  double gaussian_sigma = 0.0;  ///< in 8-bit grey levels; 0 = no noise
+};
+
+/// Kinect-like depth noise: z' = z + N(0, sigma_z), sigma_z = sigma_a_m + sigma_b_per_m * z².
+struct DepthNoise {
+  double sigma_a_m = 0.0;
+  double sigma_b_per_m = 0.0;
+};
+
+/// Short-throw focus effect (paper §4.3.2): the true projector focal lengths become
+/// f * (1 + relative_change_per_m * (d - reference_distance_m)), d = distance along the
+/// projector's principal ray to the scene. The given calibration keeps the nominal value.
+struct ProjectorFocalChange {
+  bool enabled = false;
+  double reference_distance_m = 1.0;
+  double relative_change_per_m = 0.0;
+};
+
+enum class TrajectoryType { fixed, sweep, random };
+/// Which rig frame the trajectory moves; the others follow through the true extrinsics.
+enum class TrajectoryAnchor { camera, projector };
+
+struct FixedTrajectory {
+  std::vector<Eigen::Isometry3d> T_world_anchor;  ///< visited in order
+  double dwell_s = 1.0;                            ///< time spent at each pose
+};
+
+/// Poses looking at `target_m` from `distances_m` (optical centre to target) and `angles_deg`
+/// (rotation of the viewing direction about `up`, relative to `surface_normal`), distance-major.
+struct SweepTrajectory {
+  Eigen::Vector3d target_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d surface_normal = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d up = Eigen::Vector3d::UnitY();
+  std::vector<double> distances_m{1.0};
+  std::vector<double> angles_deg{0.0};
+  double dwell_s = 1.0;
+};
+
+/// Smooth bounded motion around `centre`: each of the 6 degrees of freedom is a sum of
+/// `components` sinusoids with seeded random periods in [period_min_s, period_max_s] and phases,
+/// weighted to stay within ±amplitude; starts at the centre at t = 0. Translation is along world
+/// axes, rotation (roll, pitch, yaw) about the anchor's own axes.
+struct RandomTrajectory {
+  Eigen::Isometry3d T_world_centre = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d amplitude_m{0.05, 0.05, 0.05};
+  Eigen::Vector3d amplitude_deg{2.0, 2.0, 2.0};
+  double period_min_s = 4.0;
+  double period_max_s = 12.0;
+  int components = 3;
+};
+
+struct TrajectorySettings {
+  TrajectoryType type = TrajectoryType::fixed;
+  TrajectoryAnchor anchor = TrajectoryAnchor::camera;
+  bool loop = true;  ///< fixed/sweep: start again after the last pose (else hold it)
+  FixedTrajectory fixed;
+  SweepTrajectory sweep;
+  RandomTrajectory random;
+};
+
+/// The simulated rig: true and given calibration, lighting, noise, trajectory and seed.
+struct RigDescription {
+  std::string source_file;
+  std::uint32_t seed = 1;  ///< drives all noise and the random trajectory
+  RigCalibration truth;
+  RigCalibration given;  ///< what the pipeline is told (may differ to study calibration error)
+  RigLighting lighting;
+  ImageNoise image_noise;
+  DepthNoise depth_noise;
+  ProjectorFocalChange projector_focal_change;
+  TrajectorySettings trajectory;
+
+  std::vector<std::string> violations() const;
+};
+
+/// Reads and validates a rig file (see params/sim_rig.yaml). Throws std::invalid_argument naming
+/// the file and every missing, unknown, mistyped or invalid key.
+RigDescription load_rig(const std::string& file);
+
+}  // namespace mpar::sim_rig

@@ -1,0 +1,171 @@
+#include <mpar/sim_rig/rig.hpp>
+#include <mpar/sim_rig/scene.hpp>
+
+#include "yaml_params.hpp"
+
+#include <stdexcept>
+
+namespace mpar::sim_rig {
+namespace {
+
+void read_intrinsics(MapReader& parent, const std::string& key, render::PinholeIntrinsics& k) {
+  auto r = parent.map(key, true);
+  if (!r) return;
+  r->read("width", k.width, true);
+  r->read("height", k.height, true);
+  r->read("fx", k.fx, true);
+  r->read("fy", k.fy, true);
+  r->read("cx", k.cx, true);
+  r->read("cy", k.cy, true);
+  r->read("near_m", k.near_m, false);
+  r->read("far_m", k.far_m, false);
+  r->finish();
+}
+
+// A pose is either {translation_m, rotation_rpy_deg} or a look-at {eye_m, target_m, up}.
+void read_pose_map(MapReader& r, Eigen::Isometry3d& T) {
+  const bool look = r.has("eye_m") || r.has("target_m") || r.has("up");
+  if (look) {
+    Eigen::Vector3d eye = Eigen::Vector3d::Zero(), target = Eigen::Vector3d::UnitZ(), up = -Eigen::Vector3d::UnitY();
+    r.read("eye_m", eye, true);
+    r.read("target_m", target, true);
+    r.read("up", up, true);
+    if (r.has("translation_m") || r.has("rotation_rpy_deg")) {
+      r.errors().add(r.path(), "give either eye_m/target_m/up or translation_m/rotation_rpy_deg, not both");
+    }
+    r.finish();
+    try {
+      T = render::look_at(eye, target, up);
+    } catch (const std::invalid_argument& e) {
+      r.errors().add(r.path(), e.what());
+    }
+    return;
+  }
+  Eigen::Vector3d t = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();
+  r.read("translation_m", t, true);
+  r.read("rotation_rpy_deg", rpy, false);
+  r.finish();
+  T = Eigen::Isometry3d::Identity();
+  T.linear() = rotation_from_rpy_deg(rpy);
+  T.translation() = t;
+}
+
+void read_pose(MapReader& parent, const std::string& key, Eigen::Isometry3d& T, bool required) {
+  if (auto r = parent.map(key, required)) read_pose_map(*r, T);
+}
+
+void read_calibration(MapReader& r, RigCalibration& c, bool extrinsics_block) {
+  read_intrinsics(r, "rgb_camera", c.rgb_camera);
+  read_intrinsics(r, "depth_camera", c.depth_camera);
+  read_intrinsics(r, "projector", c.projector);
+  if (extrinsics_block) {
+    if (auto e = r.map("true_extrinsics", true)) {
+      read_pose(*e, "T_camera_projector", c.T_camera_projector, true);
+      read_pose(*e, "T_camera_depth", c.T_camera_depth, true);
+      e->finish();
+    }
+  } else {
+    read_pose(r, "T_camera_projector", c.T_camera_projector, true);
+    read_pose(r, "T_camera_depth", c.T_camera_depth, true);
+  }
+}
+
+}  // namespace
+
+RigDescription load_rig(const std::string& file) {
+  ErrorList errors(file);
+  RigDescription rig;
+  rig.source_file = file;
+  const auto node = load_yaml_map(file, errors);
+  errors.throw_if_any("rig file");
+  MapReader root(*node, "", &errors);
+  int seed = 1;
+  root.read("seed", seed, true);
+  if (seed < 0) errors.add("seed", "must be >= 0");
+  rig.seed = static_cast<std::uint32_t>(seed);
+  read_calibration(root, rig.truth, true);
+  if (auto g = root.map("given_calibration", true)) {
+    read_calibration(*g, rig.given, false);
+    g->finish();
+  }
+  if (auto l = root.map("lighting", true)) {
+    l->read("ambient", rig.lighting.ambient, true);
+    l->read("projector_brightness", rig.lighting.projector_brightness, true);
+    l->finish();
+  }
+  if (auto n = root.map("image_noise", false)) {
+    n->read("exposure", rig.image_noise.exposure, false);
+    n->read("blur_sigma_px", rig.image_noise.blur_sigma_px, false);
+    n->read("gaussian_sigma", rig.image_noise.gaussian_sigma, false);
+    n->finish();
+  }
+  if (auto n = root.map("depth_noise", false)) {
+    n->read("sigma_a_m", rig.depth_noise.sigma_a_m, false);
+    n->read("sigma_b_per_m", rig.depth_noise.sigma_b_per_m, false);
+    n->finish();
+  }
+  if (auto f = root.map("projector_focal_change", false)) {
+    f->read("enabled", rig.projector_focal_change.enabled, true);
+    f->read("reference_distance_m", rig.projector_focal_change.reference_distance_m, false);
+    f->read("relative_change_per_m", rig.projector_focal_change.relative_change_per_m, false);
+    f->finish();
+  }
+  if (auto t = root.map("trajectory", true)) {
+    TrajectorySettings& ts = rig.trajectory;
+    std::string type = "fixed", anchor = "camera";
+    t->read("type", type, true);
+    t->read("anchor", anchor, false);
+    t->read("loop", ts.loop, false);
+    if (type == "fixed") {
+      ts.type = TrajectoryType::fixed;
+    } else if (type == "sweep") {
+      ts.type = TrajectoryType::sweep;
+    } else if (type == "random") {
+      ts.type = TrajectoryType::random;
+    } else {
+      errors.add(t->path_of("type"), "must be one of fixed, sweep, random (got '" + type + "')");
+    }
+    if (anchor == "camera") {
+      ts.anchor = TrajectoryAnchor::camera;
+    } else if (anchor == "projector") {
+      ts.anchor = TrajectoryAnchor::projector;
+    } else {
+      errors.add(t->path_of("anchor"), "must be camera or projector (got '" + anchor + "')");
+    }
+    // Only the selected block is required, but every block present is checked.
+    if (auto f = t->map("fixed", ts.type == TrajectoryType::fixed && type == "fixed")) {
+      f->read("dwell_s", ts.fixed.dwell_s, false);
+      for (MapReader& p : f->map_list("poses", true)) {
+        Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+        read_pose_map(p, T);
+        ts.fixed.T_world_anchor.push_back(T);
+      }
+      f->finish();
+    }
+    if (auto s = t->map("sweep", type == "sweep")) {
+      s->read("target_m", ts.sweep.target_m, true);
+      s->read("surface_normal", ts.sweep.surface_normal, true);
+      s->read("up", ts.sweep.up, true);
+      s->read("distances_m", ts.sweep.distances_m, true);
+      s->read("angles_deg", ts.sweep.angles_deg, true);
+      s->read("dwell_s", ts.sweep.dwell_s, false);
+      s->finish();
+    }
+    if (auto r = t->map("random", type == "random")) {
+      read_pose(*r, "centre", ts.random.T_world_centre, true);
+      r->read("amplitude_m", ts.random.amplitude_m, false);
+      r->read("amplitude_deg", ts.random.amplitude_deg, false);
+      r->read("period_min_s", ts.random.period_min_s, false);
+      r->read("period_max_s", ts.random.period_max_s, false);
+      r->read("components", ts.random.components, false);
+      r->finish();
+    }
+    t->finish();
+  }
+  root.finish();
+  errors.add_all(rig.violations());
+  errors.throw_if_any("rig file");
+  return rig;
+}
+
+}  // namespace mpar::sim_rig
