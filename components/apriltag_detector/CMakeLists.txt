@@ -1,0 +1,31 @@
+# AprilTag detector core: libapriltag on cv::Mat, no middleware.
+# Core library target: mpar_apriltag_detector_core (alias mpar::apriltag_detector_core); the DDS component wraps it.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+find_package(apriltag REQUIRED)
+
+add_library(mpar_apriltag_detector_core SHARED
+  src/detector.cpp
+  src/family.cpp
+  src/overlay.cpp
+  src/settings.cpp
+  src/tag_image.cpp)
+add_library(mpar::apriltag_detector_core ALIAS mpar_apriltag_detector_core)
+target_include_directories(mpar_apriltag_detector_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(mpar_apriltag_detector_core
+  PUBLIC opencv_core
+  PRIVATE opencv_imgproc apriltag::apriltag mpar::defaults)
+
+mpar_add_gtest(test_apriltag_detector
+  SOURCES test/test_detector.cpp test/test_tag_image.cpp test/synthetic_tag.cpp
+  LIBS mpar::apriltag_detector_core opencv_imgproc)
+
+if(MPAR_BUILD_BENCHMARKS)
+  add_executable(bench_apriltag_detector bench/bench_detector.cpp test/synthetic_tag.cpp)
+  target_include_directories(bench_apriltag_detector PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  target_link_libraries(bench_apriltag_detector PRIVATE mpar::apriltag_detector_core opencv_imgproc mpar::defaults)
+endif()
+
+# The DDS node: camera/image_raw -> tags/detections (+ tags/overlay while subscribed).
+mpar_add_component(mpar_apriltag_detector CLASS mpar::apriltag::AprilTagDetectorComponent EXECUTABLE apriltag_detector
+  SOURCES src/apriltag_detector_component.cpp LIBS mpar::apriltag_detector_core mpar::conversions)

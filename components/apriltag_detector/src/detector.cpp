@@ -1,0 +1,105 @@
+#include "mpar/apriltag_detector/detector.hpp"
+
+#include <stdexcept>
+#include <utility>
+
+#include <opencv2/imgproc.hpp>
+
+#include "family.hpp"
+
+namespace mpar::apriltag {
+
+struct Detector::Impl {
+  detail::FamilyPtr family;
+  apriltag_detector_t* detector = nullptr;
+  cv::Mat gray;  // reused conversion buffer
+
+  // The detector references the family: it goes first (the body runs before members die).
+  ~Impl() {
+    if (detector != nullptr) apriltag_detector_destroy(detector);
+  }
+};
+
+Detector::Detector(DetectorSettings settings) : settings_(std::move(settings)), impl_(new Impl) {
+  settings_.validate();
+  impl_->family = detail::create_family(settings_.family);
+  if (!impl_->family) throw std::invalid_argument("family: cannot create '" + settings_.family + "'");
+  impl_->detector = apriltag_detector_create();
+  if (impl_->detector == nullptr) throw std::runtime_error("apriltag_detector_create failed");
+  apriltag_detector_add_family_bits(impl_->detector, impl_->family.get(), settings_.max_hamming);
+  impl_->detector->quad_decimate = static_cast<float>(settings_.quad_decimate);
+  impl_->detector->quad_sigma = static_cast<float>(settings_.quad_sigma_px);
+  impl_->detector->nthreads = settings_.nthreads;
+  impl_->detector->refine_edges = settings_.refine_edges;
+  impl_->detector->decode_sharpening = settings_.decode_sharpening;
+  impl_->detector->debug = false;
+}
+
+Detector::~Detector() = default;
+
+namespace {
+
+std::string check_input(const cv::Mat& image, const std::string& encoding) {
+  if (image.empty()) return "empty image";
+  if (image.depth() != CV_8U) return "image depth is not 8-bit";
+  if (encoding == "mono8") {
+    if (image.channels() != 1) return "encoding mono8 but image has " + std::to_string(image.channels()) + " channels";
+    return {};
+  }
+  if (encoding == "bgr8" || encoding == "rgb8") {
+    if (image.channels() != 3) return "encoding " + encoding + " but image has " + std::to_string(image.channels()) + " channels";
+    return {};
+  }
+  return "unsupported encoding '" + encoding + "' (expected mono8, bgr8 or rgb8)";
+}
+
+}  // namespace
+
+DetectResult Detector::detect(const cv::Mat& image, const std::string& encoding) {
+  DetectResult result;
+  result.error = check_input(image, encoding);
+  if (!result.error.empty()) return result;
+
+  const cv::Mat* gray = &image;
+  if (encoding == "bgr8") {
+    cv::cvtColor(image, impl_->gray, cv::COLOR_BGR2GRAY);
+    gray = &impl_->gray;
+  } else if (encoding == "rgb8") {
+    cv::cvtColor(image, impl_->gray, cv::COLOR_RGB2GRAY);
+    gray = &impl_->gray;
+  }
+  image_u8_t view{gray->cols, gray->rows, static_cast<int32_t>(gray->step[0]),
+                  const_cast<uint8_t*>(gray->ptr<uint8_t>(0))};
+  zarray_t* found = apriltag_detector_detect(impl_->detector, &view);
+  if (found == nullptr) {
+    result.error = "apriltag_detector_detect failed";
+    return result;
+  }
+  const double off = kApriltagToOpenCvOffsetPx;
+  for (int i = 0; i < zarray_size(found); ++i) {
+    apriltag_detection_t* det = nullptr;
+    zarray_get(found, i, &det);
+    if (det->hamming > settings_.max_hamming || det->decision_margin < settings_.min_decision_margin) {
+      continue;
+    }
+    Detection out;
+    out.family = det->family->name;
+    out.id = det->id;
+    out.hamming = det->hamming;
+    out.decision_margin = det->decision_margin;
+    out.centre_px = {det->c[0] + off, det->c[1] + off};
+    for (int k = 0; k < 4; ++k) out.corners_px[k] = {det->p[k][0] + off, det->p[k][1] + off};
+    // Shifting pixel coordinates is a left-multiplication by a translation.
+    const cv::Matx33d shift(1, 0, off, 0, 1, off, 0, 0, 1);
+    cv::Matx33d h;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) h(r, c) = MATD_EL(det->H, r, c);
+    out.homography = shift * h;
+    result.detections.push_back(std::move(out));
+  }
+  apriltag_detections_destroy(found);
+  result.ok = true;
+  return result;
+}
+
+}  // namespace mpar::apriltag

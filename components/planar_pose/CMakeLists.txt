@@ -1,0 +1,39 @@
+# Planar pose core: tag map, camera_info, homography (paper eq. 2-5) and refined PnP. No middleware.
+# Core library target: mpar_planar_pose_core (alias mpar::planar_pose_core); the DDS component wraps it.
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core calib3d)
+find_package(yaml-cpp REQUIRED)
+
+add_library(mpar_planar_pose_core SHARED
+  src/camera_info.cpp
+  src/distortion.cpp
+  src/homography.cpp
+  src/pose_estimator.cpp
+  src/pose_settings.cpp
+  src/refine_lm.cpp
+  src/rig_extrinsics.cpp
+  src/tag_map.cpp
+  src/yaml_reader.cpp)
+add_library(mpar::planar_pose_core ALIAS mpar_planar_pose_core)
+target_include_directories(mpar_planar_pose_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(mpar_planar_pose_core
+  PUBLIC Eigen3::Eigen yaml-cpp
+  PRIVATE opencv_core opencv_calib3d mpar::defaults)
+
+mpar_add_gtest(test_planar_pose
+  SOURCES test/test_camera_info.cpp test/test_tag_map.cpp test/test_homography.cpp
+          test/test_pose_estimator.cpp test/synthetic_view.cpp
+  LIBS mpar::planar_pose_core)
+target_compile_definitions(test_planar_pose PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
+
+if(MPAR_BUILD_BENCHMARKS)
+  add_executable(bench_planar_pose bench/bench_pose.cpp test/synthetic_view.cpp)
+  target_include_directories(bench_planar_pose PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  target_compile_definitions(bench_planar_pose PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
+  target_link_libraries(bench_planar_pose PRIVATE mpar::planar_pose_core mpar::defaults)
+endif()
+
+# The DDS node: tags/detections -> pose/tracking, pose/camera, tf.
+mpar_add_component(mpar_planar_pose CLASS mpar::planar_pose::PlanarPoseComponent EXECUTABLE planar_pose
+  SOURCES src/planar_pose_component.cpp LIBS mpar::planar_pose_core mpar::conversions)

@@ -1,0 +1,94 @@
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "mpar/planar_pose/camera_info.hpp"
+#include "mpar/planar_pose/tag_map.hpp"
+
+namespace mpar::planar_pose {
+
+enum class PoseMethod {
+  homography,  ///< the paper's DLT (eq. 2) + decomposition (eq. 3-5)
+  refined,     ///< IPPE + Levenberg-Marquardt on the reprojection error of all corners
+};
+std::optional<PoseMethod> parse_pose_method(const std::string& name);
+const char* to_string(PoseMethod method);
+
+enum class TrackingStatus { ok, degraded, lost };
+const char* to_string(TrackingStatus status);
+
+/// Quality gates. "lost" = no usable pose; "degraded" = a pose that failed a soft check.
+struct PoseSettings {
+  std::string method = "refined";       ///< homography | refined
+  int min_tags = 1;                     ///< fewer usable tags: lost
+  int min_tags_ok = 2;                  ///< fewer usable tags: degraded
+  double max_rms_px = 3.0;              ///< reprojection RMS above: lost
+  double warn_rms_px = 1.0;             ///< reprojection RMS above: degraded
+  double max_jump_m = 0.05;             ///< camera moved more than this between poses...
+  double max_jump_rad = 0.10;           ///< ...or turned more than this...
+  double jump_window_s = 0.25;          ///< ...within this time: degraded
+  double covariance_min_sigma_px = 0.1; ///< floor of the residual sigma in the covariance
+
+  /// Throws std::invalid_argument listing every violation, prefixed by `source`.
+  void validate(const std::string& source = "planar_pose settings") const;
+};
+
+/// One detected tag, corners in raw (distorted) OpenCV pixels, apriltag corner order.
+struct TagObservation {
+  int id = -1;
+  std::string family = "tag36h11";
+  std::array<Eigen::Vector2d, 4> corners_px;
+};
+
+struct PoseResult {
+  TrackingStatus status = TrackingStatus::lost;
+  std::string reason;  ///< empty when ok; "; "-separated reasons otherwise
+  PoseMethod method = PoseMethod::refined;
+  Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_world_projector = Eigen::Isometry3d::Identity();
+  double rms_px = 0.0;  ///< reprojection RMS over the used corners (ideal pixels)
+  /// Covariance of [x y z rx ry rz]: camera position in world (m) and a rotation perturbation
+  /// about world axes (rad), R = exp([r]x) R_world_camera; sigma^2 (J^T J)^-1.
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  int tags_used = 0;
+  int corners_used = 0;
+  int tags_ignored = 0;  ///< unknown id, other family, duplicated or non-finite
+
+  bool has_pose() const { return status != TrackingStatus::lost; }
+};
+
+/// Single-frame solve, no history. Never throws on bad observations: status lost + reason.
+PoseResult solve_pose(const TagMap& map, const CameraInfo& camera, const Eigen::Isometry3d& T_camera_projector,
+                      const std::vector<TagObservation>& observations, PoseMethod method,
+                      const PoseSettings& settings);
+
+/// solve_pose plus the pose-jump check against the previous pose.
+class PoseEstimator {
+ public:
+  /// Throws std::invalid_argument for invalid settings or camera.
+  PoseEstimator(TagMap map, CameraInfo camera, Eigen::Isometry3d T_camera_projector, PoseSettings settings);
+
+  PoseResult estimate(const std::vector<TagObservation>& observations, double stamp_s);
+  void reset() { have_previous_ = false; }
+
+  const TagMap& tag_map() const { return map_; }
+  const CameraInfo& camera() const { return camera_; }
+  PoseMethod method() const { return method_; }
+
+ private:
+  TagMap map_;
+  CameraInfo camera_;
+  Eigen::Isometry3d T_camera_projector_;
+  PoseSettings settings_;
+  PoseMethod method_;
+  bool have_previous_ = false;
+  double previous_stamp_s_ = 0.0;
+  Eigen::Isometry3d previous_T_world_camera_ = Eigen::Isometry3d::Identity();
+};
+
+}  // namespace mpar::planar_pose

@@ -1,0 +1,270 @@
+#include "mpar/planar_pose/pose_estimator.hpp"
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/LU>
+#include <opencv2/calib3d.hpp>
+
+#include "mpar/planar_pose/homography.hpp"
+#include "refine_lm.hpp"
+
+namespace mpar::planar_pose {
+namespace {
+
+struct Correspondences {
+  std::vector<Eigen::Vector2d> board_m;   // the paper's X~_w (board plane, Z = 0)
+  std::vector<Eigen::Vector3d> world_m;
+  std::vector<Eigen::Vector2d> pixels;    // ideal (undistorted) pixels
+  int tags = 0;
+  int ignored = 0;
+  std::string notes;
+};
+
+void append(std::string& reasons, const std::string& reason) {
+  if (reason.empty()) return;
+  reasons += (reasons.empty() ? "" : "; ") + reason;
+}
+
+Correspondences gather(const TagMap& map, const CameraInfo& camera, const std::vector<TagObservation>& observations) {
+  Correspondences out;
+  std::map<int, int> seen;
+  for (const auto& obs : observations) {
+    if (obs.family == map.family && map.index_of(obs.id) >= 0) ++seen[obs.id];
+  }
+  int unknown = 0, duplicated = 0, bad = 0;
+  std::vector<Eigen::Vector2d> raw;
+  for (const auto& obs : observations) {
+    const int index = obs.family == map.family ? map.index_of(obs.id) : -1;
+    if (index < 0) {
+      ++unknown;
+      continue;
+    }
+    if (seen[obs.id] > 1) {
+      ++duplicated;
+      continue;
+    }
+    bool finite = true;
+    for (const auto& c : obs.corners_px) finite = finite && c.allFinite();
+    if (!finite) {
+      ++bad;
+      continue;
+    }
+    for (int k = 0; k < 4; ++k) {
+      raw.push_back(obs.corners_px[k]);
+      out.board_m.push_back(map.corners_board_m[static_cast<std::size_t>(index)][k]);
+      out.world_m.push_back(map.tags[static_cast<std::size_t>(index)].corners_world_m[k]);
+    }
+    ++out.tags;
+  }
+  out.ignored = unknown + duplicated + bad;
+  if (unknown) append(out.notes, std::to_string(unknown) + " tag(s) not in map '" + map.name + "' ignored");
+  if (duplicated) append(out.notes, std::to_string(duplicated) + " detections of duplicated ids ignored");
+  if (bad) append(out.notes, std::to_string(bad) + " tag(s) with non-finite corners ignored");
+  out.pixels = undistort_pixels(camera, raw);
+  return out;
+}
+
+std::optional<Eigen::Isometry3d> solve_ippe(const Correspondences& c, const Eigen::Matrix3d& k) {
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> image;
+  for (std::size_t i = 0; i < c.board_m.size(); ++i) {
+    object.emplace_back(c.board_m[i].x(), c.board_m[i].y(), 0.0);
+    image.emplace_back(c.pixels[i].x(), c.pixels[i].y());
+  }
+  cv::Matx33d kc;
+  for (int r = 0; r < 3; ++r)
+    for (int col = 0; col < 3; ++col) kc(r, col) = k(r, col);
+  cv::Mat rvec, tvec;
+  try {
+    if (!cv::solvePnP(object, image, kc, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_IPPE)) return std::nullopt;
+  } catch (const cv::Exception&) {
+    return std::nullopt;
+  }
+  // OpenCV 4.6 IPPE returns NaN for an exactly fronto-parallel view with R = diag(1,-1,-1).
+  if (!cv::checkRange(rvec) || !cv::checkRange(tvec)) return std::nullopt;
+  cv::Matx33d rot;
+  cv::Rodrigues(rvec, rot);
+  Eigen::Isometry3d T_camera_board = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int col = 0; col < 3; ++col) T_camera_board.linear()(r, col) = rot(r, col);
+    T_camera_board.translation()(r) = tvec.at<double>(r);
+  }
+  return T_camera_board;
+}
+
+// LM on the reprojection error from two starts (the paper's homography pose and IPPE), keeping
+// the lower cost: guards against a bad start and the planar two-fold ambiguity.
+std::optional<Eigen::Isometry3d> solve_refined(const Correspondences& c, const Eigen::Matrix3d& k,
+                                               const std::optional<Eigen::Isometry3d>& from_homography) {
+  std::vector<Eigen::Vector3d> object;
+  for (const auto& b : c.board_m) object.emplace_back(b.x(), b.y(), 0.0);
+  std::optional<detail::LmResult> best;
+  for (const auto& start : {from_homography, solve_ippe(c, k)}) {
+    if (!start || !start->matrix().allFinite()) continue;
+    const detail::LmResult lm = detail::refine_pose_lm(*start, object, c.pixels, k);
+    if (lm.finite && std::isfinite(lm.cost) && (!best || lm.cost < best->cost)) best = lm;
+  }
+  if (!best) return std::nullopt;
+  return best->T_camera_object;
+}
+
+// Residuals (predicted - observed) in ideal pixels; false if any point is behind the camera.
+bool residuals(const Eigen::Isometry3d& T_camera_world, const Eigen::Matrix3d& k, const Correspondences& c,
+               Eigen::VectorXd& r) {
+  r.resize(static_cast<Eigen::Index>(2 * c.world_m.size()));
+  bool in_front = true;
+  for (std::size_t i = 0; i < c.world_m.size(); ++i) {
+    const Eigen::Vector3d p = T_camera_world * c.world_m[i];
+    in_front = in_front && p.z() > 0.0;
+    const Eigen::Vector3d q = k * p;
+    r(static_cast<Eigen::Index>(2 * i)) = q.x() / q.z() - c.pixels[i].x();
+    r(static_cast<Eigen::Index>(2 * i + 1)) = q.y() / q.z() - c.pixels[i].y();
+  }
+  return in_front;
+}
+
+Eigen::Isometry3d perturbed(const Eigen::Isometry3d& T_world_camera, const Eigen::Matrix<double, 6, 1>& d) {
+  Eigen::Isometry3d out = T_world_camera;
+  out.translation() += d.head<3>();
+  const double angle = d.tail<3>().norm();
+  if (angle > 0.0) out.linear() = Eigen::AngleAxisd(angle, d.tail<3>() / angle).toRotationMatrix() * out.linear();
+  return out;
+}
+
+Eigen::Matrix<double, 6, 6> covariance(const Eigen::Isometry3d& T_world_camera, const Eigen::Matrix3d& k,
+                                       const Correspondences& c, double ssr, double min_sigma_px) {
+  const Eigen::Index m = static_cast<Eigen::Index>(2 * c.world_m.size());
+  Eigen::Matrix<double, Eigen::Dynamic, 6> j(m, 6);
+  constexpr double kStep = 1e-6;
+  Eigen::VectorXd plus, minus;
+  for (int p = 0; p < 6; ++p) {
+    Eigen::Matrix<double, 6, 1> d = Eigen::Matrix<double, 6, 1>::Zero();
+    d(p) = kStep;
+    residuals(perturbed(T_world_camera, d).inverse(), k, c, plus);
+    residuals(perturbed(T_world_camera, -d).inverse(), k, c, minus);
+    j.col(p) = (plus - minus) / (2 * kStep);
+  }
+  const double dof = static_cast<double>(m) - 6.0;
+  const double sigma2 = std::max(dof > 0 ? ssr / dof : 0.0, min_sigma_px * min_sigma_px);
+  const Eigen::Matrix<double, 6, 6> jtj = j.transpose() * j;
+  Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(jtj);
+  if (!lu.isInvertible()) {
+    return Eigen::Matrix<double, 6, 6>::Constant(std::numeric_limits<double>::infinity());
+  }
+  return sigma2 * lu.inverse();
+}
+
+}  // namespace
+
+PoseResult solve_pose(const TagMap& map, const CameraInfo& camera, const Eigen::Isometry3d& T_camera_projector,
+                      const std::vector<TagObservation>& observations, PoseMethod method,
+                      const PoseSettings& settings) {
+  PoseResult result;
+  result.method = method;
+  if (map.corners_board_m.size() != map.tags.size()) {
+    result.reason = "tag map not built by make_tag_map/load_tag_map";
+    return result;
+  }
+  const Correspondences c = gather(map, camera, observations);
+  result.tags_used = c.tags;
+  result.corners_used = static_cast<int>(c.pixels.size());
+  result.tags_ignored = c.ignored;
+
+  auto lost = [&](const std::string& why) {
+    result.status = TrackingStatus::lost;
+    result.reason = why;
+    append(result.reason, c.notes);
+    return result;
+  };
+  if (c.tags == 0) return lost("no tags of the map visible");
+  if (c.tags < settings.min_tags) {
+    return lost("too few tags: " + std::to_string(c.tags) + " < min_tags " + std::to_string(settings.min_tags));
+  }
+
+  std::optional<Eigen::Isometry3d> T_camera_board;
+  const auto h = estimate_homography_dlt(c.board_m, c.pixels);
+  if (h) T_camera_board = decompose_homography(*h, camera.K, c.board_m.front());
+  if (method == PoseMethod::homography) {
+    if (!h) return lost("degenerate homography (collinear or non-finite corners)");
+  } else {
+    T_camera_board = solve_refined(c, camera.K, T_camera_board);
+  }
+  if (!T_camera_board || !T_camera_board->matrix().allFinite()) return lost("pose solver failed (non-finite pose)");
+
+  result.T_world_camera = map.T_world_board * T_camera_board->inverse();
+  result.T_world_projector = result.T_world_camera * T_camera_projector;
+  const Eigen::Vector3d camera_in_board = T_camera_board->inverse().translation();
+  if (!(camera_in_board.z() > 0.0)) return lost("camera behind the board");
+
+  Eigen::VectorXd r;
+  const bool in_front = residuals(result.T_world_camera.inverse(), camera.K, c, r);
+  if (!in_front) return lost("a tag corner lies behind the camera");
+  const double ssr = r.squaredNorm();
+  result.rms_px = std::sqrt(ssr / static_cast<double>(c.pixels.size()));
+  result.covariance = covariance(result.T_world_camera, camera.K, c, ssr, settings.covariance_min_sigma_px);
+  if (!std::isfinite(result.rms_px) || !result.T_world_projector.matrix().allFinite()) {
+    return lost("non-finite pose or residual");
+  }
+  std::ostringstream rms;
+  rms.precision(3);
+  rms << result.rms_px;
+  if (result.rms_px > settings.max_rms_px) {
+    std::ostringstream limit;
+    limit << settings.max_rms_px;
+    return lost("reprojection RMS " + rms.str() + " px > max_rms_px " + limit.str());
+  }
+
+  std::string soft;
+  if (c.tags < settings.min_tags_ok) {
+    append(soft, "only " + std::to_string(c.tags) + " tag(s) < min_tags_ok " + std::to_string(settings.min_tags_ok));
+  }
+  if (result.rms_px > settings.warn_rms_px) append(soft, "reprojection RMS " + rms.str() + " px > warn_rms_px");
+  result.status = soft.empty() ? TrackingStatus::ok : TrackingStatus::degraded;
+  result.reason = soft;
+  append(result.reason, c.notes);
+  return result;
+}
+
+PoseEstimator::PoseEstimator(TagMap map, CameraInfo camera, Eigen::Isometry3d T_camera_projector,
+                             PoseSettings settings)
+    : map_(std::move(map)),
+      camera_(std::move(camera)),
+      T_camera_projector_(T_camera_projector),
+      settings_(std::move(settings)),
+      method_(PoseMethod::refined) {
+  settings_.validate();
+  camera_.validate("planar_pose camera");
+  if (!T_camera_projector_.matrix().allFinite()) throw std::invalid_argument("T_camera_projector: must be finite");
+  if (map_.tags.empty() || map_.corners_board_m.size() != map_.tags.size()) {
+    throw std::invalid_argument("tag map: empty or not built by make_tag_map/load_tag_map");
+  }
+  method_ = *parse_pose_method(settings_.method);
+}
+
+PoseResult PoseEstimator::estimate(const std::vector<TagObservation>& observations, double stamp_s) {
+  PoseResult result = solve_pose(map_, camera_, T_camera_projector_, observations, method_, settings_);
+  if (!result.has_pose()) return result;
+  const double dt = stamp_s - previous_stamp_s_;
+  if (have_previous_ && dt >= 0.0 && dt <= settings_.jump_window_s) {
+    const Eigen::Isometry3d delta = previous_T_world_camera_.inverse() * result.T_world_camera;
+    const double moved = delta.translation().norm();
+    const double turned = Eigen::AngleAxisd(delta.linear()).angle();
+    if (moved > settings_.max_jump_m || turned > settings_.max_jump_rad) {
+      std::ostringstream why;
+      why.precision(3);
+      why << "pose jump " << moved << " m / " << turned << " rad in " << dt << " s";
+      result.status = TrackingStatus::degraded;
+      result.reason = why.str() + (result.reason.empty() ? "" : "; " + result.reason);
+    }
+  }
+  have_previous_ = true;
+  previous_stamp_s_ = stamp_s;
+  previous_T_world_camera_ = result.T_world_camera;
+  return result;
+}
+
+}  // namespace mpar::planar_pose
