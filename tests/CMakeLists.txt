@@ -4,3 +4,13 @@ target_compile_definitions(test_launch PRIVATE MPAR_TEST_LAUNCH_DIR="${CMAKE_CUR
 add_dependencies(test_launch mpar_launch mpar_container rt_test_talker rt_test_relay rt_test_faulty
                  mpar_rt_test_talker mpar_rt_test_relay mpar_rt_test_faulty)
 add_subdirectory(cyclone_interop)
+
+# MCAP interop with the reference TypeScript implementation (npm: @mcap/core, @foxglove/rosmsg2-serialization).
+find_program(MPAR_NODE node)
+find_program(MPAR_NPM npm)
+if(MPAR_NODE AND MPAR_NPM AND TARGET mpar_bag_interop_tool)
+  add_test(NAME mcap_interop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mcap_interop/run.sh $<TARGET_FILE:mpar_bag_interop_tool>)
+  set_tests_properties(mcap_interop PROPERTIES TIMEOUT 300)
+elseif(TARGET mpar_bag_interop_tool)
+  message(WARNING "node/npm not found: the MCAP interop test is not registered")
+endif()

@@ -1,0 +1,75 @@
+# mpar_bag: middleware-free MCAP (rosbag2 layout) writer, reader, recover and ros2msg schema table.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MPAR_BAG_ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(MPAR_BAG_LZ4 REQUIRED IMPORTED_TARGET liblz4)
+
+add_library(mpar_bag
+  src/chunk_io.cpp
+  src/compression.cpp
+  src/crc32.cpp
+  src/file_reader.cpp
+  src/info.cpp
+  src/msg_definitions.cpp
+  src/qos.cpp
+  src/reader.cpp
+  src/reader_read.cpp
+  src/reader_scan.cpp
+  src/record_codec.cpp
+  src/recover.cpp
+  src/status.cpp
+  src/writer.cpp)
+add_library(mpar::bag ALIAS mpar_bag)
+target_include_directories(mpar_bag PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(mpar_bag PRIVATE PkgConfig::MPAR_BAG_ZSTD PkgConfig::MPAR_BAG_LZ4 mpar::defaults)
+
+# Test helpers: hand-written CDR for the sample/interop tool and the tests.
+add_library(mpar_bag_testing STATIC test/cdr.cpp test/sample_bag.cpp)
+target_include_directories(mpar_bag_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/test)
+target_link_libraries(mpar_bag_testing PUBLIC mpar::bag PRIVATE mpar::defaults)
+
+# mpar_bag_interop_tool write-sample <out.mcap> | check-foreign <in.mcap>
+add_executable(mpar_bag_interop_tool test/interop_tool.cpp)
+target_link_libraries(mpar_bag_interop_tool PRIVATE mpar_bag_testing mpar::defaults)
+
+mpar_add_gtest(bag_test
+  SOURCES
+    test/crc32_test.cpp
+    test/golden_test.cpp
+    test/roundtrip_test.cpp
+    test/corrupt_test.cpp
+    test/crash_test.cpp
+    test/msg_definitions_test.cpp
+    test/qos_test.cpp
+    test/sample_bag_test.cpp
+  LIBS mpar_bag_testing mpar::bag)
+
+# The corrupt-input tests once more under ASan+UBSan (skipped when the project already is).
+if(NOT MPAR_SANITIZE)
+  get_target_property(mpar_bag_sources mpar_bag SOURCES)
+  add_library(mpar_bag_asan STATIC ${mpar_bag_sources} test/cdr.cpp test/sample_bag.cpp)
+  target_include_directories(mpar_bag_asan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+    ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  target_compile_options(mpar_bag_asan PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  target_link_options(mpar_bag_asan PUBLIC -fsanitize=address,undefined)
+  target_link_libraries(mpar_bag_asan PRIVATE PkgConfig::MPAR_BAG_ZSTD PkgConfig::MPAR_BAG_LZ4 mpar::defaults)
+  mpar_add_gtest(bag_corrupt_asan_test SOURCES test/corrupt_test.cpp LIBS mpar_bag_asan)
+endif()
+
+# libFuzzer target for the reader, clang only: mpar_bag_fuzz_reader <corpus dir>.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  # The library sources are compiled in so that libFuzzer's coverage instrumentation sees them.
+  get_target_property(mpar_bag_sources mpar_bag SOURCES)
+  add_executable(mpar_bag_fuzz_reader test/fuzz_reader.cpp ${mpar_bag_sources})
+  target_include_directories(mpar_bag_fuzz_reader PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_compile_options(mpar_bag_fuzz_reader PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(mpar_bag_fuzz_reader PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(mpar_bag_fuzz_reader PRIVATE PkgConfig::MPAR_BAG_ZSTD PkgConfig::MPAR_BAG_LZ4 mpar::defaults)
+endif()
+
+if(MPAR_BUILD_BENCHMARKS)
+  add_executable(mpar_bag_bench bench/bag_bench.cpp)
+  target_link_libraries(mpar_bag_bench PRIVATE mpar_bag_testing mpar::defaults)
+endif()
