@@ -1,8 +1,20 @@
 # Components: the runtime first, then each component (a middleware-free core library, a thin
 # node over it, tests, and a README).
+# Packages several components share are found once here: some exported configs (apriltag)
+# refuse to be loaded twice in one project.
+find_package(apriltag REQUIRED)
+
 add_subdirectory(runtime)
 add_subdirectory(conversions)
 add_subdirectory(projector_output)
+add_subdirectory(renderer)
+add_subdirectory(sim_rig)
+add_subdirectory(apriltag_detector)
+add_subdirectory(planar_pose)
+add_subdirectory(projection_planar)
+
+add_subdirectory(projection_evaluator)
+add_subdirectory(bag)
 
 # Each component's node library, standalone executable and index entry come from
 # mpar_add_component(); the index is written once every component has registered.
