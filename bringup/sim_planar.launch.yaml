@@ -1,9 +1,9 @@
 # Planar MPAR on the simulated rig, every component composed in one process (zero-copy).
-# mpar_launch bringup/sim_planar.launch.yaml [frames:=300] [output_dir:=mpar_demo_output]
+# mpar_launch bringup/sim_planar.launch.yaml [frames:=324] [output_dir:=mpar_demo_output]
 launch:
   - arg: {name: ns, default: /mpar}
   - arg: {name: params, default: $(find-pkg-share mpar)/params/sim_planar.yaml}
-  - arg: {name: frames, default: "300"}
+  - arg: {name: frames, default: "324"}
   - arg: {name: output_dir, default: mpar_demo_output}
   - node_container:
       pkg: mpar

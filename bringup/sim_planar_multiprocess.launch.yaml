@@ -2,7 +2,7 @@
 launch:
   - arg: {name: ns, default: /mpar}
   - arg: {name: params, default: $(find-pkg-share mpar)/params/sim_planar.yaml}
-  - arg: {name: frames, default: "300"}
+  - arg: {name: frames, default: "324"}
   - arg: {name: output_dir, default: mpar_demo_output}
   - node: {pkg: mpar, exec: sim_rig, name: sim_rig, namespace: $(var ns), param: [{from: $(var params)}]}
   - node: {pkg: mpar, exec: apriltag_detector, name: apriltag_detector, namespace: $(var ns), param: [{from: $(var params)}]}

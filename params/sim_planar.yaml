@@ -8,7 +8,7 @@
 sim_rig:
   ros__parameters:
     scene_file: params/scene_planar_wall.yaml
-    rig_file: params/sim_rig.yaml
+    rig_file: params/sim_rig_experiment3.yaml
     mode: lockstep
     rate_hz: 30.0
     lockstep_timeout_s: 1.0
@@ -48,5 +48,5 @@ projection_evaluator:
     scene_file: params/scene_planar_wall.yaml
     content_file: params/content_planar.yaml
     tracking_topics: [pose/tracking, homography/pose/tracking]
-    frames: 300
+    frames: 324
     png_every_n: 100

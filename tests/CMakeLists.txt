@@ -14,3 +14,9 @@ if(MPAR_NODE AND MPAR_NPM AND TARGET mpar_bag_interop_tool)
 elseif(TARGET mpar_bag_interop_tool)
   message(WARNING "node/npm not found: the MCAP interop test is not registered")
 endif()
+
+# Closed-loop planar MPAR on the simulated rig (composed bringup), accuracy against ground truth.
+mpar_add_gtest(test_planar_closed_loop SOURCES planar_closed_loop/test_planar_closed_loop.cpp LIBS mpar::runtime TIMEOUT 900)
+target_compile_definitions(test_planar_closed_loop PRIVATE MPAR_BRINGUP_DIR="${MPAR_SOURCE_DIR}/bringup")
+add_dependencies(test_planar_closed_loop mpar_launch mpar_container mpar_sim_rig_component mpar_apriltag_detector
+                 mpar_planar_pose mpar_projection_planar mpar_projector_output mpar_projection_evaluator)

@@ -44,7 +44,6 @@ double percentile(std::vector<double> v, double p) {
 
 void ErrorTable::add(const std::string& method, const std::string& kind, const std::string& bucket, double error_m) {
   errors_[method][kind][bucket].push_back(error_m);
-  errors_[method]["all"]["all"].push_back(error_m);
 }
 
 std::string ErrorTable::format() const {

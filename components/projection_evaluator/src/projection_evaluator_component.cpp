@@ -158,12 +158,13 @@ class ProjectionEvaluatorComponent : public rt::Node {
     }
     const Eigen::Isometry3d T_est = conv::from_pose_msg(m.world_projector());
     const auto points = evaluate_points(*caster_, *given_, T_est, *truth.K, *truth.T_world_projector, planned_);
-    // Buckets: distance of the true camera from the board origin, and its viewing angle about
-    // the board's vertical axis (the paper's experiment 3 layout).
-    const Eigen::Vector3d p = truth.T_world_camera->translation();
-    const Eigen::Vector3d view = truth.T_world_camera->linear().col(2);
+    // Buckets: distance of the true projector from the board origin, and its viewing angle
+    // about the board's vertical axis (the paper's experiment 3 layout).
+    const Eigen::Vector3d p = truth.T_world_projector->translation();
+    const Eigen::Vector3d view = truth.T_world_projector->linear().col(2);
     const double distance_cm = 10.0 * std::round(10.0 * p.norm());
-    const double angle_deg = 5.0 * std::round(std::atan2(-view.x(), -view.z()) * 180.0 / M_PI / 5.0);
+    double angle_deg = 5.0 * std::round(std::atan2(-view.x(), -view.z()) * 180.0 / M_PI / 5.0);
+    if (angle_deg == 0.0) angle_deg = 0.0;  // no "-0deg" bucket
     char dist[32], ang[32];
     std::snprintf(dist, sizeof dist, "%.0fcm", distance_cm);
     std::snprintf(ang, sizeof ang, "%+.0fdeg", angle_deg);
@@ -172,6 +173,7 @@ class ProjectionEvaluatorComponent : public rt::Node {
     std::vector<double> errs;
     for (const auto& e : points) {
       if (!e.in_frame || !e.landed_world) continue;
+      table_.add(method, "all", "all", e.error_m);
       table_.add(method, "distance", dist, e.error_m);
       table_.add(method, "angle", ang, e.error_m);
       errs.push_back(e.error_m);

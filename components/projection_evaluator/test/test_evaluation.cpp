@@ -53,7 +53,10 @@ TEST(Evaluation, PoseErrorParallelToTheWallShowsOneToOne) {
 
 TEST(Evaluation, TablePercentiles) {
   ErrorTable t;
-  for (int i = 1; i <= 100; ++i) t.add("refined", "distance", "100cm", i * 1e-3);
+  for (int i = 1; i <= 100; ++i) {
+    t.add("refined", "all", "all", i * 1e-3);
+    t.add("refined", "distance", "100cm", i * 1e-3);
+  }
   const auto s = t.summary("refined");
   ASSERT_TRUE(s.has_value());
   EXPECT_NEAR(s->first, 50.5e-3, 1e-12);

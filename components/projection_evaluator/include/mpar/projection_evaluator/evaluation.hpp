@@ -37,6 +37,8 @@ std::vector<PointError> evaluate_points(const sim_rig::RayCaster& scene, const r
 /// Accumulates errors per method and per bucket (e.g. distance, angle) and prints tables.
 class ErrorTable {
  public:
+  /// Adds one error to a bucket. Call add(method, "all", "all", e) once per point for the
+  /// totals, and once per other grouping (distance, angle).
   void add(const std::string& method, const std::string& bucket_kind, const std::string& bucket, double error_m);
   /// "method kind bucket n median_mm p95_mm max_mm" rows; the bucket "all" is the total.
   std::string format() const;
