@@ -95,6 +95,12 @@ TEST(PlanarClosedLoop, Experiment3AccuracyBothMethods) {
   ASSERT_EQ(table.count("homography/pose/tracking"), 1u) << slurp(log);
   std::printf("%s\n", slurp(dir + "/projection_error.csv").c_str());
 
+  // The projector showed the content (not the fail-safe) for nearly every frame: only the
+  // first frames before tracking starts, and pose jumps between sweep poses, may be dark.
+  const auto& projector = table.at("projector");
+  EXPECT_GT(projector.at("frames/content").points, 300u);
+  EXPECT_LT(projector.at("frames/fail_safe").points, 10u);
+
   // Every distance 90..140 cm and angle -40..+40 deg of the sweep was measured.
   for (const char* d : {"90cm", "100cm", "110cm", "120cm", "130cm", "140cm"}) {
     EXPECT_GT(table.at("pose/tracking").count(std::string("distance/") + d), 0u) << d;

@@ -90,6 +90,11 @@ class ProjectionEvaluatorComponent : public rt::Node {
                                                               for (const auto& t : m->transforms()) on_transform(t);
                                                               drain();
                                                             });
+    status_sub_ = create_subscription<mpar_msgs::msg::ProjectionStatus>(
+        "projection/status", rt::QoS().keep_last(50), [this](const std::shared_ptr<const mpar_msgs::msg::ProjectionStatus>& m) {
+          std::lock_guard<std::mutex> l(mutex_);
+          ++(m->projecting() ? frames_with_content_ : frames_fail_safe_);
+        });
     for (std::size_t i = 0; i < methods_.size(); ++i) {
       tracking_subs_.push_back(create_subscription<mpar_msgs::msg::TrackingStatus>(
           methods_[i], rt::QoS().keep_last(50), [this, i](const std::shared_ptr<const mpar_msgs::msg::TrackingStatus>& m) {
@@ -222,9 +227,12 @@ class ProjectionEvaluatorComponent : public rt::Node {
                   static_cast<unsigned long long>(r.frames), static_cast<unsigned long long>(r.lost),
                   s ? 1e3 * s->first : NAN, s ? 1e3 * s->second : NAN);
     }
+    std::printf("projector: %llu frames with content, %llu fail-safe frames\n",
+                static_cast<unsigned long long>(frames_with_content_), static_cast<unsigned long long>(frames_fail_safe_));
     std::fflush(stdout);
     if (!csv_file_.empty() && mkdir_parent(csv_file_)) {
-      std::ofstream(csv_file_) << table_.csv();
+      std::ofstream(csv_file_) << table_.csv() << "projector,frames,content," << frames_with_content_ << ",0,0,0\n"
+                               << "projector,frames,fail_safe," << frames_fail_safe_ << ",0,0,0\n";
       std::printf("CSV written to %s\n", csv_file_.c_str());
     }
   }
@@ -264,12 +272,14 @@ class ProjectionEvaluatorComponent : public rt::Node {
   bool reported_ = false;
   std::int64_t started_ns_ = 0, last_status_ns_ = 0;
   std::atomic<std::uint64_t> camera_count_{0}, projector_count_{0};
+  std::uint64_t frames_with_content_ = 0, frames_fail_safe_ = 0;
 
   std::shared_ptr<rt::Publisher<mpar_msgs::msg::ProjectionError>> error_pub_;
   std::shared_ptr<rt::Subscription<sensor_msgs::msg::CameraInfo>> given_sub_, true_info_sub_;
   std::shared_ptr<rt::Subscription<tf2_msgs::msg::TFMessage>> tf_sub_;
   std::vector<std::shared_ptr<rt::Subscription<mpar_msgs::msg::TrackingStatus>>> tracking_subs_;
   std::shared_ptr<rt::Subscription<sensor_msgs::msg::Image>> image_sub_, projector_sub_;
+  std::shared_ptr<rt::Subscription<mpar_msgs::msg::ProjectionStatus>> status_sub_;
 };
 
 }  // namespace mpar::projection_evaluator

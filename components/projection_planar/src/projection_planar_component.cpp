@@ -118,6 +118,15 @@ class ProjectionPlanarComponent : public rt::Node {
     if (frame.data != msg->data().data()) std::memcpy(msg->data().data(), frame.data, msg->data().size());
     msg->header().stamp(last_stamp_);
     msg->header().frame_id(projector_frame_);
+    // Log each change between projecting and the fail-safe, with its reason.
+    if (g.content_shown != showing_content_ || (!g.content_shown && g.reason != last_reason_)) {
+      if (g.content_shown) {
+        logger().info("projecting content");
+      } else {
+        logger().warn("fail-safe (%s frame): %s", fail_safe_.fallback.c_str(), g.reason.c_str());
+      }
+    }
+    last_reason_ = g.content_shown ? std::string() : g.reason;
     showing_content_ = g.content_shown;
     const double ms = static_cast<double>(rt::steady_now_ns() - t0) * 1e-6;
     auto status = std::make_unique<mpar_msgs::msg::ProjectionStatus>();
@@ -139,6 +148,7 @@ class ProjectionPlanarComponent : public rt::Node {
   PoseInput pose_;
   builtin_interfaces::msg::Time last_stamp_;
   bool showing_content_ = false;
+  std::string last_reason_;
   std::shared_ptr<rt::Publisher<sensor_msgs::msg::Image>> image_pub_;
   std::shared_ptr<rt::Publisher<mpar_msgs::msg::ProjectionStatus>> status_pub_;
   std::shared_ptr<rt::Subscription<sensor_msgs::msg::CameraInfo>> info_sub_;

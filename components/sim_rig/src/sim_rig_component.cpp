@@ -95,7 +95,7 @@ class SimRigComponent : public rt::Node {
     points_pub_ = create_publisher<sensor_msgs::msg::PointCloud2>("camera/depth/points", rt::QoS().keep_last(5));
     tf_pub_ = create_publisher<tf2_msgs::msg::TFMessage>("tf", rt::QoS().keep_last(100));
     tf_static_pub_ = create_publisher<tf2_msgs::msg::TFMessage>("tf_static", rt::QoS::transient_local());
-    if (lockstep_) clock_pub_ = create_publisher<rosgraph_msgs::msg::Clock>("clock", rt::QoS().keep_last(10));
+    if (lockstep_) clock_pub_ = create_publisher<rosgraph_msgs::msg::Clock>("/clock", rt::QoS().keep_last(10));
 
     // The calibration the pipeline is given, latched.
     tf2_msgs::msg::TFMessage statics;
