@@ -19,3 +19,16 @@ add_subdirectory(bag)
 # Each component's node library, standalone executable and index entry come from
 # mpar_add_component(); the index is written once every component has registered.
 mpar_write_component_index()
+
+# Every shared library a component builds is installed next to the component libraries, so the
+# install tree runs what the build tree runs.
+get_property(component_dirs DIRECTORY PROPERTY SUBDIRECTORIES)
+foreach(dir IN LISTS component_dirs)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(t IN LISTS targets)
+    get_target_property(type ${t} TYPE)
+    if(type STREQUAL "SHARED_LIBRARY")
+      install(TARGETS ${t} LIBRARY DESTINATION lib)
+    endif()
+  endforeach()
+endforeach()
