@@ -5,6 +5,7 @@ launch:
   - arg: {name: params, default: $(find-pkg-share mpar)/params/sim_planar.yaml}
   - arg: {name: frames, default: "324"}
   - arg: {name: output_dir, default: mpar_demo_output}
+  - arg: {name: occlusion_intervals_s, default: "[]", description: "sim-time [start, end] pairs in which the tags are covered"}
   - node_container:
       pkg: mpar
       exec: mpar_container
@@ -12,7 +13,10 @@ launch:
       namespace: $(var ns)
       threads: 2
       composable_node:
-        - {pkg: mpar, plugin: mpar::sim_rig::SimRigComponent, name: sim_rig, param: [{from: $(var params)}]}
+        - pkg: mpar
+          plugin: mpar::sim_rig::SimRigComponent
+          name: sim_rig
+          param: [{from: $(var params)}, {name: occlusion_intervals_s, value: $(var occlusion_intervals_s)}]
         - {pkg: mpar, plugin: mpar::apriltag::AprilTagDetectorComponent, name: apriltag_detector, param: [{from: $(var params)}]}
         - {pkg: mpar, plugin: mpar::planar_pose::PlanarPoseComponent, name: planar_pose, param: [{from: $(var params)}]}
         - pkg: mpar

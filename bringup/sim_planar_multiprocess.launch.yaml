@@ -4,7 +4,13 @@ launch:
   - arg: {name: params, default: $(find-pkg-share mpar)/params/sim_planar.yaml}
   - arg: {name: frames, default: "324"}
   - arg: {name: output_dir, default: mpar_demo_output}
-  - node: {pkg: mpar, exec: sim_rig, name: sim_rig, namespace: $(var ns), param: [{from: $(var params)}]}
+  - arg: {name: occlusion_intervals_s, default: "[]", description: "sim-time [start, end] pairs in which the tags are covered"}
+  - node:
+      pkg: mpar
+      exec: sim_rig
+      name: sim_rig
+      namespace: $(var ns)
+      param: [{from: $(var params)}, {name: occlusion_intervals_s, value: $(var occlusion_intervals_s)}]
   - node: {pkg: mpar, exec: apriltag_detector, name: apriltag_detector, namespace: $(var ns), param: [{from: $(var params)}]}
   - node: {pkg: mpar, exec: planar_pose, name: planar_pose, namespace: $(var ns), param: [{from: $(var params)}]}
   - node:

@@ -118,3 +118,25 @@ TEST(PlanarClosedLoop, Experiment3AccuracyBothMethods) {
   EXPECT_GT(homography.points, 1000u);
   EXPECT_LE(homography.median_mm, 5.0);
 }
+
+TEST(PlanarClosedLoop, OccludedTagsDarkenTheProjectorAndTrackingRecovers) {
+  const std::string dir = ::testing::TempDir() + "planar_occlusion_" + std::to_string(getpid());
+  const std::string log = dir + ".log";
+  // Sim time 4..5 s is frames 120..149 of the 30 Hz sweep.
+  const int code = run_launch({std::string(MPAR_BRINGUP_DIR) + "/sim_planar.launch.yaml", "frames:=240",
+                               "output_dir:=" + dir, "ns:=/occlusion_test", "occlusion_intervals_s:=[4.0, 5.0]"},
+                              log, 600);
+  ASSERT_EQ(code, 0) << slurp(log);
+  const auto table = read_csv(dir + "/projection_error.csv");
+  const auto& projector = table.at("projector");
+  // 30 occluded frames: each is answered with a dark frame (tracking is lost at once, well
+  // within the 0.15 s staleness bound), and content comes back for the 90 frames after.
+  EXPECT_GE(projector.at("frames/fail_safe").points, 28u);
+  EXPECT_LE(projector.at("frames/fail_safe").points, 34u);
+  EXPECT_GE(projector.at("frames/content").points, 200u);
+  const std::string out = slurp(log);
+  EXPECT_NE(out.find("fail-safe (dark frame)"), std::string::npos) << out;
+  EXPECT_NE(out.find("pose/tracking: 240 frames evaluated, 30 lost"), std::string::npos) << out;
+  // Accuracy after recovery is as good as before.
+  EXPECT_LE(table.at("pose/tracking").at("all/all").p95_mm, 3.0);
+}

@@ -69,6 +69,21 @@ class SimRigComponent : public rt::Node {
     depth_frame_ = declare_parameter<std::string>("depth_frame", "depth_optical_frame");
     projector_frame_ = declare_parameter<std::string>("projector_frame", "projector_optical_frame");
     gt_suffix_ = declare_parameter<std::string>("ground_truth_suffix", "_gt");
+    rt::ParameterDescriptor occlusion;
+    occlusion.min = 0.0;
+    occlusion.description = "[start, end, start, end, ...] sim-time intervals (s) in which the tags are covered";
+    occlusion_s_ = declare_parameter<std::vector<double>>("occlusion_intervals_s", {}, occlusion);
+    if (occlusion_s_.size() % 2 != 0) {
+      throw rt::ParameterError("node '" + fully_qualified_name() +
+                               "': parameter 'occlusion_intervals_s' must hold [start, end] pairs (got " +
+                               std::to_string(occlusion_s_.size()) + " values)");
+    }
+    for (std::size_t i = 0; i + 1 < occlusion_s_.size(); i += 2) {
+      if (occlusion_s_[i] >= occlusion_s_[i + 1]) {
+        throw rt::ParameterError("node '" + fully_qualified_name() + "': parameter 'occlusion_intervals_s': interval " +
+                                 std::to_string(i / 2) + " must have start < end");
+      }
+    }
 
     SimRigOptions sim_options;
     sim_options.render_depth = publish_depth_;
@@ -176,7 +191,9 @@ class SimRigComponent : public rt::Node {
       cloud->header().frame_id(depth_frame_);
       points_pub_->publish(std::move(cloud));
     }
-    auto image = conv::to_image_msg(frame.image_bgr, "bgr8");
+    cv::Mat shown = frame.image_bgr;
+    if (occluded(t_s)) shown = cover_tags(frame);
+    auto image = conv::to_image_msg(shown, "bgr8");
     image->header().stamp(s);
     image->header().frame_id(camera_frame_);
     last_stamp_ = stamp;
@@ -186,6 +203,32 @@ class SimRigComponent : public rt::Node {
     steps_.fetch_add(1);
   }
 
+  bool occluded(double t_s) const {
+    for (std::size_t i = 0; i + 1 < occlusion_s_.size(); i += 2) {
+      if (t_s >= occlusion_s_[i] && t_s < occlusion_s_[i + 1]) return true;
+    }
+    return false;
+  }
+
+  // Covers every tag (with a margin for its white border) in a copy of the camera image with a
+  // flat grey, as a hand or a passer-by would: the detector then finds nothing.
+  cv::Mat cover_tags(const SimFrame& frame) const {
+    cv::Mat out = frame.image_bgr.clone();
+    const Eigen::Isometry3d T_camera_world = frame.T_world_camera.inverse();
+    for (const auto& [id, corners] : sim_->tag_map()) {
+      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+      for (const auto& c : corners) centre += c / 4.0;
+      std::vector<cv::Point> quad;
+      for (const auto& c : corners) {
+        const auto uv = render::project(sim_->rig().truth.rgb_camera, T_camera_world * (centre + 1.4 * (c - centre)));
+        if (uv) quad.emplace_back(static_cast<int>(std::lround(uv->x())), static_cast<int>(std::lround(uv->y())));
+      }
+      if (quad.size() == 4) cv::fillConvexPoly(out, quad, cv::Scalar(110, 110, 110));
+    }
+    return out;
+  }
+
+  std::vector<double> occlusion_s_;
   std::unique_ptr<SimRig> sim_;
   bool lockstep_ = false;
   double rate_hz_ = 30.0;
