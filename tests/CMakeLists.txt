@@ -20,3 +20,9 @@ mpar_add_gtest(test_planar_closed_loop SOURCES planar_closed_loop/test_planar_cl
 target_compile_definitions(test_planar_closed_loop PRIVATE MPAR_BRINGUP_DIR="${MPAR_SOURCE_DIR}/bringup")
 add_dependencies(test_planar_closed_loop mpar_launch mpar_container mpar_sim_rig_component mpar_apriltag_detector
                  mpar_planar_pose mpar_projection_planar mpar_projector_output mpar_projection_evaluator)
+
+if(MPAR_BUILD_BENCHMARKS)
+  # Latency of the composed planar pipeline (not a test: prints a table).
+  add_executable(mpar_planar_pipeline_bench benchmarks/planar_pipeline_bench.cpp)
+  target_link_libraries(mpar_planar_pipeline_bench PRIVATE mpar::runtime mpar::sim_rig mpar::conversions mpar::defaults)
+endif()

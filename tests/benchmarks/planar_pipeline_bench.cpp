@@ -1,0 +1,183 @@
+// Planar pipeline latency benchmark, composed in one process (zero-copy): camera message ->
+// tags/detections -> pose/tracking -> projector/image, 1280x720 camera, 1920x1080 projector, on
+// the executor with 2 threads. Camera frames are rendered by the simulator beforehand (so
+// rendering is not measured) and published at a fixed rate. Prints per-stage and end-to-end
+// latency and the frames lost between components.
+//
+//   mpar_planar_pipeline_bench [--frames N] [--rate HZ]
+#include <algorithm>
+#include <condition_variable>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include <mpar/conversions/geometry.hpp>
+#include <mpar/conversions/image.hpp>
+#include <mpar/msgs/apriltag_msgs/AprilTagDetectionArray.hpp>
+#include <mpar/msgs/mpar_msgs/TrackingStatus.hpp>
+#include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
+#include <mpar/msgs/sensor_msgs/Image.hpp>
+#include <mpar/msgs/tf2_msgs/TFMessage.hpp>
+#include <mpar/runtime/component.hpp>
+#include <mpar/runtime/executor.hpp>
+#include <mpar/sim_rig/sim_rig.hpp>
+
+using namespace mpar;
+using namespace std::chrono_literals;
+
+namespace {
+
+Eigen::Matrix3d K_of(const render::PinholeIntrinsics& i) {
+  Eigen::Matrix3d K;
+  K << i.fx, 0.0, i.cx, 0.0, i.fy, i.cy, 0.0, 0.0, 1.0;
+  return K;
+}
+
+struct Times {
+  std::int64_t published = 0, detected = 0, tracked = 0, projected = 0;
+};
+
+double pct(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
+}
+
+std::shared_ptr<rt::Node> load(const std::string& plugin, const std::string& name, const std::string& params) {
+  rt::load_component_library(plugin);
+  rt::NodeOptions o;
+  o.name = name;
+  o.namespace_ = "/bench";
+  o.parameter_files = {params};
+  o.parameter_overrides = {{"use_sim_time", "false"}};  // real time: stamps are wall-clock
+  auto node = rt::find_component(plugin)(o);
+  node->finalize_parameters();
+  return node;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::size_t frames = 3000;
+  double rate = 30.0;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    if (a == "--frames") frames = std::stoul(argv[i + 1]);
+    else if (a == "--rate") rate = std::stod(argv[i + 1]);
+  }
+  const std::string share = rt::share_dir();
+  const std::string params = share + "/params/sim_planar.yaml";
+
+  // Camera frames of the experiment-3 sweep, rendered up front with the projector dark.
+  std::fprintf(stderr, "rendering 54 camera frames...\n");
+  auto sim = sim_rig::SimRig::from_files(share + "/params/scene_planar_wall.yaml", share + "/params/sim_rig_experiment3.yaml");
+  std::vector<cv::Mat> images;
+  for (int k = 0; k < 54; ++k) images.push_back(sim->step(0.2 * k + 0.1).image_bgr.clone());
+  const auto& given = sim->rig().given;
+
+  rt::NodeOptions cam_options;
+  cam_options.name = "bench_camera";
+  cam_options.namespace_ = "/bench";
+  auto camera = std::make_shared<rt::Node>(cam_options);
+  auto image_pub = camera->create_publisher<sensor_msgs::msg::Image>("camera/image_raw", rt::QoS().keep_last(5));
+  auto info_pub = camera->create_publisher<sensor_msgs::msg::CameraInfo>("camera/camera_info", rt::QoS().keep_last(5));
+  auto projector_info_pub = camera->create_publisher<sensor_msgs::msg::CameraInfo>("projector/camera_info", rt::QoS::transient_local());
+  auto tf_static_pub = camera->create_publisher<tf2_msgs::msg::TFMessage>("tf_static", rt::QoS::transient_local());
+
+  std::mutex m;
+  std::condition_variable cv;
+  std::map<std::int64_t, Times> times;
+  std::size_t projected = 0;
+  auto stamp_ns = [](const builtin_interfaces::msg::Time& t) { return rt::Time::from_msg(t).ns; };
+  auto det_sub = camera->create_subscription<apriltag_msgs::msg::AprilTagDetectionArray>(
+      "tags/detections", rt::QoS().keep_last(10), [&](const auto& d) {
+        std::lock_guard<std::mutex> l(m);
+        times[stamp_ns(d->header().stamp())].detected = rt::steady_now_ns();
+      });
+  auto track_sub = camera->create_subscription<mpar_msgs::msg::TrackingStatus>(
+      "pose/tracking", rt::QoS().keep_last(10), [&](const auto& t) {
+        std::lock_guard<std::mutex> l(m);
+        times[stamp_ns(t->header().stamp())].tracked = rt::steady_now_ns();
+      });
+  auto proj_sub = camera->create_subscription<sensor_msgs::msg::Image>("projector/image", rt::QoS().keep_last(10), [&](const auto& p) {
+    std::lock_guard<std::mutex> l(m);
+    auto it = times.find(stamp_ns(p->header().stamp()));
+    if (it != times.end() && it->second.projected == 0) {
+      it->second.projected = rt::steady_now_ns();
+      ++projected;
+    }
+    cv.notify_all();
+  });
+
+  // The pipeline, loaded by class name like a container does.
+  std::vector<std::shared_ptr<rt::Node>> nodes{camera};
+  for (const auto& [plugin, name] : std::vector<std::pair<std::string, std::string>>{
+           {"mpar::apriltag::AprilTagDetectorComponent", "apriltag_detector"},
+           {"mpar::planar_pose::PlanarPoseComponent", "planar_pose"},
+           {"mpar::projection_planar::ProjectionPlanarComponent", "projection_planar"}}) {
+    nodes.push_back(load(plugin, name, params));
+  }
+  rt::Executor executor(2);
+  for (auto& n : nodes) executor.add_node(n);
+  executor.start();
+
+  tf2_msgs::msg::TFMessage statics;
+  geometry_msgs::msg::TransformStamped t;
+  t.header().frame_id("camera_optical_frame");
+  t.child_frame_id("projector_optical_frame");
+  t.transform(conv::to_transform_msg(given.T_camera_projector));
+  statics.transforms().push_back(t);
+  tf_static_pub->publish(statics);
+  auto pinfo = conv::to_camera_info(K_of(given.projector), Eigen::VectorXd::Zero(5), given.projector.width, given.projector.height);
+  projector_info_pub->publish(pinfo);
+  const auto cinfo = conv::to_camera_info(K_of(given.rgb_camera), Eigen::VectorXd::Zero(5), given.rgb_camera.width,
+                                          given.rgb_camera.height);
+
+  std::fprintf(stderr, "publishing %zu frames at %.0f Hz...\n", frames, rate);
+  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate));
+  auto next = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < frames; ++i) {
+    const auto stamp = rt::Time{rt::system_now_ns()}.to_msg();
+    auto info = std::make_unique<sensor_msgs::msg::CameraInfo>(cinfo);
+    info->header().stamp(stamp);
+    info_pub->publish(std::move(info));
+    auto img = conv::to_image_msg(images[(i / 6) % images.size()], "bgr8");
+    img->header().stamp(stamp);
+    img->header().frame_id("camera_optical_frame");
+    {
+      std::lock_guard<std::mutex> l(m);
+      times[rt::Time::from_msg(stamp).ns].published = rt::steady_now_ns();
+    }
+    image_pub->publish(std::move(img));
+    next += period;
+    std::this_thread::sleep_until(next);  // the camera's frame rate
+  }
+  {
+    std::unique_lock<std::mutex> l(m);
+    cv.wait_for(l, 2s, [&] { return projected >= frames; });
+  }
+  executor.stop();
+
+  std::vector<double> detect, pose, warp, total;
+  for (const auto& [s, t] : times) {
+    if (!t.published || !t.projected) continue;
+    if (t.detected) detect.push_back((t.detected - t.published) * 1e-6);
+    if (t.detected && t.tracked) pose.push_back((t.tracked - t.detected) * 1e-6);
+    if (t.tracked) warp.push_back((t.projected - t.tracked) * 1e-6);
+    total.push_back((t.projected - t.published) * 1e-6);
+  }
+  std::printf("planar pipeline, composed, 1280x720 camera -> 1920x1080 projector, %zu frames at %.0f Hz, 2 threads\n",
+              frames, rate);
+  std::printf("%-34s %10s %10s %10s\n", "stage (ms)", "median", "p99", "max");
+  auto row = [](const char* name, const std::vector<double>& v) {
+    std::printf("%-34s %10.2f %10.2f %10.2f\n", name, pct(v, 0.5), pct(v, 0.99), v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()));
+  };
+  row("camera -> tags/detections", detect);
+  row("detections -> pose/tracking", pose);
+  row("pose/tracking -> projector/image", warp);
+  row("camera -> projector/image (total)", total);
+  std::printf("frames published %zu, projector frames %zu, lost between components %zu\n", frames, projected,
+              frames - projected);
+  return 0;
+}
