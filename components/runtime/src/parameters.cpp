@@ -177,7 +177,8 @@ ParameterValue parse_parameter_value(const std::string& text, const std::string&
   } catch (const YAML::Exception& e) {
     throw ParameterError(context + ": value '" + text + "' is not valid YAML: " + e.msg);
   }
-  if (n.IsNull()) return std::string();
+  // A value that YAML reads as null ("null", "~", "") is a string here: parameters have no null.
+  if (n.IsNull()) return text;
   return to_value(n, context);
 }
 

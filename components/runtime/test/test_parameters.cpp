@@ -122,6 +122,13 @@ TEST(Parameters, MalformedYamlNamesFileLineAndNode) {
   expect_error(options(f), {f + ":", "malformed YAML", "node '/detector'"});
 }
 
+TEST(Parameters, CommandLineNullIsTheString) {
+  EXPECT_EQ(std::get<std::string>(parse_parameter_value("null", "test")), "null");
+  EXPECT_EQ(std::get<std::string>(parse_parameter_value("", "test")), "");
+  EXPECT_EQ(std::get<std::int64_t>(parse_parameter_value("3", "test")), 3);
+  EXPECT_EQ(std::get<std::vector<double>>(parse_parameter_value("[1, 2.5]", "test")).size(), 2u);
+}
+
 TEST(Parameters, MissingFileNamesIt) {
   expect_error(options("/nonexistent/params.yaml"), {"/nonexistent/params.yaml", "cannot open", "/detector"});
 }

@@ -1,0 +1,133 @@
+// Every file shipped in params/ is loaded by the code that reads it, so code and files agree
+// (unknown keys, wrong types and broken references fail here, not on a robot).
+#include <gtest/gtest.h>
+
+#include <dirent.h>
+
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include <mpar/planar_pose/camera_info.hpp>
+#include <mpar/planar_pose/rig_extrinsics.hpp>
+#include <mpar/planar_pose/tag_map.hpp>
+#include <mpar/projection_planar/content.hpp>
+#include <mpar/runtime/component.hpp>
+#include <mpar/sim_rig/rig.hpp>
+#include <mpar/sim_rig/scene.hpp>
+
+using namespace mpar;
+
+namespace {
+
+const std::string kParams = MPAR_PARAMS_DIR;
+
+std::vector<std::string> yaml_files(const std::string& dir) {
+  std::vector<std::string> out;
+  if (DIR* d = opendir(dir.c_str())) {
+    while (dirent* e = readdir(d)) {
+      const std::string name = e->d_name;
+      if (name.size() > 5 && name.substr(name.size() - 5) == ".yaml") out.push_back(name);
+    }
+    closedir(d);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Node name in the parameter files -> component class.
+const std::map<std::string, std::string> kNodes{
+    {"sim_rig", "mpar::sim_rig::SimRigComponent"},
+    {"apriltag_detector", "mpar::apriltag::AprilTagDetectorComponent"},
+    {"planar_pose", "mpar::planar_pose::PlanarPoseComponent"},
+    {"planar_pose_homography", "mpar::planar_pose::PlanarPoseComponent"},
+    {"projection_planar", "mpar::projection_planar::ProjectionPlanarComponent"},
+    {"projector_output", "mpar::projector_output::ProjectorOutputComponent"},
+    {"projection_evaluator", "mpar::projection_evaluator::ProjectionEvaluatorComponent"},
+    {"camera_capture", "mpar::camera_capture::CameraCaptureComponent"},
+};
+
+bool is_ros_parameter_file(const YAML::Node& root) {
+  if (!root.IsMap()) return false;
+  for (const auto& kv : root) {
+    if (kv.second.IsMap() && kv.second["ros__parameters"]) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST(ShippedParams, EveryFileLoads) {
+  setenv("MPAR_SHARE_DIR", MPAR_SHARE_DIR, 1);
+  std::set<std::string> covered;
+  for (const auto& name : yaml_files(kParams)) {
+    const std::string path = kParams + "/" + name;
+    SCOPED_TRACE(path);
+    const YAML::Node root = YAML::LoadFile(path);
+    if (is_ros_parameter_file(root)) {
+      for (const auto& kv : root) {
+        const std::string node = kv.first.as<std::string>();
+        if (node == "/**") continue;
+        auto plugin = kNodes.find(node);
+        ASSERT_NE(plugin, kNodes.end()) << "no component known for node '" << node << "' in " << name;
+        try {
+          rt::load_component_library(plugin->second);
+        } catch (const std::exception& e) {
+          ADD_FAILURE() << e.what();
+          continue;
+        }
+        rt::NodeOptions o;
+        o.name = node;
+        o.namespace_ = "/params_test";
+        o.parameter_files = {path};
+        // The window sink needs a display and the capture a device: the rest of their
+        // parameters are still checked against the code.
+        if (node == "projector_output") o.parameter_overrides = {{"sink", "null"}};
+        try {
+          auto n = rt::find_component(plugin->second)(o);
+          n->finalize_parameters();
+        } catch (const std::exception& e) {
+          ADD_FAILURE() << name << ": node '" << node << "': " << e.what();
+        }
+      }
+    } else if (name.rfind("scene_", 0) == 0) {
+      EXPECT_NO_THROW(sim_rig::load_scene(path));
+    } else if (name.rfind("sim_rig", 0) == 0) {
+      EXPECT_NO_THROW(sim_rig::load_rig(path));
+    } else if (name.rfind("tag_map_", 0) == 0) {
+      EXPECT_NO_THROW(planar_pose::load_tag_map(path));
+    } else if (name.rfind("content_", 0) == 0) {
+      EXPECT_NO_THROW(projection_planar::load_content(path));
+    } else {
+      ADD_FAILURE() << "no loader is known for params/" << name << ": add it to this test";
+    }
+    covered.insert(name);
+  }
+  EXPECT_GE(covered.size(), 8u);
+  for (const auto& name : yaml_files(kParams + "/calibration")) {
+    const std::string path = kParams + "/calibration/" + name;
+    SCOPED_TRACE(path);
+    if (name.find("extrinsics") != std::string::npos) {
+      EXPECT_NO_THROW(planar_pose::load_rig_extrinsics(path));
+    } else {
+      EXPECT_NO_THROW(planar_pose::load_camera_info(path));
+    }
+  }
+}
+
+TEST(ShippedParams, SimulatedPosterAgreesWithTheTagMap) {
+  const auto scene = sim_rig::load_scene(kParams + "/scene_planar_wall.yaml");
+  const auto map = planar_pose::load_tag_map(kParams + "/tag_map_wall.yaml");
+  const auto truth = sim_rig::tag_map(scene);
+  ASSERT_EQ(truth.size(), map.tags.size());
+  for (const auto& tag : map.tags) {
+    ASSERT_TRUE(truth.count(tag.id)) << "tag " << tag.id;
+    for (int c = 0; c < 4; ++c) {
+      EXPECT_LT((truth.at(tag.id)[static_cast<std::size_t>(c)] - tag.corners_world_m[static_cast<std::size_t>(c)]).norm(), 1e-9)
+          << "tag " << tag.id << " corner " << c;
+    }
+  }
+}
