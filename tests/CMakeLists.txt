@@ -25,12 +25,13 @@ if(MPAR_BUILD_BENCHMARKS)
   # Latency of the composed planar pipeline (not a test: prints a table).
   add_executable(mpar_planar_pipeline_bench benchmarks/planar_pipeline_bench.cpp)
   target_link_libraries(mpar_planar_pipeline_bench PRIVATE mpar::runtime mpar::sim_rig mpar::conversions mpar::defaults)
+  target_compile_definitions(mpar_planar_pipeline_bench PRIVATE MPAR_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}/benchmarks")
 endif()
 
 # Every shipped params/ file loads with the code that reads it.
 mpar_add_gtest(test_shipped_params SOURCES params/test_shipped_params.cpp
-  LIBS mpar::runtime mpar::sim_rig mpar::planar_pose_core mpar::projection_planar_core yaml-cpp)
+  LIBS mpar::runtime mpar::sim_rig mpar::planar_pose_core mpar::projection_planar_core yaml-cpp opencv_imgcodecs)
 target_compile_definitions(test_shipped_params PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}"
                            MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
 add_dependencies(test_shipped_params mpar_sim_rig_component mpar_apriltag_detector mpar_planar_pose
-                 mpar_projection_planar mpar_projector_output mpar_projection_evaluator)
+                 mpar_projection_planar mpar_projector_output mpar_projection_evaluator mpar_camera_capture_component)

@@ -4,7 +4,14 @@
 // rendering is not measured) and published at a fixed rate. Prints per-stage and end-to-end
 // latency and the frames lost between components.
 //
-//   mpar_planar_pipeline_bench [--frames N] [--rate HZ]
+//   mpar_planar_pipeline_bench [--frames N] [--rate HZ] [--processes]
+//
+// --processes runs detector, pose and projection one process each (mpar_launch with
+// planar_pipeline_multiprocess.launch.yaml) instead of composed in this process.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <condition_variable>
 #include <cstdio>
@@ -61,10 +68,16 @@ std::shared_ptr<rt::Node> load(const std::string& plugin, const std::string& nam
 int main(int argc, char** argv) {
   std::size_t frames = 3000;
   double rate = 30.0;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  bool processes = false;
+  for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--frames") frames = std::stoul(argv[i + 1]);
-    else if (a == "--rate") rate = std::stod(argv[i + 1]);
+    if (a == "--frames" && i + 1 < argc) frames = std::stoul(argv[++i]);
+    else if (a == "--rate" && i + 1 < argc) rate = std::stod(argv[++i]);
+    else if (a == "--processes") processes = true;
+    else {
+      std::fprintf(stderr, "usage: %s [--frames N] [--rate HZ] [--processes]\n", argv[0]);
+      return 2;
+    }
   }
   const std::string share = rt::share_dir();
   const std::string params = share + "/params/sim_planar.yaml";
@@ -110,13 +123,24 @@ int main(int argc, char** argv) {
     cv.notify_all();
   });
 
-  // The pipeline, loaded by class name like a container does.
+  // The pipeline, loaded by class name like a container does, or in processes of its own.
   std::vector<std::shared_ptr<rt::Node>> nodes{camera};
-  for (const auto& [plugin, name] : std::vector<std::pair<std::string, std::string>>{
-           {"mpar::apriltag::AprilTagDetectorComponent", "apriltag_detector"},
-           {"mpar::planar_pose::PlanarPoseComponent", "planar_pose"},
-           {"mpar::projection_planar::ProjectionPlanarComponent", "projection_planar"}}) {
-    nodes.push_back(load(plugin, name, params));
+  pid_t launcher = -1;
+  if (processes) {
+    const std::string exe = rt::executable_dir() + "/mpar_launch";
+    const std::string file = std::string(MPAR_BENCH_DIR) + "/planar_pipeline_multiprocess.launch.yaml";
+    launcher = fork();
+    if (launcher == 0) {
+      execl(exe.c_str(), exe.c_str(), file.c_str(), nullptr);
+      _exit(127);
+    }
+  } else {
+    for (const auto& [plugin, name] : std::vector<std::pair<std::string, std::string>>{
+             {"mpar::apriltag::AprilTagDetectorComponent", "apriltag_detector"},
+             {"mpar::planar_pose::PlanarPoseComponent", "planar_pose"},
+             {"mpar::projection_planar::ProjectionPlanarComponent", "projection_planar"}}) {
+      nodes.push_back(load(plugin, name, params));
+    }
   }
   rt::Executor executor(2);
   for (auto& n : nodes) executor.add_node(n);
@@ -134,6 +158,13 @@ int main(int argc, char** argv) {
   const auto cinfo = conv::to_camera_info(K_of(given.rgb_camera), Eigen::VectorXd::Zero(5), given.rgb_camera.width,
                                           given.rgb_camera.height);
 
+  if (processes) {
+    // Every process discovered: the detector reads our images, and the projector frames come.
+    if (!image_pub->wait_for_subscriptions(1, 30s) || !proj_sub->wait_for_publishers(1, 30s) ||
+        !track_sub->wait_for_publishers(1, 30s)) {
+      std::fprintf(stderr, "pipeline processes were not discovered\n");
+    }
+  }
   std::fprintf(stderr, "publishing %zu frames at %.0f Hz...\n", frames, rate);
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate));
   auto next = std::chrono::steady_clock::now();
@@ -158,6 +189,10 @@ int main(int argc, char** argv) {
     cv.wait_for(l, 2s, [&] { return projected >= frames; });
   }
   executor.stop();
+  if (launcher > 0) {
+    kill(launcher, SIGINT);
+    waitpid(launcher, nullptr, 0);
+  }
 
   std::vector<double> detect, pose, warp, total;
   for (const auto& [s, t] : times) {
@@ -167,8 +202,8 @@ int main(int argc, char** argv) {
     if (t.tracked) warp.push_back((t.projected - t.tracked) * 1e-6);
     total.push_back((t.projected - t.published) * 1e-6);
   }
-  std::printf("planar pipeline, composed, 1280x720 camera -> 1920x1080 projector, %zu frames at %.0f Hz, 2 threads\n",
-              frames, rate);
+  std::printf("planar pipeline, %s, 1280x720 camera -> 1920x1080 projector, %zu frames at %.0f Hz, 2 threads\n",
+              processes ? "one process per component" : "composed", frames, rate);
   std::printf("%-34s %10s %10s %10s\n", "stage (ms)", "median", "p99", "max");
   auto row = [](const char* name, const std::vector<double>& v) {
     std::printf("%-34s %10.2f %10.2f %10.2f\n", name, pct(v, 0.5), pct(v, 0.99), v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()));

@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <dirent.h>
+#include <sys/stat.h>
 
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 
+#include <opencv2/imgcodecs.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include <mpar/planar_pose/camera_info.hpp>
@@ -86,6 +88,14 @@ TEST(ShippedParams, EveryFileLoads) {
         // The window sink needs a display and the capture a device: the rest of their
         // parameters are still checked against the code.
         if (node == "projector_output") o.parameter_overrides = {{"sink", "null"}};
+        if (node == "camera_capture") {
+          // No camera here: one frame of the calibration's size stands in for the device.
+          const auto info = planar_pose::load_camera_info(kParams + "/calibration/camera.yaml");
+          const std::string dir = ::testing::TempDir() + "shipped_params_frames";
+          mkdir(dir.c_str(), 0755);
+          cv::imwrite(dir + "/frame_0000.png", cv::Mat(info.height_px, info.width_px, CV_8UC3, cv::Scalar(128, 128, 128)));
+          o.parameter_overrides = {{"source", "images"}, {"path", dir}};
+        }
         try {
           auto n = rt::find_component(plugin->second)(o);
           n->finalize_parameters();

@@ -1,0 +1,231 @@
+// camera_capture component: frames from a V4L2 camera, a video file or an image sequence, published
+// on camera/image_raw with the camera's calibration on camera/camera_info (same stamp), like the
+// simulated rig does. Capture runs on a thread of its own because device reads block.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include <mpar/camera_capture/frame_source.hpp>
+#include <mpar/conversions/geometry.hpp>
+#include <mpar/conversions/image.hpp>
+#include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
+#include <mpar/msgs/sensor_msgs/Image.hpp>
+#include <mpar/planar_pose/camera_info.hpp>
+#include <mpar/runtime/component.hpp>
+
+namespace mpar::camera_capture {
+
+namespace {
+
+std::string resolve(const std::string& path) {
+  return path.empty() || path[0] == '/' ? path : rt::share_dir() + "/" + path;
+}
+
+rt::ParameterDescriptor range(double lo, double hi, const std::string& description) {
+  rt::ParameterDescriptor d;
+  d.min = lo;
+  d.max = hi;
+  d.description = description;
+  return d;
+}
+
+rt::ParameterDescriptor choices(std::vector<std::string> values, const std::string& description) {
+  rt::ParameterDescriptor d;
+  d.choices = std::move(values);
+  d.description = description;
+  return d;
+}
+
+std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+// The whole calibration as loaded (distortion model, R and P included), not a pinhole rebuilt
+// from K: downstream undistortion must see exactly what the file says.
+sensor_msgs::msg::CameraInfo to_msg(const planar_pose::CameraInfo& c, const std::string& frame_id) {
+  Eigen::VectorXd d(static_cast<Eigen::Index>(c.D.size()));
+  for (std::size_t i = 0; i < c.D.size(); ++i) d(static_cast<Eigen::Index>(i)) = c.D[i];
+  sensor_msgs::msg::CameraInfo info = conv::to_camera_info(c.K, d, static_cast<std::uint32_t>(c.width_px),
+                                                           static_cast<std::uint32_t>(c.height_px));
+  info.distortion_model(c.distortion_model);
+  for (int r = 0; r < 3; ++r) {
+    for (int k = 0; k < 3; ++k) info.r()[static_cast<std::size_t>(r * 3 + k)] = c.R(r, k);
+    for (int k = 0; k < 4; ++k) info.p()[static_cast<std::size_t>(r * 4 + k)] = c.P(r, k);
+  }
+  info.header().frame_id(frame_id);
+  return info;
+}
+
+}  // namespace
+
+class CameraCaptureComponent : public rt::Node {
+ public:
+  explicit CameraCaptureComponent(const rt::NodeOptions& options) : rt::Node(options) {
+    CaptureSettings s;
+    s.source = declare_parameter<std::string>("source", s.source,
+                                              choices({"v4l2", "video", "images"}, "where frames come from"));
+    s.device = declare_parameter<std::string>("device", s.device);
+    s.path = declare_parameter<std::string>("path", s.path);
+    s.width_px = static_cast<int>(declare_parameter<int>("width_px", s.width_px, range(0, 16384, "V4L2 width, px; 0: camera_info's")));
+    s.height_px = static_cast<int>(declare_parameter<int>("height_px", s.height_px, range(0, 16384, "V4L2 height, px; 0: camera_info's")));
+    s.fps = declare_parameter<double>("fps", s.fps, range(0.0, 1000.0, "V4L2 frame rate, Hz; 0: device default"));
+    s.fourcc = declare_parameter<std::string>("fourcc", s.fourcc);
+    s.rate_hz = declare_parameter<double>("rate_hz", s.rate_hz, range(0.0, 10000.0, "file playback rate, Hz; 0: unpaced"));
+    s.loop = declare_parameter<bool>("loop", s.loop);
+    s.encoding = declare_parameter<std::string>("encoding", s.encoding, choices({"bgr8", "mono8"}, "published encoding"));
+    s.camera_info_file = declare_parameter<std::string>("camera_info_file", s.camera_info_file);
+    s.frame_id = declare_parameter<std::string>("frame_id", s.frame_id);
+    report_period_s_ = declare_parameter<double>("report_period_s", 5.0, range(0.0, 3600.0, "statistics log period, s; 0: off"));
+    const std::string where = "node '" + fully_qualified_name() + "'";
+    s.validate(where);
+    if (s.source == "images" || s.source == "video") s.path = resolve(s.path);
+
+    const std::string info_file = resolve(s.camera_info_file);
+    const planar_pose::CameraInfo calibration = planar_pose::load_camera_info(info_file);
+    if (s.width_px > 0 && (s.width_px != calibration.width_px || s.height_px != calibration.height_px)) {
+      throw std::runtime_error(where + ": requested resolution " + size_text(s.width_px, s.height_px) +
+                               " differs from camera_info_file " + info_file + " (" +
+                               size_text(calibration.width_px, calibration.height_px) + ")");
+    }
+    source_ = make_frame_source(s, cv::Size(calibration.width_px, calibration.height_px));
+    const cv::Size size = source_->frame_size();
+    if (size.width != calibration.width_px || size.height != calibration.height_px) {
+      throw std::runtime_error(where + ": " + source_->description() + " gives " + size_text(size.width, size.height) +
+                               " frames but camera_info_file " + info_file + " is for " +
+                               size_text(calibration.width_px, calibration.height_px));
+    }
+    camera_info_ = to_msg(calibration, s.frame_id);
+    frame_id_ = s.frame_id;
+
+    // Reliable writers reach both reliable and best-effort (sensor data) readers.
+    image_pub_ = create_publisher<sensor_msgs::msg::Image>("camera/image_raw", rt::QoS().keep_last(5));
+    info_pub_ = create_publisher<sensor_msgs::msg::CameraInfo>("camera/camera_info", rt::QoS().keep_last(5));
+    logger().info("%s, calibration %s, frame %s", source_->description().c_str(), info_file.c_str(), frame_id_.c_str());
+    // Last: the thread uses everything above.
+    thread_ = std::thread([this] { run(); });
+  }
+
+  ~CameraCaptureComponent() override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    // A device read in progress returns with the next frame (or the driver's timeout).
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  // Waits until `due` or stop; false on stop.
+  bool wait_until(std::chrono::steady_clock::time_point due) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return !wake_.wait_until(lock, due, [this] { return stop_; });
+  }
+
+  bool stopping() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return stop_;
+  }
+
+  void run() {
+    using clock = std::chrono::steady_clock;
+    const double rate = source_->playback_rate_hz();
+    const auto period = rate > 0.0 ? std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(1.0 / rate))
+                                   : clock::duration::zero();
+    auto due = clock::now();
+    report_ns_ = rt::steady_now_ns();
+    while (!stopping()) {
+      if (rate > 0.0) {
+        if (!wait_until(due)) break;
+        due += period;
+        // Behind by more than a period (a slow read or publish): restart the schedule rather
+        // than publish a burst to catch up.
+        if (clock::now() > due + period) due = clock::now() + period;
+      }
+      try {
+        if (!capture_one()) break;
+      } catch (const std::exception& e) {
+        // Nothing may escape the thread; one failed publish must not end the capture.
+        ++errors_;
+        logger().error("capture: %s", e.what());
+      }
+      report();
+    }
+  }
+
+  // One read and publish; false at the end of a non-looping file source.
+  bool capture_one() {
+    const std::int64_t t0 = rt::steady_now_ns();
+    Frame frame = source_->read();
+    // Stamp = when the frame was obtained, the closest the node's clock gets to exposure time.
+    const rt::Time stamp = now();
+    const std::int64_t t1 = rt::steady_now_ns();
+    read_ms_sum_ += static_cast<double>(t1 - t0) * 1e-6;
+    if (frame.status == FrameStatus::kEnd) {
+      logger().info("end of %s after %llu frames (%llu errors)", source_->description().c_str(),
+                    static_cast<unsigned long long>(frames_), static_cast<unsigned long long>(errors_));
+      return false;
+    }
+    if (frame.status == FrameStatus::kError) {
+      ++errors_;
+      // Throttled: a camera that stopped would otherwise flood the log at frame rate.
+      if (errors_ <= 10 || errors_ % 100 == 0) {
+        logger().warn("frame skipped (%llu errors so far): %s", static_cast<unsigned long long>(errors_), frame.error.c_str());
+      }
+      return true;
+    }
+    const auto s = stamp.to_msg();
+    auto image = conv::to_image_msg(frame.image, source_->encoding());
+    image->header().stamp(s);
+    image->header().frame_id(frame_id_);
+    auto info = std::make_unique<sensor_msgs::msg::CameraInfo>(camera_info_);
+    info->header().stamp(s);
+    // camera_info first: a consumer that needs the calibration has it when the image arrives.
+    info_pub_->publish(std::move(info));
+    image_pub_->publish(std::move(image));
+    ++frames_;
+    ++interval_frames_;
+    publish_ms_sum_ += static_cast<double>(rt::steady_now_ns() - t1) * 1e-6;
+    return true;
+  }
+
+  void report() {
+    if (report_period_s_ <= 0.0) return;
+    const std::int64_t t = rt::steady_now_ns();
+    const double dt = static_cast<double>(t - report_ns_) * 1e-9;
+    if (dt < report_period_s_) return;
+    const double n = static_cast<double>(std::max<std::uint64_t>(interval_frames_, 1));
+    logger().info("%llu frames, %.1f fps, read %.2f ms, convert+publish %.2f ms (mean), %llu errors",
+                  static_cast<unsigned long long>(frames_), static_cast<double>(interval_frames_) / dt, read_ms_sum_ / n,
+                  publish_ms_sum_ / n, static_cast<unsigned long long>(errors_));
+    report_ns_ = t;
+    interval_frames_ = 0;
+    read_ms_sum_ = publish_ms_sum_ = 0.0;
+  }
+
+  std::unique_ptr<FrameSource> source_;
+  sensor_msgs::msg::CameraInfo camera_info_;
+  std::string frame_id_;
+  double report_period_s_ = 5.0;
+
+  std::shared_ptr<rt::Publisher<sensor_msgs::msg::Image>> image_pub_;
+  std::shared_ptr<rt::Publisher<sensor_msgs::msg::CameraInfo>> info_pub_;
+
+  // Statistics: written by the capture thread only.
+  std::uint64_t frames_ = 0;
+  std::uint64_t errors_ = 0;
+  std::uint64_t interval_frames_ = 0;
+  double read_ms_sum_ = 0.0;
+  double publish_ms_sum_ = 0.0;
+  std::int64_t report_ns_ = 0;
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stop_ = false;
+  std::thread thread_;  // last member: started last in the constructor, joined first
+};
+
+}  // namespace mpar::camera_capture
+
+MPAR_REGISTER_COMPONENT(mpar::camera_capture::CameraCaptureComponent)

@@ -1,0 +1,54 @@
+# Parameters of planar MPAR on the real rig (bringup/robot_planar.launch.yaml): a V4L2 camera,
+# the projector as a full-screen window on its own screen, the wall tag poster.
+# Relative paths are resolved against the package share directory. Replace the calibration
+# files in params/calibration/ with those of your rig (ROS camera_info YAML for the camera and
+# the projector; camera_projector_extrinsics.yaml for T_camera_projector).
+/**:
+  ros__parameters:
+    use_sim_time: false
+
+camera_capture:
+  ros__parameters:
+    source: v4l2
+    device: /dev/video0
+    # 0 x 0: ask the camera for the calibration's resolution (camera.yaml: 1280x720).
+    width_px: 0
+    height_px: 0
+    fps: 30.0
+    # Most USB cameras deliver 720p at 30 fps only as MJPG (YUYV is limited by USB 2 bandwidth).
+    fourcc: MJPG
+    encoding: bgr8
+    camera_info_file: params/calibration/camera.yaml
+    frame_id: camera_optical_frame
+    report_period_s: 10.0
+
+apriltag_detector:
+  ros__parameters:
+    family: tag36h11
+    quad_decimate: 2.0
+    quad_sigma_px: 0.8
+    nthreads: 1
+    refine_edges: true
+    max_hamming: 2
+
+planar_pose:
+  ros__parameters:
+    tag_map_file: params/tag_map_wall.yaml
+    extrinsics_file: params/calibration/camera_projector_extrinsics.yaml
+    method: refined
+
+projection_planar:
+  ros__parameters:
+    content_file: params/content_planar.yaml
+    projector_info_file: params/calibration/projector.yaml
+    max_pose_age_s: 0.15
+    fallback: dark
+
+projector_output:
+  ros__parameters:
+    sink: window
+    window_name: mpar projector
+    # Top-left of the projector's screen in the desktop (e.g. 1920, 0 right of a 1080p monitor).
+    screen_x: 1920
+    screen_y: 0
+    fullscreen: true
