@@ -20,25 +20,6 @@ namespace mpar::camera_capture {
 
 namespace {
 
-std::string resolve(const std::string& path) {
-  return path.empty() || path[0] == '/' ? path : rt::share_dir() + "/" + path;
-}
-
-rt::ParameterDescriptor range(double lo, double hi, const std::string& description) {
-  rt::ParameterDescriptor d;
-  d.min = lo;
-  d.max = hi;
-  d.description = description;
-  return d;
-}
-
-rt::ParameterDescriptor choices(std::vector<std::string> values, const std::string& description) {
-  rt::ParameterDescriptor d;
-  d.choices = std::move(values);
-  d.description = description;
-  return d;
-}
-
 std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
 
 // The whole calibration as loaded (distortion model, R and P included), not a pinhole rebuilt
@@ -64,24 +45,24 @@ class CameraCaptureComponent : public rt::Node {
   explicit CameraCaptureComponent(const rt::NodeOptions& options) : rt::Node(options) {
     CaptureSettings s;
     s.source = declare_parameter<std::string>("source", s.source,
-                                              choices({"v4l2", "video", "images"}, "where frames come from"));
+                                              rt::ParameterDescriptor::one_of({"v4l2", "video", "images"}, "where frames come from"));
     s.device = declare_parameter<std::string>("device", s.device);
     s.path = declare_parameter<std::string>("path", s.path);
-    s.width_px = static_cast<int>(declare_parameter<int>("width_px", s.width_px, range(0, 16384, "V4L2 width, px; 0: camera_info's")));
-    s.height_px = static_cast<int>(declare_parameter<int>("height_px", s.height_px, range(0, 16384, "V4L2 height, px; 0: camera_info's")));
-    s.fps = declare_parameter<double>("fps", s.fps, range(0.0, 1000.0, "V4L2 frame rate, Hz; 0: device default"));
+    s.width_px = static_cast<int>(declare_parameter<int>("width_px", s.width_px, rt::ParameterDescriptor::in_range(0, 16384, "V4L2 width, px; 0: camera_info's")));
+    s.height_px = static_cast<int>(declare_parameter<int>("height_px", s.height_px, rt::ParameterDescriptor::in_range(0, 16384, "V4L2 height, px; 0: camera_info's")));
+    s.fps = declare_parameter<double>("fps", s.fps, rt::ParameterDescriptor::in_range(0.0, 1000.0, "V4L2 frame rate, Hz; 0: device default"));
     s.fourcc = declare_parameter<std::string>("fourcc", s.fourcc);
-    s.rate_hz = declare_parameter<double>("rate_hz", s.rate_hz, range(0.0, 10000.0, "file playback rate, Hz; 0: unpaced"));
+    s.rate_hz = declare_parameter<double>("rate_hz", s.rate_hz, rt::ParameterDescriptor::in_range(0.0, 10000.0, "file playback rate, Hz; 0: unpaced"));
     s.loop = declare_parameter<bool>("loop", s.loop);
-    s.encoding = declare_parameter<std::string>("encoding", s.encoding, choices({"bgr8", "mono8"}, "published encoding"));
+    s.encoding = declare_parameter<std::string>("encoding", s.encoding, rt::ParameterDescriptor::one_of({"bgr8", "mono8"}, "published encoding"));
     s.camera_info_file = declare_parameter<std::string>("camera_info_file", s.camera_info_file);
     s.frame_id = declare_parameter<std::string>("frame_id", s.frame_id);
-    report_period_s_ = declare_parameter<double>("report_period_s", 5.0, range(0.0, 3600.0, "statistics log period, s; 0: off"));
+    report_period_s_ = declare_parameter<double>("report_period_s", 5.0, rt::ParameterDescriptor::in_range(0.0, 3600.0, "statistics log period, s; 0: off"));
     const std::string where = "node '" + fully_qualified_name() + "'";
     s.validate(where);
-    if (s.source == "images" || s.source == "video") s.path = resolve(s.path);
+    if (s.source == "images" || s.source == "video") s.path = rt::resolve_share_path(s.path);
 
-    const std::string info_file = resolve(s.camera_info_file);
+    const std::string info_file = rt::resolve_share_path(s.camera_info_file);
     const planar_pose::CameraInfo calibration = planar_pose::load_camera_info(info_file);
     if (s.width_px > 0 && (s.width_px != calibration.width_px || s.height_px != calibration.height_px)) {
       throw std::runtime_error(where + ": requested resolution " + size_text(s.width_px, s.height_px) +

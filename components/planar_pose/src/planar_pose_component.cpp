@@ -10,6 +10,7 @@
 #include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
 #include <mpar/planar_pose/camera_info.hpp>
+#include <mpar/planar_pose/camera_info_msg.hpp>
 #include <mpar/planar_pose/pose_estimator.hpp>
 #include <mpar/planar_pose/rig_extrinsics.hpp>
 #include <mpar/planar_pose/tag_map.hpp>
@@ -17,49 +18,24 @@
 
 namespace mpar::planar_pose {
 
-namespace {
-
-std::string resolve(const std::string& path) {
-  return path.empty() || path[0] == '/' ? path : rt::share_dir() + "/" + path;
-}
-
-CameraInfo from_msg(const sensor_msgs::msg::CameraInfo& m) {
-  CameraInfo c;
-  c.camera_name = m.header().frame_id();
-  c.width_px = static_cast<int>(m.width());
-  c.height_px = static_cast<int>(m.height());
-  for (int r = 0; r < 3; ++r) {
-    for (int k = 0; k < 3; ++k) {
-      c.K(r, k) = m.k()[static_cast<std::size_t>(r * 3 + k)];
-      c.R(r, k) = m.r()[static_cast<std::size_t>(r * 3 + k)];
-    }
-    for (int k = 0; k < 4; ++k) c.P(r, k) = m.p()[static_cast<std::size_t>(r * 4 + k)];
-  }
-  c.distortion_model = m.distortion_model().empty() ? "plumb_bob" : m.distortion_model();
-  c.D = m.d();
-  return c;
-}
-
-}  // namespace
-
 class PlanarPoseComponent : public rt::Node {
  public:
   explicit PlanarPoseComponent(const rt::NodeOptions& options) : rt::Node(options) {
-    map_ = load_tag_map(resolve(declare_parameter<std::string>("tag_map_file", "params/tag_map_wall.yaml")));
+    map_ = load_tag_map(rt::resolve_share_path(declare_parameter<std::string>("tag_map_file", "params/tag_map_wall.yaml")));
     const std::string extrinsics = declare_parameter<std::string>("extrinsics_file", "");
     camera_frame_ = declare_parameter<std::string>("camera_frame", "camera_optical_frame");
     projector_frame_ = declare_parameter<std::string>("projector_frame", "projector_optical_frame");
-    settings_.method = declare_parameter<std::string>("method", settings_.method, choices({"refined", "homography"}));
-    settings_.min_tags = declare_parameter<int>("min_tags", settings_.min_tags, range(1, 1000));
-    settings_.min_tags_ok = declare_parameter<int>("min_tags_ok", settings_.min_tags_ok, range(1, 1000));
-    settings_.max_rms_px = declare_parameter<double>("max_rms_px", settings_.max_rms_px, range(0.0, 1000.0));
-    settings_.warn_rms_px = declare_parameter<double>("warn_rms_px", settings_.warn_rms_px, range(0.0, 1000.0));
-    settings_.max_jump_m = declare_parameter<double>("max_jump_m", settings_.max_jump_m, range(0.0, 100.0));
-    settings_.max_jump_rad = declare_parameter<double>("max_jump_rad", settings_.max_jump_rad, range(0.0, 7.0));
-    settings_.jump_window_s = declare_parameter<double>("jump_window_s", settings_.jump_window_s, range(0.0, 100.0));
+    settings_.method = declare_parameter<std::string>("method", settings_.method, rt::ParameterDescriptor::one_of({"refined", "homography"}));
+    settings_.min_tags = declare_parameter<int>("min_tags", settings_.min_tags, rt::ParameterDescriptor::in_range(1, 1000));
+    settings_.min_tags_ok = declare_parameter<int>("min_tags_ok", settings_.min_tags_ok, rt::ParameterDescriptor::in_range(1, 1000));
+    settings_.max_rms_px = declare_parameter<double>("max_rms_px", settings_.max_rms_px, rt::ParameterDescriptor::in_range(0.0, 1000.0));
+    settings_.warn_rms_px = declare_parameter<double>("warn_rms_px", settings_.warn_rms_px, rt::ParameterDescriptor::in_range(0.0, 1000.0));
+    settings_.max_jump_m = declare_parameter<double>("max_jump_m", settings_.max_jump_m, rt::ParameterDescriptor::in_range(0.0, 100.0));
+    settings_.max_jump_rad = declare_parameter<double>("max_jump_rad", settings_.max_jump_rad, rt::ParameterDescriptor::in_range(0.0, 7.0));
+    settings_.jump_window_s = declare_parameter<double>("jump_window_s", settings_.jump_window_s, rt::ParameterDescriptor::in_range(0.0, 100.0));
     settings_.validate("node '" + fully_qualified_name() + "'");
     if (!extrinsics.empty()) {
-      const RigExtrinsics e = load_rig_extrinsics(resolve(extrinsics));
+      const RigExtrinsics e = load_rig_extrinsics(rt::resolve_share_path(extrinsics));
       T_camera_projector_ = e.T_parent_child;
     }
 
@@ -70,7 +46,7 @@ class PlanarPoseComponent : public rt::Node {
         "camera/camera_info", rt::QoS().keep_last(1), [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           if (estimator_) return;
-          CameraInfo c = from_msg(*m);
+          CameraInfo c = planar_pose::from_camera_info_msg(*m);
           c.validate("camera/camera_info");  // throws: logged and dropped at the callback boundary
           camera_ = c;
           try_start();
@@ -91,18 +67,6 @@ class PlanarPoseComponent : public rt::Node {
   }
 
  private:
-  static rt::ParameterDescriptor range(double lo, double hi) {
-    rt::ParameterDescriptor d;
-    d.min = lo;
-    d.max = hi;
-    return d;
-  }
-  static rt::ParameterDescriptor choices(std::vector<std::string> c) {
-    rt::ParameterDescriptor d;
-    d.choices = std::move(c);
-    return d;
-  }
-
   void try_start() {
     if (estimator_ || !camera_ || !T_camera_projector_) return;
     estimator_.emplace(map_, *camera_, *T_camera_projector_, settings_);

@@ -30,10 +30,6 @@ namespace mpar::projection_evaluator {
 
 namespace {
 
-std::string resolve(const std::string& path) {
-  return path.empty() || path[0] == '/' ? path : rt::share_dir() + "/" + path;
-}
-
 render::PinholeIntrinsics intrinsics(const sensor_msgs::msg::CameraInfo& m) {
   render::PinholeIntrinsics k;
   k.fx = m.k()[0];
@@ -50,8 +46,8 @@ render::PinholeIntrinsics intrinsics(const sensor_msgs::msg::CameraInfo& m) {
 class ProjectionEvaluatorComponent : public rt::Node {
  public:
   explicit ProjectionEvaluatorComponent(const rt::NodeOptions& options) : rt::Node(options) {
-    const std::string scene_file = resolve(declare_parameter<std::string>("scene_file", "params/scene_planar_wall.yaml"));
-    const std::string content_file = resolve(declare_parameter<std::string>("content_file", "params/content_planar.yaml"));
+    const std::string scene_file = rt::resolve_share_path(declare_parameter<std::string>("scene_file", "params/scene_planar_wall.yaml"));
+    const std::string content_file = rt::resolve_share_path(declare_parameter<std::string>("content_file", "params/content_planar.yaml"));
     methods_ = declare_parameter<std::vector<std::string>>("tracking_topics", {"pose/tracking"});
     world_frame_ = declare_parameter<std::string>("world_frame", "world");
     gt_projector_frame_ = declare_parameter<std::string>("ground_truth_projector_frame", "projector_optical_frame_gt");

@@ -11,69 +11,38 @@
 #include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
 #include <mpar/planar_pose/camera_info.hpp>
+#include <mpar/planar_pose/camera_info_msg.hpp>
 #include <mpar/projection_planar/generator.hpp>
 #include <mpar/runtime/component.hpp>
 
 namespace mpar::projection_planar {
 
-namespace {
-
-std::string resolve(const std::string& path) {
-  return path.empty() || path[0] == '/' ? path : rt::share_dir() + "/" + path;
-}
-
-planar_pose::CameraInfo from_msg(const sensor_msgs::msg::CameraInfo& m) {
-  planar_pose::CameraInfo c;
-  c.camera_name = m.header().frame_id();
-  c.width_px = static_cast<int>(m.width());
-  c.height_px = static_cast<int>(m.height());
-  for (int r = 0; r < 3; ++r) {
-    for (int k = 0; k < 3; ++k) {
-      c.K(r, k) = m.k()[static_cast<std::size_t>(r * 3 + k)];
-      c.R(r, k) = m.r()[static_cast<std::size_t>(r * 3 + k)];
-    }
-    for (int k = 0; k < 4; ++k) c.P(r, k) = m.p()[static_cast<std::size_t>(r * 4 + k)];
-  }
-  c.distortion_model = m.distortion_model().empty() ? "plumb_bob" : m.distortion_model();
-  c.D = m.d();
-  return c;
-}
-
-rt::ParameterDescriptor range(double lo, double hi) {
-  rt::ParameterDescriptor d;
-  d.min = lo;
-  d.max = hi;
-  return d;
-}
-
-}  // namespace
-
 class ProjectionPlanarComponent : public rt::Node {
  public:
   explicit ProjectionPlanarComponent(const rt::NodeOptions& options) : rt::Node(options) {
-    content_ = load_content(resolve(declare_parameter<std::string>("content_file", "params/content_planar.yaml")));
+    content_ = load_content(rt::resolve_share_path(declare_parameter<std::string>("content_file", "params/content_planar.yaml")));
     const std::string projector_file = declare_parameter<std::string>("projector_info_file", "");
     projector_frame_ = declare_parameter<std::string>("projector_frame", "projector_optical_frame");
-    fail_safe_.max_pose_age_s = declare_parameter<double>("max_pose_age_s", fail_safe_.max_pose_age_s, range(0.001, 10.0));
+    fail_safe_.max_pose_age_s = declare_parameter<double>("max_pose_age_s", fail_safe_.max_pose_age_s, rt::ParameterDescriptor::in_range(0.001, 10.0));
     fail_safe_.allow_degraded = declare_parameter<bool>("allow_degraded", fail_safe_.allow_degraded);
     fail_safe_.min_content_depth_m =
-        declare_parameter<double>("min_content_depth_m", fail_safe_.min_content_depth_m, range(0.0, 100.0));
+        declare_parameter<double>("min_content_depth_m", fail_safe_.min_content_depth_m, rt::ParameterDescriptor::in_range(0.0, 100.0));
     fail_safe_.max_content_depth_m =
-        declare_parameter<double>("max_content_depth_m", fail_safe_.max_content_depth_m, range(0.0, 100.0));
+        declare_parameter<double>("max_content_depth_m", fail_safe_.max_content_depth_m, rt::ParameterDescriptor::in_range(0.0, 100.0));
     rt::ParameterDescriptor fallback;
     fallback.choices = {"dark", "marker"};
     fail_safe_.fallback = declare_parameter<std::string>("fallback", fail_safe_.fallback, fallback);
     fail_safe_.validate("node '" + fully_qualified_name() + "'");
     warp_.precompensate_distortion = declare_parameter<bool>("precompensate_distortion", false);
-    const double watchdog_hz = declare_parameter<double>("watchdog_rate_hz", 30.0, range(1.0, 1000.0));
-    if (!projector_file.empty()) start(planar_pose::load_camera_info(resolve(projector_file)));
+    const double watchdog_hz = declare_parameter<double>("watchdog_rate_hz", 30.0, rt::ParameterDescriptor::in_range(1.0, 1000.0));
+    if (!projector_file.empty()) start(planar_pose::load_camera_info(rt::resolve_share_path(projector_file)));
 
     image_pub_ = create_publisher<sensor_msgs::msg::Image>("projector/image", rt::QoS().keep_last(2));
     status_pub_ = create_publisher<mpar_msgs::msg::ProjectionStatus>("projection/status", rt::QoS().keep_last(10));
     info_sub_ = create_subscription<sensor_msgs::msg::CameraInfo>(
         "projector/camera_info", rt::QoS::transient_local(), [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
           std::lock_guard<std::mutex> lock(mutex_);
-          if (!generator_) start(from_msg(*m));
+          if (!generator_) start(planar_pose::from_camera_info_msg(*m));
         });
     pose_sub_ = create_subscription<mpar_msgs::msg::TrackingStatus>(
         "pose/tracking", rt::QoS().keep_last(10), [this](const std::shared_ptr<const mpar_msgs::msg::TrackingStatus>& m) {

@@ -63,6 +63,10 @@ std::string share_dir() {
   return dirname_of(executable_dir()) + "/share/mpar";
 }
 
+std::string resolve_share_path(const std::string& path) {
+  return path.empty() || path[0] == '/' ? path : share_dir() + "/" + path;
+}
+
 void load_component_library(const std::string& class_name) {
   if (find_component(class_name)) return;
   const char* env = std::getenv("MPAR_COMPONENT_INDEX");

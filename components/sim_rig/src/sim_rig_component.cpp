@@ -21,10 +21,6 @@ namespace mpar::sim_rig {
 
 namespace {
 
-std::string resolve(const std::string& path) {
-  return path.empty() || path[0] == '/' ? path : rt::share_dir() + "/" + path;
-}
-
 Eigen::Matrix3d K_of(const render::PinholeIntrinsics& i) {
   Eigen::Matrix3d K;
   K << i.fx, 0.0, i.cx, 0.0, i.fy, i.cy, 0.0, 0.0, 1.0;
@@ -46,8 +42,8 @@ geometry_msgs::msg::TransformStamped stamped(const Eigen::Isometry3d& T, const s
 class SimRigComponent : public rt::Node {
  public:
   explicit SimRigComponent(const rt::NodeOptions& options) : rt::Node(options) {
-    const std::string scene_file = resolve(declare_parameter<std::string>("scene_file", "params/scene_planar_wall.yaml"));
-    const std::string rig_file = resolve(declare_parameter<std::string>("rig_file", "params/sim_rig.yaml"));
+    const std::string scene_file = rt::resolve_share_path(declare_parameter<std::string>("scene_file", "params/scene_planar_wall.yaml"));
+    const std::string rig_file = rt::resolve_share_path(declare_parameter<std::string>("rig_file", "params/sim_rig.yaml"));
     rt::ParameterDescriptor mode;
     mode.choices = {"realtime", "lockstep"};
     mode.description = "realtime: step at rate_hz; lockstep: step when the pipeline answered the last frame";

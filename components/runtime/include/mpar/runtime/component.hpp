@@ -30,8 +30,12 @@ void load_component_library(const std::string& class_name);
 
 /// Directory of the running executable.
 std::string executable_dir();
-/// The package share directory: <prefix>/share/mpar next to the executable's bin/.
+/// The package share directory: <prefix>/share/mpar next to the executable's bin/
+/// (MPAR_SHARE_DIR overrides it).
 std::string share_dir();
+/// A file named in a parameter: absolute paths stay, relative ones ("params/x.yaml") are taken
+/// from the share directory; empty stays empty.
+std::string resolve_share_path(const std::string& path);
 
 }  // namespace mpar::rt
 

@@ -31,6 +31,22 @@ struct ParameterDescriptor {
   std::optional<double> max;
   /// Allowed values for string parameters; empty means any.
   std::vector<std::string> choices;
+
+  /// A number (or every element of a list) in [lo, hi].
+  static ParameterDescriptor in_range(double lo, double hi, std::string description = {}) {
+    ParameterDescriptor d;
+    d.description = std::move(description);
+    d.min = lo;
+    d.max = hi;
+    return d;
+  }
+  /// A string that must be one of `values`.
+  static ParameterDescriptor one_of(std::vector<std::string> values, std::string description = {}) {
+    ParameterDescriptor d;
+    d.description = std::move(description);
+    d.choices = std::move(values);
+    return d;
+  }
 };
 
 /// A value given from outside the node, with where it came from for error messages.
