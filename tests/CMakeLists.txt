@@ -35,3 +35,10 @@ target_compile_definitions(test_shipped_params PRIVATE MPAR_PARAMS_DIR="${MPAR_P
                            MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
 add_dependencies(test_shipped_params mpar_sim_rig_component mpar_apriltag_detector mpar_planar_pose
                  mpar_projection_planar mpar_projector_output mpar_projection_evaluator mpar_camera_capture_component)
+
+# Bad input to the running planar pipeline: clear errors, the pipeline keeps running.
+mpar_add_gtest(test_pipeline_bad_input SOURCES planar_bad_input/test_pipeline_bad_input.cpp
+  LIBS mpar::runtime mpar::sim_rig mpar::conversions opencv_imgproc)
+target_compile_definitions(test_pipeline_bad_input PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}"
+                           MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
+add_dependencies(test_pipeline_bad_input mpar_apriltag_detector mpar_planar_pose mpar_projection_planar)
