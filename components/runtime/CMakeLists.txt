@@ -31,6 +31,10 @@ target_include_directories(mpar_launch PRIVATE src)
 target_link_libraries(mpar_launch PRIVATE mpar::runtime yaml-cpp mpar::defaults)
 install(TARGETS mpar_container mpar_launch RUNTIME DESTINATION bin)
 
+# main() of every test executable (mpar_add_gtest): loopback-only DDS even when run by hand.
+add_library(mpar_gtest_main STATIC test/support/gtest_main.cpp)
+target_link_libraries(mpar_gtest_main PUBLIC GTest::gtest PRIVATE mpar::defaults)
+
 if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
   add_subdirectory(test)
 endif()

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <condition_variable>
 #include <cstdio>
 #include <map>
@@ -66,6 +67,8 @@ std::shared_ptr<rt::Node> load(const std::string& plugin, const std::string& nam
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Loopback benchmarks: unless told otherwise, discovery stays on loopback and shared memory.
+  setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST", 0);
   std::size_t frames = 3000;
   double rate = 30.0;
   bool processes = false;

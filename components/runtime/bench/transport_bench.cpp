@@ -174,6 +174,8 @@ Stats inter_process(const char* self, const char* transport, int w, int h, std::
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Loopback benchmarks: unless told otherwise, discovery stays on loopback and shared memory.
+  setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST", 0);
   std::size_t frames = 300;
   double rate = 30.0;
   for (int i = 1; i < argc; ++i) {
