@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/inotify.h>
 #include <sys/syscall.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -32,6 +33,7 @@ struct Launch {
   Launch(const std::string& file, std::vector<std::string> args = {}) {
     log = ::testing::TempDir() + "launch_" + std::to_string(getpid()) + "_" + std::to_string(counter()++) + ".log";
     const std::string exe = executable_dir() + "/mpar_launch";
+    close(open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644));  // exists before anyone watches it
     pid = fork();
     if (pid == 0) {
       const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -68,6 +70,25 @@ struct Launch {
     std::stringstream s;
     s << in.rdbuf();
     return s.str();
+  }
+  // Waits (on inotify events for the log file, with a deadline) until `pred(output())` holds.
+  template <class Pred>
+  bool wait_for_output(Pred pred, std::chrono::seconds timeout) const {
+    const int fd = inotify_init1(IN_NONBLOCK);
+    inotify_add_watch(fd, log.c_str(), IN_MODIFY);
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    bool ok = pred(output());
+    while (!ok && std::chrono::steady_clock::now() < deadline) {
+      pollfd p{fd, POLLIN, 0};
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      poll(&p, 1, static_cast<int>(std::max<long>(1, left.count())));
+      char buf[4096];
+      while (read(fd, buf, sizeof buf) > 0) {
+      }
+      ok = pred(output());
+    }
+    close(fd);
+    return ok;
   }
   std::vector<pid_t> children() const {
     std::vector<pid_t> out;
@@ -178,4 +199,18 @@ TEST(Launch, BadFilesAndArgumentsAreClearErrors) {
     EXPECT_NE(launch.output().find("argument 'nss' is not declared (declared: ns, offset)"), std::string::npos)
         << launch.output();
   }
+}
+
+TEST(Launch, RespawnRestartsAFailingProcessUntilStopped) {
+  Launch launch(here() + "/respawn.launch.yaml");
+  const bool restarted = launch.wait_for_output([](const std::string& out) {
+    std::size_t n = 0;
+    for (auto pos = out.find("started faulty"); pos != std::string::npos; pos = out.find("started faulty", pos + 1)) ++n;
+    return n >= 3;
+  }, std::chrono::seconds(30));
+  EXPECT_TRUE(restarted) << launch.output();
+  EXPECT_NE(launch.output().find("respawning faulty in 0.1 s"), std::string::npos) << launch.output();
+  kill(launch.pid, SIGINT);
+  EXPECT_EQ(launch.wait(std::chrono::seconds(20)), 0) << launch.output();
+  for (pid_t child : launch.children()) EXPECT_FALSE(alive(child)) << "child " << child << " still running";
 }
