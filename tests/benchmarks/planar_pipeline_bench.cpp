@@ -29,18 +29,13 @@
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
+#include <mpar/sim_rig/calibration_msgs.hpp>
 #include <mpar/sim_rig/sim_rig.hpp>
 
 using namespace mpar;
 using namespace std::chrono_literals;
 
 namespace {
-
-Eigen::Matrix3d K_of(const render::PinholeIntrinsics& i) {
-  Eigen::Matrix3d K;
-  K << i.fx, 0.0, i.cx, 0.0, i.fy, i.cy, 0.0, 0.0, 1.0;
-  return K;
-}
 
 struct Times {
   std::int64_t published = 0, detected = 0, tracked = 0, projected = 0;
@@ -149,17 +144,11 @@ int main(int argc, char** argv) {
   for (auto& n : nodes) executor.add_node(n);
   executor.start();
 
-  tf2_msgs::msg::TFMessage statics;
-  geometry_msgs::msg::TransformStamped t;
-  t.header().frame_id("camera_optical_frame");
-  t.child_frame_id("projector_optical_frame");
-  t.transform(conv::to_transform_msg(given.T_camera_projector));
-  statics.transforms().push_back(t);
+  const auto statics = sim_rig::calibration_tf_static(given, "camera_optical_frame", "projector_optical_frame",
+                                                      "depth_optical_frame");
   tf_static_pub->publish(statics);
-  auto pinfo = conv::to_camera_info(K_of(given.projector), Eigen::VectorXd::Zero(5), given.projector.width, given.projector.height);
-  projector_info_pub->publish(pinfo);
-  const auto cinfo = conv::to_camera_info(K_of(given.rgb_camera), Eigen::VectorXd::Zero(5), given.rgb_camera.width,
-                                          given.rgb_camera.height);
+  projector_info_pub->publish(sim_rig::camera_info_msg(given.projector, "projector_optical_frame"));
+  const auto cinfo = sim_rig::camera_info_msg(given.rgb_camera, "camera_optical_frame");
 
   if (processes) {
     // Every process discovered: the detector reads our images, and the projector frames come.

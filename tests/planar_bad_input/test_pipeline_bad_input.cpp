@@ -18,6 +18,7 @@
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
+#include <mpar/sim_rig/calibration_msgs.hpp>
 #include <mpar/sim_rig/sim_rig.hpp>
 
 using namespace mpar;
@@ -26,12 +27,6 @@ using namespace std::chrono_literals;
 namespace {
 
 const std::string kParams = MPAR_PARAMS_DIR;
-
-Eigen::Matrix3d K_of(const render::PinholeIntrinsics& i) {
-  Eigen::Matrix3d K;
-  K << i.fx, 0.0, i.cx, 0.0, i.fy, i.cy, 0.0, 0.0, 1.0;
-  return K;
-}
 
 std::shared_ptr<rt::Node> make(const std::string& plugin, const std::string& name,
                                std::vector<std::pair<std::string, std::string>> overrides = {}) {
@@ -110,17 +105,11 @@ TEST(PipelineBadInput, ClearErrorsAndThePipelineKeepsRunning) {
   for (auto& n : nodes) executor.add_node(n);
   executor.start();
 
-  tf2_msgs::msg::TFMessage statics;
-  geometry_msgs::msg::TransformStamped t;
-  t.header().frame_id("camera_optical_frame");
-  t.child_frame_id("projector_optical_frame");
-  t.transform(conv::to_transform_msg(given.T_camera_projector));
-  statics.transforms().push_back(t);
+  const auto statics = sim_rig::calibration_tf_static(given, "camera_optical_frame", "projector_optical_frame",
+                                                      "depth_optical_frame");
   static_pub->publish(statics);
-  pinfo_pub->publish(conv::to_camera_info(K_of(given.projector), Eigen::VectorXd::Zero(5), given.projector.width,
-                                          given.projector.height));
-  auto camera_info = conv::to_camera_info(K_of(given.rgb_camera), Eigen::VectorXd::Zero(5), given.rgb_camera.width,
-                                          given.rgb_camera.height);
+  pinfo_pub->publish(sim_rig::camera_info_msg(given.projector, "projector_optical_frame"));
+  auto camera_info = sim_rig::camera_info_msg(given.rgb_camera, "camera_optical_frame");
   // Frames are stamped now (the fail-safe checks their age); returns the stamp.
   auto publish_frame = [&](const std::string& encoding) {
     const rt::Time stamp{rt::system_now_ns()};

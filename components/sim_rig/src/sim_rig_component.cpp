@@ -15,17 +15,12 @@
 #include <mpar/msgs/sensor_msgs/PointCloud2.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
 #include <mpar/runtime/component.hpp>
+#include <mpar/sim_rig/calibration_msgs.hpp>
 #include <mpar/sim_rig/sim_rig.hpp>
 
 namespace mpar::sim_rig {
 
 namespace {
-
-Eigen::Matrix3d K_of(const render::PinholeIntrinsics& i) {
-  Eigen::Matrix3d K;
-  K << i.fx, 0.0, i.cx, 0.0, i.fy, i.cy, 0.0, 0.0, 1.0;
-  return K;
-}
 
 geometry_msgs::msg::TransformStamped stamped(const Eigen::Isometry3d& T, const std::string& parent,
                                              const std::string& child, const builtin_interfaces::msg::Time& stamp) {
@@ -88,14 +83,8 @@ class SimRigComponent : public rt::Node {
                   sim_->renderer_description().c_str(), lockstep_ ? "lock-step" : "real time", rate_hz_);
 
     const auto& given = sim_->rig().given;
-    camera_info_ = conv::to_camera_info(K_of(given.rgb_camera), Eigen::VectorXd::Zero(5),
-                                        static_cast<std::uint32_t>(given.rgb_camera.width),
-                                        static_cast<std::uint32_t>(given.rgb_camera.height));
-    camera_info_.header().frame_id(camera_frame_);
-    projector_info_ = conv::to_camera_info(K_of(given.projector), Eigen::VectorXd::Zero(5),
-                                           static_cast<std::uint32_t>(given.projector.width),
-                                           static_cast<std::uint32_t>(given.projector.height));
-    projector_info_.header().frame_id(projector_frame_);
+    camera_info_ = camera_info_msg(given.rgb_camera, camera_frame_);
+    projector_info_ = camera_info_msg(given.projector, projector_frame_);
 
     image_pub_ = create_publisher<sensor_msgs::msg::Image>("camera/image_raw", rt::QoS().keep_last(5));
     info_pub_ = create_publisher<sensor_msgs::msg::CameraInfo>("camera/camera_info", rt::QoS().keep_last(5));
@@ -109,11 +98,7 @@ class SimRigComponent : public rt::Node {
     if (lockstep_) clock_pub_ = create_publisher<rosgraph_msgs::msg::Clock>("/clock", rt::QoS().keep_last(10));
 
     // The calibration the pipeline is given, latched.
-    tf2_msgs::msg::TFMessage statics;
-    const auto zero = rt::Time{0}.to_msg();
-    statics.transforms().push_back(stamped(given.T_camera_projector, camera_frame_, projector_frame_, zero));
-    statics.transforms().push_back(stamped(given.T_camera_depth, camera_frame_, depth_frame_, zero));
-    tf_static_pub_->publish(statics);
+    tf_static_pub_->publish(calibration_tf_static(given, camera_frame_, projector_frame_, depth_frame_));
     projector_info_pub_->publish(projector_info_);
 
     projector_sub_ = create_subscription<sensor_msgs::msg::Image>(
@@ -171,11 +156,9 @@ class SimRigComponent : public rt::Node {
     tf_pub_->publish(tf);
 
     if (true_projector_info_pub_->subscription_count() > 0) {
-      const auto& k = frame.projector_intrinsics_true;
-      auto truth = std::make_unique<sensor_msgs::msg::CameraInfo>(conv::to_camera_info(
-          K_of(k), Eigen::VectorXd::Zero(5), static_cast<std::uint32_t>(k.width), static_cast<std::uint32_t>(k.height)));
+      auto truth = std::make_unique<sensor_msgs::msg::CameraInfo>(
+          camera_info_msg(frame.projector_intrinsics_true, projector_frame_ + gt_suffix_));
       truth->header().stamp(s);
-      truth->header().frame_id(projector_frame_ + gt_suffix_);
       true_projector_info_pub_->publish(std::move(truth));
     }
     auto info = std::make_unique<sensor_msgs::msg::CameraInfo>(camera_info_);
