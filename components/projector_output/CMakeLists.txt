@@ -10,3 +10,8 @@ mpar_add_component(mpar_projector_output CLASS mpar::projector_output::Projector
   LIBS mpar_projector_output_core mpar::conversions)
 
 mpar_add_gtest(test_projector_output SOURCES test/test_frame_sink.cpp LIBS mpar_projector_output_core opencv_imgcodecs)
+
+# The window sink on a virtual screen (Xvfb + openbox), next to the renderer in one process.
+find_package(X11 REQUIRED)
+mpar_add_gtest(test_window_sink_xvfb SOURCES test/test_window_sink_xvfb.cpp
+  LIBS mpar_projector_output_core mpar::renderer opencv_imgproc X11::X11 TIMEOUT 120)

@@ -38,6 +38,7 @@ using namespace std::chrono_literals;
 namespace {
 
 struct Times {
+  std::size_t index = 0;
   std::int64_t published = 0, detected = 0, tracked = 0, projected = 0;
 };
 
@@ -100,19 +101,21 @@ int main(int argc, char** argv) {
   std::condition_variable cv;
   std::map<std::int64_t, Times> times;
   std::size_t projected = 0;
+  std::size_t answered = 0;  // projector frames of any stamp, warm-up included
   auto stamp_ns = [](const builtin_interfaces::msg::Time& t) { return rt::Time::from_msg(t).ns; };
   auto det_sub = camera->create_subscription<apriltag_msgs::msg::AprilTagDetectionArray>(
       "tags/detections", rt::QoS().keep_last(10), [&](const auto& d) {
         std::lock_guard<std::mutex> l(m);
-        times[stamp_ns(d->header().stamp())].detected = rt::steady_now_ns();
+        if (auto it = times.find(stamp_ns(d->header().stamp())); it != times.end()) it->second.detected = rt::steady_now_ns();
       });
   auto track_sub = camera->create_subscription<mpar_msgs::msg::TrackingStatus>(
       "pose/tracking", rt::QoS().keep_last(10), [&](const auto& t) {
         std::lock_guard<std::mutex> l(m);
-        times[stamp_ns(t->header().stamp())].tracked = rt::steady_now_ns();
+        if (auto it = times.find(stamp_ns(t->header().stamp())); it != times.end()) it->second.tracked = rt::steady_now_ns();
       });
   auto proj_sub = camera->create_subscription<sensor_msgs::msg::Image>("projector/image", rt::QoS().keep_last(10), [&](const auto& p) {
     std::lock_guard<std::mutex> l(m);
+    ++answered;
     auto it = times.find(stamp_ns(p->header().stamp()));
     if (it != times.end() && it->second.projected == 0) {
       it->second.projected = rt::steady_now_ns();
@@ -157,10 +160,9 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "pipeline processes were not discovered\n");
     }
   }
-  std::fprintf(stderr, "publishing %zu frames at %.0f Hz...\n", frames, rate);
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate));
   auto next = std::chrono::steady_clock::now();
-  for (std::size_t i = 0; i < frames; ++i) {
+  auto publish_frame = [&](std::size_t i, bool measured) {
     const auto stamp = rt::Time{rt::system_now_ns()}.to_msg();
     auto info = std::make_unique<sensor_msgs::msg::CameraInfo>(cinfo);
     info->header().stamp(stamp);
@@ -168,14 +170,38 @@ int main(int argc, char** argv) {
     auto img = conv::to_image_msg(images[(i / 6) % images.size()], "bgr8");
     img->header().stamp(stamp);
     img->header().frame_id("camera_optical_frame");
-    {
+    if (measured) {
       std::lock_guard<std::mutex> l(m);
-      times[rt::Time::from_msg(stamp).ns].published = rt::steady_now_ns();
+      auto& t = times[rt::Time::from_msg(stamp).ns];
+      t.index = i;
+      t.published = rt::steady_now_ns();
     }
     image_pub->publish(std::move(img));
     next += period;
     std::this_thread::sleep_until(next);  // the camera's frame rate
+  };
+
+  // Warm-up: a component's subscriptions match its peers' publishers some time after the process
+  // starts (and after the transient-local calibration arrives), so the measured run begins once
+  // the whole chain has answered one frame, plus one second for the fail-safe's start-up dark
+  // frames to pass. The warm-up frames are reported, not measured.
+  std::size_t warmup = 0, first_answer = 0;
+  const auto warmup_deadline = std::chrono::steady_clock::now() + 30s;
+  for (;;) {
+    {
+      std::lock_guard<std::mutex> l(m);
+      if (answered > 0 && first_answer == 0) first_answer = warmup;
+      if (first_answer > 0 && warmup >= first_answer + static_cast<std::size_t>(rate)) break;
+    }
+    if (std::chrono::steady_clock::now() > warmup_deadline) {
+      std::fprintf(stderr, "the pipeline answered no frame within 30 s of warm-up\n");
+      break;
+    }
+    publish_frame(warmup++, false);
   }
+  std::fprintf(stderr, "warm-up: the pipeline answered after %zu frame(s), %zu warm-up frames in all; publishing %zu frames at %.0f Hz...\n",
+               first_answer, warmup, frames, rate);
+  for (std::size_t i = 0; i < frames; ++i) publish_frame(i, true);
   {
     std::unique_lock<std::mutex> l(m);
     cv.wait_for(l, 2s, [&] { return projected >= frames; });
@@ -206,5 +232,11 @@ int main(int argc, char** argv) {
   row("camera -> projector/image (total)", total);
   std::printf("frames published %zu, projector frames %zu, lost between components %zu\n", frames, projected,
               frames - projected);
+  // Where each lost frame stopped, so a loss can be told from a start-up race.
+  for (const auto& [s, t] : times) {
+    if (!t.published || t.projected) continue;
+    const char* stage = !t.detected ? "camera -> detector" : !t.tracked ? "detector -> pose" : "pose -> projection";
+    std::printf("  lost frame %zu at %s\n", t.index, stage);
+  }
   return 0;
 }
