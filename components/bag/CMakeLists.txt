@@ -15,6 +15,7 @@ add_library(mpar_bag
   src/reader_read.cpp
   src/reader_scan.cpp
   src/record_codec.cpp
+  src/recording.cpp
   src/recover.cpp
   src/status.cpp
   src/writer.cpp)
@@ -22,7 +23,8 @@ add_library(mpar::bag ALIAS mpar_bag)
 target_include_directories(mpar_bag PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(mpar_bag PRIVATE PkgConfig::MPAR_BAG_ZSTD PkgConfig::MPAR_BAG_LZ4 mpar::defaults)
+find_package(yaml-cpp REQUIRED)
+target_link_libraries(mpar_bag PRIVATE PkgConfig::MPAR_BAG_ZSTD PkgConfig::MPAR_BAG_LZ4 yaml-cpp mpar::defaults)
 
 # Test helpers: hand-written CDR for the sample/interop tool and the tests.
 add_library(mpar_bag_testing STATIC test/cdr.cpp test/sample_bag.cpp)
@@ -42,6 +44,7 @@ mpar_add_gtest(bag_test
     test/crash_test.cpp
     test/msg_definitions_test.cpp
     test/qos_test.cpp
+    test/recording_test.cpp
     test/sample_bag_test.cpp
   LIBS mpar_bag_testing mpar::bag)
 
@@ -54,7 +57,7 @@ if(NOT MPAR_SANITIZE)
   target_compile_options(mpar_bag_asan PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
   target_link_options(mpar_bag_asan PUBLIC -fsanitize=address,undefined)
-  target_link_libraries(mpar_bag_asan PRIVATE PkgConfig::MPAR_BAG_ZSTD PkgConfig::MPAR_BAG_LZ4 mpar::defaults)
+  target_link_libraries(mpar_bag_asan PRIVATE PkgConfig::MPAR_BAG_ZSTD PkgConfig::MPAR_BAG_LZ4 yaml-cpp mpar::defaults)
   mpar_add_gtest(bag_corrupt_asan_test SOURCES test/corrupt_test.cpp LIBS mpar_bag_asan)
 endif()
 
@@ -66,7 +69,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   target_include_directories(mpar_bag_fuzz_reader PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_compile_options(mpar_bag_fuzz_reader PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(mpar_bag_fuzz_reader PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(mpar_bag_fuzz_reader PRIVATE PkgConfig::MPAR_BAG_ZSTD PkgConfig::MPAR_BAG_LZ4 mpar::defaults)
+  target_link_libraries(mpar_bag_fuzz_reader PRIVATE PkgConfig::MPAR_BAG_ZSTD PkgConfig::MPAR_BAG_LZ4 yaml-cpp mpar::defaults)
 endif()
 
 if(MPAR_BUILD_BENCHMARKS)

@@ -17,6 +17,8 @@ add_library(mpar_runtime SHARED
   src/node.cpp
   src/parameters.cpp
   src/publisher.cpp
+  src/serialized.cpp
+  src/serialized_type.cpp
   src/subscription.cpp
   src/timer.cpp)
 add_library(mpar::runtime ALIAS mpar_runtime)
@@ -34,6 +36,7 @@ install(TARGETS mpar_container mpar_launch RUNTIME DESTINATION bin)
 # main() of every test executable (mpar_add_gtest): loopback-only DDS even when run by hand.
 add_library(mpar_gtest_main STATIC test/support/gtest_main.cpp)
 target_link_libraries(mpar_gtest_main PUBLIC GTest::gtest PRIVATE mpar::defaults)
+target_include_directories(mpar_gtest_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/test/support)
 
 if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
   add_subdirectory(test)

@@ -1,6 +1,9 @@
 #include "mpar/bag/qos.hpp"
 
 #include <limits>
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
 
 namespace mpar::bag {
 
@@ -88,6 +91,60 @@ std::string qos_profiles_to_yaml(const std::vector<QosProfile>& profiles, QosYam
   }
   if (!y.empty()) y.pop_back();  // rosbag2's YAML emitter ends without a newline
   return y;
+}
+
+}  // namespace mpar::bag
+
+namespace mpar::bag {
+
+namespace {
+
+// A policy given as its rmw enum value or its lower-case name; `names` is indexed by value.
+template <class E>
+E parse_policy(const YAML::Node& node, const char* key, const std::vector<const char*>& names) {
+  const YAML::Node v = node[key];
+  if (!v) return static_cast<E>(0);
+  const std::string text = v.as<std::string>();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] != nullptr && text == names[i]) return static_cast<E>(i);
+  }
+  std::size_t used = 0;
+  int value = -1;
+  try {
+    value = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || value < 0 || value >= static_cast<int>(names.size())) {
+    throw std::invalid_argument(std::string(key) + ": unknown value '" + text + "'");
+  }
+  return static_cast<E>(value);
+}
+
+}  // namespace
+
+std::vector<QosProfile> qos_profiles_from_yaml(const std::string& yaml, std::string* error) {
+  try {
+    const YAML::Node root = YAML::Load(yaml);
+    std::vector<QosProfile> out;
+    if (root.IsNull()) return out;
+    if (!root.IsSequence()) throw std::invalid_argument("offered_qos_profiles must be a YAML sequence");
+    for (const auto& node : root) {
+      if (!node.IsMap()) throw std::invalid_argument("each offered QoS profile must be a map");
+      QosProfile q;
+      q.history = parse_policy<QosProfile::History>(node, "history", {"system_default", "keep_last", "keep_all", "unknown"});
+      q.reliability = parse_policy<QosProfile::Reliability>(node, "reliability",
+                                                            {"system_default", "reliable", "best_effort", "unknown"});
+      q.durability = parse_policy<QosProfile::Durability>(node, "durability",
+                                                          {"system_default", "transient_local", "volatile", "unknown"});
+      if (node["depth"]) q.depth = node["depth"].as<uint32_t>();
+      out.push_back(q);
+    }
+    return out;
+  } catch (const std::exception& e) {
+    if (error) *error = e.what();
+    return {};
+  }
 }
 
 }  // namespace mpar::bag

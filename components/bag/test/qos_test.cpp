@@ -28,5 +28,33 @@ TEST(Qos, NamedFormAsJazzyWritesIt) {
   EXPECT_EQ(qos_profiles_to_yaml({}), "");
 }
 
+
+TEST(Qos, ParsesBothStylesBack) {
+  QosProfile latched = QosProfile::latched();
+  for (const auto style : {QosYamlStyle::kNumeric, QosYamlStyle::kNamed}) {
+    std::string error;
+    const auto back = qos_profiles_from_yaml(qos_profiles_to_yaml({QosProfile::sensor_data(), latched}, style), &error);
+    ASSERT_EQ(back.size(), 2U) << error;
+    EXPECT_EQ(back[0].reliability, QosProfile::Reliability::kBestEffort);
+    EXPECT_EQ(back[0].depth, 5U);
+    EXPECT_EQ(back[1].durability, QosProfile::Durability::kTransientLocal);
+    EXPECT_EQ(back[1].reliability, QosProfile::Reliability::kReliable);
+    EXPECT_EQ(back[1].history, QosProfile::History::kKeepLast);
+  }
+  EXPECT_TRUE(qos_profiles_from_yaml("").empty());
+}
+
+TEST(Qos, MalformedProfilesAreErrorsNamingTheKey) {
+  std::string error;
+  EXPECT_TRUE(qos_profiles_from_yaml("- reliability: sometimes\n", &error).empty());
+  EXPECT_NE(error.find("reliability"), std::string::npos) << error;
+  EXPECT_TRUE(qos_profiles_from_yaml("- durability: 7\n", &error).empty());
+  EXPECT_NE(error.find("durability"), std::string::npos) << error;
+  EXPECT_TRUE(qos_profiles_from_yaml("{history: 1}", &error).empty());
+  EXPECT_NE(error.find("sequence"), std::string::npos) << error;
+  EXPECT_TRUE(qos_profiles_from_yaml("- [unclosed", &error).empty());
+  EXPECT_FALSE(error.empty());
+}
+
 }  // namespace
 }  // namespace mpar::bag

@@ -2,6 +2,8 @@
 // Also checks that params/robot_planar.yaml and bringup/robot_planar.launch.yaml agree with the code.
 #include <gtest/gtest.h>
 
+#include <mpar_test/inbox.hpp>
+
 #include <stdlib.h>
 
 #include <condition_variable>
@@ -36,28 +38,8 @@ constexpr const char* kClass = "mpar::camera_capture::CameraCaptureComponent";
 // has the same layout. Set before any test (and any thread) runs.
 const bool kShareDirSet = [] { return setenv("MPAR_SHARE_DIR", MPAR_SOURCE_DIR, 1) == 0; }();
 
-// Collects what a callback saw, and lets the test wait for a count.
 template <class T>
-struct Inbox {
-  std::mutex m;
-  std::condition_variable cv;
-  std::vector<std::shared_ptr<const T>> got;
-  void push(const std::shared_ptr<const T>& msg) {
-    {
-      std::lock_guard<std::mutex> l(m);
-      got.push_back(msg);
-    }
-    cv.notify_all();
-  }
-  bool wait_for(std::size_t n, std::chrono::milliseconds timeout) {
-    std::unique_lock<std::mutex> l(m);
-    return cv.wait_for(l, timeout, [&] { return got.size() >= n; });
-  }
-  std::vector<std::shared_ptr<const T>> snapshot() {
-    std::lock_guard<std::mutex> l(m);
-    return got;
-  }
-};
+using Inbox = mpar_test::Inbox<T>;
 
 rt::NodeOptions capture_options(const std::string& ns, std::vector<std::pair<std::string, std::string>> overrides) {
   rt::NodeOptions o;

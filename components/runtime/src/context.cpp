@@ -1,11 +1,15 @@
 #include "mpar/runtime/context.hpp"
 
+#include <condition_variable>
 #include <cstdlib>
 #include <stdexcept>
 
 #include <unistd.h>
 
+#include "mpar/runtime/serialized_message.hpp"
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
@@ -57,12 +61,83 @@ ContextConfig ContextConfig::from_environment() {
   return c;
 }
 
-Context::Context(const ContextConfig& config) : config_(config), notifier_(std::make_shared<Notifier>()) {
+// Tracks the writers discovery reports, by GUID, so that removals are exact.
+class Context::DiscoveryListener : public dds::DomainParticipantListener {
+ public:
+  void on_publisher_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
+    const auto& d = info.info;
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++generation_;
+    changed_.notify_all();
+    if (info.status == Status::REMOVED_WRITER) {
+      writers_.erase(d.guid());
+      return;
+    }
+    Writer w;
+    w.dds_topic = d.topicName().to_string();
+    w.dds_type = d.typeName().to_string();
+    w.offered.reliability = d.m_qos.m_reliability.kind == dds::BEST_EFFORT_RELIABILITY_QOS ? QoS::Reliability::kBestEffort
+                                                                                         : QoS::Reliability::kReliable;
+    w.offered.durability = d.m_qos.m_durability.kind == dds::VOLATILE_DURABILITY_QOS ? QoS::Durability::kVolatile
+                                                                                   : QoS::Durability::kTransientLocal;
+    writers_[d.guid()] = w;
+  }
+
+  std::vector<DiscoveredTopic> topics() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return topics_locked();
+  }
+
+  bool wait(const std::function<bool(const std::vector<DiscoveredTopic>&)>& done, std::chrono::milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (true) {
+      const std::uint64_t seen = generation_;
+      const auto now = topics_locked();
+      lock.unlock();
+      if (done(now)) return true;
+      lock.lock();
+      if (!changed_.wait_until(lock, deadline, [&] { return generation_ != seen; })) return false;
+    }
+  }
+
+ private:
+  std::vector<DiscoveredTopic> topics_locked() const {
+    std::map<std::string, DiscoveredTopic> by_topic;
+    for (const auto& [guid, w] : writers_) {
+      if (w.dds_topic.rfind("rt/", 0) != 0) continue;  // not a ROS topic (services use rq/, rr/)
+      const auto type = ros_type_name(w.dds_type);
+      if (!type) continue;
+      auto& t = by_topic[w.dds_topic];
+      if (t.writers == 0) {
+        t.topic = w.dds_topic.substr(2);
+        t.ros_type = *type;
+        t.offered = w.offered;
+      }
+      ++t.writers;
+    }
+    std::vector<DiscoveredTopic> out;
+    for (auto& [name, t] : by_topic) out.push_back(std::move(t));
+    return out;
+  }
+
+  struct Writer {
+    std::string dds_topic, dds_type;
+    QoS offered;
+  };
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::uint64_t generation_ = 0;
+  std::map<eprosima::fastrtps::rtps::GUID_t, Writer> writers_;
+};
+
+Context::Side Context::create_side(const std::string& name, dds::DomainParticipantListener* listener) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   // get_default_participant_qos() (not PARTICIPANT_QOS_DEFAULT) keeps any XML profile the user
   // loaded through FASTRTPS_DEFAULT_PROFILES_FILE.
   dds::DomainParticipantQos qos = factory->get_default_participant_qos();
-  qos.name(config_.participant_name);
+  qos.name(name);
   qos.transport().use_builtin_transports = false;
   qos.transport().send_socket_buffer_size = config_.udp_buffer_bytes;
   qos.transport().listen_socket_buffer_size = config_.udp_buffer_bytes;
@@ -82,24 +157,57 @@ Context::Context(const ContextConfig& config) : config_(config), notifier_(std::
   }
   qos.transport().user_transports.push_back(udp);
 
-  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(config_.domain_id), qos);
-  if (!participant_) {
+  Side s;
+  s.participant = factory->create_participant(static_cast<dds::DomainId_t>(config_.domain_id), qos, listener,
+                                              dds::StatusMask::none());
+  if (!s.participant) {
     throw std::runtime_error("DDS: cannot create a participant on domain " + std::to_string(config_.domain_id));
   }
-  guid_prefix_ = participant_->guid().guidPrefix;
-  publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-  subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-  if (!publisher_ || !subscriber_) {
-    factory->delete_participant(participant_);
+  s.guid_prefix = s.participant->guid().guidPrefix;
+  s.publisher = s.participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  s.subscriber = s.participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (!s.publisher || !s.subscriber) {
+    factory->delete_participant(s.participant);
     throw std::runtime_error("DDS: cannot create publisher/subscriber entities");
   }
+  return s;
+}
+
+void Context::destroy_side(Side& s) {
+  if (!s.participant) return;
+  s.participant->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(s.participant);
+  s.participant = nullptr;
+}
+
+Context::Context(const ContextConfig& config) : config_(config), notifier_(std::make_shared<Notifier>()) {
+  typed_ = create_side(config_.participant_name, nullptr);
 }
 
 Context::~Context() {
-  if (participant_) {
-    participant_->delete_contained_entities();
-    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  destroy_side(serialized_);
+  destroy_side(typed_);
+}
+
+Context::Side& Context::side(Endpoints e) {
+  if (e == Endpoints::kTyped) return typed_;
+  std::lock_guard<std::mutex> lock(serialized_mutex_);
+  if (!serialized_.participant) {
+    discovery_ = std::make_unique<DiscoveryListener>();
+    serialized_ = create_side(config_.participant_name + "/serialized", discovery_.get());
   }
+  return serialized_;
+}
+
+std::vector<DiscoveredTopic> Context::discovered_topics() {
+  side(Endpoints::kSerialized);
+  return discovery_->topics();
+}
+
+bool Context::wait_for_discovery(const std::function<bool(const std::vector<DiscoveredTopic>&)>& done,
+                                 std::chrono::milliseconds timeout) {
+  side(Endpoints::kSerialized);
+  return discovery_->wait(done, timeout);
 }
 
 std::shared_ptr<Context> Context::default_context() {
@@ -114,23 +222,24 @@ std::shared_ptr<Context> Context::default_context() {
   return ctx;
 }
 
-dds::Topic* Context::topic(const std::string& dds_name, dds::TypeSupport type) {
+dds::Topic* Context::topic(const std::string& dds_name, dds::TypeSupport type, Endpoints e) {
+  Side& sd = side(e);
   std::lock_guard<std::mutex> lock(topics_mutex_);
-  auto it = topics_.find(dds_name);
-  if (it != topics_.end()) {
+  auto it = sd.topics.find(dds_name);
+  if (it != sd.topics.end()) {
     if (it->second->get_type_name() != type.get_type_name()) {
       throw std::invalid_argument("topic '" + dds_name + "' already has type " + it->second->get_type_name() +
                                   ", cannot use it with " + type.get_type_name());
     }
     return it->second;
   }
-  if (type.register_type(participant_) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK &&
-      !participant_->find_type(type.get_type_name())) {
+  if (type.register_type(sd.participant) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK &&
+      !sd.participant->find_type(type.get_type_name())) {
     throw std::runtime_error("DDS: cannot register type " + type.get_type_name());
   }
-  dds::Topic* t = participant_->create_topic(dds_name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+  dds::Topic* t = sd.participant->create_topic(dds_name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
   if (!t) throw std::runtime_error("DDS: cannot create topic '" + dds_name + "'");
-  topics_[dds_name] = t;
+  sd.topics[dds_name] = t;
   return t;
 }
 

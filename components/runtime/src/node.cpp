@@ -132,6 +132,20 @@ std::string Node::resolve_topic(const std::string& name) const {
   return resolve_topic_name(name, namespace_, name_, remaps_);
 }
 
+std::shared_ptr<SerializedPublisher> Node::create_serialized_publisher(const std::string& topic, const std::string& ros_type,
+                                                                       const QoS& qos) {
+  return std::make_shared<SerializedPublisher>(context_, resolve_topic(topic), ros_type, qos);
+}
+
+std::shared_ptr<SerializedSubscription> Node::create_serialized_subscription(const std::string& topic,
+                                                                             const std::string& ros_type, const QoS& qos,
+                                                                             SerializedSubscription::Callback callback) {
+  auto sub = std::make_shared<SerializedSubscription>(context_, resolve_topic(topic), ros_type, qos, std::move(callback), logger_);
+  sub->start();
+  add_executable(sub);
+  return sub;
+}
+
 std::shared_ptr<Timer> Node::create_wall_timer(std::chrono::nanoseconds period, std::function<void()> callback) {
   if (period.count() <= 0) throw std::invalid_argument(fqn_ + ": timer period must be positive");
   auto t = std::make_shared<Timer>(period, std::move(callback), logger_, context_->notifier());

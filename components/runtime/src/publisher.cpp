@@ -11,17 +11,17 @@ namespace mpar::rt {
 namespace dds = eprosima::fastdds::dds;
 
 PublisherBase::PublisherBase(std::shared_ptr<Context> context, std::string topic, std::string ros_type,
-                             dds::TypeSupport type, const QoS& qos)
-    : context_(std::move(context)), topic_(std::move(topic)), ros_type_(std::move(ros_type)), qos_(qos) {
-  dds::Topic* t = context_->topic(dds_topic_name(topic_), type);
-  writer_ = context_->dds_publisher()->create_datawriter(t, to_writer_qos(qos_), this,
-                                                         dds::StatusMask::publication_matched());
+                             dds::TypeSupport type, const QoS& qos, Endpoints endpoints)
+    : context_(std::move(context)), topic_(std::move(topic)), ros_type_(std::move(ros_type)), qos_(qos), endpoints_(endpoints) {
+  dds::Topic* t = context_->topic(dds_topic_name(topic_), type, endpoints_);
+  writer_ = context_->dds_publisher(endpoints_)->create_datawriter(t, to_writer_qos(qos_), this,
+                                                                   dds::StatusMask::publication_matched());
   if (!writer_) throw std::runtime_error("DDS: cannot create a writer for '" + topic_ + "' (" + qos_.to_string() + ")");
-  context_->intra_process().add_source(topic_, this);
+  if (endpoints_ == Endpoints::kTyped) context_->intra_process().add_source(topic_, this);
 }
 
 PublisherBase::~PublisherBase() {
-  context_->intra_process().remove_source(topic_, this);
+  if (endpoints_ == Endpoints::kTyped) context_->intra_process().remove_source(topic_, this);
   {
     std::lock_guard<std::mutex> lock(listener_mutex_);
     listening_ = false;
@@ -38,7 +38,9 @@ void PublisherBase::publish_erased(const std::shared_ptr<const void>& msg, const
     latched_.push_back(msg);
     while (latched_.size() > std::max<std::size_t>(qos_.depth, 1)) latched_.pop_front();
   }
-  for (const auto& sink : context_->intra_process().sinks(topic_, ros_type_, qos_)) sink->deliver(msg);
+  if (endpoints_ == Endpoints::kTyped) {
+    for (const auto& sink : context_->intra_process().sinks(topic_, ros_type_, qos_)) sink->deliver(msg);
+  }
   // Serialising a 1080p image costs milliseconds: only do it when another process listens.
   // Transient-local samples are always written so that late remote readers get them.
   if (latched || remote_count_.load() > 0) {
@@ -52,7 +54,7 @@ void PublisherBase::on_publication_matched(dds::DataWriter*, const dds::Publicat
   if (!listening_) return;
   eprosima::fastrtps::rtps::GUID_t guid;
   eprosima::fastrtps::rtps::iHandle2GUID(guid, info.last_subscription_handle);
-  if (guid.guidPrefix == context_->guid_prefix()) return;  // our own readers ignore us
+  if (guid.guidPrefix == context_->guid_prefix(endpoints_)) return;  // our own readers ignore us
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (info.current_count_change > 0) {
@@ -68,6 +70,7 @@ void PublisherBase::on_publication_matched(dds::DataWriter*, const dds::Publicat
 std::size_t PublisherBase::remote_subscription_count() const { return remote_count_.load(); }
 
 std::size_t PublisherBase::local_subscription_count() const {
+  if (endpoints_ != Endpoints::kTyped) return 0;
   return context_->intra_process().sinks(topic_, ros_type_, qos_).size();
 }
 

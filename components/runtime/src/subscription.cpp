@@ -13,29 +13,30 @@ namespace mpar::rt {
 namespace dds = eprosima::fastdds::dds;
 
 SubscriptionBase::SubscriptionBase(std::shared_ptr<Context> context, std::string topic, std::string ros_type,
-                                   dds::TypeSupport type, const QoS& qos, Logger logger)
+                                   dds::TypeSupport type, const QoS& qos, Logger logger, Endpoints endpoints)
     : context_(std::move(context)),
       topic_(std::move(topic)),
       ros_type_(std::move(ros_type)),
       qos_(qos),
       logger_(std::move(logger)),
-      type_(std::move(type)) {}
+      type_(std::move(type)),
+      endpoints_(endpoints) {}
 
 void SubscriptionBase::start() {
   if (reader_) return;
-  dds::Topic* t = context_->topic(dds_topic_name(topic_), type_);
-  reader_ = context_->dds_subscriber()->create_datareader(
+  dds::Topic* t = context_->topic(dds_topic_name(topic_), type_, endpoints_);
+  reader_ = context_->dds_subscriber(endpoints_)->create_datareader(
       t, to_reader_qos(qos_), this, dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
   if (!reader_) throw std::runtime_error("DDS: cannot create a reader for '" + topic_ + "' (" + qos_.to_string() + ")");
   {
     std::lock_guard<std::mutex> lock(listener_mutex_);
     listening_ = true;
   }
-  context_->intra_process().add_sink(topic_, shared_from_this());
+  if (endpoints_ == Endpoints::kTyped) context_->intra_process().add_sink(topic_, shared_from_this());
 }
 
 void SubscriptionBase::stop() {
-  context_->intra_process().remove_sink(topic_, this);
+  if (endpoints_ == Endpoints::kTyped) context_->intra_process().remove_sink(topic_, this);
   {
     std::lock_guard<std::mutex> lock(listener_mutex_);
     listening_ = false;
@@ -100,8 +101,8 @@ void SubscriptionBase::on_data_available(dds::DataReader* reader) {
     }
     if (!msg) break;
     if (!info.valid_data) continue;
-    // This process's own samples were already delivered intra-process.
-    if (info.sample_identity.writer_guid().guidPrefix == context_->guid_prefix()) continue;
+    // This process's own typed samples were already delivered intra-process.
+    if (endpoints_ == Endpoints::kTyped && info.sample_identity.writer_guid().guidPrefix == context_->guid_prefix()) continue;
     deliver(msg);
   }
 }
@@ -111,7 +112,7 @@ void SubscriptionBase::on_subscription_matched(dds::DataReader*, const dds::Subs
   if (!listening_) return;
   eprosima::fastrtps::rtps::GUID_t guid;
   eprosima::fastrtps::rtps::iHandle2GUID(guid, info.last_publication_handle);
-  if (guid.guidPrefix == context_->guid_prefix()) return;
+  if (endpoints_ == Endpoints::kTyped && guid.guidPrefix == context_->guid_prefix()) return;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (info.current_count_change > 0) ++remote_publishers_;
@@ -126,6 +127,7 @@ std::size_t SubscriptionBase::publisher_count() const {
     std::lock_guard<std::mutex> lock(mutex_);
     remote = remote_publishers_;
   }
+  if (endpoints_ != Endpoints::kTyped) return remote;
   return remote + context_->intra_process().source_count(topic_, ros_type_, qos_);
 }
 

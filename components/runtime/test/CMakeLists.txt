@@ -11,3 +11,4 @@ mpar_add_gtest(test_runtime_intra_process SOURCES test_intra_process.cpp LIBS mp
 add_dependencies(test_runtime_intra_process rt_test_peer)
 mpar_add_gtest(test_runtime_localhost SOURCES test_localhost.cpp LIBS mpar::runtime)
 mpar_add_gtest(test_runtime_executor SOURCES test_executor.cpp LIBS mpar::runtime)
+mpar_add_gtest(test_runtime_serialized SOURCES test_serialized.cpp LIBS mpar::runtime)

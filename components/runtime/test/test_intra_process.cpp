@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <mpar_test/inbox.hpp>
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -19,28 +21,8 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// Collects what a callback saw, and lets the test wait for a count.
 template <class T>
-struct Inbox {
-  std::mutex m;
-  std::condition_variable cv;
-  std::vector<std::shared_ptr<const T>> got;
-  void push(const std::shared_ptr<const T>& msg) {
-    {
-      std::lock_guard<std::mutex> l(m);
-      got.push_back(msg);
-    }
-    cv.notify_all();
-  }
-  bool wait_for(std::size_t n, std::chrono::milliseconds timeout) {
-    std::unique_lock<std::mutex> l(m);
-    return cv.wait_for(l, timeout, [&] { return got.size() >= n; });
-  }
-  std::size_t size() {
-    std::lock_guard<std::mutex> l(m);
-    return got.size();
-  }
-};
+using Inbox = mpar_test::Inbox<T>;
 
 NodeOptions named(const std::string& name) {
   NodeOptions o;

@@ -36,6 +36,11 @@ struct QosProfile {
 /// names). Jazzy reads both, Humble/Iron only kNumeric, hence the default.
 enum class QosYamlStyle { kNumeric, kNamed };
 
+/// Parses `offered_qos_profiles` metadata in either style (what rosbag2 Humble…Jazzy and we
+/// write). Reads history, depth, reliability and durability; other keys are accepted and left at
+/// their defaults. Returns an empty vector with `error` set on malformed YAML or unknown values.
+std::vector<QosProfile> qos_profiles_from_yaml(const std::string& yaml, std::string* error = nullptr);
+
 std::string qos_profiles_to_yaml(const std::vector<QosProfile>& profiles,
                                  QosYamlStyle style = QosYamlStyle::kNumeric);
 

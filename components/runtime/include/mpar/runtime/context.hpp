@@ -1,10 +1,13 @@
 #pragma once
 
+#include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -14,6 +17,7 @@
 
 #include "mpar/runtime/intra_process.hpp"
 #include "mpar/runtime/notifier.hpp"
+#include "mpar/runtime/qos.hpp"
 
 namespace mpar::rt {
 
@@ -33,6 +37,20 @@ struct ContextConfig {
   static ContextConfig from_environment();
 };
 
+/// Which participant an endpoint lives on. Typed endpoints share the process's participant and
+/// the intra-process table. Serialized endpoints (recorders, players) carry bytes under the real
+/// type's DDS name, which a participant can register only once, so they get a participant of
+/// their own: to the typed endpoints of this process they are just another DDS peer.
+enum class Endpoints { kTyped, kSerialized };
+
+/// A topic some writer offers, as discovery reports it.
+struct DiscoveredTopic {
+  std::string topic;     ///< ROS name, e.g. "/camera/image_raw"
+  std::string ros_type;  ///< e.g. "sensor_msgs/msg/Image"
+  QoS offered;           ///< reliability and durability of the first writer seen (depth: 10)
+  std::size_t writers = 0;
+};
+
 /// One DDS participant per process, shared by every node in it, plus the intra-process
 /// delivery table. Nodes hold it by shared_ptr so it outlives them.
 class Context {
@@ -46,28 +64,49 @@ class Context {
   static std::shared_ptr<Context> default_context();
 
   const ContextConfig& config() const { return config_; }
-  eprosima::fastdds::dds::DomainParticipant* participant() const { return participant_; }
-  eprosima::fastdds::dds::Publisher* dds_publisher() const { return publisher_; }
-  eprosima::fastdds::dds::Subscriber* dds_subscriber() const { return subscriber_; }
-  const eprosima::fastrtps::rtps::GuidPrefix_t& guid_prefix() const { return guid_prefix_; }
+  eprosima::fastdds::dds::DomainParticipant* participant() const { return typed_.participant; }
+  eprosima::fastdds::dds::Publisher* dds_publisher(Endpoints e = Endpoints::kTyped) { return side(e).publisher; }
+  eprosima::fastdds::dds::Subscriber* dds_subscriber(Endpoints e = Endpoints::kTyped) { return side(e).subscriber; }
+  const eprosima::fastrtps::rtps::GuidPrefix_t& guid_prefix(Endpoints e = Endpoints::kTyped) { return side(e).guid_prefix; }
   IntraProcess& intra_process() { return intra_process_; }
   /// Woken whenever any subscription or timer of this context may have work.
   const std::shared_ptr<Notifier>& notifier() const { return notifier_; }
 
   /// The DDS topic for `dds_name`, created (and its type registered) on first use. Throws if
   /// the name is already used with another type.
-  eprosima::fastdds::dds::Topic* topic(const std::string& dds_name, eprosima::fastdds::dds::TypeSupport type);
+  eprosima::fastdds::dds::Topic* topic(const std::string& dds_name, eprosima::fastdds::dds::TypeSupport type,
+                                       Endpoints e = Endpoints::kTyped);
+
+  /// Every ROS topic with at least one writer anywhere on the domain (this process included),
+  /// as discovery has reported so far; sorted by topic. Discovery starts on the first call.
+  std::vector<DiscoveredTopic> discovered_topics();
+  /// Calls `done` with the discovered topics now and after every discovery event until it
+  /// returns true (then true) or `timeout` passes (then false).
+  bool wait_for_discovery(const std::function<bool(const std::vector<DiscoveredTopic>&)>& done,
+                          std::chrono::milliseconds timeout);
 
  private:
+  struct Side {
+    eprosima::fastdds::dds::DomainParticipant* participant = nullptr;
+    eprosima::fastdds::dds::Publisher* publisher = nullptr;
+    eprosima::fastdds::dds::Subscriber* subscriber = nullptr;
+    eprosima::fastrtps::rtps::GuidPrefix_t guid_prefix;
+    std::map<std::string, eprosima::fastdds::dds::Topic*> topics;
+  };
+  class DiscoveryListener;
+
+  Side& side(Endpoints e);
+  Side create_side(const std::string& name, eprosima::fastdds::dds::DomainParticipantListener* listener);
+  void destroy_side(Side& s);
+
   ContextConfig config_;
-  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
-  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
-  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
-  eprosima::fastrtps::rtps::GuidPrefix_t guid_prefix_;
+  Side typed_;
+  std::mutex serialized_mutex_;  // creation of serialized_
+  Side serialized_;
+  std::unique_ptr<DiscoveryListener> discovery_;
   IntraProcess intra_process_;
   std::shared_ptr<Notifier> notifier_;
   std::mutex topics_mutex_;
-  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
 };
 
 }  // namespace mpar::rt

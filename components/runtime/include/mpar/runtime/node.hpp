@@ -15,6 +15,7 @@
 #include "mpar/runtime/logger.hpp"
 #include "mpar/runtime/parameters.hpp"
 #include "mpar/runtime/publisher.hpp"
+#include "mpar/runtime/serialized.hpp"
 #include "mpar/runtime/subscription.hpp"
 #include "mpar/runtime/timer.hpp"
 
@@ -73,6 +74,13 @@ class Node {
     add_executable(sub);
     return sub;
   }
+
+  /// Serialized endpoints for a type known only by name (recorder, player).
+  std::shared_ptr<SerializedPublisher> create_serialized_publisher(const std::string& topic, const std::string& ros_type,
+                                                                   const QoS& qos);
+  std::shared_ptr<SerializedSubscription> create_serialized_subscription(const std::string& topic,
+                                                                         const std::string& ros_type, const QoS& qos,
+                                                                         SerializedSubscription::Callback callback);
 
   std::shared_ptr<Timer> create_wall_timer(std::chrono::nanoseconds period, std::function<void()> callback);
 

@@ -21,8 +21,10 @@ namespace mpar::rt {
 /// intra-process registration.
 class PublisherBase : public IntraProcessSource, private eprosima::fastdds::dds::DataWriterListener {
  public:
+  /// Serialized publishers (`endpoints` kSerialized) write to DDS only: their messages are
+  /// SerializedMessage objects that local typed subscriptions could not take.
   PublisherBase(std::shared_ptr<Context> context, std::string topic, std::string ros_type,
-                eprosima::fastdds::dds::TypeSupport type, const QoS& qos);
+                eprosima::fastdds::dds::TypeSupport type, const QoS& qos, Endpoints endpoints = Endpoints::kTyped);
   ~PublisherBase() override;
   PublisherBase(const PublisherBase&) = delete;
   PublisherBase& operator=(const PublisherBase&) = delete;
@@ -54,6 +56,7 @@ class PublisherBase : public IntraProcessSource, private eprosima::fastdds::dds:
   std::string topic_;
   std::string ros_type_;
   QoS qos_;
+  Endpoints endpoints_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   std::mutex listener_mutex_;  // held by DDS callbacks; the destructor closes the gate under it
   bool listening_ = true;

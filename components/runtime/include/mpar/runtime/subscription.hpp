@@ -27,8 +27,11 @@ class SubscriptionBase : public Executable,
                          public std::enable_shared_from_this<SubscriptionBase>,
                          private eprosima::fastdds::dds::DataReaderListener {
  public:
+  /// Serialized subscriptions (`endpoints` kSerialized) take from DDS only, including the
+  /// samples of this process's typed publishers.
   SubscriptionBase(std::shared_ptr<Context> context, std::string topic, std::string ros_type,
-                   eprosima::fastdds::dds::TypeSupport type, const QoS& qos, Logger logger);
+                   eprosima::fastdds::dds::TypeSupport type, const QoS& qos, Logger logger,
+                   Endpoints endpoints = Endpoints::kTyped);
   ~SubscriptionBase() override;
   SubscriptionBase(const SubscriptionBase&) = delete;
   SubscriptionBase& operator=(const SubscriptionBase&) = delete;
@@ -71,6 +74,7 @@ class SubscriptionBase : public Executable,
   QoS qos_;
   Logger logger_;
   eprosima::fastdds::dds::TypeSupport type_;
+  Endpoints endpoints_;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   std::mutex listener_mutex_;  // held by DDS callbacks; stop() closes the gate under it
   bool listening_ = false;
