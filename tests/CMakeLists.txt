@@ -42,3 +42,7 @@ mpar_add_gtest(test_pipeline_bad_input SOURCES planar_bad_input/test_pipeline_ba
 target_compile_definitions(test_pipeline_bad_input PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}"
                            MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
 add_dependencies(test_pipeline_bad_input mpar_apriltag_detector mpar_planar_pose mpar_projection_planar)
+
+# mpar_bag record / info / play / recover across processes.
+mpar_add_gtest(test_bag_cli SOURCES bag_cli/test_bag_cli.cpp LIBS mpar::runtime mpar::bag TIMEOUT 300)
+add_dependencies(test_bag_cli mpar_bag_cli mpar_bag_recorder mpar_bag_player)

@@ -76,3 +76,14 @@ if(MPAR_BUILD_BENCHMARKS)
   add_executable(mpar_bag_bench bench/bag_bench.cpp)
   target_link_libraries(mpar_bag_bench PRIVATE mpar_bag_testing mpar::defaults)
 endif()
+
+# The DDS nodes over the core, and the command line that runs them.
+mpar_add_component(mpar_bag_recorder CLASS mpar::bag::RecorderComponent EXECUTABLE recorder
+  SOURCES src/nodes/recorder_component.cpp LIBS mpar::bag)
+mpar_add_component(mpar_bag_player CLASS mpar::bag::PlayerComponent EXECUTABLE player
+  SOURCES src/nodes/player_component.cpp LIBS mpar::bag)
+add_executable(mpar_bag_cli tools/mpar_bag_main.cpp)
+set_target_properties(mpar_bag_cli PROPERTIES OUTPUT_NAME mpar_bag)
+target_link_libraries(mpar_bag_cli PRIVATE mpar::bag mpar::runtime mpar::defaults)
+add_dependencies(mpar_bag_cli mpar_bag_recorder mpar_bag_player)
+install(TARGETS mpar_bag_cli RUNTIME DESTINATION bin)
