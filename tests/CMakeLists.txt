@@ -46,3 +46,10 @@ add_dependencies(test_pipeline_bad_input mpar_apriltag_detector mpar_planar_pose
 # mpar_bag record / info / play / recover across processes.
 mpar_add_gtest(test_bag_cli SOURCES bag_cli/test_bag_cli.cpp LIBS mpar::runtime mpar::bag TIMEOUT 300)
 add_dependencies(test_bag_cli mpar_bag_cli mpar_bag_recorder mpar_bag_player)
+
+# Recorded topics (tests/data/*.mcap, see tests/data/README.md) replayed in lock-step into the pipeline.
+mpar_add_gtest(test_planar_replay SOURCES recorded_topics/test_planar_replay.cpp
+  LIBS mpar::runtime mpar::bag mpar::conversions opencv_core TIMEOUT 300)
+target_compile_definitions(test_planar_replay PRIVATE MPAR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}" MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
+add_dependencies(test_planar_replay mpar_bag_player mpar_apriltag_detector mpar_planar_pose mpar_projection_planar)

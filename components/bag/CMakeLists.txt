@@ -47,6 +47,7 @@ mpar_add_gtest(bag_test
     test/recording_test.cpp
     test/sample_bag_test.cpp
   LIBS mpar_bag_testing mpar::bag)
+target_compile_definitions(bag_test PRIVATE MPAR_IDL_DIR="${MPAR_SOURCE_DIR}/idl")
 
 # The corrupt-input tests once more under ASan+UBSan (skipped when the project already is).
 if(NOT MPAR_SANITIZE)

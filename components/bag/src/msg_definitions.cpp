@@ -53,6 +53,16 @@ const std::map<std::string, std::string>& table() {
        "Point centre\nPoint[4] corners\nfloat64[9] homography\n"},
       {"apriltag_msgs/msg/AprilTagDetectionArray",
        "std_msgs/Header header\nAprilTagDetection[] detections\n"},
+      // MPAR's own messages (idl/mpar_msgs), in .msg form.
+      {"mpar_msgs/msg/TrackingStatus",
+       "std_msgs/Header header\nuint8 state\nstring reason\nstring method\nuint32 features_used\n"
+       "float64 reprojection_rms_px\nfloat64 processing_time_ms\ngeometry_msgs/Pose world_camera\n"
+       "geometry_msgs/Pose world_projector\nfloat64[36] covariance\n"},
+      {"mpar_msgs/msg/ProjectionStatus",
+       "std_msgs/Header header\nbool projecting\nstring reason\nfloat64 pose_age_s\nfloat64 render_time_ms\n"},
+      {"mpar_msgs/msg/ProjectionError",
+       "std_msgs/Header header\ngeometry_msgs/Point[] planned\ngeometry_msgs/Point[] landed\nfloat64[] error_m\n"
+       "float64 median_m\nfloat64 p95_m\n"},
   };
   return t;
 }

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "mpar/bag/msg_definitions.hpp"
 
 namespace mpar::bag {
@@ -18,12 +20,28 @@ TEST(MsgDefinitions, EveryDesignTypeIsPresentAndComplete) {
       "geometry_msgs/msg/TransformStamped", "tf2_msgs/msg/TFMessage", "rosgraph_msgs/msg/Clock",
       "diagnostic_msgs/msg/DiagnosticArray", "diagnostic_msgs/msg/DiagnosticStatus",
       "diagnostic_msgs/msg/KeyValue", "apriltag_msgs/msg/Point", "apriltag_msgs/msg/AprilTagDetection",
-      "apriltag_msgs/msg/AprilTagDetectionArray"};
+      "apriltag_msgs/msg/AprilTagDetectionArray", "mpar_msgs/msg/TrackingStatus", "mpar_msgs/msg/ProjectionStatus",
+      "mpar_msgs/msg/ProjectionError"};
   EXPECT_EQ(known_msg_types().size(), design.size());
   for (const auto& t : design) {
     ASSERT_TRUE(msg_text(t).has_value()) << t;
     EXPECT_TRUE(full_schema_text(t).has_value()) << t;
   }
+}
+
+// Every message type of idl/ can be recorded: the table has its .msg text.
+TEST(MsgDefinitions, EveryIdlTypeHasAText) {
+  std::size_t n = 0;
+  for (const auto& pkg : std::filesystem::directory_iterator(MPAR_IDL_DIR)) {
+    if (!std::filesystem::is_directory(pkg.path() / "msg")) continue;
+    for (const auto& f : std::filesystem::directory_iterator(pkg.path() / "msg")) {
+      if (f.path().extension() != ".idl") continue;
+      const std::string type = pkg.path().filename().string() + "/msg/" + f.path().stem().string();
+      EXPECT_TRUE(full_schema_text(type).has_value()) << type << " (" << f.path() << ") has no .msg text";
+      ++n;
+    }
+  }
+  EXPECT_EQ(n, known_msg_types().size());
 }
 
 TEST(MsgDefinitions, ImageFullTextInRosbag2Layout) {

@@ -94,6 +94,27 @@ NodeOptions NodeOptions::from_arguments(int argc, const char* const* argv, const
   return o;
 }
 
+namespace {
+
+// Sim time must be current before any callback that reads it runs: /clock is applied as it
+// arrives (on the publishing thread or the DDS listener's), not queued behind other callbacks,
+// where a two-thread executor could run a later message's callback first.
+class ClockSubscription : public Subscription<rosgraph_msgs::msg::Clock> {
+ public:
+  ClockSubscription(std::shared_ptr<Context> context, std::string topic, const QoS& qos, std::shared_ptr<Clock> clock,
+                    Logger logger)
+      : Subscription(std::move(context), std::move(topic), qos, [](const auto&) {}, std::move(logger)),
+        clock_(std::move(clock)) {}
+  void deliver(const std::shared_ptr<const void>& msg) override {
+    clock_->set_sim_time(Time::from_msg(static_cast<const rosgraph_msgs::msg::Clock*>(msg.get())->clock()));
+  }
+
+ private:
+  std::shared_ptr<Clock> clock_;
+};
+
+}  // namespace
+
 Node::Node(const NodeOptions& options)
     : context_(options.context ? options.context : Context::default_context()),
       name_(options.name),
@@ -119,10 +140,10 @@ Node::Node(const NodeOptions& options)
   clock_ = std::make_shared<Clock>(sim);
   if (sim) {
     // ROS 2's ClockQoS: best effort, keep last 1 (a reliable publisher matches it too).
-    auto clock = clock_;
-    clock_subscription_ = create_subscription<rosgraph_msgs::msg::Clock>(
-        "/clock", QoS::sensor_data().keep_last(1),
-        [clock](const std::shared_ptr<const rosgraph_msgs::msg::Clock>& m) { clock->set_sim_time(Time::from_msg(m->clock())); });
+    auto sub = std::make_shared<ClockSubscription>(context_, resolve_topic("/clock"), QoS::sensor_data().keep_last(1), clock_,
+                                                   logger_);
+    sub->start();
+    clock_subscription_ = sub;
   }
 }
 

@@ -32,6 +32,10 @@ void SubscriptionBase::start() {
     std::lock_guard<std::mutex> lock(listener_mutex_);
     listening_ = true;
   }
+  // Samples that arrived between the reader's creation and the gate opening (a transient-local
+  // writer's history comes right at the match) were refused by the listener and would wait for
+  // the next sample's notification: take them now.
+  on_data_available(reader_);
   if (endpoints_ == Endpoints::kTyped) context_->intra_process().add_sink(topic_, shared_from_this());
 }
 

@@ -138,3 +138,22 @@ TEST(SerializedEndpoints, DiscoveryListsTopicsTypesAndOfferedQos) {
   EXPECT_EQ(latched->offered.durability, QoS::Durability::kTransientLocal);
   EXPECT_EQ(latched->offered.reliability, QoS::Reliability::kReliable);
 }
+
+TEST(SerializedEndpoints, LateTransientLocalSubscriptionGetsTheLatchedMessage) {
+  auto node = std::make_shared<Node>(named("late"));
+  auto pub = node->create_publisher<sensor_msgs::msg::CameraInfo>("late/camera_info", QoS::transient_local());
+  sensor_msgs::msg::CameraInfo info;
+  info.width(1920);
+  info.header().frame_id("projector_optical_frame");
+  pub->publish(info);
+  mpar_test::Inbox<SerializedMessage> inbox;
+  QoS qos = QoS::transient_local();
+  qos.keep_last(100);
+  auto sub = node->create_serialized_subscription("late/camera_info", "sensor_msgs/msg/CameraInfo", qos,
+                                                  [&](const auto& m) { inbox.push(m); });
+  Executor ex(1);
+  ex.add_node(node);
+  ex.start();
+  EXPECT_TRUE(inbox.wait_for(1, 10s));
+  ex.stop();
+}

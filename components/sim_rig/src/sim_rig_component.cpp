@@ -55,6 +55,9 @@ class SimRigComponent : public rt::Node {
     rt::ParameterDescriptor steps;
     steps.min = 0;
     max_steps_ = declare_parameter<int>("max_steps", 0, steps);
+    // A recorder in another process (or any listener) can ask the sim to hold the first step
+    // until that many subscriptions on camera/image_raw have matched.
+    wait_for_subscribers_ = declare_parameter<int>("wait_for_subscribers", 0, steps);
     world_frame_ = declare_parameter<std::string>("world_frame", "world");
     camera_frame_ = declare_parameter<std::string>("camera_frame", "camera_optical_frame");
     depth_frame_ = declare_parameter<std::string>("depth_frame", "depth_optical_frame");
@@ -139,6 +142,7 @@ class SimRigComponent : public rt::Node {
 
   void step_locked() {
     if (max_steps_ > 0 && steps_.load() >= static_cast<std::uint64_t>(max_steps_)) return;
+    if (steps_.load() == 0 && image_pub_->subscription_count() < static_cast<std::size_t>(wait_for_subscribers_)) return;
     const double t_s = static_cast<double>(steps_.load()) / rate_hz_;
     const SimFrame frame = sim_->step(t_s);
     const rt::Time sim_stamp{static_cast<std::int64_t>(std::llround(t_s * 1e9))};
@@ -214,6 +218,7 @@ class SimRigComponent : public rt::Node {
   double lockstep_timeout_s_ = 0.5;
   bool publish_depth_ = true;
   std::int64_t max_steps_ = 0;
+  std::int64_t wait_for_subscribers_ = 0;
   std::string world_frame_, camera_frame_, depth_frame_, projector_frame_, gt_suffix_;
   sensor_msgs::msg::CameraInfo camera_info_, projector_info_;
 

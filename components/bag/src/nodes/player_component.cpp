@@ -76,9 +76,13 @@ class PlayerComponent : public rt::Node {
                       c.message_encoding.c_str());
         continue;
       }
-      publishers_[c.topic] = create_serialized_publisher(c.topic, schema->second.name, qos_of(c));
-      filter_.topics.push_back(c.topic);
+      const rt::QoS qos = qos_of(c);
+      publishers_[c.topic] = create_serialized_publisher(c.topic, schema->second.name, qos);
+      // Latched topics (calibration, tf_static) describe state valid from the start: they are
+      // published before the timeline, so that the first frames already find them.
+      (qos.durability == rt::QoS::Durability::kTransientLocal ? latched_.topics : filter_.topics).push_back(c.topic);
     }
+    if (filter_.topics.empty()) filter_.topics.push_back("");  // an empty list would mean every topic
     if (publishers_.empty()) throw std::runtime_error("player: '" + path_ + "' has no playable topic" +
                                                       (wanted.empty() ? std::string() : " among those asked for"));
     if (publish_clock_) clock_pub_ = create_publisher<rosgraph_msgs::msg::Clock>("/clock", rt::QoS().keep_last(10));
@@ -122,6 +126,16 @@ class PlayerComponent : public rt::Node {
       }
     }
     std::uint64_t played = 0, triggers = 0;
+    if (!latched_.topics.empty()) {
+      const Status s = reader_.read_messages(latched_, [&](const MessageView& m) {
+        auto msg = std::make_shared<rt::SerializedMessage>();
+        msg->data.assign(m.data, m.data + m.size);
+        publishers_.at(m.channel->topic)->publish(std::move(msg));
+        ++played;
+        return !stopped();
+      });
+      if (!s.ok()) logger().error("reading %s failed: %s", path_.c_str(), s.to_string().c_str());
+    }
     do {
       const std::int64_t wall_start = rt::steady_now_ns();
       std::int64_t next_progress = wall_start;
@@ -191,7 +205,8 @@ class PlayerComponent : public rt::Node {
   double progress_s_ = 1.0;
   double wait_s_ = 10.0;
   McapReader reader_;
-  ReadFilter filter_;
+  ReadFilter filter_;   // the timeline
+  ReadFilter latched_;  // transient-local topics, played first
   uint64_t first_ns_ = 0;
   double duration_s_ = 0;
   std::map<std::string, std::shared_ptr<rt::SerializedPublisher>> publishers_;

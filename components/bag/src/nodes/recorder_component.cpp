@@ -61,8 +61,14 @@ class RecorderComponent : public rt::Node {
     w.max_queued_chunks = 4;
     max_duration_s_ = declare_parameter<double>("max_duration_s", 0.0, rt::ParameterDescriptor::in_range(0.0, 1e7));
     max_messages_ = declare_parameter<int>("max_messages", 0, rt::ParameterDescriptor::in_range(0, 2147483647));
+    const std::string stop_topic = declare_parameter<std::string>("stop_topic", "");
+    if (!stop_topic.empty()) stop_topic_ = rt::resolve_topic_name(stop_topic, get_namespace(), name(), {});
+    stop_count_ = declare_parameter<int>("stop_count", 0, rt::ParameterDescriptor::in_range(0, 2147483647));
     shutdown_when_done_ = declare_parameter<bool>("shutdown_when_done", true);
     const double progress_s = declare_parameter<double>("progress_interval_s", 1.0, rt::ParameterDescriptor::in_range(0.05, 3600.0));
+    if (stop_topic_.empty() != (stop_count_ == 0)) {
+      throw std::invalid_argument("node '" + fully_qualified_name() + "': stop_topic and stop_count go together");
+    }
     if (wanted_.empty() && !all_) {
       throw std::invalid_argument("node '" + fully_qualified_name() + "': give 'topics' or set 'all: true'");
     }
@@ -129,6 +135,7 @@ class RecorderComponent : public rt::Node {
     ++messages_;
     bytes_ += m.data.size();
     if (max_messages_ > 0 && messages_ >= static_cast<std::uint64_t>(max_messages_)) finish_locked();
+    if (!stop_topic_.empty() && topic == stop_topic_ && ++stop_seen_ >= static_cast<std::uint64_t>(stop_count_)) finish_locked();
   }
 
   void report() {
@@ -162,7 +169,7 @@ class RecorderComponent : public rt::Node {
       logger().error("closing %s failed: %s (run `mpar_bag recover` on it)", output_.c_str(), s.to_string().c_str());
     }
     if (failed_ > 0) logger().error("%llu messages could not be written", static_cast<unsigned long long>(failed_));
-    if (shutdown_when_done_ && (max_messages_ > 0 || max_duration_s_ > 0)) rt::request_shutdown();
+    if (shutdown_when_done_ && (max_messages_ > 0 || max_duration_s_ > 0 || stop_count_ > 0)) rt::request_shutdown();
   }
 
   std::string output_;
@@ -170,6 +177,9 @@ class RecorderComponent : public rt::Node {
   bool all_ = false;
   double max_duration_s_ = 0;
   int max_messages_ = 0;
+  std::string stop_topic_;
+  int stop_count_ = 0;
+  std::uint64_t stop_seen_ = 0;
   bool shutdown_when_done_ = true;
   std::int64_t started_ns_ = 0;
   std::mutex mutex_;

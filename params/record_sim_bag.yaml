@@ -1,0 +1,42 @@
+# Parameters of bringup/record_sim_bag.launch.yaml: the simulated rig stepping 5 frames per sim
+# second (one sweep position per frame with the experiment-3 rig), the planar pipeline, and a
+# recorder of the sensor topics and ground truth. Relative paths: package share directory.
+/**:
+  ros__parameters:
+    use_sim_time: true
+
+sim_rig:
+  ros__parameters:
+    rate_hz: 5.0
+    lockstep_timeout_s: 1.0
+
+apriltag_detector:
+  ros__parameters:
+    family: tag36h11
+    quad_decimate: 2.0
+    quad_sigma_px: 0.8
+    nthreads: 1
+    refine_edges: true
+    max_hamming: 2
+
+planar_pose:
+  ros__parameters:
+    tag_map_file: params/tag_map_wall.yaml
+    method: refined
+
+projection_planar:
+  ros__parameters:
+    content_file: params/content_planar.yaml
+    max_pose_age_s: 0.3
+    fallback: dark
+
+recorder:
+  ros__parameters:
+    # Sensor topics as a hardware rig publishes them, the simulator's ground truth (tf *_gt
+    # frames, true projector intrinsics), the pipeline's pose for reference, and the sim's own
+    # /clock (played back as recorded, so replayed nodes see the time the rig had).
+    topics: [camera/image_raw, camera/camera_info, camera/depth/points, projector/camera_info, tf_static, tf,
+             ground_truth/projector/camera_info, pose/tracking, /clock]
+    compression: zstd
+    compression_level: 9
+    stop_topic: camera/image_raw
