@@ -13,6 +13,8 @@ add_subdirectory(sim_rig)
 add_subdirectory(apriltag_detector)
 add_subdirectory(planar_pose)
 add_subdirectory(projection_planar)
+add_subdirectory(bim_model)
+add_subdirectory(projection_render)
 
 add_subdirectory(projection_evaluator)
 add_subdirectory(bag)

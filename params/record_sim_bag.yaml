@@ -40,3 +40,4 @@ recorder:
     compression: zstd
     compression_level: 9
     stop_topic: camera/image_raw
+    stop_count: 8  # the launch file's frames argument overrides it

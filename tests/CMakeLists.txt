@@ -30,11 +30,12 @@ endif()
 
 # Every shipped params/ file loads with the code that reads it.
 mpar_add_gtest(test_shipped_params SOURCES params/test_shipped_params.cpp
-  LIBS mpar::runtime mpar::sim_rig mpar::planar_pose_core mpar::projection_planar_core yaml-cpp opencv_imgcodecs)
+  LIBS mpar::runtime mpar::sim_rig mpar::planar_pose_core mpar::projection_planar_core mpar::bim_model yaml-cpp opencv_imgcodecs)
 target_compile_definitions(test_shipped_params PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}"
                            MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
 add_dependencies(test_shipped_params mpar_sim_rig_component mpar_apriltag_detector mpar_planar_pose
-                 mpar_projection_planar mpar_projector_output mpar_projection_evaluator mpar_camera_capture_component)
+                 mpar_projection_planar mpar_projector_output mpar_projection_evaluator mpar_camera_capture_component
+                 mpar_bag_recorder)
 
 # Bad input to the running planar pipeline: clear errors, the pipeline keeps running.
 mpar_add_gtest(test_pipeline_bad_input SOURCES planar_bad_input/test_pipeline_bad_input.cpp

@@ -17,6 +17,7 @@
 #include <mpar/planar_pose/rig_extrinsics.hpp>
 #include <mpar/planar_pose/tag_map.hpp>
 #include <mpar/projection_planar/content.hpp>
+#include <mpar/bim_model/bim_model_file.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/sim_rig/rig.hpp>
 #include <mpar/sim_rig/scene.hpp>
@@ -50,6 +51,7 @@ const std::map<std::string, std::string> kNodes{
     {"projector_output", "mpar::projector_output::ProjectorOutputComponent"},
     {"projection_evaluator", "mpar::projection_evaluator::ProjectionEvaluatorComponent"},
     {"camera_capture", "mpar::camera_capture::CameraCaptureComponent"},
+    {"recorder", "mpar::bag::RecorderComponent"},
 };
 
 bool is_ros_parameter_file(const YAML::Node& root) {
@@ -88,6 +90,7 @@ TEST(ShippedParams, EveryFileLoads) {
         // The window sink needs a display and the capture a device: the rest of their
         // parameters are still checked against the code.
         if (node == "projector_output") o.parameter_overrides = {{"sink", "null"}};
+        if (node == "recorder") o.parameter_overrides = {{"output", "\"" + ::testing::TempDir() + "shipped_params.mcap\""}};
         if (node == "camera_capture") {
           // No camera here: one frame of the calibration's size stands in for the device.
           const auto info = planar_pose::load_camera_info(kParams + "/calibration/camera.yaml");
@@ -111,6 +114,8 @@ TEST(ShippedParams, EveryFileLoads) {
       EXPECT_NO_THROW(planar_pose::load_tag_map(path));
     } else if (name.rfind("content_", 0) == 0) {
       EXPECT_NO_THROW(projection_planar::load_content(path));
+    } else if (name.rfind("bim_", 0) == 0) {
+      EXPECT_NO_THROW(bim::load_bim_model_file(path));
     } else {
       ADD_FAILURE() << "no loader is known for params/" << name << ": add it to this test";
     }
