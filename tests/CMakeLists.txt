@@ -35,7 +35,7 @@ target_compile_definitions(test_shipped_params PRIVATE MPAR_PARAMS_DIR="${MPAR_P
                            MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
 add_dependencies(test_shipped_params mpar_sim_rig_component mpar_apriltag_detector mpar_planar_pose
                  mpar_projection_planar mpar_projector_output mpar_projection_evaluator mpar_camera_capture_component
-                 mpar_bag_recorder)
+                 mpar_bag_recorder mpar_icp_tracker mpar_projection_render)
 
 # Bad input to the running planar pipeline: clear errors, the pipeline keeps running.
 mpar_add_gtest(test_pipeline_bad_input SOURCES planar_bad_input/test_pipeline_bad_input.cpp

@@ -30,3 +30,8 @@ if(MPAR_BUILD_BENCHMARKS)
   target_link_libraries(bench_projection_render PRIVATE mpar::projection_render_core mpar::sim_rig mpar::defaults)
   target_compile_definitions(bench_projection_render PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
 endif()
+
+# The DDS node: pose/tracking -> projector/image of the rendered BIM model (with the fail-safe).
+mpar_add_component(mpar_projection_render CLASS mpar::projection_render::ProjectionRenderComponent
+  EXECUTABLE projection_render SOURCES src/nodes/projection_render_component.cpp
+  LIBS mpar::projection_node mpar::projection_render_core mpar::bim_model)

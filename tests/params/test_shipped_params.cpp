@@ -52,6 +52,8 @@ const std::map<std::string, std::string> kNodes{
     {"projection_evaluator", "mpar::projection_evaluator::ProjectionEvaluatorComponent"},
     {"camera_capture", "mpar::camera_capture::CameraCaptureComponent"},
     {"recorder", "mpar::bag::RecorderComponent"},
+    {"icp_tracker", "mpar::icp::IcpTrackerComponent"},
+    {"projection_render", "mpar::projection_render::ProjectionRenderComponent"},
 };
 
 bool is_ros_parameter_file(const YAML::Node& root) {
@@ -133,9 +135,11 @@ TEST(ShippedParams, EveryFileLoads) {
   }
 }
 
-TEST(ShippedParams, SimulatedPosterAgreesWithTheTagMap) {
-  const auto scene = sim_rig::load_scene(kParams + "/scene_planar_wall.yaml");
-  const auto map = planar_pose::load_tag_map(kParams + "/tag_map_wall.yaml");
+class SimulatedTagsAgreeWithTheTagMap : public ::testing::TestWithParam<std::pair<const char*, const char*>> {};
+
+TEST_P(SimulatedTagsAgreeWithTheTagMap, CornerByCorner) {
+  const auto scene = sim_rig::load_scene(kParams + "/" + GetParam().first);
+  const auto map = planar_pose::load_tag_map(kParams + "/" + GetParam().second);
   const auto truth = sim_rig::tag_map(scene);
   ASSERT_EQ(truth.size(), map.tags.size());
   for (const auto& tag : map.tags) {
@@ -146,3 +150,7 @@ TEST(ShippedParams, SimulatedPosterAgreesWithTheTagMap) {
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(ShippedParams, SimulatedTagsAgreeWithTheTagMap,
+                         ::testing::Values(std::make_pair("scene_planar_wall.yaml", "tag_map_wall.yaml"),
+                                           std::make_pair("scene_corner.yaml", "tag_map_corner.yaml")));

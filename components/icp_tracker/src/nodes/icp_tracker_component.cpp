@@ -1,0 +1,145 @@
+// icp_tracker component: hybrid tag + ICP tracking (paper §3.1.4). The tag pose (planar_pose on
+// the tags in view) initialises registration of each depth frame against the BIM model cloud;
+// then every frame is tracked from the previous pose. Publishes the rig pose like planar_pose
+// (pose/tracking with both poses, pose/camera, tf), so the projection generators take either.
+#include <mutex>
+#include <optional>
+
+#include <mpar/bim_model/bim_model_file.hpp>
+#include <mpar/bim_model/model_cloud.hpp>
+#include <mpar/conversions/geometry.hpp>
+#include <mpar/conversions/point_cloud.hpp>
+#include <mpar/icp_tracker/frames.hpp>
+#include <mpar/icp_tracker/icp_tracker.hpp>
+#include <mpar/msgs/geometry_msgs/PoseWithCovarianceStamped.hpp>
+#include <mpar/msgs/mpar_msgs/TrackingStatus.hpp>
+#include <mpar/msgs/sensor_msgs/PointCloud2.hpp>
+#include <mpar/msgs/tf2_msgs/TFMessage.hpp>
+#include <mpar/runtime/component.hpp>
+
+namespace mpar::icp {
+
+class IcpTrackerComponent : public rt::Node {
+ public:
+  explicit IcpTrackerComponent(const rt::NodeOptions& options) : rt::Node(options) {
+    const auto file = bim::load_bim_model_file(rt::resolve_share_path(declare_parameter<std::string>("bim_file", "params/bim_corner.yaml")));
+    const double spacing = declare_parameter<double>("model_sample_spacing_m", file.model.sample_spacing_m,
+                                                     rt::ParameterDescriptor::in_range(0.001, 0.5));
+    world_frame_ = declare_parameter<std::string>("world_frame", "world");
+    camera_frame_ = declare_parameter<std::string>("camera_frame", "camera_optical_frame");
+    depth_frame_ = declare_parameter<std::string>("depth_frame", "depth_optical_frame");
+    projector_frame_ = declare_parameter<std::string>("projector_frame", "projector_optical_frame");
+    max_tag_age_s_ = declare_parameter<double>("max_tag_pose_age_s", 0.1, rt::ParameterDescriptor::in_range(0.0, 10.0));
+    IcpSettings s;
+    s.constant_velocity_prediction = declare_parameter<bool>("constant_velocity_prediction", s.constant_velocity_prediction);
+    s.max_prediction_gap_s = declare_parameter<double>("max_prediction_gap_s", s.max_prediction_gap_s, rt::ParameterDescriptor::in_range(0.0, 10.0));
+    s.reinitialise_in_same_frame = declare_parameter<bool>("reinitialise_in_same_frame", s.reinitialise_in_same_frame);
+    tracker_.emplace(s);
+    const auto model = bim::load_bim_model(file.model);
+    const auto cloud = bim::sample_model_cloud(model, spacing, file.model.sample_seed);
+    tracker_->set_target(cloud.points_m, cloud.normals);
+    logger().info("model %s: %zu points at %.1f mm for registration", file.source_file.c_str(), cloud.points_m.size(),
+                  spacing * 1e3);
+
+    tf_pub_ = create_publisher<tf2_msgs::msg::TFMessage>("tf", rt::QoS().keep_last(100));
+    pose_pub_ = create_publisher<geometry_msgs::msg::PoseWithCovarianceStamped>("pose/camera", rt::QoS().keep_last(10));
+    status_pub_ = create_publisher<mpar_msgs::msg::TrackingStatus>("pose/tracking", rt::QoS().keep_last(10));
+    tf_static_sub_ = create_subscription<tf2_msgs::msg::TFMessage>(
+        "tf_static", rt::QoS::transient_local().keep_last(10), [this](const std::shared_ptr<const tf2_msgs::msg::TFMessage>& m) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          for (const auto& t : m->transforms()) {
+            if (t.header().frame_id() != camera_frame_) continue;
+            if (t.child_frame_id() == projector_frame_) T_camera_projector_ = conv::from_transform_msg(t.transform());
+            if (t.child_frame_id() == depth_frame_) T_camera_depth_ = conv::from_transform_msg(t.transform());
+          }
+        });
+    tag_sub_ = create_subscription<mpar_msgs::msg::TrackingStatus>(
+        "tag/pose/tracking", rt::QoS().keep_last(10), [this](const std::shared_ptr<const mpar_msgs::msg::TrackingStatus>& m) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (m->state() == 2) return;  // lost: no pose to initialise from
+          tag_stamp_s_ = rt::Time::from_msg(m->header().stamp()).seconds();
+          T_world_camera_tag_ = conv::from_pose_msg(m->world_camera());
+        });
+    cloud_sub_ = create_subscription<sensor_msgs::msg::PointCloud2>(
+        "camera/depth/points", rt::QoS::sensor_data(),
+        [this](const std::shared_ptr<const sensor_msgs::msg::PointCloud2>& m) { on_cloud(*m); });
+  }
+
+ private:
+  void on_cloud(const sensor_msgs::msg::PointCloud2& m) {
+    const std::int64_t t0 = rt::steady_now_ns();
+    const cv::Mat xyz = conv::from_cloud_msg(m);  // throws on a malformed cloud: logged at the boundary
+    std::vector<Eigen::Vector3f> points;
+    points.reserve(xyz.total());
+    for (auto it = xyz.begin<cv::Vec3f>(); it != xyz.end<cv::Vec3f>(); ++it) points.emplace_back((*it)[0], (*it)[1], (*it)[2]);
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double stamp_s = rt::Time::from_msg(m.header().stamp()).seconds();
+    auto status = std::make_unique<mpar_msgs::msg::TrackingStatus>();
+    status->header().stamp(m.header().stamp());
+    status->header().frame_id(world_frame_);
+    status->method("icp");
+    if (!T_camera_depth_ || !T_camera_projector_) {
+      status->state(2);
+      status->reason("waiting for the rig calibration (tf_static camera->depth and camera->projector)");
+      status_pub_->publish(std::move(status));
+      return;
+    }
+    std::optional<Eigen::Isometry3d> tag;
+    if (T_world_camera_tag_ && std::abs(stamp_s - tag_stamp_s_) <= max_tag_age_s_) {
+      tag = T_world_depth_from_camera(*T_world_camera_tag_, *T_camera_depth_);
+    }
+    const TrackResult r = tracker_->update(stamp_s, points, tag);
+    status->state(r.pose_valid ? 0 : 2);
+    status->reason(r.pose_valid ? std::string() : r.reason);
+    status->features_used(static_cast<std::uint32_t>(r.icp.source_points_used));
+    status->reprojection_rms_px(0.0);
+    status->processing_time_ms(static_cast<double>(rt::steady_now_ns() - t0) * 1e-6);
+    if (r.pose_valid) {
+      const Eigen::Isometry3d T_world_camera = T_world_camera_from_depth(r.T_world_depth, *T_camera_depth_);
+      status->world_camera(conv::to_pose_msg(T_world_camera));
+      status->world_projector(conv::to_pose_msg(T_world_projector_from_depth(r.T_world_depth, *T_camera_depth_, *T_camera_projector_)));
+      for (int i = 0; i < 36; ++i) status->covariance()[static_cast<std::size_t>(i)] = r.icp.covariance(i / 6, i % 6);
+      tf2_msgs::msg::TFMessage tf;
+      geometry_msgs::msg::TransformStamped t;
+      t.header().stamp(m.header().stamp());
+      t.header().frame_id(world_frame_);
+      t.child_frame_id(camera_frame_);
+      t.transform(conv::to_transform_msg(T_world_camera));
+      tf.transforms().push_back(t);
+      tf_pub_->publish(tf);
+      auto pose = std::make_unique<geometry_msgs::msg::PoseWithCovarianceStamped>();
+      pose->header(status->header());
+      pose->pose().pose(status->world_camera());
+      pose->pose().covariance(status->covariance());
+      pose_pub_->publish(std::move(pose));
+    }
+    if (r.state != last_state_) {
+      if (r.pose_valid) {
+        logger().info("tracking (%s): rmse %.2f mm, inliers %.0f %%", r.action == TrackAction::initialised ? "initialised from the tag" : "tracked",
+                      r.icp.rmse_m * 1e3, r.icp.inlier_ratio * 100.0);
+      } else {
+        logger().warn("tracking %s: %s", to_string(r.state), r.reason.c_str());
+      }
+      last_state_ = r.state;
+    }
+    status_pub_->publish(std::move(status));
+  }
+
+  std::string world_frame_, camera_frame_, depth_frame_, projector_frame_;
+  double max_tag_age_s_ = 0.1;
+  std::mutex mutex_;
+  std::optional<IcpTracker> tracker_;
+  std::optional<Eigen::Isometry3d> T_camera_depth_, T_camera_projector_, T_world_camera_tag_;
+  double tag_stamp_s_ = 0.0;
+  TrackState last_state_ = TrackState::uninitialised;
+  std::shared_ptr<rt::Publisher<tf2_msgs::msg::TFMessage>> tf_pub_;
+  std::shared_ptr<rt::Publisher<geometry_msgs::msg::PoseWithCovarianceStamped>> pose_pub_;
+  std::shared_ptr<rt::Publisher<mpar_msgs::msg::TrackingStatus>> status_pub_;
+  std::shared_ptr<rt::Subscription<tf2_msgs::msg::TFMessage>> tf_static_sub_;
+  std::shared_ptr<rt::Subscription<mpar_msgs::msg::TrackingStatus>> tag_sub_;
+  std::shared_ptr<rt::Subscription<sensor_msgs::msg::PointCloud2>> cloud_sub_;
+};
+
+}  // namespace mpar::icp
+
+MPAR_REGISTER_COMPONENT(mpar::icp::IcpTrackerComponent)

@@ -1,0 +1,67 @@
+#pragma once
+// The DDS side every projection generator node shares (planar warp, rendered model): the
+// fail-safe's parameters, the projector's calibration (latched camera_info or a file),
+// pose/tracking in, projector/image and projection/status out, and the watchdog that darkens a
+// stale projection. Nodes only; the generator cores stay middleware-free.
+
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <opencv2/core/mat.hpp>
+
+#include <mpar/msgs/builtin_interfaces/Time.hpp>
+#include <mpar/msgs/mpar_msgs/ProjectionStatus.hpp>
+#include <mpar/msgs/mpar_msgs/TrackingStatus.hpp>
+#include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
+#include <mpar/msgs/sensor_msgs/Image.hpp>
+#include <mpar/planar_pose/camera_info.hpp>
+#include <mpar/projection_planar/fail_safe.hpp>
+#include <mpar/runtime/node.hpp>
+
+namespace mpar::projection_planar {
+
+class ProjectionNode : public rt::Node {
+ public:
+  /// Declares the fail-safe parameters (max_pose_age_s, allow_degraded, min/max_content_depth_m,
+  /// fallback), projector_info_file, projector_frame and watchdog_rate_hz; throws on bad values.
+  explicit ProjectionNode(const rt::NodeOptions& options);
+
+ protected:
+  struct Frame {
+    bool content_shown = false;
+    std::string reason;
+  };
+
+  /// Derived constructors call this last: it starts the generator from projector_info_file if
+  /// given, then subscribes and publishes.
+  void start_io();
+  /// Builds the generator for the projector (called once, under the lock). May throw.
+  virtual void configure(const planar_pose::CameraInfo& projector) = 0;
+  virtual bool configured() const = 0;
+  /// Projector frame for `pose` at `now_s` into `frame` (projector size, bgr8), under the lock.
+  virtual Frame render(const PoseInput& pose, double now_s, cv::Mat& frame) = 0;
+
+  FailSafeSettings fail_safe_;
+
+ private:
+  void start(const planar_pose::CameraInfo& projector);
+  void publish_frame();
+
+  std::string projector_file_;
+  std::string projector_frame_;
+  double watchdog_hz_ = 30.0;
+  int width_ = 0, height_ = 0;
+  std::mutex mutex_;
+  PoseInput pose_;
+  builtin_interfaces::msg::Time last_stamp_;
+  bool showing_content_ = false;
+  std::string last_reason_;
+  std::shared_ptr<rt::Publisher<sensor_msgs::msg::Image>> image_pub_;
+  std::shared_ptr<rt::Publisher<mpar_msgs::msg::ProjectionStatus>> status_pub_;
+  std::shared_ptr<rt::Subscription<sensor_msgs::msg::CameraInfo>> info_sub_;
+  std::shared_ptr<rt::Subscription<mpar_msgs::msg::TrackingStatus>> pose_sub_;
+  std::shared_ptr<rt::Timer> watchdog_;
+};
+
+}  // namespace mpar::projection_planar

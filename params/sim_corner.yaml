@@ -1,0 +1,48 @@
+# Parameters of the simulated corner demo (bringup/sim_corner*.launch.yaml): the paper's
+# experiment 4 layout. The tag pose (planar_pose on the corner's one tag) initialises the ICP
+# tracker, which registers every depth frame against the BIM model; projection_render renders
+# the model's plan from the tracked projector pose. Relative paths: package share directory.
+/**:
+  ros__parameters:
+    use_sim_time: true
+
+sim_rig:
+  ros__parameters:
+    scene_file: params/scene_corner.yaml
+    rig_file: params/sim_rig_corner.yaml
+    mode: lockstep
+    rate_hz: 15.0
+    lockstep_timeout_s: 1.0
+    publish_depth: true
+
+apriltag_detector:
+  ros__parameters:
+    family: tag36h11
+    quad_decimate: 2.0
+    quad_sigma_px: 0.8
+    nthreads: 1
+    refine_edges: true
+    max_hamming: 2
+
+planar_pose:
+  ros__parameters:
+    tag_map_file: params/tag_map_corner.yaml
+    method: refined
+    min_tags: 1
+    min_tags_ok: 1
+
+icp_tracker:
+  ros__parameters:
+    bim_file: params/bim_corner.yaml
+    max_tag_pose_age_s: 0.1
+
+projection_render:
+  ros__parameters:
+    bim_file: params/bim_corner.yaml
+    mode: textured
+    max_pose_age_s: 0.2
+    fallback: dark
+
+projector_output:
+  ros__parameters:
+    sink: "null"
