@@ -1,10 +1,13 @@
 # Non-planar MPAR on the simulated corner, every component composed in one process: tag pose ->
 # ICP tracking of the depth camera against the BIM model -> rendered projection.
-# mpar_launch bringup/sim_corner.launch.yaml [mode:=textured|line_pattern]
+# mpar_launch bringup/sim_corner.launch.yaml [mode:=textured|line_pattern] [frames:=135] [output_dir:=mpar_corner_output]
 launch:
   - arg: {name: ns, default: /mpar}
   - arg: {name: params, default: $(find-pkg-share mpar)/params/sim_corner.yaml}
   - arg: {name: mode, default: textured}
+  - arg: {name: frames, default: "135"}
+  - arg: {name: output_dir, default: mpar_corner_output}
+  - arg: {name: rig_file, default: params/sim_rig_corner.yaml}
   - node_container:
       pkg: mpar
       exec: mpar_container
@@ -12,7 +15,7 @@ launch:
       namespace: $(var ns)
       threads: 2
       composable_node:
-        - {pkg: mpar, plugin: mpar::sim_rig::SimRigComponent, name: sim_rig, param: [{from: $(var params)}]}
+        - {pkg: mpar, plugin: mpar::sim_rig::SimRigComponent, name: sim_rig, param: [{from: $(var params)}, {name: rig_file, value: $(var rig_file)}]}
         - {pkg: mpar, plugin: mpar::apriltag::AprilTagDetectorComponent, name: apriltag_detector, param: [{from: $(var params)}]}
         - pkg: mpar
           plugin: mpar::planar_pose::PlanarPoseComponent
@@ -28,3 +31,11 @@ launch:
           name: projection_render
           param: [{from: $(var params)}, {name: mode, value: $(var mode)}]
         - {pkg: mpar, plugin: mpar::projector_output::ProjectorOutputComponent, name: projector_output, param: [{from: $(var params)}]}
+        - pkg: mpar
+          plugin: mpar::projection_evaluator::ProjectionEvaluatorComponent
+          name: projection_evaluator
+          param:
+            - {from: $(var params)}
+            - {name: frames, value: $(var frames)}
+            - {name: output_dir, value: $(var output_dir)}
+            - {name: csv_file, value: $(var output_dir)/projection_error.csv}

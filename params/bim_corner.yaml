@@ -23,10 +23,10 @@ planned:
     - {name: drill_wall_b_2, position_m: [0, 1.25, 0.85], surface: wall_b, colour_rgb: [1, 0, 0]}
     - {name: drill_wall_b_3, position_m: [0, 0.25, 0.95], surface: wall_b, colour_rgb: [1, 0, 0]}
     - {name: drill_wall_b_4, position_m: [0, 0.4, 0.5], surface: wall_b, colour_rgb: [1, 0, 0]}
-    - {name: drill_floor_1, position_m: [1.1, 1.1, 0], surface: floor, colour_rgb: [1, 0, 0]}
-    - {name: drill_floor_2, position_m: [1.3, 1.3, 0], surface: floor, colour_rgb: [1, 0, 0]}
-    - {name: drill_floor_3, position_m: [1.25, 0.25, 0], surface: floor, colour_rgb: [1, 0, 0]}
-    - {name: drill_floor_4, position_m: [0.25, 1.25, 0], surface: floor, colour_rgb: [1, 0, 0]}
+    - {name: drill_floor_1, position_m: [0.6, 0.15, 0], surface: floor, colour_rgb: [1, 0, 0]}
+    - {name: drill_floor_2, position_m: [0.15, 0.65, 0], surface: floor, colour_rgb: [1, 0, 0]}
+    - {name: drill_floor_3, position_m: [0.62, 0.6, 0], surface: floor, colour_rgb: [1, 0, 0]}
+    - {name: drill_floor_4, position_m: [1, 0.15, 0], surface: floor, colour_rgb: [1, 0, 0]}
   polylines:
     - {name: grid_wall_a_a0, surface: wall_a, colour_rgb: [0, 1, 0],
        points_m: [[0.85, 0, 0.35], [0.85, 0, 0.95]]}

@@ -46,3 +46,16 @@ projection_render:
 projector_output:
   ros__parameters:
     sink: "null"
+
+projection_evaluator:
+  ros__parameters:
+    scene_file: params/scene_corner.yaml
+    bim_file: params/bim_corner.yaml
+    # ICP tracking (what is projected) and the tag pose alone, side by side.
+    tracking_topics: [pose/tracking, tag/pose/tracking]
+    frames: 135
+    png_every_n: 30
+    # The sweep of params/sim_rig_corner.yaml: around the corner's bisector, up = z.
+    bucket_target_m: [0.45, 0.45, 0.25]
+    bucket_normal: [0.615457455, 0.615457455, 0.492365964]
+    bucket_up: [0.0, 0.0, 1.0]

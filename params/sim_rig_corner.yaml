@@ -37,7 +37,7 @@ trajectory:
   anchor: projector           # the frame the trajectory moves (camera | projector)
   loop: false
   sweep:                      # experiment 4: 3 distances x 3 angles around the corner's bisector
-    target_m: [0.45, 0.45, 0.35]
+    target_m: [0.45, 0.45, 0.25]
     surface_normal: [0.615457455, 0.615457455, 0.492365964]
     up: [0.0, 0.0, 1.0]
     distances_m: [0.9, 1.0, 1.1]

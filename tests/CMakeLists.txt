@@ -54,3 +54,10 @@ mpar_add_gtest(test_planar_replay SOURCES recorded_topics/test_planar_replay.cpp
 target_compile_definitions(test_planar_replay PRIVATE MPAR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}" MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
 add_dependencies(test_planar_replay mpar_bag_player mpar_apriltag_detector mpar_planar_pose mpar_projection_planar)
+
+# Closed-loop non-planar MPAR on the simulated corner (composed bringup): accuracy per plane,
+# distance and angle against ground truth, and loss / re-initialisation.
+mpar_add_gtest(test_corner_closed_loop SOURCES corner_closed_loop/test_corner_closed_loop.cpp LIBS mpar::runtime TIMEOUT 900)
+target_compile_definitions(test_corner_closed_loop PRIVATE MPAR_BRINGUP_DIR="${MPAR_SOURCE_DIR}/bringup")
+add_dependencies(test_corner_closed_loop mpar_launch mpar_container mpar_sim_rig_component mpar_apriltag_detector
+                 mpar_planar_pose mpar_icp_tracker mpar_projection_render mpar_projector_output mpar_projection_evaluator)

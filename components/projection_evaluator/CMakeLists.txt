@@ -6,7 +6,7 @@ install(TARGETS mpar_projection_evaluator_core LIBRARY DESTINATION lib)
 
 mpar_add_component(mpar_projection_evaluator CLASS mpar::projection_evaluator::ProjectionEvaluatorComponent
   EXECUTABLE projection_evaluator SOURCES src/projection_evaluator_component.cpp
-  LIBS mpar_projection_evaluator_core mpar::projection_planar_core mpar::conversions opencv_imgcodecs)
+  LIBS mpar_projection_evaluator_core mpar::projection_planar_core mpar::bim_model mpar::conversions opencv_imgcodecs)
 
 mpar_add_gtest(test_projection_evaluator SOURCES test/test_evaluation.cpp LIBS mpar_projection_evaluator_core)
 target_compile_definitions(test_projection_evaluator PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")

@@ -175,7 +175,8 @@ std::vector<Feature> corner_plan() {
   const std::vector<std::pair<std::string, std::vector<Eigen::Vector3d>>> drills = {
       {"wall_a", {{1.05, 0.0, 0.45}, {1.25, 0.0, 0.85}, {0.25, 0.0, 0.95}, {0.3, 0.0, 0.5}}},
       {"wall_b", {{0.0, 1.05, 0.45}, {0.0, 1.25, 0.85}, {0.0, 0.25, 0.95}, {0.0, 0.4, 0.5}}},
-      {"floor", {{1.1, 1.1, 0.0}, {1.3, 1.3, 0.0}, {1.25, 0.25, 0.0}, {0.25, 1.25, 0.0}}}};
+      // Floor points where the short-throw projector reaches from the sweep (it throws upward).
+      {"floor", {{0.6, 0.15, 0.0}, {0.15, 0.65, 0.0}, {0.62, 0.6, 0.0}, {1.0, 0.15, 0.0}}}};
   for (const auto& [plane, points] : drills) {
     for (std::size_t i = 0; i < points.size(); ++i) {
       f.push_back({"drill_" + plane + "_" + std::to_string(i + 1), {points[i]}, plane, kRed, 3});

@@ -21,6 +21,10 @@ std::vector<PointError> evaluate_points(const sim_rig::RayCaster& scene, const r
   for (const auto& X : planned_world) {
     PointError e;
     e.planned_world = X;
+    const Eigen::Vector3d origin = T_world_projector_true.translation();
+    const double range = (X - origin).norm();
+    // Occluded if the scene is hit more than 5 mm before the point (the point itself is on a surface).
+    e.visible = !scene.cast(origin, (X - origin) / range, 1e-6, range - 0.005).has_value();
     const auto uv = drawn_pixel(K_given, T_world_projector_estimated, X);
     if (uv) {
       e.projector_px = *uv;

@@ -12,6 +12,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <mpar/bim_model/bim_model_file.hpp>
 #include <mpar/conversions/geometry.hpp>
 #include <mpar/conversions/image.hpp>
 #include <mpar/msgs/mpar_msgs/ProjectionError.hpp>
@@ -61,11 +62,41 @@ class ProjectionEvaluatorComponent : public rt::Node {
     status_period_s_ = declare_parameter<double>("status_period_s", 1.0);
     shutdown_when_done_ = declare_parameter<bool>("shutdown_when_done", true);
 
-    caster_ = std::make_unique<sim_rig::RayCaster>(sim_rig::load_scene(scene_file));
-    for (const auto& item : projection_planar::load_content(content_file).items) {
-      for (const auto& c : item.corners_world_m) planned_.push_back(c);
+    // Planned points: the BIM model's (drill points on each plane of a non-planar scene) when a
+    // bim_file is given, else the planar content's corners.
+    const std::string bim_file = declare_parameter<std::string>("bim_file", "");
+    // The sweep's geometry, for the distance and angle tables: distance of the true projector
+    // from `bucket_target_m`, angle of its view about `bucket_up` from `-bucket_normal`.
+    const auto target = declare_parameter<std::vector<double>>("bucket_target_m", {0.0, 0.0, 0.0});
+    const auto normal = declare_parameter<std::vector<double>>("bucket_normal", {0.0, 0.0, 1.0});
+    const auto up = declare_parameter<std::vector<double>>("bucket_up", {0.0, 1.0, 0.0});
+    if (target.size() != 3 || normal.size() != 3 || up.size() != 3) {
+      throw std::invalid_argument("node '" + fully_qualified_name() + "': bucket_target_m, bucket_normal and bucket_up take 3 numbers");
     }
-    logger().info("evaluating %zu planned points of %s against %s", planned_.size(), content_file.c_str(), scene_file.c_str());
+    bucket_target_ = Eigen::Vector3d(target[0], target[1], target[2]);
+    // Angles are measured about the up axis: the normal's horizontal part is the 0 deg direction.
+    const Eigen::Vector3d u = Eigen::Vector3d(up[0], up[1], up[2]).normalized();
+    const Eigen::Vector3d n(normal[0], normal[1], normal[2]);
+    bucket_normal_ = (n - n.dot(u) * u).normalized();
+    bucket_right_ = u.cross(bucket_normal_).normalized();
+    if (!bucket_normal_.allFinite() || !bucket_right_.allFinite()) {
+      throw std::invalid_argument("node '" + fully_qualified_name() + "': bucket_normal and bucket_up must be non-zero and not parallel");
+    }
+    caster_ = std::make_unique<sim_rig::RayCaster>(sim_rig::load_scene(scene_file));
+    std::string source = content_file;
+    if (!bim_file.empty()) {
+      source = rt::resolve_share_path(bim_file);
+      for (const auto& p : bim::load_bim_model_file(source).planned.points) {
+        planned_.push_back(p.position_m);
+        planned_surface_.push_back(p.surface);
+      }
+    } else {
+      for (const auto& item : projection_planar::load_content(content_file).items) {
+        for (const auto& c : item.corners_world_m) planned_.push_back(c);
+      }
+      planned_surface_.assign(planned_.size(), "");
+    }
+    logger().info("evaluating %zu planned points of %s against %s", planned_.size(), source.c_str(), scene_file.c_str());
 
     error_pub_ = create_publisher<mpar_msgs::msg::ProjectionError>("evaluation/projection_error", rt::QoS().keep_last(10));
     given_sub_ = create_subscription<sensor_msgs::msg::CameraInfo>(
@@ -159,12 +190,12 @@ class ProjectionEvaluatorComponent : public rt::Node {
     }
     const Eigen::Isometry3d T_est = conv::from_pose_msg(m.world_projector());
     const auto points = evaluate_points(*caster_, *given_, T_est, *truth.K, *truth.T_world_projector, planned_);
-    // Buckets: distance of the true projector from the board origin, and its viewing angle
-    // about the board's vertical axis (the paper's experiment 3 layout).
-    const Eigen::Vector3d p = truth.T_world_projector->translation();
+    // Buckets: distance of the true projector from the sweep's target, and its viewing angle
+    // about the sweep's up axis (experiment 3: the board origin and its vertical axis).
+    const Eigen::Vector3d p = truth.T_world_projector->translation() - bucket_target_;
     const Eigen::Vector3d view = truth.T_world_projector->linear().col(2);
     const double distance_cm = 10.0 * std::round(10.0 * p.norm());
-    double angle_deg = 5.0 * std::round(std::atan2(-view.x(), -view.z()) * 180.0 / M_PI / 5.0);
+    double angle_deg = 5.0 * std::round(std::atan2(-view.dot(bucket_right_), -view.dot(bucket_normal_)) * 180.0 / M_PI / 5.0);
     if (angle_deg == 0.0) angle_deg = 0.0;  // no "-0deg" bucket
     char dist[32], ang[32];
     std::snprintf(dist, sizeof dist, "%.0fcm", distance_cm);
@@ -172,9 +203,11 @@ class ProjectionEvaluatorComponent : public rt::Node {
     auto msg = std::make_unique<mpar_msgs::msg::ProjectionError>();
     msg->header(m.header());
     std::vector<double> errs;
-    for (const auto& e : points) {
-      if (!e.in_frame || !e.landed_world) continue;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const auto& e = points[i];
+      if (!e.in_frame || !e.landed_world || !e.visible) continue;
       table_.add(method, "all", "all", e.error_m);
+      if (!planned_surface_[i].empty()) table_.add(method, "plane", planned_surface_[i], e.error_m);
       table_.add(method, "distance", dist, e.error_m);
       table_.add(method, "angle", ang, e.error_m);
       errs.push_back(e.error_m);
@@ -257,6 +290,8 @@ class ProjectionEvaluatorComponent : public rt::Node {
   bool shutdown_when_done_ = true;
   std::unique_ptr<sim_rig::RayCaster> caster_;
   std::vector<Eigen::Vector3d> planned_;
+  std::vector<std::string> planned_surface_;  // model mesh each planned point lies on ("" = none)
+  Eigen::Vector3d bucket_target_, bucket_normal_, bucket_right_;
 
   std::mutex mutex_;
   std::optional<render::PinholeIntrinsics> given_;

@@ -25,17 +25,19 @@ SubscriptionBase::SubscriptionBase(std::shared_ptr<Context> context, std::string
 void SubscriptionBase::start() {
   if (reader_) return;
   dds::Topic* t = context_->topic(dds_topic_name(topic_), type_, endpoints_);
-  reader_ = context_->dds_subscriber(endpoints_)->create_datareader(
-      t, to_reader_qos(qos_), this, dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
-  if (!reader_) throw std::runtime_error("DDS: cannot create a reader for '" + topic_ + "' (" + qos_.to_string() + ")");
+  // The gate opens before the reader exists: a transient-local writer's history arrives right at
+  // the match, possibly before create_datareader returns, and must not be refused.
   {
     std::lock_guard<std::mutex> lock(listener_mutex_);
     listening_ = true;
   }
-  // Samples that arrived between the reader's creation and the gate opening (a transient-local
-  // writer's history comes right at the match) were refused by the listener and would wait for
-  // the next sample's notification: take them now.
-  on_data_available(reader_);
+  reader_ = context_->dds_subscriber(endpoints_)->create_datareader(
+      t, to_reader_qos(qos_), this, dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
+  if (!reader_) {
+    std::lock_guard<std::mutex> lock(listener_mutex_);
+    listening_ = false;
+    throw std::runtime_error("DDS: cannot create a reader for '" + topic_ + "' (" + qos_.to_string() + ")");
+  }
   if (endpoints_ == Endpoints::kTyped) context_->intra_process().add_sink(topic_, shared_from_this());
 }
 

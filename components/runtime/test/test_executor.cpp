@@ -79,12 +79,9 @@ TEST(Executor, UseSimTimeFollowsTheClockTopic) {
   rosgraph_msgs::msg::Clock c;
   c.clock(Time{12'500'000'000}.to_msg());
   pub->publish(c);
-  // Intra-process delivery queued the message on the node's clock subscription: run it here.
-  auto executables = node->executables();
-  ASSERT_EQ(executables.size(), 1u);
-  std::int64_t deadline = 0;
-  ASSERT_TRUE(executables[0]->ready(0, deadline));
-  executables[0]->execute();
+  // Intra-process delivery applies /clock as it arrives, before any callback (none spins here):
+  // sim time is current for every callback that runs after the clock message was published.
   EXPECT_EQ(node->now().ns, 12'500'000'000);
+  EXPECT_TRUE(node->executables().empty()) << "the clock subscription queues nothing";
   EXPECT_GT(source->now().ns, 1'600'000'000'000'000'000);  // the source uses the system clock
 }

@@ -20,6 +20,9 @@ struct PointError {
   std::optional<Eigen::Vector3d> landed_world;  ///< nullopt: the ray leaves the scene
   Eigen::Vector2d projector_px = Eigen::Vector2d::Zero();
   bool in_frame = false;  ///< the pixel is inside the projector image
+  /// The true projector sees the planned point (nothing of the scene stands in between): a
+  /// point it cannot reach is no measure of the projection's accuracy.
+  bool visible = true;
   double error_m = 0.0;   ///< |landed - planned|, valid when landed and in frame
 };
 

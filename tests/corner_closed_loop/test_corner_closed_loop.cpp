@@ -1,0 +1,142 @@
+// Closed-loop accuracy of non-planar MPAR on the simulated corner (the paper's experiment 4
+// ranges): tag pose -> ICP tracking of every depth frame against the BIM model -> rendered
+// projection, composed under mpar_launch in lock-step; the evaluator measures where the BIM
+// model's planned drill points truly land on each plane (simulator ground truth) and writes a
+// CSV, which this test checks against the targets. A second run turns the rig away from the
+// corner and back: the output goes dark, tracking is lost, and the tag re-initialises it.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/syscall.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include <mpar/runtime/component.hpp>
+
+namespace {
+
+struct Row {
+  std::size_t points = 0;
+  double median_mm = 0, p95_mm = 0, max_mm = 0;
+};
+
+// method -> "by/bucket" -> row
+std::map<std::string, std::map<std::string, Row>> read_csv(const std::string& path) {
+  std::map<std::string, std::map<std::string, Row>> out;
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::stringstream s(line);
+    std::string method, by, bucket, field;
+    std::getline(s, method, ',');
+    std::getline(s, by, ',');
+    std::getline(s, bucket, ',');
+    Row r;
+    std::getline(s, field, ',');
+    r.points = std::stoul(field);
+    std::getline(s, field, ',');
+    r.median_mm = std::stod(field);
+    std::getline(s, field, ',');
+    r.p95_mm = std::stod(field);
+    std::getline(s, field, ',');
+    r.max_mm = std::stod(field);
+    out[method][by + "/" + bucket] = r;
+  }
+  return out;
+}
+
+int run_launch(const std::vector<std::string>& args, const std::string& log, int timeout_s) {
+  const std::string exe = mpar::rt::executable_dir() + "/mpar_launch";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    std::vector<std::string> all{exe};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(exe.c_str(), argv.data());
+    _exit(127);
+  }
+  const int pidfd = static_cast<int>(syscall(SYS_pidfd_open, pid, 0));
+  pollfd p{pidfd, POLLIN, 0};
+  if (poll(&p, 1, timeout_s * 1000) != 1) {
+    kill(pid, SIGINT);  // the launcher stops its children
+  }
+  close(pidfd);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST(CornerClosedLoop, Experiment4AccuracyOnEveryPlane) {
+  const std::string dir = ::testing::TempDir() + "corner_closed_loop_" + std::to_string(getpid());
+  const std::string log = dir + ".log";
+  const int code = run_launch({std::string(MPAR_BRINGUP_DIR) + "/sim_corner.launch.yaml", "frames:=135",
+                               "output_dir:=" + dir, "ns:=/corner_test"},
+                              log, 600);
+  ASSERT_EQ(code, 0) << slurp(log);
+  const auto table = read_csv(dir + "/projection_error.csv");
+  ASSERT_EQ(table.count("pose/tracking"), 1u) << slurp(log);
+  std::printf("%s\n", slurp(dir + "/projection_error.csv").c_str());
+  const auto& icp = table.at("pose/tracking");
+  // Every plane, distance (90-110 cm) and angle (-30, 0, +30 deg) of the sweep was measured.
+  for (const char* b : {"plane/floor", "plane/wall_a", "plane/wall_b", "distance/90cm", "distance/100cm",
+                        "distance/110cm", "angle/-30deg", "angle/+0deg", "angle/+30deg"}) {
+    ASSERT_GT(icp.count(b), 0u) << b;
+    EXPECT_GT(icp.at(b).points, 20u) << b;
+    // Targets (issue 5): median <= 3 mm, p95 <= 8 mm at the planned points of each plane.
+    EXPECT_LE(icp.at(b).median_mm, 3.0) << b;
+    EXPECT_LE(icp.at(b).p95_mm, 8.0) << b;
+  }
+  EXPECT_LE(icp.at("all/all").median_mm, 3.0);
+  EXPECT_LE(icp.at("all/all").p95_mm, 8.0);
+  // Content was projected for nearly every frame: dark only while ICP re-initialises after the
+  // sweep's jumps between poses (8 jumps) and before the first tag pose.
+  const auto& projector = table.at("projector");
+  EXPECT_GT(projector.at("frames/content").points, 115u);
+}
+
+TEST(CornerClosedLoop, ModelLeavingTheDepthViewDarkensAndTheTagReinitialises) {
+  const std::string dir = ::testing::TempDir() + "corner_loss_" + std::to_string(getpid());
+  const std::string log = dir + ".log";
+  // 15 Hz: frames 0-29 on the corner, 30-59 turned away, 60-89 back.
+  const int code = run_launch({std::string(MPAR_BRINGUP_DIR) + "/sim_corner.launch.yaml", "frames:=90",
+                               "output_dir:=" + dir, "ns:=/corner_loss_test", "rig_file:=params/sim_rig_corner_loss.yaml"},
+                              log, 600);
+  ASSERT_EQ(code, 0) << slurp(log);
+  const std::string out = slurp(log);
+  const auto table = read_csv(dir + "/projection_error.csv");
+  const auto& projector = table.at("projector");
+  // Turned away: 30 frames without the model; each answered dark.
+  EXPECT_GE(projector.at("frames/fail_safe").points, 30u) << out;
+  EXPECT_LE(projector.at("frames/fail_safe").points, 34u) << out;
+  EXPECT_GE(projector.at("frames/content").points, 55u) << out;
+  EXPECT_NE(out.find("fail-safe (dark frame)"), std::string::npos) << out;
+  // Lost with a reason, then initialised from the tag again.
+  const std::regex lost(R"(icp_tracker\]: tracking lost: )");
+  EXPECT_TRUE(std::regex_search(out, lost)) << out;
+  const auto first_init = out.find("tracking (initialised from the tag)");
+  ASSERT_NE(first_init, std::string::npos) << out;
+  EXPECT_NE(out.find("tracking (initialised from the tag)", out.find("tracking lost", first_init)), std::string::npos) << out;
+  // Accuracy after the re-initialisation is as good as before.
+  EXPECT_LE(table.at("pose/tracking").at("all/all").p95_mm, 8.0);
+}
