@@ -40,6 +40,9 @@ projection_render:
   ros__parameters:
     bim_file: params/bim_corner.yaml
     mode: textured
+    # Rendered at half resolution and upsampled to 1920x1080: with the detector and ICP on the
+    # same 2 cores this keeps depth frame -> projector frame under 50 ms (full resolution: ~66 ms).
+    textured_render_scale: 0.5
     max_pose_age_s: 0.2
     fallback: dark
 

@@ -26,6 +26,9 @@ if(MPAR_BUILD_BENCHMARKS)
   add_executable(mpar_planar_pipeline_bench benchmarks/planar_pipeline_bench.cpp)
   target_link_libraries(mpar_planar_pipeline_bench PRIVATE mpar::runtime mpar::sim_rig mpar::conversions mpar::defaults)
   target_compile_definitions(mpar_planar_pipeline_bench PRIVATE MPAR_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}/benchmarks")
+  # Latency of the composed corner pipeline (depth frame -> ICP -> rendered projector frame).
+  add_executable(mpar_corner_pipeline_bench benchmarks/corner_pipeline_bench.cpp)
+  target_link_libraries(mpar_corner_pipeline_bench PRIVATE mpar::runtime mpar::sim_rig mpar::conversions mpar::defaults)
 endif()
 
 # Every shipped params/ file loads with the code that reads it.

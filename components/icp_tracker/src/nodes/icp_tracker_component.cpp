@@ -11,6 +11,7 @@
 #include <mpar/conversions/point_cloud.hpp>
 #include <mpar/icp_tracker/frames.hpp>
 #include <mpar/icp_tracker/icp_tracker.hpp>
+#include <mpar/msgs/diagnostic_msgs/DiagnosticArray.hpp>
 #include <mpar/msgs/geometry_msgs/PoseWithCovarianceStamped.hpp>
 #include <mpar/msgs/mpar_msgs/TrackingStatus.hpp>
 #include <mpar/msgs/sensor_msgs/PointCloud2.hpp>
@@ -44,6 +45,7 @@ class IcpTrackerComponent : public rt::Node {
     tf_pub_ = create_publisher<tf2_msgs::msg::TFMessage>("tf", rt::QoS().keep_last(100));
     pose_pub_ = create_publisher<geometry_msgs::msg::PoseWithCovarianceStamped>("pose/camera", rt::QoS().keep_last(10));
     status_pub_ = create_publisher<mpar_msgs::msg::TrackingStatus>("pose/tracking", rt::QoS().keep_last(10));
+    quality_pub_ = create_publisher<diagnostic_msgs::msg::DiagnosticArray>("icp/quality", rt::QoS().keep_last(10));
     tf_static_sub_ = create_subscription<tf2_msgs::msg::TFMessage>(
         "tf_static", rt::QoS::transient_local().keep_last(10), [this](const std::shared_ptr<const tf2_msgs::msg::TFMessage>& m) {
           std::lock_guard<std::mutex> lock(mutex_);
@@ -113,6 +115,7 @@ class IcpTrackerComponent : public rt::Node {
       pose->pose().covariance(status->covariance());
       pose_pub_->publish(std::move(pose));
     }
+    publish_quality(m.header().stamp(), r);
     if (r.state != last_state_) {
       if (r.pose_valid) {
         logger().info("tracking (%s): rmse %.2f mm, inliers %.0f %%", r.action == TrackAction::initialised ? "initialised from the tag" : "tracked",
@@ -125,6 +128,35 @@ class IcpTrackerComponent : public rt::Node {
     status_pub_->publish(std::move(status));
   }
 
+  // Registration quality of each frame: fitness (rmse), inlier ratio, iterations, points, and
+  // whether the geometry constrains every direction.
+  void publish_quality(const builtin_interfaces::msg::Time& stamp, const TrackResult& r) {
+    if (quality_pub_->subscription_count() == 0) return;
+    diagnostic_msgs::msg::DiagnosticArray a;
+    a.header().stamp(stamp);
+    diagnostic_msgs::msg::DiagnosticStatus d;
+    d.name(fully_qualified_name());
+    d.level(r.pose_valid ? 0 : 2);
+    d.message(r.pose_valid ? to_string(r.state) : r.reason);
+    auto kv = [&](const std::string& k, const std::string& v) {
+      diagnostic_msgs::msg::KeyValue x;
+      x.key(k);
+      x.value(v);
+      d.values().push_back(x);
+    };
+    kv("state", to_string(r.state));
+    kv("action", r.action == TrackAction::initialised ? "initialised" : r.action == TrackAction::tracked ? "tracked" : "none");
+    kv("rmse_m", std::to_string(r.icp.rmse_m));
+    kv("inlier_ratio", std::to_string(r.icp.inlier_ratio));
+    kv("iterations", std::to_string(r.icp.iterations));
+    kv("points_used", std::to_string(r.icp.source_points_used));
+    kv("degenerate", r.icp.degenerate ? "true" : "false");
+    kv("eigenvalue_ratio", std::to_string(r.icp.eigenvalue_ratio));
+    kv("time_ms", std::to_string(r.time_ms));
+    a.status().push_back(d);
+    quality_pub_->publish(a);
+  }
+
   std::string world_frame_, camera_frame_, depth_frame_, projector_frame_;
   double max_tag_age_s_ = 0.1;
   std::mutex mutex_;
@@ -135,6 +167,7 @@ class IcpTrackerComponent : public rt::Node {
   std::shared_ptr<rt::Publisher<tf2_msgs::msg::TFMessage>> tf_pub_;
   std::shared_ptr<rt::Publisher<geometry_msgs::msg::PoseWithCovarianceStamped>> pose_pub_;
   std::shared_ptr<rt::Publisher<mpar_msgs::msg::TrackingStatus>> status_pub_;
+  std::shared_ptr<rt::Publisher<diagnostic_msgs::msg::DiagnosticArray>> quality_pub_;
   std::shared_ptr<rt::Subscription<tf2_msgs::msg::TFMessage>> tf_static_sub_;
   std::shared_ptr<rt::Subscription<mpar_msgs::msg::TrackingStatus>> tag_sub_;
   std::shared_ptr<rt::Subscription<sensor_msgs::msg::PointCloud2>> cloud_sub_;
