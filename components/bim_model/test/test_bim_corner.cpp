@@ -185,12 +185,15 @@ TEST_F(BimCorner, RendersLikeTheSceneWithThePlanInPlace) {
   K.width = 800;
   K.height = 600;
   const Eigen::Isometry3d T_world_camera =
-      render::look_at({2.2, 2.2, 1.8}, {0.6, 0.6, 0.3}, Eigen::Vector3d::UnitZ());  // sees all 12
+      render::look_at({2.2, 2.2, 1.8}, {0.6, 0.6, 0.3}, Eigen::Vector3d::UnitZ());  // sees the walls' points
+  // The floor's drill points stand between the boxes: they are checked from above.
+  const Eigen::Isometry3d T_world_top = render::look_at({1.5, 1.5, 2.6}, {0.5, 0.5, 0.3}, Eigen::Vector3d::UnitZ());
   render::Lighting light;
   light.ambient = 1.0;
   renderer.set_projector_enabled(false);
   for (const render::Mesh& m : model_->meshes) renderer.add_mesh(m);
   const render::RenderOutput bim = renderer.render(K, T_world_camera.inverse(), light, true, true);
+  const render::RenderOutput top = renderer.render(K, T_world_top.inverse(), light, true, true);
 
   render::Renderer scene_renderer;
   scene_renderer.set_projector_enabled(false);
@@ -211,14 +214,16 @@ TEST_F(BimCorner, RendersLikeTheSceneWithThePlanInPlace) {
 
   int seen = 0;
   for (const PlannedPoint& p : file_->planned.points) {
-    const Eigen::Vector3d p_camera = T_world_camera.inverse() * p.position_m;
+    const bool floor = p.surface == "floor";
+    const render::RenderOutput& view = floor ? top : bim;
+    const Eigen::Vector3d p_camera = (floor ? T_world_top : T_world_camera).inverse() * p.position_m;
     const auto uv = render::project(K, p_camera);
     ASSERT_TRUE(uv) << p.name;
     const int u = static_cast<int>(std::lround(uv->x())), v = static_cast<int>(std::lround(uv->y()));
     ASSERT_TRUE(u >= 0 && v >= 0 && u < K.width && v < K.height) << p.name;
-    EXPECT_NEAR(bim.depth_m.at<float>(v, u), p_camera.z(), 2e-3) << p.name << " hidden";
+    EXPECT_NEAR(view.depth_m.at<float>(v, u), p_camera.z(), 2e-3) << p.name << " hidden";
     ++seen;
-    const cv::Vec3b px = bim.colour_bgr.at<cv::Vec3b>(v, u);
+    const cv::Vec3b px = view.colour_bgr.at<cv::Vec3b>(v, u);
     EXPECT_GT(px[2], 100) << p.name;
     EXPECT_GT(px[2], px[1] + 50) << p.name;
   }
