@@ -3,85 +3,14 @@
 // content corners truly land and writes a CSV, which this test checks against the targets.
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
-#include <poll.h>
-#include <sys/syscall.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <fstream>
-#include <map>
-#include <sstream>
+#include "../support/closed_loop.hpp"
 
-#include <mpar/runtime/component.hpp>
-
-namespace {
-
-struct Row {
-  std::size_t points = 0;
-  double median_mm = 0, p95_mm = 0, max_mm = 0;
-};
-
-// method -> "by/bucket" -> row
-std::map<std::string, std::map<std::string, Row>> read_csv(const std::string& path) {
-  std::map<std::string, std::map<std::string, Row>> out;
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    std::stringstream s(line);
-    std::string method, by, bucket, field;
-    std::getline(s, method, ',');
-    std::getline(s, by, ',');
-    std::getline(s, bucket, ',');
-    Row r;
-    std::getline(s, field, ',');
-    r.points = std::stoul(field);
-    std::getline(s, field, ',');
-    r.median_mm = std::stod(field);
-    std::getline(s, field, ',');
-    r.p95_mm = std::stod(field);
-    std::getline(s, field, ',');
-    r.max_mm = std::stod(field);
-    out[method][by + "/" + bucket] = r;
-  }
-  return out;
-}
-
-int run_launch(const std::vector<std::string>& args, const std::string& log, int timeout_s) {
-  const std::string exe = mpar::rt::executable_dir() + "/mpar_launch";
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(fd, 1);
-    dup2(fd, 2);
-    std::vector<std::string> all{exe};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(exe.c_str(), argv.data());
-    _exit(127);
-  }
-  const int pidfd = static_cast<int>(syscall(SYS_pidfd_open, pid, 0));
-  pollfd p{pidfd, POLLIN, 0};
-  if (poll(&p, 1, timeout_s * 1000) != 1) {
-    kill(pid, SIGINT);  // the launcher stops its children
-  }
-  close(pidfd);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-}  // namespace
+using mpar_test::read_csv;
+using mpar_test::Row;
+using mpar_test::run_launch;
+using mpar_test::slurp;
 
 TEST(PlanarClosedLoop, Experiment3AccuracyBothMethods) {
   const std::string dir = ::testing::TempDir() + "planar_closed_loop_" + std::to_string(getpid());
