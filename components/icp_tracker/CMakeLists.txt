@@ -1,6 +1,6 @@
 # mpar_icp_tracker_core: middleware-free ICP tracking of the depth camera against the BIM model
 # cloud (tag-initialised, warm-started). PCL appears only in src/pcl_backends.cpp and only as a
-# PRIVATE dependency; public headers are Eigen + std. The DDS node wraps this later.
+# PRIVATE dependency; public headers are Eigen + std. The DDS node at the end wraps it.
 find_package(Eigen3 REQUIRED)
 find_package(nanoflann REQUIRED)  # Debian libnanoflann-dev, header-only
 # VTK is not needed by these components; not looking for it also avoids VTK's MPI lookup.

@@ -1,6 +1,6 @@
 # Non-planar projection generator core (paper §3.2.2, §4.2.2): textured model render from the
 # projector pose with K_p, and the eq. 1 line pattern with depth-tested occlusion, behind the
-# planar generator's fail-safe. No middleware; the DDS node wraps it later.
+# planar generator's fail-safe. No middleware; the DDS node at the end wraps it.
 # Core library target: mpar_projection_render_core (alias mpar::projection_render_core).
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
