@@ -208,7 +208,7 @@ TEST_F(BagCli, RecordInfoAndPlayBackWithRemapRateFilterAndOffset) {
                                                                       [&](const auto& m) { tfs.push(m); });
   {
     Child play({tool(), "play", bag, "--rate", "5", "--remap", "/bagcli/camera/image_raw:=/bagcli/replayed/image_raw",
-                "--wait-for-subscribers", "/bagcli/camera/image_raw"});
+                "--wait-for-subscribers", "/bagcli/camera/image_raw", "/bagcli/tf_static"});
     ASSERT_EQ(play.wait_exit(30s), 0) << play.output();
     ASSERT_TRUE(images.wait_for(30, 10s)) << images.size() << " images\n" << play.output();
     ASSERT_TRUE(tfs.wait_for(1, 10s));

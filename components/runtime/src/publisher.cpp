@@ -69,6 +69,13 @@ void PublisherBase::on_publication_matched(dds::DataWriter*, const dds::Publicat
 
 std::size_t PublisherBase::remote_subscription_count() const { return remote_count_.load(); }
 
+bool PublisherBase::wait_for_acknowledgments(std::chrono::milliseconds timeout) const {
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
+  const eprosima::fastrtps::Duration_t d(static_cast<std::int32_t>(ns / 1000000000),
+                                         static_cast<std::uint32_t>(ns % 1000000000));
+  return writer_->wait_for_acknowledgments(d) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+}
+
 std::size_t PublisherBase::local_subscription_count() const {
   if (endpoints_ != Endpoints::kTyped) return 0;
   return context_->intra_process().sinks(topic_, ros_type_, qos_).size();

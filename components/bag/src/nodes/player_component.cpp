@@ -180,6 +180,13 @@ class PlayerComponent : public rt::Node {
         break;
       }
     } while (loop_ && !stopped());
+    // Reliable samples still in flight (or a latched one a late reader is still fetching) would
+    // be lost with this process: wait for every reader's acknowledgment first (bounded).
+    for (const auto& [topic, pub] : publishers_) {
+      if (!pub->wait_for_acknowledgments(std::chrono::seconds(5))) {
+        logger().warn("%s: not every subscriber acknowledged within 5 s", topic.c_str());
+      }
+    }
     logger().info("played %llu messages from %s", static_cast<unsigned long long>(played), path_.c_str());
     if (shutdown_when_done_ && !stopped()) rt::request_shutdown();
   }

@@ -40,6 +40,9 @@ class PublisherBase : public IntraProcessSource, private eprosima::fastdds::dds:
   /// Waits until at least `n` subscriptions (local + remote) are matched.
   bool wait_for_subscriptions(std::size_t n, std::chrono::milliseconds timeout) const;
   std::uint64_t published_count() const { return published_.load(); }
+  /// Waits until every matched remote reader has acknowledged what was written (reliable
+  /// topics); false on timeout. A process about to exit calls it so in-flight samples arrive.
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) const;
 
   std::vector<std::shared_ptr<const void>> latched() const override;
 
