@@ -61,4 +61,4 @@ endif()
 
 # The DDS node: camera/depth/points + the tag pose -> pose/tracking, pose/camera, tf.
 mpar_add_component(mpar_icp_tracker CLASS mpar::icp::IcpTrackerComponent EXECUTABLE icp_tracker
-  SOURCES src/nodes/icp_tracker_component.cpp LIBS mpar::icp_tracker_core mpar::bim_model mpar::conversions opencv_core)
+  SOURCES src/nodes/icp_tracker_component.cpp LIBS mpar::icp_tracker_core mpar::bim_model mpar::planar_pose_core mpar::conversions opencv_core)

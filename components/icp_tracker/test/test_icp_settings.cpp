@@ -1,3 +1,4 @@
+#include <mpar_test/error_message.hpp>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,16 +11,7 @@
 namespace mpar::icp {
 namespace {
 
-template <typename Fn>
-std::string invalid_argument_message(Fn&& fn) {
-  try {
-    fn();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected std::invalid_argument";
-  return {};
-}
+using mpar_test::invalid_argument_message;
 
 TEST(IcpSettings, DefaultsAreValid) {
   EXPECT_TRUE(IcpSettings{}.violations().empty());

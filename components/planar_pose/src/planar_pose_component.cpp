@@ -14,6 +14,7 @@
 #include <mpar/planar_pose/pose_estimator.hpp>
 #include <mpar/planar_pose/rig_extrinsics.hpp>
 #include <mpar/planar_pose/tag_map.hpp>
+#include <mpar/planar_pose/pose_outputs.hpp>
 #include <mpar/runtime/component.hpp>
 
 namespace mpar::planar_pose {
@@ -39,9 +40,7 @@ class PlanarPoseComponent : public rt::Node {
       T_camera_projector_ = e.T_parent_child;
     }
 
-    tf_pub_ = create_publisher<tf2_msgs::msg::TFMessage>("tf", rt::QoS().keep_last(100));
-    pose_pub_ = create_publisher<geometry_msgs::msg::PoseWithCovarianceStamped>("pose/camera", rt::QoS().keep_last(10));
-    status_pub_ = create_publisher<mpar_msgs::msg::TrackingStatus>("pose/tracking", rt::QoS().keep_last(10));
+    outputs_.emplace(*this);
     info_sub_ = create_subscription<sensor_msgs::msg::CameraInfo>(
         "camera/camera_info", rt::QoS().keep_last(1), [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
           std::lock_guard<std::mutex> lock(mutex_);
@@ -82,7 +81,7 @@ class PlanarPoseComponent : public rt::Node {
     if (!estimator_) {
       status->state(2);
       status->reason(!camera_ ? "waiting for camera/camera_info" : "waiting for the camera->projector calibration (tf_static)");
-      status_pub_->publish(std::move(status));
+      outputs_->publish(std::move(status), false, camera_frame_);
       return;
     }
     std::vector<TagObservation> observations;
@@ -103,22 +102,7 @@ class PlanarPoseComponent : public rt::Node {
     status->world_projector(conv::to_pose_msg(r.T_world_projector));
     for (int i = 0; i < 36; ++i) status->covariance()[static_cast<std::size_t>(i)] = r.covariance(i / 6, i % 6);
     status->processing_time_ms(static_cast<double>(rt::steady_now_ns() - t0) * 1e-6);
-    if (r.has_pose()) {
-      tf2_msgs::msg::TFMessage tf;
-      geometry_msgs::msg::TransformStamped t;
-      t.header().stamp(m.header().stamp());
-      t.header().frame_id(map_.frame_id);
-      t.child_frame_id(camera_frame_);
-      t.transform(conv::to_transform_msg(r.T_world_camera));
-      tf.transforms().push_back(t);
-      tf_pub_->publish(tf);
-      auto pose = std::make_unique<geometry_msgs::msg::PoseWithCovarianceStamped>();
-      pose->header(status->header());
-      pose->pose().pose(status->world_camera());
-      pose->pose().covariance(status->covariance());
-      pose_pub_->publish(std::move(pose));
-    }
-    status_pub_->publish(std::move(status));
+    outputs_->publish(std::move(status), r.has_pose(), camera_frame_);
   }
 
   TagMap map_;
@@ -128,9 +112,7 @@ class PlanarPoseComponent : public rt::Node {
   std::optional<CameraInfo> camera_;
   std::optional<Eigen::Isometry3d> T_camera_projector_;
   std::optional<PoseEstimator> estimator_;
-  std::shared_ptr<rt::Publisher<tf2_msgs::msg::TFMessage>> tf_pub_;
-  std::shared_ptr<rt::Publisher<geometry_msgs::msg::PoseWithCovarianceStamped>> pose_pub_;
-  std::shared_ptr<rt::Publisher<mpar_msgs::msg::TrackingStatus>> status_pub_;
+  std::optional<PoseOutputs> outputs_;
   std::shared_ptr<rt::Subscription<sensor_msgs::msg::CameraInfo>> info_sub_;
   std::shared_ptr<rt::Subscription<tf2_msgs::msg::TFMessage>> tf_static_sub_;
   std::shared_ptr<rt::Subscription<apriltag_msgs::msg::AprilTagDetectionArray>> detections_sub_;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <mpar_test/error_message.hpp>
 #include <mpar/sim_rig/rig.hpp>
 
 #include <gtest/gtest.h>
@@ -55,17 +56,7 @@ inline std::string replaced(std::string text, const std::string& from, const std
   return text.replace(pos, from.size(), to);
 }
 
-/// Runs `fn`, expects std::invalid_argument, returns its message.
-template <typename Fn>
-std::string invalid_argument_message(Fn&& fn) {
-  try {
-    fn();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected std::invalid_argument";
-  return {};
-}
+using mpar_test::invalid_argument_message;
 
 
 /// The shipped rig with image noise, blur and depth noise switched off.

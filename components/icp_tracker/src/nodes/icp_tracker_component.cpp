@@ -12,10 +12,10 @@
 #include <mpar/icp_tracker/frames.hpp>
 #include <mpar/icp_tracker/icp_tracker.hpp>
 #include <mpar/msgs/diagnostic_msgs/DiagnosticArray.hpp>
-#include <mpar/msgs/geometry_msgs/PoseWithCovarianceStamped.hpp>
 #include <mpar/msgs/mpar_msgs/TrackingStatus.hpp>
 #include <mpar/msgs/sensor_msgs/PointCloud2.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
+#include <mpar/planar_pose/pose_outputs.hpp>
 #include <mpar/runtime/component.hpp>
 
 namespace mpar::icp {
@@ -42,9 +42,7 @@ class IcpTrackerComponent : public rt::Node {
     logger().info("model %s: %zu points at %.1f mm for registration", file.source_file.c_str(), cloud.points_m.size(),
                   spacing * 1e3);
 
-    tf_pub_ = create_publisher<tf2_msgs::msg::TFMessage>("tf", rt::QoS().keep_last(100));
-    pose_pub_ = create_publisher<geometry_msgs::msg::PoseWithCovarianceStamped>("pose/camera", rt::QoS().keep_last(10));
-    status_pub_ = create_publisher<mpar_msgs::msg::TrackingStatus>("pose/tracking", rt::QoS().keep_last(10));
+    outputs_.emplace(*this);
     quality_pub_ = create_publisher<diagnostic_msgs::msg::DiagnosticArray>("icp/quality", rt::QoS().keep_last(10));
     tf_static_sub_ = create_subscription<tf2_msgs::msg::TFMessage>(
         "tf_static", rt::QoS::transient_local().keep_last(10), [this](const std::shared_ptr<const tf2_msgs::msg::TFMessage>& m) {
@@ -83,7 +81,7 @@ class IcpTrackerComponent : public rt::Node {
     if (!T_camera_depth_ || !T_camera_projector_) {
       status->state(2);
       status->reason("waiting for the rig calibration (tf_static camera->depth and camera->projector)");
-      status_pub_->publish(std::move(status));
+      outputs_->publish(std::move(status), false, camera_frame_);
       return;
     }
     std::optional<Eigen::Isometry3d> tag;
@@ -101,19 +99,6 @@ class IcpTrackerComponent : public rt::Node {
       status->world_camera(conv::to_pose_msg(T_world_camera));
       status->world_projector(conv::to_pose_msg(T_world_projector_from_depth(r.T_world_depth, *T_camera_depth_, *T_camera_projector_)));
       for (int i = 0; i < 36; ++i) status->covariance()[static_cast<std::size_t>(i)] = r.icp.covariance(i / 6, i % 6);
-      tf2_msgs::msg::TFMessage tf;
-      geometry_msgs::msg::TransformStamped t;
-      t.header().stamp(m.header().stamp());
-      t.header().frame_id(world_frame_);
-      t.child_frame_id(camera_frame_);
-      t.transform(conv::to_transform_msg(T_world_camera));
-      tf.transforms().push_back(t);
-      tf_pub_->publish(tf);
-      auto pose = std::make_unique<geometry_msgs::msg::PoseWithCovarianceStamped>();
-      pose->header(status->header());
-      pose->pose().pose(status->world_camera());
-      pose->pose().covariance(status->covariance());
-      pose_pub_->publish(std::move(pose));
     }
     publish_quality(m.header().stamp(), r);
     if (r.state != last_state_) {
@@ -125,7 +110,7 @@ class IcpTrackerComponent : public rt::Node {
       }
       last_state_ = r.state;
     }
-    status_pub_->publish(std::move(status));
+    outputs_->publish(std::move(status), r.pose_valid, camera_frame_);
   }
 
   // Registration quality of each frame: fitness (rmse), inlier ratio, iterations, points, and
@@ -164,9 +149,7 @@ class IcpTrackerComponent : public rt::Node {
   std::optional<Eigen::Isometry3d> T_camera_depth_, T_camera_projector_, T_world_camera_tag_;
   double tag_stamp_s_ = 0.0;
   TrackState last_state_ = TrackState::uninitialised;
-  std::shared_ptr<rt::Publisher<tf2_msgs::msg::TFMessage>> tf_pub_;
-  std::shared_ptr<rt::Publisher<geometry_msgs::msg::PoseWithCovarianceStamped>> pose_pub_;
-  std::shared_ptr<rt::Publisher<mpar_msgs::msg::TrackingStatus>> status_pub_;
+  std::optional<planar_pose::PoseOutputs> outputs_;
   std::shared_ptr<rt::Publisher<diagnostic_msgs::msg::DiagnosticArray>> quality_pub_;
   std::shared_ptr<rt::Subscription<tf2_msgs::msg::TFMessage>> tf_static_sub_;
   std::shared_ptr<rt::Subscription<mpar_msgs::msg::TrackingStatus>> tag_sub_;
