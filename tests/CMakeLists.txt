@@ -11,6 +11,18 @@ find_program(MPAR_NPM npm)
 if(MPAR_NODE AND MPAR_NPM AND TARGET mpar_bag_interop_tool)
   add_test(NAME mcap_interop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mcap_interop/run.sh $<TARGET_FILE:mpar_bag_interop_tool>)
   set_tests_properties(mcap_interop PROPERTIES TIMEOUT 300)
+  # Interop, foreign bag: the planar bag rewritten by McapWriter alone, played into the pipeline.
+  set(foreign_bag ${CMAKE_CURRENT_BINARY_DIR}/foreign/planar_wall_mcap_ts.mcap)
+  add_test(NAME foreign_bag_rewrite
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mcap_interop/run.sh --rewrite ${CMAKE_CURRENT_SOURCE_DIR}/data/planar_wall.mcap ${foreign_bag})
+  set_tests_properties(foreign_bag_rewrite PROPERTIES TIMEOUT 300 FIXTURES_SETUP foreign_bag)
+  mpar_add_gtest(test_foreign_bag SOURCES recorded_topics/test_foreign_bag.cpp
+    LIBS mpar::runtime mpar::bag mpar::conversions opencv_core TIMEOUT 300)
+  target_compile_definitions(test_foreign_bag PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}"
+    MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
+  add_dependencies(test_foreign_bag mpar_bag_player mpar_apriltag_detector mpar_planar_pose mpar_projection_planar)
+  set_tests_properties(test_foreign_bag PROPERTIES FIXTURES_REQUIRED foreign_bag ENVIRONMENT_MODIFICATION
+                       "MPAR_FOREIGN_BAG=set:${foreign_bag}")
 elseif(TARGET mpar_bag_interop_tool)
   message(WARNING "node/npm not found: the MCAP interop test is not registered")
 endif()
@@ -57,6 +69,12 @@ mpar_add_gtest(test_planar_replay SOURCES recorded_topics/test_planar_replay.cpp
 target_compile_definitions(test_planar_replay PRIVATE MPAR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}" MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
 add_dependencies(test_planar_replay mpar_bag_player mpar_apriltag_detector mpar_planar_pose mpar_projection_planar)
+mpar_add_gtest(test_corner_replay SOURCES recorded_topics/test_corner_replay.cpp
+  LIBS mpar::runtime mpar::bag mpar::conversions opencv_core TIMEOUT 300)
+target_compile_definitions(test_corner_replay PRIVATE MPAR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}" MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
+add_dependencies(test_corner_replay mpar_bag_player mpar_apriltag_detector mpar_planar_pose mpar_icp_tracker
+                 mpar_projection_render)
 
 # Closed-loop non-planar MPAR on the simulated corner (composed bringup): accuracy per plane,
 # distance and angle against ground truth, and loss / re-initialisation.

@@ -1,13 +1,22 @@
 #!/usr/bin/env bash
 # Runs the MCAP interop tests: our writer/reader against @mcap/core + @foxglove/rosmsg2-serialization.
 #   tests/mcap_interop/run.sh <path to mpar_bag_interop_tool>
+# or rewrites a bag with the reference stack only (the foreign bag test_foreign_bag plays):
+#   tests/mcap_interop/run.sh --rewrite <in.mcap> <out.mcap>
 # Installs the pinned npm packages (package-lock.json) on first use.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-tool="${1:?usage: run.sh <mpar_bag_interop_tool>}"
-tool="$(cd "$(dirname "$tool")" && pwd)/$(basename "$tool")"
+usage="usage: run.sh <mpar_bag_interop_tool> | run.sh --rewrite <in.mcap> <out.mcap>"
+arg="${1:?$usage}"
 if [ ! -d "$here/node_modules/@mcap/core" ]; then
   (cd "$here" && npm ci --no-audit --no-fund --loglevel=error)
 fi
+if [ "$arg" = "--rewrite" ]; then
+  in="${2:?$usage}"
+  out="${3:?$usage}"
+  mkdir -p "$(dirname "$out")"
+  exec node "$here/rewrite_foreign.js" "$in" "$out"
+fi
+tool="$(cd "$(dirname "$arg")" && pwd)/$(basename "$arg")"
 cd "$here"
 MPAR_BAG_INTEROP_TOOL="$tool" exec node --test interop.test.js

@@ -1,7 +1,8 @@
 // player component: plays an MCAP bag (ours or rosbag2's) onto its topics with each channel's
 // recorded QoS, in real time scaled by `rate`, from a start offset, filtered, looped, optionally
-// publishing /clock; or in lock-step, waiting after each trigger message until the pipeline
-// under test has answered on an acknowledgement topic.
+// publishing /clock; or in lock-step: after the messages of a trigger message's log time (one
+// frame: image, depth, tf, ... in any order), wait until the pipeline under test has answered
+// on an acknowledgement topic.
 #include <algorithm>
 #include <atomic>
 #include <condition_variable>
@@ -126,6 +127,9 @@ class PlayerComponent : public rt::Node {
       }
     }
     std::uint64_t played = 0, triggers = 0;
+    // Lock-step: a trigger was played and its frame's other messages (same log time) follow.
+    bool frame_open = false;
+    std::uint64_t frame_time = 0;
     if (!latched_.topics.empty()) {
       const Status s = reader_.read_messages(latched_, [&](const MessageView& m) {
         auto msg = std::make_shared<rt::SerializedMessage>();
@@ -149,6 +153,10 @@ class PlayerComponent : public rt::Node {
                        [&] { return stop_; });
         }
         if (stopped()) return false;
+        if (frame_open && m.log_time_ns != frame_time) {
+          wait_for_ack(triggers);
+          frame_open = false;
+        }
         if (clock_pub_) {
           rosgraph_msgs::msg::Clock c;
           c.clock(rt::Time{static_cast<std::int64_t>(m.log_time_ns)}.to_msg());
@@ -160,13 +168,8 @@ class PlayerComponent : public rt::Node {
         ++played;
         if (!trigger_topic_.empty() && topic == resolved_trigger()) {
           ++triggers;
-          std::unique_lock<std::mutex> lock(mutex_);
-          if (!cv_.wait_for(lock, std::chrono::milliseconds(static_cast<std::int64_t>(lockstep_timeout_s_ * 1e3)),
-                            [&] { return stop_ || acks_ >= triggers; })) {
-            logger().warn("lock-step: no answer on the ack topic for trigger %llu within %.1f s; going on",
-                          static_cast<unsigned long long>(triggers), lockstep_timeout_s_);
-            acks_ = triggers;
-          }
+          frame_open = true;
+          frame_time = m.log_time_ns;
         }
         if (rt::steady_now_ns() >= next_progress) {
           next_progress += static_cast<std::int64_t>(progress_s_ * 1e9);
@@ -175,6 +178,10 @@ class PlayerComponent : public rt::Node {
         }
         return !stopped();
       });
+      if (frame_open) {
+        wait_for_ack(triggers);
+        frame_open = false;
+      }
       if (!s.ok()) {
         logger().error("reading %s failed: %s", path_.c_str(), s.to_string().c_str());
         break;
@@ -189,6 +196,16 @@ class PlayerComponent : public rt::Node {
     }
     logger().info("played %llu messages from %s", static_cast<unsigned long long>(played), path_.c_str());
     if (shutdown_when_done_ && !stopped()) rt::request_shutdown();
+  }
+
+  void wait_for_ack(std::uint64_t triggers) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (!cv_.wait_for(lock, std::chrono::milliseconds(static_cast<std::int64_t>(lockstep_timeout_s_ * 1e3)),
+                      [&] { return stop_ || acks_ >= triggers; })) {
+      logger().warn("lock-step: no answer on the ack topic for trigger %llu within %.1f s; going on",
+                    static_cast<unsigned long long>(triggers), lockstep_timeout_s_);
+      acks_ = triggers;
+    }
   }
 
   const std::string& resolved_trigger() {

@@ -31,6 +31,8 @@ class IcpTrackerComponent : public rt::Node {
     depth_frame_ = declare_parameter<std::string>("depth_frame", "depth_optical_frame");
     projector_frame_ = declare_parameter<std::string>("projector_frame", "projector_optical_frame");
     max_tag_age_s_ = declare_parameter<double>("max_tag_pose_age_s", 0.1, rt::ParameterDescriptor::in_range(0.0, 10.0));
+    tag_sync_tolerance_s_ =
+        declare_parameter<double>("tag_sync_tolerance_s", 0.005, rt::ParameterDescriptor::in_range(0.0, 1.0));
     IcpSettings s;
     s.constant_velocity_prediction = declare_parameter<bool>("constant_velocity_prediction", s.constant_velocity_prediction);
     s.max_prediction_gap_s = declare_parameter<double>("max_prediction_gap_s", s.max_prediction_gap_s, rt::ParameterDescriptor::in_range(0.0, 10.0));
@@ -56,9 +58,16 @@ class IcpTrackerComponent : public rt::Node {
     tag_sub_ = create_subscription<mpar_msgs::msg::TrackingStatus>(
         "tag/pose/tracking", rt::QoS().keep_last(10), [this](const std::shared_ptr<const mpar_msgs::msg::TrackingStatus>& m) {
           std::lock_guard<std::mutex> lock(mutex_);
-          if (m->state() == 2) return;  // lost: no pose to initialise from
-          tag_stamp_s_ = rt::Time::from_msg(m->header().stamp()).seconds();
-          T_world_camera_tag_ = conv::from_pose_msg(m->world_camera());
+          const double stamp_s = rt::Time::from_msg(m->header().stamp()).seconds();
+          last_tag_status_s_ = std::max(last_tag_status_s_.value_or(stamp_s), stamp_s);
+          if (m->state() != 2) {  // lost: no pose to initialise from
+            tag_stamp_s_ = stamp_s;
+            T_world_camera_tag_ = conv::from_pose_msg(m->world_camera());
+          }
+          if (pending_ && tag_status_known(pending_->stamp_s)) {
+            process(*pending_);
+            pending_.reset();
+          }
         });
     cloud_sub_ = create_subscription<sensor_msgs::msg::PointCloud2>(
         "camera/depth/points", rt::QoS::sensor_data(),
@@ -66,16 +75,45 @@ class IcpTrackerComponent : public rt::Node {
   }
 
  private:
-  void on_cloud(const sensor_msgs::msg::PointCloud2& m) {
-    const std::int64_t t0 = rt::steady_now_ns();
-    const cv::Mat xyz = conv::from_cloud_msg(m);  // throws on a malformed cloud: logged at the boundary
+  struct Cloud {
+    builtin_interfaces::msg::Time stamp;
+    double stamp_s = 0;
     std::vector<Eigen::Vector3f> points;
-    points.reserve(xyz.total());
-    for (auto it = xyz.begin<cv::Vec3f>(); it != xyz.end<cv::Vec3f>(); ++it) points.emplace_back((*it)[0], (*it)[1], (*it)[2]);
+  };
+
+  void on_cloud(const sensor_msgs::msg::PointCloud2& m) {
+    Cloud c;
+    const cv::Mat xyz = conv::from_cloud_msg(m);  // throws on a malformed cloud: logged at the boundary
+    c.points.reserve(xyz.total());
+    for (auto it = xyz.begin<cv::Vec3f>(); it != xyz.end<cv::Vec3f>(); ++it) c.points.emplace_back((*it)[0], (*it)[1], (*it)[2]);
+    c.stamp = m.header().stamp();
+    c.stamp_s = rt::Time::from_msg(c.stamp).seconds();
     std::lock_guard<std::mutex> lock(mutex_);
-    const double stamp_s = rt::Time::from_msg(m.header().stamp()).seconds();
+    // An older cloud still waiting for its frame's tag status gets none: it goes on without.
+    if (pending_) {
+      process(*pending_);
+      pending_.reset();
+    }
+    // Without tracking, the cloud needs its own frame's tag pose; the detector may still be on
+    // that image. Waiting for it (not taking an older one) makes initialisation independent of
+    // which of the two arrives first: replays are deterministic.
+    if (tracker_->state() != TrackState::tracking && !tag_status_known(c.stamp_s)) {
+      pending_ = std::move(c);
+      return;
+    }
+    process(c);
+  }
+
+  bool tag_status_known(double cloud_stamp_s) const {
+    return last_tag_status_s_ && *last_tag_status_s_ >= cloud_stamp_s - tag_sync_tolerance_s_;
+  }
+
+  void process(const Cloud& c) {
+    const std::int64_t t0 = rt::steady_now_ns();
+    const double stamp_s = c.stamp_s;
+    const auto& points = c.points;
     auto status = std::make_unique<mpar_msgs::msg::TrackingStatus>();
-    status->header().stamp(m.header().stamp());
+    status->header().stamp(c.stamp);
     status->header().frame_id(world_frame_);
     status->method("icp");
     if (!T_camera_depth_ || !T_camera_projector_) {
@@ -100,7 +138,7 @@ class IcpTrackerComponent : public rt::Node {
       status->world_projector(conv::to_pose_msg(T_world_projector_from_depth(r.T_world_depth, *T_camera_depth_, *T_camera_projector_)));
       for (int i = 0; i < 36; ++i) status->covariance()[static_cast<std::size_t>(i)] = r.icp.covariance(i / 6, i % 6);
     }
-    publish_quality(m.header().stamp(), r);
+    publish_quality(c.stamp, r);
     if (r.state != last_state_) {
       if (r.pose_valid) {
         logger().info("tracking (%s): rmse %.2f mm, inliers %.0f %%", r.action == TrackAction::initialised ? "initialised from the tag" : "tracked",
@@ -144,6 +182,9 @@ class IcpTrackerComponent : public rt::Node {
 
   std::string world_frame_, camera_frame_, depth_frame_, projector_frame_;
   double max_tag_age_s_ = 0.1;
+  double tag_sync_tolerance_s_ = 0.005;
+  std::optional<double> last_tag_status_s_;  ///< newest stamp of any tag status (ok or lost)
+  std::optional<Cloud> pending_;            ///< a cloud waiting for its frame's tag status
   std::mutex mutex_;
   std::optional<IcpTracker> tracker_;
   std::optional<Eigen::Isometry3d> T_camera_depth_, T_camera_projector_, T_world_camera_tag_;
