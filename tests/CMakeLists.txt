@@ -41,6 +41,11 @@ if(MPAR_BUILD_BENCHMARKS)
   # Latency of the composed corner pipeline (depth frame -> ICP -> rendered projector frame).
   add_executable(mpar_corner_pipeline_bench benchmarks/corner_pipeline_bench.cpp)
   target_link_libraries(mpar_corner_pipeline_bench PRIVATE mpar::runtime mpar::sim_rig mpar::conversions mpar::defaults)
+  # Recording over DDS: a camera process at 30 Hz (image + cloud) into the recorder, drops counted.
+  add_executable(mpar_record_bench benchmarks/record_bench.cpp)
+  target_include_directories(mpar_record_bench PRIVATE ${MPAR_SOURCE_DIR}/components/bag/bench)
+  target_link_libraries(mpar_record_bench PRIVATE mpar::runtime mpar::bag mpar::defaults)
+  add_dependencies(mpar_record_bench mpar_bag_recorder)
 endif()
 
 # Every shipped params/ file loads with the code that reads it.

@@ -18,6 +18,7 @@
 #include "mpar/bag/qos.hpp"
 #include "mpar/bag/reader.hpp"
 #include "mpar/bag/writer.hpp"
+#include "synthetic_sensor_data.hpp"
 
 using namespace mpar::bag;
 using Clock = std::chrono::steady_clock;
@@ -27,35 +28,17 @@ namespace {
 constexpr int kFrameVariants = 6;
 constexpr uint64_t kPeriodNs = 33333333;
 
-// Cheap deterministic noise (fixed seed) so the content compresses like a real sensor stream:
-// smooth structure plus a few levels of noise per sample.
-struct Lcg {
-  uint32_t s;
-  uint32_t next() { return s = s * 1664525u + 1013904223u; }
-};
-
 std::vector<uint8_t> make_image(int variant) {
   testing::CdrWriter w;
   w.i32(0);
   w.u32(0);
   w.string("camera_optical_frame");
-  w.u32(720);
-  w.u32(1280);
+  w.u32(bench::kImageHeight);
+  w.u32(bench::kImageWidth);
   w.string("bgr8");
   w.u8(0);
-  w.u32(1280 * 3);
-  std::vector<uint8_t> px(1280 * 720 * 3);
-  Lcg rng{static_cast<uint32_t>(1234 + variant)};
-  for (int y = 0; y < 720; ++y) {
-    for (int x = 0; x < 1280; ++x) {
-      const int wall = 120 + static_cast<int>(40.0 * std::sin((x + 7 * variant) * 0.01) * std::cos(y * 0.013));
-      const bool tag = ((x / 40 + y / 40 + variant) % 9 == 0);
-      const int noise = static_cast<int>(rng.next() >> 29) - 4;  // -4..3
-      const int v = tag ? 20 + noise : wall + noise;
-      for (int c = 0; c < 3; ++c) px[static_cast<size_t>((y * 1280 + x) * 3 + c)] = static_cast<uint8_t>(std::min(255, std::max(0, v + 10 * c)));
-    }
-  }
-  w.bytes(px);
+  w.u32(bench::kImageWidth * 3);
+  w.bytes(bench::synthetic_bgr8(variant));
   return w.data();
 }
 
@@ -64,8 +47,8 @@ std::vector<uint8_t> make_cloud(int variant) {
   w.i32(0);
   w.u32(0);
   w.string("depth_optical_frame");
-  w.u32(576);
-  w.u32(640);
+  w.u32(bench::kCloudHeight);
+  w.u32(bench::kCloudWidth);
   w.u32(3);
   const char* names[] = {"x", "y", "z"};
   for (uint32_t k = 0; k < 3; ++k) {
@@ -76,20 +59,8 @@ std::vector<uint8_t> make_cloud(int variant) {
   }
   w.boolean(false);
   w.u32(12);
-  w.u32(12 * 640);
-  std::vector<uint8_t> data(640 * 576 * 12);
-  Lcg rng{static_cast<uint32_t>(99 + variant)};
-  for (int v = 0; v < 576; ++v) {
-    for (int u = 0; u < 640; ++u) {
-      // A wall 2 m away with a corner, depth quantised to 1 mm like a ToF sensor, +-2 mm noise.
-      const double z_m = std::round((2.0 + 0.4 * std::fabs(u - 320 - variant) / 320.0) * 1000.0 +
-                                    static_cast<int>(rng.next() >> 30) - 2) / 1000.0;
-      const float xyz[3] = {static_cast<float>((u - 320) / 504.0 * z_m), static_cast<float>((v - 288) / 504.0 * z_m),
-                            static_cast<float>(z_m)};
-      std::memcpy(&data[static_cast<size_t>((v * 640 + u) * 12)], xyz, 12);
-    }
-  }
-  w.bytes(data);
+  w.u32(12 * bench::kCloudWidth);
+  w.bytes(bench::synthetic_xyz(variant));
   w.boolean(true);
   return w.data();
 }

@@ -57,6 +57,8 @@ class RecorderComponent : public rt::Node {
     w.compression_level = declare_parameter<int>("compression_level", 1, rt::ParameterDescriptor::in_range(-7, 19));
     w.chunk_size_bytes = static_cast<uint64_t>(
         declare_parameter<int>("chunk_size_bytes", 4 << 20, rt::ParameterDescriptor::in_range(1024, 1 << 30)));
+    // 0: the writer's thread compresses; more: zstd's own workers (zstd only).
+    w.compression_threads = declare_parameter<int>("compression_threads", 0, rt::ParameterDescriptor::in_range(0, 16));
     w.background_thread = true;
     w.max_queued_chunks = 4;
     max_duration_s_ = declare_parameter<double>("max_duration_s", 0.0, rt::ParameterDescriptor::in_range(0.0, 1e7));
