@@ -16,7 +16,7 @@ inline ReplaySetup planar_replay_setup(const std::string& bag) {
                 // The bag has a frame every 0.2 s of sim time (as params/record_sim_bag.yaml).
                 {"mpar::projection_planar::ProjectionPlanarComponent", "projection_planar", {{"max_pose_age_s", "0.3"}}, {}}};
   s.topics = {"camera/image_raw", "camera/camera_info", "projector/camera_info", "tf_static", "/clock"};
-  s.wait_for = {"camera/image_raw", "camera/camera_info", "tf_static"};
+  s.wait_for = {"camera/image_raw", "camera/camera_info", "projector/camera_info", "tf_static"};
   return s;
 }
 

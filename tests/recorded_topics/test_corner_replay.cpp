@@ -20,7 +20,7 @@ mpar_test::ReplaySetup corner_setup() {
                 {"mpar::icp::IcpTrackerComponent", "icp_tracker", {}, {}},
                 {"mpar::projection_render::ProjectionRenderComponent", "projection_render", {}, {}}};
   s.topics = {"camera/image_raw", "camera/camera_info", "camera/depth/points", "projector/camera_info", "tf_static", "/clock"};
-  s.wait_for = {"camera/image_raw", "camera/depth/points", "tf_static"};
+  s.wait_for = {"camera/image_raw", "camera/camera_info", "camera/depth/points", "projector/camera_info", "tf_static"};
   // One ICP pose, hence one projector frame, per depth frame.
   s.trigger_topic = "camera/depth/points";
   return s;

@@ -29,7 +29,10 @@ void ProjectionNode::start_io() {
   info_sub_ = create_subscription<sensor_msgs::msg::CameraInfo>(
       "projector/camera_info", rt::QoS::transient_local(), [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
         std::lock_guard<std::mutex> lock(mutex_);
-        if (!configured()) start(planar_pose::from_camera_info_msg(*m));
+        if (configured()) return;
+        start(planar_pose::from_camera_info_msg(*m));
+        // A pose that came before the calibration still gets its frame (lock-step players wait for it).
+        if (pose_.valid) publish_frame();
       });
   pose_sub_ = create_subscription<mpar_msgs::msg::TrackingStatus>(
       "pose/tracking", rt::QoS().keep_last(10), [this](const std::shared_ptr<const mpar_msgs::msg::TrackingStatus>& m) {

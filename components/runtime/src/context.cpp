@@ -199,6 +199,34 @@ Context::Side& Context::side(Endpoints e) {
   return serialized_;
 }
 
+void Context::note_match(const eprosima::fastrtps::rtps::GUID_t& endpoint, const eprosima::fastrtps::rtps::GUID_t& peer,
+                         bool matched) {
+  std::lock_guard<std::mutex> lock(matches_mutex_);
+  if (matched) {
+    matches_book_[endpoint].insert(peer);
+  } else {
+    matches_book_[endpoint].erase(peer);
+  }
+}
+
+void Context::forget_endpoint(const eprosima::fastrtps::rtps::GUID_t& endpoint) {
+  std::lock_guard<std::mutex> lock(matches_mutex_);
+  matches_book_.erase(endpoint);
+}
+
+bool Context::endpoint_has_matched(const eprosima::fastrtps::rtps::GUID_t& endpoint,
+                                   const eprosima::fastrtps::rtps::GUID_t& peer) {
+  bool local = endpoint.guidPrefix == typed_.guid_prefix;
+  {
+    std::lock_guard<std::mutex> lock(serialized_mutex_);
+    local = local || (serialized_.participant && endpoint.guidPrefix == serialized_.guid_prefix);
+  }
+  if (!local) return true;
+  std::lock_guard<std::mutex> lock(matches_mutex_);
+  const auto it = matches_book_.find(endpoint);
+  return it != matches_book_.end() && it->second.count(peer) > 0;
+}
+
 std::vector<DiscoveredTopic> Context::discovered_topics() {
   side(Endpoints::kSerialized);
   return discovery_->topics();

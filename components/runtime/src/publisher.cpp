@@ -27,7 +27,8 @@ PublisherBase::~PublisherBase() {
     listening_ = false;
   }
   writer_->set_listener(nullptr);
-  context_->dds_publisher()->delete_datawriter(writer_);
+  context_->forget_endpoint(writer_->guid());
+  context_->dds_publisher(endpoints_)->delete_datawriter(writer_);
 }
 
 void PublisherBase::publish_erased(const std::shared_ptr<const void>& msg, const void* raw) {
@@ -49,11 +50,13 @@ void PublisherBase::publish_erased(const std::shared_ptr<const void>& msg, const
   published_.fetch_add(1);
 }
 
-void PublisherBase::on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& info) {
+void PublisherBase::on_publication_matched(dds::DataWriter* writer, const dds::PublicationMatchedStatus& info) {
   std::lock_guard<std::mutex> gate(listener_mutex_);
   if (!listening_) return;
   eprosima::fastrtps::rtps::GUID_t guid;
   eprosima::fastrtps::rtps::iHandle2GUID(guid, info.last_subscription_handle);
+  // Readers of this process wait on this before they count us (asymmetric discovery).
+  if (info.current_count_change != 0) context_->note_match(writer->guid(), guid, info.current_count_change > 0);
   if (guid.guidPrefix == context_->guid_prefix(endpoints_)) return;  // our own readers ignore us
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -81,9 +84,26 @@ std::size_t PublisherBase::local_subscription_count() const {
   return context_->intra_process().sinks(topic_, ros_type_, qos_).size();
 }
 
+bool PublisherBase::readers_in_process_matched() const {
+  std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> readers;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    readers.assign(remote_readers_.begin(), remote_readers_.end());
+  }
+  const eprosima::fastrtps::rtps::GUID_t self = writer_->guid();
+  for (const auto& h : readers) {
+    eprosima::fastrtps::rtps::GUID_t reader;
+    eprosima::fastrtps::rtps::iHandle2GUID(reader, h);
+    if (!context_->endpoint_has_matched(reader, self)) return false;
+  }
+  return true;
+}
+
 bool PublisherBase::wait_for_subscriptions(std::size_t n, std::chrono::milliseconds timeout) const {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (subscription_count() < n) {
+  // A reader of this process (on the other participant) must have matched us too, or it would
+  // drop a best-effort first sample.
+  while (subscription_count() < n || !readers_in_process_matched()) {
     const auto now = std::chrono::steady_clock::now();
     if (now >= deadline) return false;
     // Remote matches notify; local subscriptions are looked at again at each short wake-up.

@@ -49,7 +49,8 @@ void SubscriptionBase::stop() {
   }
   if (reader_) {
     reader_->set_listener(nullptr);
-    context_->dds_subscriber()->delete_datareader(reader_);
+    context_->forget_endpoint(reader_->guid());
+    context_->dds_subscriber(endpoints_)->delete_datareader(reader_);
     reader_ = nullptr;
   }
 }
@@ -113,16 +114,18 @@ void SubscriptionBase::on_data_available(dds::DataReader* reader) {
   }
 }
 
-void SubscriptionBase::on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& info) {
+void SubscriptionBase::on_subscription_matched(dds::DataReader* reader, const dds::SubscriptionMatchedStatus& info) {
   std::lock_guard<std::mutex> gate(listener_mutex_);
   if (!listening_) return;
   eprosima::fastrtps::rtps::GUID_t guid;
   eprosima::fastrtps::rtps::iHandle2GUID(guid, info.last_publication_handle);
+  // Writers of this process wait on this before their first sample (asymmetric discovery).
+  if (info.current_count_change != 0) context_->note_match(reader->guid(), guid, info.current_count_change > 0);
   if (endpoints_ == Endpoints::kTyped && guid.guidPrefix == context_->guid_prefix()) return;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (info.current_count_change > 0) ++remote_publishers_;
-    if (info.current_count_change < 0 && remote_publishers_ > 0) --remote_publishers_;
+    if (info.current_count_change > 0) remote_writers_.insert(guid);
+    if (info.current_count_change < 0) remote_writers_.erase(guid);
   }
   matched_cv_.notify_all();
 }
@@ -131,7 +134,7 @@ std::size_t SubscriptionBase::publisher_count() const {
   std::size_t remote;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    remote = remote_publishers_;
+    remote = remote_writers_.size();
   }
   if (endpoints_ != Endpoints::kTyped) return remote;
   return remote + context_->intra_process().source_count(topic_, ros_type_, qos_);
@@ -139,7 +142,21 @@ std::size_t SubscriptionBase::publisher_count() const {
 
 bool SubscriptionBase::wait_for_publishers(std::size_t n, std::chrono::milliseconds timeout) const {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (publisher_count() < n) {
+  auto writers_matched_back = [this] {
+    std::vector<eprosima::fastrtps::rtps::GUID_t> writers;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      writers.assign(remote_writers_.begin(), remote_writers_.end());
+    }
+    const eprosima::fastrtps::rtps::GUID_t self = reader_ ? reader_->guid() : eprosima::fastrtps::rtps::GUID_t();
+    for (const auto& w : writers) {
+      if (!context_->endpoint_has_matched(w, self)) return false;
+    }
+    return true;
+  };
+  // A writer of this process (on the other participant) that has not matched us yet would not
+  // send us its samples.
+  while (publisher_count() < n || !writers_matched_back()) {
     const auto now = std::chrono::steady_clock::now();
     if (now >= deadline) return false;
     std::unique_lock<std::mutex> lock(mutex_);

@@ -110,6 +110,27 @@ TEST(SerializedEndpoints, TypedSubscriptionGetsPlayedBytesOnceAsAMessage) {
   EXPECT_EQ(inbox.size(), 4U);
 }
 
+// A player waits only on its own side of the match, then sends at once to a best-effort reader of
+// the same process (the other participant); the reader must not drop that first sample because it
+// had not matched the writer yet.
+TEST(SerializedEndpoints, FirstSampleReachesABestEffortReaderOfThisProcessAfterWaitForSubscriptions) {
+  auto node = std::make_shared<Node>(named("first_sample"));
+  Executor ex(1);
+  ex.add_node(node);
+  ex.start();
+  for (int round = 0; round < 20; ++round) {
+    const std::string topic = "first_sample_" + std::to_string(round);
+    mpar_test::Inbox<sensor_msgs::msg::Image> inbox;
+    auto sub = node->create_subscription<sensor_msgs::msg::Image>(topic, QoS::sensor_data(),
+                                                                  [&](const auto& m) { inbox.push(m); });
+    auto pub = node->create_serialized_publisher(topic, "sensor_msgs/msg/Image", QoS().keep_last(10));
+    ASSERT_TRUE(pub->wait_for_subscriptions(1, 10s));
+    pub->publish(std::make_shared<SerializedMessage>(serialize(make_image(round))));
+    EXPECT_TRUE(inbox.wait_for(1, 5s)) << "round " << round << ": the first sample was dropped";
+  }
+  ex.stop();
+}
+
 TEST(SerializedEndpoints, DiscoveryListsTopicsTypesAndOfferedQos) {
   auto node = std::make_shared<Node>(named("disc"));
   auto image_pub = node->create_publisher<sensor_msgs::msg::Image>("camera/image_raw", QoS::sensor_data());

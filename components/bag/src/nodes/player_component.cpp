@@ -126,6 +126,10 @@ class PlayerComponent : public rt::Node {
         logger().warn("no subscriber on %s after %.1f s; playing anyway", p->topic().c_str(), wait_s_);
       }
     }
+    // Lock-step: the first frame's answer is lost if its publisher does not write to us yet.
+    if (ack_sub_ && !ack_sub_->wait_for_publishers(1, std::chrono::milliseconds(static_cast<std::int64_t>(wait_s_ * 1e3)))) {
+      logger().warn("no publisher on the ack topic %s after %.1f s; playing anyway", ack_sub_->topic().c_str(), wait_s_);
+    }
     std::uint64_t played = 0, triggers = 0;
     // Lock-step: a trigger was played and its frame's other messages (same log time) follow.
     bool frame_open = false;

@@ -54,6 +54,10 @@ class IcpTrackerComponent : public rt::Node {
             if (t.child_frame_id() == projector_frame_) T_camera_projector_ = conv::from_transform_msg(t.transform());
             if (t.child_frame_id() == depth_frame_) T_camera_depth_ = conv::from_transform_msg(t.transform());
           }
+          if (pending_ && ready_for(pending_->stamp_s)) {
+            process(*pending_);
+            pending_.reset();
+          }
         });
     tag_sub_ = create_subscription<mpar_msgs::msg::TrackingStatus>(
         "tag/pose/tracking", rt::QoS().keep_last(10), [this](const std::shared_ptr<const mpar_msgs::msg::TrackingStatus>& m) {
@@ -64,7 +68,7 @@ class IcpTrackerComponent : public rt::Node {
             tag_stamp_s_ = stamp_s;
             T_world_camera_tag_ = conv::from_pose_msg(m->world_camera());
           }
-          if (pending_ && tag_status_known(pending_->stamp_s)) {
+          if (pending_ && ready_for(pending_->stamp_s)) {
             process(*pending_);
             pending_.reset();
           }
@@ -89,22 +93,26 @@ class IcpTrackerComponent : public rt::Node {
     c.stamp = m.header().stamp();
     c.stamp_s = rt::Time::from_msg(c.stamp).seconds();
     std::lock_guard<std::mutex> lock(mutex_);
-    // An older cloud still waiting for its frame's tag status gets none: it goes on without.
+    // An older cloud still waiting for its frame's tag status (or the calibration) gets none: it
+    // is answered without.
     if (pending_) {
       process(*pending_);
       pending_.reset();
     }
-    // Without tracking, the cloud needs its own frame's tag pose; the detector may still be on
-    // that image. Waiting for it (not taking an older one) makes initialisation independent of
-    // which of the two arrives first: replays are deterministic.
-    if (tracker_->state() != TrackState::tracking && !tag_status_known(c.stamp_s)) {
+    if (!ready_for(c.stamp_s)) {
       pending_ = std::move(c);
       return;
     }
     process(c);
   }
 
-  bool tag_status_known(double cloud_stamp_s) const {
+  // The latched calibration can come after the first cloud; without tracking, the cloud needs its
+  // own frame's tag pose, and the detector may still be on that image. Waiting for them (not
+  // taking an older tag pose) makes the result independent of arrival order: replays are
+  // deterministic.
+  bool ready_for(double cloud_stamp_s) const {
+    if (!T_camera_depth_ || !T_camera_projector_) return false;
+    if (tracker_->state() == TrackState::tracking) return true;
     return last_tag_status_s_ && *last_tag_status_s_ >= cloud_stamp_s - tag_sync_tolerance_s_;
   }
 
@@ -184,7 +192,7 @@ class IcpTrackerComponent : public rt::Node {
   double max_tag_age_s_ = 0.1;
   double tag_sync_tolerance_s_ = 0.005;
   std::optional<double> last_tag_status_s_;  ///< newest stamp of any tag status (ok or lost)
-  std::optional<Cloud> pending_;            ///< a cloud waiting for its frame's tag status
+  std::optional<Cloud> pending_;            ///< a cloud waiting for the calibration or its frame's tag status
   std::mutex mutex_;
   std::optional<IcpTracker> tracker_;
   std::optional<Eigen::Isometry3d> T_camera_depth_, T_camera_projector_, T_world_camera_tag_;

@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/common/Guid.h>
 
 #include "mpar/runtime/intra_process.hpp"
 #include "mpar/runtime/notifier.hpp"
@@ -77,6 +79,16 @@ class Context {
   eprosima::fastdds::dds::Topic* topic(const std::string& dds_name, eprosima::fastdds::dds::TypeSupport type,
                                        Endpoints e = Endpoints::kTyped);
 
+  /// Endpoints (readers and writers) of this process report their matches here (listeners).
+  void note_match(const eprosima::fastrtps::rtps::GUID_t& endpoint, const eprosima::fastrtps::rtps::GUID_t& peer,
+                  bool matched);
+  void forget_endpoint(const eprosima::fastrtps::rtps::GUID_t& endpoint);
+  /// False while `endpoint`, a reader or writer of this process, has not matched `peer` yet; true
+  /// for endpoints of other processes. Discovery is asymmetric: a writer can match a reader
+  /// before the reader accepts its samples (best-effort samples sent in that gap are lost), and a
+  /// reader can match a writer that does not write to it yet.
+  bool endpoint_has_matched(const eprosima::fastrtps::rtps::GUID_t& endpoint, const eprosima::fastrtps::rtps::GUID_t& peer);
+
   /// Every ROS topic with at least one writer anywhere on the domain (this process included),
   /// as discovery has reported so far; sorted by topic. Discovery starts on the first call.
   std::vector<DiscoveredTopic> discovered_topics();
@@ -107,6 +119,8 @@ class Context {
   IntraProcess intra_process_;
   std::shared_ptr<Notifier> notifier_;
   std::mutex topics_mutex_;
+  std::mutex matches_mutex_;
+  std::map<eprosima::fastrtps::rtps::GUID_t, std::set<eprosima::fastrtps::rtps::GUID_t>> matches_book_;
 };
 
 }  // namespace mpar::rt

@@ -37,7 +37,10 @@ class PublisherBase : public IntraProcessSource, private eprosima::fastdds::dds:
   std::size_t remote_subscription_count() const;
   std::size_t local_subscription_count() const;
   std::size_t subscription_count() const { return remote_subscription_count() + local_subscription_count(); }
-  /// Waits until at least `n` subscriptions (local + remote) are matched.
+  /// Every reader of this process that this writer matched has matched it back.
+  bool readers_in_process_matched() const;
+  /// Waits until at least `n` subscriptions (local + remote) are matched and every matched
+  /// reader of this process has matched this writer back.
   bool wait_for_subscriptions(std::size_t n, std::chrono::milliseconds timeout) const;
   std::uint64_t published_count() const { return published_.load(); }
   /// Waits until every matched remote reader has acknowledged what was written (reliable

@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -46,6 +47,8 @@ class SubscriptionBase : public Executable,
   const std::string& ros_type() const override { return ros_type_; }
   const QoS& qos() const override { return qos_; }
   std::size_t publisher_count() const;
+  /// Waits until at least `n` publishers (local + remote) are matched and every matched writer
+  /// of this process writes to this reader (has matched it back).
   bool wait_for_publishers(std::size_t n, std::chrono::milliseconds timeout) const;
   std::uint64_t received_count() const { return received_.load(); }
   /// Messages dropped because the queue was full (keep-last) before the callback ran.
@@ -81,7 +84,7 @@ class SubscriptionBase : public Executable,
   mutable std::mutex mutex_;
   mutable std::condition_variable matched_cv_;
   std::deque<std::shared_ptr<const void>> queue_;
-  std::size_t remote_publishers_ = 0;
+  std::set<eprosima::fastrtps::rtps::GUID_t> remote_writers_;
   std::atomic<std::uint64_t> received_{0};
   std::atomic<std::uint64_t> dropped_{0};
   std::atomic<std::uint64_t> failed_{0};
