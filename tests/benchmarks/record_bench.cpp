@@ -1,11 +1,14 @@
 // Recording benchmark over DDS: a camera process publishes 1280x720 bgr8 images and 640x576 xyz
 // point clouds at 30 Hz each (reliable, keep-last 5, like the sim's camera); this process runs the
-// recorder component writing them with zstd. Afterwards the bag is read back: every published
-// message must be in it. Prints drops, the receive-to-disk lag (log time - header stamp), the
-// CPU of both processes and the file's compression ratio.
+// recorder component writing them with zstd. The camera first publishes 2 s of warm-up frames
+// (start-up of both processes; their drops are reported apart), then `--seconds` of measured
+// frames. Afterwards the bag is read back: every measured message must be in it. Prints drops,
+// the receive-to-disk lag (log time - header stamp), the CPU of both processes and the file's
+// compression ratio.
 //
-//   mpar_record_bench [--seconds 60] [--rate 30] [--compression zstd|lz4|none] [--level 1]
-//                     [--compression-threads 0] [--out FILE] [--keep]
+//   mpar_record_bench [--seconds 60] [--rate 30] [--compression zstd|lz4|none] [--level L]
+//                     [--compression-threads T] [--out FILE] [--keep]
+// (level and threads default to the recorder's defaults)
 //
 // Exit code 0 only if nothing was dropped.
 #include <sys/resource.h>
@@ -18,6 +21,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -43,8 +48,8 @@ struct Options {
   int seconds = 60;
   double rate_hz = 30.0;
   std::string compression = "zstd";
-  int level = 1;
-  int compression_threads = 0;
+  std::optional<int> level;                // default: the recorder's
+  std::optional<int> compression_threads;  // default: the recorder's
   std::string out = "/tmp/mpar_record_bench.mcap";
   bool keep = false;
 };
@@ -96,9 +101,10 @@ sensor_msgs::msg::PointCloud2 cloud_template(int variant) {
   return m;
 }
 
-// The camera process: publishes `frames` image + cloud pairs at the rate, then waits until the
-// recorder has acknowledged every sample. Exit code 0 on success.
-int run_camera(const Options& o, int frames) {
+// The camera process: publishes `warmup + frames` image + cloud pairs at the rate, writes the
+// header stamp of the first measured frame to `stamp_fd`, then waits until the recorder has
+// acknowledged every sample. Exit code 0 on success.
+int run_camera(const Options& o, int warmup, int frames, int stamp_fd) {
   rt::NodeOptions no;
   no.name = "bench_camera";
   no.namespace_ = kNamespace;
@@ -119,13 +125,17 @@ int run_camera(const Options& o, int frames) {
   const auto start = std::chrono::steady_clock::now();
   int late = 0;
   std::vector<double> publish_ms;
-  for (int f = 0; f < frames; ++f) {
+  for (int f = 0; f < warmup + frames; ++f) {
     const auto due = start + f * period;
     // Pacing the camera's frame rate; nothing here waits on another thread.
     std::this_thread::sleep_until(due);
     if (std::chrono::steady_clock::now() > due + period) ++late;
     const auto t0 = std::chrono::steady_clock::now();
     const auto stamp = node->now().to_msg();
+    if (f == warmup) {
+      const std::int64_t ns = rt::Time::from_msg(stamp).ns;
+      if (::write(stamp_fd, &ns, sizeof ns) != static_cast<ssize_t>(sizeof ns)) return 5;
+    }
     auto image = std::make_unique<sensor_msgs::msg::Image>(images[static_cast<std::size_t>(f % kVariants)]);
     image->header().stamp(stamp);
     image_pub->publish(std::move(image));
@@ -134,12 +144,12 @@ int run_camera(const Options& o, int frames) {
     cloud_pub->publish(std::move(cloud));
     publish_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     if ((f + 1) % static_cast<int>(o.rate_hz * 10) == 0) {
-      std::fprintf(stderr, "camera: %d / %d frames published\n", f + 1, frames);
+      std::fprintf(stderr, "camera: %d / %d frames published\n", f + 1, warmup + frames);
     }
   }
   const bool acked = image_pub->wait_for_acknowledgments(60s) && cloud_pub->wait_for_acknowledgments(60s);
-  std::printf("camera: published %d images + %d clouds in %.1f s (%d frames late by more than a period); publish call median %.2f ms, max %.2f ms; %s\n",
-              frames, frames, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), late,
+  std::printf("camera: published %d images + %d clouds (%d of each warm-up) in %.1f s (%d frames late by more than a period); publish call median %.2f ms, max %.2f ms; %s\n",
+              warmup + frames, warmup + frames, warmup, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), late,
               pct(publish_ms, 0.5), pct(publish_ms, 1.0), acked ? "every sample acknowledged" : "NOT every sample acknowledged");
   std::fflush(stdout);
   return acked ? 0 : 4;
@@ -147,10 +157,12 @@ int run_camera(const Options& o, int frames) {
 
 struct TopicStats {
   std::size_t messages = 0;
-  std::vector<double> lag_ms;  // log time (recorder's clock at receipt) - header stamp
+  std::vector<double> lag_ms;     // log time (recorder's clock at receipt) - header stamp
+  std::set<std::int64_t> stamps;  // header stamps (ns): a frame's image and cloud share one
 };
 
-std::map<std::string, TopicStats> read_back(const std::string& file, std::size_t& bytes) {
+// Lags of the measured frames only (stamps from `measured_from_ns` on).
+std::map<std::string, TopicStats> read_back(const std::string& file, std::size_t& bytes, std::int64_t measured_from_ns) {
   std::map<std::string, TopicStats> out;
   bag::McapReader r;
   if (!r.open(file).ok()) return out;
@@ -165,8 +177,11 @@ std::map<std::string, TopicStats> read_back(const std::string& file, std::size_t
       std::uint32_t nsec = 0;
       std::memcpy(&sec, m.data + 4, 4);
       std::memcpy(&nsec, m.data + 8, 4);
-      const double stamp_ns = static_cast<double>(sec) * 1e9 + static_cast<double>(nsec);
-      t.lag_ms.push_back((static_cast<double>(m.log_time_ns) - stamp_ns) * 1e-6);
+      const std::int64_t stamp_ns = static_cast<std::int64_t>(sec) * 1000000000 + nsec;
+      t.stamps.insert(stamp_ns);
+      if (stamp_ns >= measured_from_ns) {
+        t.lag_ms.push_back((static_cast<double>(m.log_time_ns) - static_cast<double>(stamp_ns)) * 1e-6);
+      }
     }
     return true;
   });
@@ -194,8 +209,8 @@ int main(int argc, char** argv) {
     else if (a == "--out") o.out = value();
     else if (a == "--keep") o.keep = true;
     else {
-      std::fprintf(stderr, "usage: %s [--seconds 60] [--rate 30] [--compression zstd|lz4|none] [--level 1] "
-                           "[--compression-threads 0] [--out FILE] [--keep]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--seconds 60] [--rate 30] [--compression zstd|lz4|none] [--level L] "
+                           "[--compression-threads T] [--out FILE] [--keep]\n", argv[0]);
       return 2;
     }
   }
@@ -207,12 +222,23 @@ int main(int argc, char** argv) {
   std::remove(o.out.c_str());
   std::fflush(stdout);
   // Fork before any DDS participant or thread exists in this process.
+  const int warmup = static_cast<int>(2.0 * o.rate_hz);
+  int stamp_pipe[2];
+  if (::pipe(stamp_pipe) != 0) {
+    std::perror("pipe");
+    return 1;
+  }
   const pid_t camera = fork();
-  if (camera == 0) _exit(run_camera(o, frames));
+  if (camera == 0) {
+    ::close(stamp_pipe[0]);
+    _exit(run_camera(o, warmup, frames, stamp_pipe[1]));
+  }
+  ::close(stamp_pipe[1]);
 
   rt::install_signal_handlers();
   const double cpu0 = cpu_s(RUSAGE_SELF);
   const auto t0 = std::chrono::steady_clock::now();
+  int level = 0, threads = 0;
   {
     const std::string plugin = "mpar::bag::RecorderComponent";
     rt::load_component_library(plugin);
@@ -223,13 +249,15 @@ int main(int argc, char** argv) {
         {"output", "\"" + o.out + "\""},
         {"topics", "[camera/image_raw, camera/depth/points]"},
         {"compression", o.compression},
-        {"compression_level", std::to_string(o.level)},
-        {"compression_threads", std::to_string(o.compression_threads)},
-        {"max_messages", std::to_string(2 * frames)},
+        {"max_messages", std::to_string(2 * (warmup + frames))},
         // Ends the run if messages were lost (max_messages is then never reached).
-        {"max_duration_s", std::to_string(o.seconds + 60)},
+        {"max_duration_s", std::to_string(o.seconds + 62)},
         {"progress_interval_s", "10.0"}};
+    if (o.level) no.parameter_overrides.emplace_back("compression_level", std::to_string(*o.level));
+    if (o.compression_threads) no.parameter_overrides.emplace_back("compression_threads", std::to_string(*o.compression_threads));
     auto recorder = rt::find_component(plugin)(no);
+    level = recorder->get_parameter<int>("compression_level");
+    threads = recorder->get_parameter<int>("compression_threads");
     recorder->finalize_parameters();
     rt::Executor executor(2);
     executor.add_node(recorder);
@@ -241,9 +269,14 @@ int main(int argc, char** argv) {
   waitpid(camera, &status, 0);
   const double camera_cpu_s = cpu_s(RUSAGE_CHILDREN);
   const bool camera_ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  std::int64_t measured_from_ns = 0;
+  if (::read(stamp_pipe[0], &measured_from_ns, sizeof measured_from_ns) != static_cast<ssize_t>(sizeof measured_from_ns)) {
+    std::fprintf(stderr, "the camera did not report its first measured frame\n");
+    return 1;
+  }
 
   std::size_t raw_bytes = 0;
-  const auto topics = read_back(o.out, raw_bytes);
+  const auto topics = read_back(o.out, raw_bytes, measured_from_ns);
   FILE* f = std::fopen(o.out.c_str(), "rb");
   long file_bytes = 0;
   if (f) {
@@ -252,18 +285,39 @@ int main(int argc, char** argv) {
     std::fclose(f);
   }
   std::printf("\nrecording %d s at %.0f Hz: 1280x720 bgr8 images + 640x576 xyz clouds over DDS, %s level %d, %d compression threads\n",
-              o.seconds, o.rate_hz, o.compression.c_str(), o.level, o.compression_threads);
-  std::printf("| topic | published | recorded | dropped | lag median | lag p99 | lag max |\n|---|---|---|---|---|---|---|\n");
+              o.seconds, o.rate_hz, o.compression.c_str(), level, threads);
+  std::printf("| topic | published | recorded | dropped | warm-up dropped | lag median | lag p99 | lag max |\n|---|---|---|---|---|---|---|---|\n");
   std::size_t dropped = 0;
   for (const char* name : {"camera/image_raw", "camera/depth/points"}) {
     const std::string topic = std::string(kNamespace) + "/" + name;
     const auto it = topics.find(topic);
     const TopicStats empty;
     const TopicStats& t = it == topics.end() ? empty : it->second;
-    const std::size_t lost = static_cast<std::size_t>(frames) - std::min<std::size_t>(t.messages, frames);
+    const auto first_measured = t.stamps.lower_bound(measured_from_ns);
+    const auto measured = static_cast<std::size_t>(std::distance(first_measured, t.stamps.end()));
+    const auto warm = static_cast<std::size_t>(std::distance(t.stamps.begin(), first_measured));
+    const std::size_t lost = static_cast<std::size_t>(frames) - std::min<std::size_t>(measured, frames);
     dropped += lost;
-    std::printf("| %s | %d | %zu | %zu | %.1f ms | %.1f ms | %.1f ms |\n", topic.c_str(), frames, t.messages, lost,
+    std::printf("| %s | %d | %zu | %zu | %zu of %d | %.1f ms | %.1f ms | %.1f ms |\n", topic.c_str(), frames, measured, lost,
+                static_cast<std::size_t>(warmup) - std::min<std::size_t>(warm, warmup), warmup,
                 pct(t.lag_ms, 0.5), pct(t.lag_ms, 0.99), pct(t.lag_ms, 1.0));
+  }
+  // Which frames: a stamp one topic has and the other lacks, as a frame number.
+  const std::string image_topic = std::string(kNamespace) + "/camera/image_raw";
+  const std::string cloud_topic = std::string(kNamespace) + "/camera/depth/points";
+  if (topics.count(image_topic) && topics.count(cloud_topic)) {
+    const auto& a = topics.at(image_topic).stamps;
+    const auto& b = topics.at(cloud_topic).stamps;
+    const std::int64_t first = measured_from_ns;
+    for (const auto* pair : {&a, &b}) {
+      const auto& other = pair == &a ? b : a;
+      for (const auto st : other) {
+        if (!pair->count(st)) {
+          std::printf("missing: frame %+.0f of the measured ones (stamp %+.3f s) on %s\n", static_cast<double>(st - first) * o.rate_hz * 1e-9,
+                      static_cast<double>(st - first) * 1e-9, pair == &a ? image_topic.c_str() : cloud_topic.c_str());
+        }
+      }
+    }
   }
   std::printf("file %.0f MB for %.0f MB of messages (ratio %.2f); wall %.1f s\n", file_bytes / 1e6, raw_bytes / 1e6,
               file_bytes > 0 ? static_cast<double>(raw_bytes) / static_cast<double>(file_bytes) : 0.0, wall_s);

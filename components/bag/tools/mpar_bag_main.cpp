@@ -16,8 +16,9 @@ namespace {
 
 const char* kUsage =
     "usage:\n"
-    "  mpar_bag record [-o FILE] (-a | TOPIC...) [--compression none|zstd|lz4] [--duration S]\n"
-    "                  [--max-messages N] [--chunk-size BYTES] [--use-sim-time] [--ros-args ...]\n"
+    "  mpar_bag record [-o FILE] (-a | TOPIC...) [--compression none|zstd|lz4] [--compression-level L]\n"
+    "                  [--duration S] [--max-messages N] [--chunk-size BYTES] [--use-sim-time] [--ros-args ...]\n"
+    "                  (zstd level -7..19, default -3: keeps up with camera + depth at 30 Hz on 2 cores)\n"
     "  mpar_bag play FILE [--rate R] [--loop] [--start-offset S] [--topics TOPIC...] [--remap FROM:=TO]...\n"
     "                [--clock] [--wait-for-subscribers TOPIC...] [--ros-args ...]\n"
     "  mpar_bag info FILE\n"
@@ -80,6 +81,7 @@ int record(const Args& args) {
     if (a[i] == "-o" || a[i] == "--output") params.emplace_back("output", "\"" + value("-o") + "\"");
     else if (a[i] == "-a" || a[i] == "--all") all = true;
     else if (a[i] == "--compression") params.emplace_back("compression", value("--compression"));
+    else if (a[i] == "--compression-level") params.emplace_back("compression_level", value("--compression-level"));
     else if (a[i] == "--duration") params.emplace_back("max_duration_s", value("--duration"));
     else if (a[i] == "--max-messages") params.emplace_back("max_messages", value("--max-messages"));
     else if (a[i] == "--chunk-size") params.emplace_back("chunk_size_bytes", value("--chunk-size"));

@@ -54,7 +54,9 @@ class RecorderComponent : public rt::Node {
     WriterOptions w;
     w.compression = compression_of(declare_parameter<std::string>(
         "compression", "zstd", rt::ParameterDescriptor::one_of({"none", "zstd", "lz4"})));
-    w.compression_level = declare_parameter<int>("compression_level", 1, rt::ParameterDescriptor::in_range(-7, 19));
+    // zstd -3: 1280x720 bgr8 + 640x576 clouds at 30 Hz keep up on 2 cores with room to spare
+    // (level 1 packs 12 % tighter but runs at the limit; see mpar_record_bench in the README).
+    w.compression_level = declare_parameter<int>("compression_level", -3, rt::ParameterDescriptor::in_range(-7, 19));
     w.chunk_size_bytes = static_cast<uint64_t>(
         declare_parameter<int>("chunk_size_bytes", 4 << 20, rt::ParameterDescriptor::in_range(1024, 1 << 30)));
     // 0: the writer's thread compresses; more: zstd's own workers (zstd only).
