@@ -50,7 +50,6 @@ double pct(std::vector<double> v, double p) {
 std::shared_ptr<rt::Node> load(const std::string& plugin, const std::string& name, const std::string& params,
                                std::map<std::string, std::string> remaps = {},
                                std::vector<std::pair<std::string, std::string>> overrides = {}) {
-  rt::load_component_library(plugin);
   rt::NodeOptions o;
   o.name = name;
   o.namespace_ = "/bench";
@@ -58,9 +57,7 @@ std::shared_ptr<rt::Node> load(const std::string& plugin, const std::string& nam
   o.parameter_overrides = std::move(overrides);
   o.parameter_overrides.emplace_back("use_sim_time", "false");  // real time: stamps are wall-clock
   o.remaps = std::move(remaps);
-  auto node = rt::find_component(plugin)(o);
-  node->finalize_parameters();
-  return node;
+  return rt::make_component(plugin, o);
 }
 
 }  // namespace

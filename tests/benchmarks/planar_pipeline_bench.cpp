@@ -49,15 +49,12 @@ double pct(std::vector<double> v, double p) {
 }
 
 std::shared_ptr<rt::Node> load(const std::string& plugin, const std::string& name, const std::string& params) {
-  rt::load_component_library(plugin);
   rt::NodeOptions o;
   o.name = name;
   o.namespace_ = "/bench";
   o.parameter_files = {params};
   o.parameter_overrides = {{"use_sim_time", "false"}};  // real time: stamps are wall-clock
-  auto node = rt::find_component(plugin)(o);
-  node->finalize_parameters();
-  return node;
+  return rt::make_component(plugin, o);
 }
 
 }  // namespace

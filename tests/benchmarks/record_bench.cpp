@@ -240,8 +240,6 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   int level = 0, threads = 0;
   {
-    const std::string plugin = "mpar::bag::RecorderComponent";
-    rt::load_component_library(plugin);
     rt::NodeOptions no;
     no.name = "recorder";
     no.namespace_ = kNamespace;
@@ -255,10 +253,9 @@ int main(int argc, char** argv) {
         {"progress_interval_s", "10.0"}};
     if (o.level) no.parameter_overrides.emplace_back("compression_level", std::to_string(*o.level));
     if (o.compression_threads) no.parameter_overrides.emplace_back("compression_threads", std::to_string(*o.compression_threads));
-    auto recorder = rt::find_component(plugin)(no);
+    auto recorder = rt::make_component("mpar::bag::RecorderComponent", no);
     level = recorder->get_parameter<int>("compression_level");
     threads = recorder->get_parameter<int>("compression_threads");
-    recorder->finalize_parameters();
     rt::Executor executor(2);
     executor.add_node(recorder);
     executor.spin();  // until the recorder has closed the bag (max_messages or max_duration_s)

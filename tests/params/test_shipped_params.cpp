@@ -102,8 +102,7 @@ TEST(ShippedParams, EveryFileLoads) {
           o.parameter_overrides = {{"source", "images"}, {"path", dir}};
         }
         try {
-          auto n = rt::find_component(plugin->second)(o);
-          n->finalize_parameters();
+          rt::make_component(plugin->second, o);
         } catch (const std::exception& e) {
           ADD_FAILURE() << name << ": node '" << node << "': " << e.what();
         }

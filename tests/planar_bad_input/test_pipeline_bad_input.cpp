@@ -30,16 +30,13 @@ const std::string kParams = MPAR_PARAMS_DIR;
 
 std::shared_ptr<rt::Node> make(const std::string& plugin, const std::string& name,
                                std::vector<std::pair<std::string, std::string>> overrides = {}) {
-  rt::load_component_library(plugin);
   rt::NodeOptions o;
   o.name = name;
   o.namespace_ = "/bad_input";
   o.parameter_files = {kParams + "/sim_planar.yaml"};
   overrides.emplace_back("use_sim_time", "false");
   o.parameter_overrides = overrides;
-  auto node = rt::find_component(plugin)(o);
-  node->finalize_parameters();
-  return node;
+  return rt::make_component(plugin, o);
 }
 
 std::string write(const std::string& name, const std::string& text) {

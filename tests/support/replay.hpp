@@ -25,6 +25,7 @@
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
+#include <mpar/runtime/names.hpp>
 #include <tf2_msgs/msg/TFMessagePubSubTypes.h>
 
 namespace mpar_test {
@@ -66,20 +67,17 @@ inline std::string yaml_list(const std::vector<std::string>& items) {
 }
 
 inline std::string absolute(const std::string& ns, const std::string& topic) {
-  return topic.front() == '/' ? topic : ns + "/" + topic;
+  return mpar::rt::resolve_topic_name(topic, ns, "replay", {});
 }
 
 inline std::shared_ptr<mpar::rt::Node> make_node(const ReplaySetup& s, const ReplayNode& spec) {
-  mpar::rt::load_component_library(spec.plugin);
   mpar::rt::NodeOptions o;
   o.name = spec.name;
   o.namespace_ = s.namespace_;
   o.parameter_files = {s.params_file};
   o.parameter_overrides = spec.overrides;
   for (const auto& [from, to] : spec.remaps) o.remaps.emplace(from, to);
-  auto node = mpar::rt::find_component(spec.plugin)(o);
-  node->finalize_parameters();
-  return node;
+  return mpar::rt::make_component(spec.plugin, o);
 }
 
 /// Messages recorded on `topic`, from the bag's summary statistics.

@@ -49,13 +49,7 @@ rt::NodeOptions capture_options(const std::string& ns, std::vector<std::pair<std
   return o;
 }
 
-std::shared_ptr<rt::Node> make_capture(const rt::NodeOptions& o) {
-  const rt::ComponentFactory factory = rt::find_component(kClass);
-  if (!factory) throw std::runtime_error(std::string(kClass) + " is not registered");
-  auto node = factory(o);
-  node->finalize_parameters();
-  return node;
-}
+std::shared_ptr<rt::Node> make_capture(const rt::NodeOptions& o) { return rt::make_component(kClass, o); }
 
 // A directory of `n` numbered w x h PNGs plus a matching camera_info YAML.
 struct Recording {

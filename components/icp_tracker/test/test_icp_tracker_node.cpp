@@ -61,13 +61,11 @@ class IcpTrackerNode : public ::testing::Test {
     calibration.transforms().push_back(stamped("camera_optical_frame", "projector_optical_frame", Eigen::Isometry3d::Identity()));
     tf_static_->publish(calibration);
 
-    rt::load_component_library("mpar::icp::IcpTrackerComponent");
     rt::NodeOptions io;
     io.name = "icp_tracker";
     io.namespace_ = ns;
     io.parameter_overrides = {{"bim_file", "params/bim_corner.yaml"}};
-    icp_ = rt::find_component("mpar::icp::IcpTrackerComponent")(io);
-    icp_->finalize_parameters();
+    icp_ = rt::make_component("mpar::icp::IcpTrackerComponent", io);
     executor_.add_node(probe_);
     executor_.add_node(icp_);
     executor_.start();

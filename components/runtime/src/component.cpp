@@ -93,4 +93,13 @@ void load_component_library(const std::string& class_name) {
   throw std::runtime_error("component '" + class_name + "' is not in " + index + " (known: " + known + ")");
 }
 
+std::shared_ptr<Node> make_component(const std::string& class_name, const NodeOptions& options) {
+  load_component_library(class_name);
+  const ComponentFactory factory = find_component(class_name);
+  if (!factory) throw std::runtime_error("component '" + class_name + "' is not registered by any loaded library");
+  auto node = factory(options);
+  node->finalize_parameters();
+  return node;
+}
+
 }  // namespace mpar::rt

@@ -45,8 +45,6 @@ int run_components(const std::vector<ComponentSpec>& specs, std::size_t threads,
   for (const auto& spec : specs) {
     const std::string label = "'" + (spec.options.name.empty() ? spec.plugin : spec.options.name) + "' (" + spec.plugin + ")";
     try {
-      load_component_library(spec.plugin);
-      auto factory = find_component(spec.plugin);
       NodeOptions options = spec.options;
       if (options.name.empty()) {
         // Default node name: the class name without namespaces, in snake case.
@@ -58,9 +56,7 @@ int run_components(const std::vector<ComponentSpec>& specs, std::size_t threads,
         }
         options.name = snake;
       }
-      auto node = factory(options);
-      node->finalize_parameters();
-      nodes.push_back(std::move(node));
+      nodes.push_back(make_component(spec.plugin, options));
       std::fprintf(stderr, "[%s] loaded component %s as %s\n", process_name.c_str(), spec.plugin.c_str(),
                    nodes.back()->fully_qualified_name().c_str());
     } catch (const std::exception& e) {

@@ -10,6 +10,7 @@
 #include <mpar/msgs/sensor_msgs/Image.hpp>
 #include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
 #include <sensor_msgs/msg/ImagePubSubTypes.h>
+#include <mpar/runtime/context.hpp>
 #include <mpar/runtime/executor.hpp>
 #include <mpar/runtime/node.hpp>
 #include <mpar/runtime/serialized.hpp>
@@ -129,6 +130,35 @@ TEST(SerializedEndpoints, FirstSampleReachesABestEffortReaderOfThisProcessAfterW
     EXPECT_TRUE(inbox.wait_for(1, 5s)) << "round " << round << ": the first sample was dropped";
   }
   ex.stop();
+}
+
+// The bookkeeping behind the two-sided waits: an endpoint of this process (either participant)
+// counts as matched to a peer only after its listener reported that match; endpoints of other
+// processes are not known here and never hold a wait up.
+TEST(MatchBook, AnEndpointOfThisProcessHasMatchedOnlyWhatItReported) {
+  const auto ctx = Context::default_context();
+  eprosima::fastrtps::rtps::GUID_t typed_reader, serialized_writer, peer, foreign;
+  typed_reader.guidPrefix = ctx->guid_prefix(Endpoints::kTyped);
+  typed_reader.entityId = eprosima::fastrtps::rtps::EntityId_t(0x00ab0c07);
+  serialized_writer.guidPrefix = ctx->guid_prefix(Endpoints::kSerialized);
+  serialized_writer.entityId = eprosima::fastrtps::rtps::EntityId_t(0x00ab0d03);
+  peer.guidPrefix = ctx->guid_prefix(Endpoints::kSerialized);
+  peer.entityId = eprosima::fastrtps::rtps::EntityId_t(0x00ab0e03);
+  foreign = typed_reader;
+  foreign.guidPrefix.value[0] ^= 0xff;
+
+  EXPECT_TRUE(ctx->endpoint_has_matched(foreign, peer)) << "another process's endpoint is not waited for";
+  EXPECT_FALSE(ctx->endpoint_has_matched(typed_reader, peer));
+  EXPECT_FALSE(ctx->endpoint_has_matched(serialized_writer, typed_reader));
+  ctx->note_match(typed_reader, peer, true);
+  EXPECT_TRUE(ctx->endpoint_has_matched(typed_reader, peer));
+  EXPECT_FALSE(ctx->endpoint_has_matched(typed_reader, serialized_writer)) << "a match is per peer";
+  ctx->note_match(serialized_writer, typed_reader, true);
+  EXPECT_TRUE(ctx->endpoint_has_matched(serialized_writer, typed_reader));
+  ctx->note_match(typed_reader, peer, false);
+  EXPECT_FALSE(ctx->endpoint_has_matched(typed_reader, peer)) << "an unmatched peer no longer counts";
+  ctx->forget_endpoint(serialized_writer);
+  EXPECT_FALSE(ctx->endpoint_has_matched(serialized_writer, typed_reader)) << "a deleted endpoint matches nothing";
 }
 
 TEST(SerializedEndpoints, DiscoveryListsTopicsTypesAndOfferedQos) {

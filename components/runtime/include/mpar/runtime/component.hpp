@@ -28,6 +28,12 @@ struct ComponentRegistrar {
 /// class is registered already. Throws std::runtime_error naming the class and the index.
 void load_component_library(const std::string& class_name);
 
+/// Loads the library of `class_name` if needed, constructs the component with `options` and
+/// checks its parameters (finalize_parameters), as a container does. Throws
+/// std::runtime_error if no library registers the class, and whatever the component's
+/// constructor or parameter check throws.
+std::shared_ptr<Node> make_component(const std::string& class_name, const NodeOptions& options);
+
 /// Directory of the running executable.
 std::string executable_dir();
 /// The package share directory: <prefix>/share/mpar next to the executable's bin/
