@@ -191,6 +191,9 @@ std::map<std::string, TopicStats> read_back(const std::string& file, std::size_t
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Loopback benchmark: unless told otherwise, discovery stays on loopback and shared memory
+  // (inherited by the camera process).
+  setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST", 0);
   Options o;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
