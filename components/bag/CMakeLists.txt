@@ -9,6 +9,7 @@ add_library(mpar_bag
   src/crc32.cpp
   src/file_reader.cpp
   src/info.cpp
+  src/lockstep.cpp
   src/msg_definitions.cpp
   src/qos.cpp
   src/reader.cpp
@@ -39,6 +40,7 @@ mpar_add_gtest(bag_test
   SOURCES
     test/crc32_test.cpp
     test/golden_test.cpp
+    test/lockstep_test.cpp
     test/roundtrip_test.cpp
     test/corrupt_test.cpp
     test/crash_test.cpp
