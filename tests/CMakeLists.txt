@@ -68,6 +68,11 @@ add_dependencies(test_pipeline_bad_input mpar_apriltag_detector mpar_planar_pose
 mpar_add_gtest(test_bag_cli SOURCES bag_cli/test_bag_cli.cpp LIBS mpar::runtime mpar::bag TIMEOUT 300)
 add_dependencies(test_bag_cli mpar_bag_cli mpar_bag_recorder mpar_bag_player)
 
+# Player lock-step with a frame that times out: late answers never acknowledge later frames.
+mpar_add_gtest(test_player_lockstep SOURCES recorded_topics/test_player_lockstep.cpp
+  LIBS mpar::runtime mpar_bag_testing TIMEOUT 180)
+add_dependencies(test_player_lockstep mpar_bag_player)
+
 # Recorded topics (tests/data/*.mcap, see tests/data/README.md) replayed in lock-step into the pipeline.
 mpar_add_gtest(test_planar_replay SOURCES recorded_topics/test_planar_replay.cpp
   LIBS mpar::runtime mpar::bag mpar::conversions opencv_core TIMEOUT 300)

@@ -2,7 +2,9 @@
 // recorded QoS, in real time scaled by `rate`, from a start offset, filtered, looped, optionally
 // publishing /clock; or in lock-step: after the messages of a trigger message's log time (one
 // frame: image, depth, tf, ... in any order), wait until the pipeline under test has answered
-// on an acknowledgement topic.
+// that frame on an acknowledgement topic. Answers are matched to frames by header stamp
+// (LockstepBook), so an answer that comes after its frame timed out is counted as late and
+// never stands in for a later frame's answer.
 #include <algorithm>
 #include <atomic>
 #include <condition_variable>
@@ -12,8 +14,11 @@
 #include <stdexcept>
 #include <thread>
 
+#include <mpar/bag/lockstep.hpp>
+#include <mpar/bag/msg_definitions.hpp>
 #include <mpar/bag/qos.hpp>
 #include <mpar/bag/reader.hpp>
+#include <mpar/msgs/diagnostic_msgs/DiagnosticArray.hpp>
 #include <mpar/msgs/rosgraph_msgs/Clock.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
@@ -37,6 +42,28 @@ rt::QoS qos_of(const Channel& c) {
   return q;
 }
 
+// At most one log line per second for a recurring condition; the lines in between are counted
+// and reported with the next one.
+class RateLimit {
+ public:
+  /// True when a line may be written now; `suppressed` is then the number held back since.
+  bool allow(std::uint64_t& suppressed) {
+    const std::int64_t now = rt::steady_now_ns();
+    if (now < next_ns_) {
+      ++held_;
+      return false;
+    }
+    next_ns_ = now + 1000000000LL;
+    suppressed = held_;
+    held_ = 0;
+    return true;
+  }
+
+ private:
+  std::int64_t next_ns_ = 0;
+  std::uint64_t held_ = 0;
+};
+
 }  // namespace
 
 class PlayerComponent : public rt::Node {
@@ -54,6 +81,7 @@ class PlayerComponent : public rt::Node {
     const std::string ack_topic = declare_parameter<std::string>("lockstep_ack_topic", "");
     const std::string ack_type = declare_parameter<std::string>("lockstep_ack_type", "sensor_msgs/msg/Image");
     lockstep_timeout_s_ = declare_parameter<double>("lockstep_timeout_s", 5.0, rt::ParameterDescriptor::in_range(0.01, 600.0));
+    const std::string status_topic = declare_parameter<std::string>("lockstep_status_topic", "");
     shutdown_when_done_ = declare_parameter<bool>("shutdown_when_done", true);
     progress_s_ = declare_parameter<double>("progress_interval_s", 1.0, rt::ParameterDescriptor::in_range(0.05, 3600.0));
     if (path_.empty()) throw std::invalid_argument("node '" + fully_qualified_name() + "': parameter 'bag' is required");
@@ -88,11 +116,13 @@ class PlayerComponent : public rt::Node {
                                                       (wanted.empty() ? std::string() : " among those asked for"));
     if (publish_clock_) clock_pub_ = create_publisher<rosgraph_msgs::msg::Clock>("/clock", rt::QoS().keep_last(10));
     if (!ack_topic.empty()) {
+      check_lockstep_types(ack_type);
+      if (!status_topic.empty()) {
+        status_pub_ = create_publisher<diagnostic_msgs::msg::DiagnosticArray>(status_topic, rt::QoS().keep_last(100));
+      }
       ack_sub_ = create_serialized_subscription(ack_topic, ack_type, rt::QoS().keep_last(100),
-                                                [this](const std::shared_ptr<const rt::SerializedMessage>&) {
-                                                  std::lock_guard<std::mutex> lock(mutex_);
-                                                  ++acks_;
-                                                  cv_.notify_all();
+                                                [this](const std::shared_ptr<const rt::SerializedMessage>& msg) {
+                                                  on_ack(*msg);
                                                 });
     }
     const auto& st = reader_.statistics();
@@ -130,7 +160,7 @@ class PlayerComponent : public rt::Node {
     if (ack_sub_ && !ack_sub_->wait_for_publishers(1, std::chrono::milliseconds(static_cast<std::int64_t>(wait_s_ * 1e3)))) {
       logger().warn("no publisher on the ack topic %s after %.1f s; playing anyway", ack_sub_->topic().c_str(), wait_s_);
     }
-    std::uint64_t played = 0, triggers = 0;
+    std::uint64_t played = 0;
     // Lock-step: a trigger was played and its frame's other messages (same log time) follow.
     bool frame_open = false;
     std::uint64_t frame_time = 0;
@@ -158,8 +188,26 @@ class PlayerComponent : public rt::Node {
         }
         if (stopped()) return false;
         if (frame_open && m.log_time_ns != frame_time) {
-          wait_for_ack(triggers);
+          wait_for_ack();
           frame_open = false;
+        }
+        // The frame is entered in the book before its trigger goes out: the answer may come back
+        // before publish() returns.
+        if (!trigger_topic_.empty() && topic == resolved_trigger()) {
+          const auto stamp = header_stamp_ns(m.data, m.size);
+          if (stamp) {
+            {
+              std::lock_guard<std::mutex> lock(mutex_);
+              book_.frame_played(*stamp);
+            }
+            frame_open = true;
+            frame_time = m.log_time_ns;
+          } else if (std::uint64_t held = 0; allow_unstamped_log(held)) {
+            logger().warn("lock-step: trigger on %s at log time %llu has no readable header stamp (CDR, "
+                          "std_msgs/Header first); not waiting for its answer (%llu more since the last line)",
+                          topic.c_str(), static_cast<unsigned long long>(m.log_time_ns),
+                          static_cast<unsigned long long>(held));
+          }
         }
         if (clock_pub_) {
           rosgraph_msgs::msg::Clock c;
@@ -170,11 +218,6 @@ class PlayerComponent : public rt::Node {
         msg->data.assign(m.data, m.data + m.size);
         publishers_.at(topic)->publish(std::move(msg));
         ++played;
-        if (!trigger_topic_.empty() && topic == resolved_trigger()) {
-          ++triggers;
-          frame_open = true;
-          frame_time = m.log_time_ns;
-        }
         if (rt::steady_now_ns() >= next_progress) {
           next_progress += static_cast<std::int64_t>(progress_s_ * 1e9);
           logger().info("playing %s: %.1f / %.1f s, %llu messages", path_.c_str(), (m.log_time_ns - first_ns_) * 1e-9,
@@ -183,7 +226,7 @@ class PlayerComponent : public rt::Node {
         return !stopped();
       });
       if (frame_open) {
-        wait_for_ack(triggers);
+        wait_for_ack();
         frame_open = false;
       }
       if (!s.ok()) {
@@ -199,17 +242,129 @@ class PlayerComponent : public rt::Node {
       }
     }
     logger().info("played %llu messages from %s", static_cast<unsigned long long>(played), path_.c_str());
+    if (ack_sub_) {
+      LockstepBook::Counts c;
+      bool waiting = false;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        c = book_.counts();
+        waiting = !book_.done_waiting();
+      }
+      logger().info("lock-step: %llu frames, %llu answered, %llu timed out%s; answers late %llu, duplicate %llu, "
+                    "unknown stamp %llu",
+                    static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.answered),
+                    static_cast<unsigned long long>(c.timed_out), waiting ? ", the last one still waited for at stop" : "",
+                    static_cast<unsigned long long>(c.late), static_cast<unsigned long long>(c.duplicate),
+                    static_cast<unsigned long long>(c.unknown));
+      publish_status("done", 0, c);
+    }
     if (shutdown_when_done_ && !stopped()) rt::request_shutdown();
   }
 
-  void wait_for_ack(std::uint64_t triggers) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    if (!cv_.wait_for(lock, std::chrono::milliseconds(static_cast<std::int64_t>(lockstep_timeout_s_ * 1e3)),
-                      [&] { return stop_ || acks_ >= triggers; })) {
-      logger().warn("lock-step: no answer on the ack topic for trigger %llu within %.1f s; going on",
-                    static_cast<unsigned long long>(triggers), lockstep_timeout_s_);
-      acks_ = triggers;
+  // Both types must begin with a std_msgs/Header, whose stamp pairs an answer with its frame.
+  void check_lockstep_types(const std::string& ack_type) {
+    const std::string rule = "its first field must be a std_msgs/Header (answers are matched to frames by stamp)";
+    for (const auto& [id, c] : reader_.channels()) {
+      if (c.topic != resolved_trigger()) continue;
+      const auto schema = reader_.schemas().find(c.schema_id);
+      if (schema == reader_.schemas().end() || schema->second.encoding != "ros2msg") continue;
+      if (!first_field_is_header(schema->second.data)) {
+        throw std::invalid_argument("node '" + fully_qualified_name() + "': lockstep_trigger_topic '" + c.topic +
+                                    "' has type '" + schema->second.name + "': " + rule);
+      }
     }
+    const auto text = msg_text(ack_type);
+    if (!text) {
+      logger().warn("lock-step: ack type '%s' is not in MPAR's message table; assuming it starts with a std_msgs/Header",
+                    ack_type.c_str());
+    } else if (!first_field_is_header(*text)) {
+      throw std::invalid_argument("node '" + fully_qualified_name() + "': lockstep_ack_type '" + ack_type + "': " + rule);
+    }
+  }
+
+  void on_ack(const rt::SerializedMessage& msg) {
+    const auto stamp = header_stamp_ns(msg.data.data(), msg.data.size());
+    if (!stamp) {
+      if (std::uint64_t held = 0; allow_unstamped_log(held)) {
+        logger().warn("lock-step: answer on %s without a readable header stamp (%zu bytes); ignored "
+                      "(%llu more since the last line)",
+                      ack_sub_->topic().c_str(), msg.data.size(), static_cast<unsigned long long>(held));
+      }
+      return;
+    }
+    AckKind kind;
+    LockstepBook::Counts counts;
+    bool log = false;
+    std::uint64_t held = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      kind = book_.on_ack(*stamp);
+      counts = book_.counts();
+      if (kind != AckKind::kAnswer) log = ack_log_[static_cast<int>(kind)].allow(held);
+    }
+    if (log) {
+      logger().warn("lock-step: %s answer for stamp %lld ns on %s (%s; %llu late, %llu duplicate, %llu unknown so "
+                    "far; %llu lines held back)",
+                    to_string(kind), static_cast<long long>(*stamp), ack_sub_->topic().c_str(),
+                    kind == AckKind::kLate ? "its frame had timed out; it acknowledges no other frame"
+                                           : "it acknowledges no frame",
+                    static_cast<unsigned long long>(counts.late), static_cast<unsigned long long>(counts.duplicate),
+                    static_cast<unsigned long long>(counts.unknown), static_cast<unsigned long long>(held));
+    }
+    // The status goes out before the player thread is woken, so that status events keep the
+    // order of the frames.
+    publish_status(to_string(kind), *stamp, counts);
+    if (kind == AckKind::kAnswer) cv_.notify_all();
+  }
+
+  bool allow_unstamped_log(std::uint64_t& held) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return unstamped_log_.allow(held);
+  }
+
+  void wait_for_ack() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (cv_.wait_for(lock, std::chrono::milliseconds(static_cast<std::int64_t>(lockstep_timeout_s_ * 1e3)),
+                     [&] { return stop_ || book_.done_waiting(); })) {
+      return;
+    }
+    const std::int64_t stamp = book_.pending_stamp().value_or(0);
+    book_.timed_out();
+    const LockstepBook::Counts counts = book_.counts();
+    lock.unlock();
+    logger().warn("lock-step: no answer on the ack topic for the frame stamped %lld ns within %.2f s; going on "
+                  "(%llu of %llu frames timed out)",
+                  static_cast<long long>(stamp), lockstep_timeout_s_, static_cast<unsigned long long>(counts.timed_out),
+                  static_cast<unsigned long long>(counts.frames));
+    publish_status("timed_out", stamp, counts);
+  }
+
+  // One DiagnosticArray per lock-step event on lockstep_status_topic (if set): what happened, to
+  // which stamp (also in the header), and the counts so far. For test harnesses and monitors.
+  void publish_status(const std::string& event, std::int64_t stamp_ns, const LockstepBook::Counts& c) {
+    if (!status_pub_) return;
+    diagnostic_msgs::msg::DiagnosticArray out;
+    out.header().stamp(rt::Time{stamp_ns}.to_msg());
+    diagnostic_msgs::msg::DiagnosticStatus st;
+    st.level(event == "answer" || event == "done" ? 0 : 1);  // OK, WARN
+    st.name(fully_qualified_name() + ": lock-step");
+    st.message(event);
+    auto kv = [&](const std::string& key, const std::string& value) {
+      diagnostic_msgs::msg::KeyValue v;
+      v.key(key);
+      v.value(value);
+      st.values().push_back(v);
+    };
+    kv("event", event);
+    kv("stamp_ns", std::to_string(stamp_ns));
+    kv("frames", std::to_string(c.frames));
+    kv("answered", std::to_string(c.answered));
+    kv("timed_out", std::to_string(c.timed_out));
+    kv("late", std::to_string(c.late));
+    kv("duplicate", std::to_string(c.duplicate));
+    kv("unknown", std::to_string(c.unknown));
+    out.status().push_back(st);
+    status_pub_->publish(out);
   }
 
   const std::string& resolved_trigger() {
@@ -241,9 +396,12 @@ class PlayerComponent : public rt::Node {
   std::vector<std::shared_ptr<rt::SerializedPublisher>> wait_for_;
   std::shared_ptr<rt::Publisher<rosgraph_msgs::msg::Clock>> clock_pub_;
   std::shared_ptr<rt::SerializedSubscription> ack_sub_;
+  std::shared_ptr<rt::Publisher<diagnostic_msgs::msg::DiagnosticArray>> status_pub_;
   std::mutex mutex_;
   std::condition_variable cv_;
-  std::uint64_t acks_ = 0;
+  LockstepBook book_;           // guarded by mutex_
+  RateLimit ack_log_[4];        // per AckKind (kAnswer unused); guarded by mutex_
+  RateLimit unstamped_log_;     // guarded by mutex_
   bool stop_ = false;
   std::thread thread_;
 };
