@@ -18,7 +18,10 @@ add_library(mpar_bag
   src/record_codec.cpp
   src/recording.cpp
   src/recover.cpp
+  src/rosbag2_metadata.cpp
+  src/sha256.cpp
   src/status.cpp
+  src/type_hash.cpp
   src/writer.cpp)
 add_library(mpar::bag ALIAS mpar_bag)
 target_include_directories(mpar_bag PUBLIC
@@ -47,8 +50,10 @@ mpar_add_gtest(bag_test
     test/msg_definitions_test.cpp
     test/qos_test.cpp
     test/recording_test.cpp
+    test/rosbag2_metadata_test.cpp
     test/sample_bag_test.cpp
-  LIBS mpar_bag_testing mpar::bag)
+    test/type_hash_test.cpp
+  LIBS mpar_bag_testing mpar::bag yaml-cpp)
 target_compile_definitions(bag_test PRIVATE MPAR_IDL_DIR="${MPAR_SOURCE_DIR}/idl")
 
 # The corrupt-input tests once more under ASan+UBSan (skipped when the project already is).

@@ -132,6 +132,21 @@ void encode_data_end(Bytes& out, uint32_t data_crc) {
   record(out, Opcode::kDataEnd, [&] { put_u32(out, data_crc); });
 }
 
+void encode_metadata(Bytes& out, const std::string& name, const std::map<std::string, std::string>& metadata) {
+  record(out, Opcode::kMetadata, [&] {
+    put_string(out, name);
+    put_string_map(out, metadata);
+  });
+}
+
+void encode_metadata_index(Bytes& out, uint64_t offset, uint64_t length, const std::string& name) {
+  record(out, Opcode::kMetadataIndex, [&] {
+    put_u64(out, offset);
+    put_u64(out, length);
+    put_string(out, name);
+  });
+}
+
 Header parse_header(Cursor& c) {
   Header h;
   h.profile = c.string("header.profile");

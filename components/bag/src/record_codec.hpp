@@ -31,6 +31,10 @@ void encode_chunk_index(Bytes& out, const ChunkIndex& ci);
 void encode_statistics(Bytes& out, const Statistics& s);
 void encode_summary_offset(Bytes& out, const SummaryOffset& so);
 void encode_data_end(Bytes& out, uint32_t data_crc);
+/// Metadata record: name, then the key/value map (writer side; used for rosbag2's "rosbag2" record).
+void encode_metadata(Bytes& out, const std::string& name, const std::map<std::string, std::string>& metadata);
+/// MetadataIndex record: offset and length (incl. opcode and length prefix) of a Metadata record.
+void encode_metadata_index(Bytes& out, uint64_t offset, uint64_t length, const std::string& name);
 
 // Parsers take a cursor over the record body (after opcode and length).
 Header parse_header(Cursor& c);

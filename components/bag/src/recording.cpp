@@ -1,12 +1,15 @@
 #include "mpar/bag/recording.hpp"
 
 #include "mpar/bag/msg_definitions.hpp"
+#include "mpar/bag/rosbag2_metadata.hpp"
+#include "mpar/bag/type_hash.hpp"
 
 namespace mpar::bag {
 
 Status Recording::open(const std::string& path, const WriterOptions& options) {
   schemas_.clear();
   channels_.clear();
+  path_ = path;
   return writer_.open(path, options);
 }
 
@@ -23,7 +26,13 @@ Status Recording::add_topic(const std::string& topic, const std::string& type, c
     if (!id.ok()) return id.status;
     schema = schemas_.emplace(type, id.value).first;
   }
-  auto channel = writer_.add_channel(topic, schema->second, "cdr", {{"offered_qos_profiles", qos_profiles_to_yaml(offered)}});
+  // rosbag2 (Iron and later) stores the RIHS01 hash beside the QoS; Jazzy readers expect both.
+  const auto hash = type_hash(type);
+  if (!hash) {
+    return Status::error(ErrorCode::kInvalidArgument, 0, "topic '" + topic + "': no RIHS01 type hash for '" + type + "'");
+  }
+  auto channel = writer_.add_channel(topic, schema->second, "cdr",
+                                     {{kOfferedQosProfilesKey, qos_profiles_to_yaml(offered)}, {kTopicTypeHashKey, *hash}});
   if (!channel.ok()) return channel.status;
   channels_[topic] = Topic{channel.value, 0};
   return Status::success();
@@ -38,6 +47,13 @@ Status Recording::write(const std::string& topic, uint64_t log_time_ns, uint64_t
   return writer_.write(it->second.channel, ++it->second.sequence, log_time_ns, publish_time_ns, data, size);
 }
 
-Status Recording::close() { return writer_.close(); }
+Status Recording::close() {
+  // As rosbag2's writer does on close: the bag's metadata (counts, topics, QoS, hashes) as the
+  // `rosbag2` Metadata record, after the last chunk so that it counts every message.
+  Status s = writer_.flush_chunk();
+  if (s.ok()) s = write_rosbag2_metadata(writer_, path_, bag_info_);
+  Status c = writer_.close();
+  return s.ok() ? c : s;
+}
 
 }  // namespace mpar::bag

@@ -3,6 +3,7 @@
 #include <map>
 
 #include "chunk_io.hpp"
+#include "mpar/bag/rosbag2_metadata.hpp"
 
 namespace mpar::bag {
 
@@ -154,6 +155,15 @@ Result<RecoverReport> recover(const std::string& input_path, const std::string& 
   r.valid_until_offset = pos;
   // Stopping at DataEnd/Footer discards only the old summary, which is rebuilt.
   r.tail_bytes_discarded = r.tail_reason.empty() ? 0 : in.size() - pos;
+  // A ros2 bag gets its `rosbag2` Metadata record anew, counting what was kept (a writer that died
+  // never wrote one; an old one would count messages that were cut off).
+  if (options.profile == "ros2") {
+    s = write_rosbag2_metadata(out, output_path);
+    if (!s.ok()) {
+      out.close();
+      return {s, r};
+    }
+  }
   s = out.close();
   if (!s.ok()) return {s, r};
   return result;

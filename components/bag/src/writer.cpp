@@ -57,6 +57,13 @@ struct Job {
   uint64_t message_count = 0;
   uint32_t crc = 0;  // of `bytes`, kept up to date by write() so the caller's core shares the work
   std::map<uint16_t, std::vector<MessageIndexEntry>> index;
+  std::string metadata_name;  // non-empty: `bytes` is one Metadata record, indexed in the summary
+};
+
+struct MetadataIndexEntry {
+  uint64_t offset = 0;
+  uint64_t length = 0;  // whole record incl. opcode and length prefix
+  std::string name;
 };
 
 }  // namespace
@@ -76,6 +83,7 @@ struct McapWriter::Impl {
   std::string path;
   uint32_t data_crc = 0;
   std::vector<ChunkIndex> chunk_indexes;
+  std::vector<MetadataIndexEntry> metadata_indexes;
   detail::Compressor compressor;
   Bytes compressed;
   Bytes scratch;
@@ -144,6 +152,7 @@ struct McapWriter::Impl {
 
   // Writes one job and flushes: a completed chunk is then in the kernel and survives SIGKILL.
   Status process(Job& job) {
+    if (!job.metadata_name.empty()) metadata_indexes.push_back({file_offset.load(), job.bytes.size(), job.metadata_name});
     Status s = job.is_chunk ? write_chunk(job) : write_raw(job.bytes.data(), job.bytes.size());
     if (s.ok() && std::fflush(file) != 0) s = io_error("flush of");
     if (s.ok() && job.is_chunk) {
@@ -316,6 +325,33 @@ Result<uint16_t> McapWriter::add_channel(const std::string& topic, uint16_t sche
   return {{}, m.channels.back().id};
 }
 
+Status McapWriter::write_metadata(const std::string& name, const std::map<std::string, std::string>& metadata) {
+  if (!is_open()) return Status::error(ErrorCode::kNotOpen, 0, "write_metadata: writer not open");
+  Impl& m = *impl_;
+  if (Status f = m.background_status(); !f.ok()) return f;
+  if (!m.options.background_thread && !m.failed.ok()) return m.failed;
+  if (name.empty()) {
+    return Status::error(ErrorCode::kInvalidArgument, 0, "write_metadata: name must not be empty (the summary indexes it by name)");
+  }
+  Job job;
+  detail::encode_metadata(job.bytes, name, metadata);
+  job.metadata_name = name;
+  Status s = m.submit(std::move(job));
+  if (!s.ok()) return fail(s);
+  ++stats_.metadata_count;
+  return {};
+}
+
+const std::vector<Schema>& McapWriter::schemas() const {
+  static const std::vector<Schema> kNone;
+  return impl_ ? impl_->schemas : kNone;
+}
+
+const std::vector<Channel>& McapWriter::channels() const {
+  static const std::vector<Channel> kNone;
+  return impl_ ? impl_->channels : kNone;
+}
+
 Status McapWriter::write(uint16_t channel_id, uint32_t sequence, uint64_t log_time_ns,
                          uint64_t publish_time_ns, const uint8_t* data, size_t size) {
   if (!is_open()) return Status::error(ErrorCode::kNotOpen, 0, "write: writer not open");
@@ -402,6 +438,9 @@ Status McapWriter::close() {
     group(Opcode::kStatistics, [&] { detail::encode_statistics(sum, st); });
     group(Opcode::kChunkIndex, [&] {
       for (const auto& x : m.chunk_indexes) detail::encode_chunk_index(sum, x);
+    });
+    group(Opcode::kMetadataIndex, [&] {
+      for (const auto& x : m.metadata_indexes) detail::encode_metadata_index(sum, x.offset, x.length, x.name);
     });
     const uint64_t summary_offset_start = summary_start + sum.size();
     for (const auto& g : groups) detail::encode_summary_offset(sum, g);

@@ -69,6 +69,14 @@ class McapWriter {
     return write(channel_id, sequence, log_time_ns, publish_time_ns, data.data(), data.size());
   }
 
+  /// Writes a Metadata record (outside chunks) and indexes it in the summary (MetadataIndex, and
+  /// Statistics.metadata_count). An empty name is kInvalidArgument.
+  Status write_metadata(const std::string& name, const std::map<std::string, std::string>& metadata);
+
+  /// Schemas and channels added so far, in id order.
+  const std::vector<Schema>& schemas() const;
+  const std::vector<Channel>& channels() const;
+
   /// Closes the open chunk now (normally done by size and by close()).
   Status flush_chunk();
 
