@@ -23,6 +23,18 @@ if(MPAR_NODE AND MPAR_NPM AND TARGET mpar_bag_interop_tool)
   add_dependencies(test_foreign_bag mpar_bag_player mpar_apriltag_detector mpar_planar_pose mpar_projection_planar)
   set_tests_properties(test_foreign_bag PROPERTIES FIXTURES_REQUIRED foreign_bag ENVIRONMENT_MODIFICATION
                        "MPAR_FOREIGN_BAG=set:${foreign_bag}")
+  # Reader against every layout the MCAP spec allows, written by @mcap/core (issue 11 items 7-9).
+  set(reader_matrix ${CMAKE_CURRENT_BINARY_DIR}/mcap_reader_matrix)
+  add_test(NAME mcap_reader_matrix_corpus
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mcap_interop/run.sh --reader-matrix ${reader_matrix})
+  set_tests_properties(mcap_reader_matrix_corpus PROPERTIES TIMEOUT 300 FIXTURES_SETUP mcap_reader_matrix)
+  mpar_add_gtest(test_mcap_reader_matrix SOURCES mcap_interop/reader_matrix_test.cpp LIBS mpar::bag yaml-cpp TIMEOUT 300)
+  set_tests_properties(test_mcap_reader_matrix PROPERTIES FIXTURES_REQUIRED mcap_reader_matrix ENVIRONMENT_MODIFICATION
+                       "MPAR_MCAP_READER_MATRIX=set:${reader_matrix}")
+  # `mpar_bag info` on a summary with Statistics only (no Schema/Channel/ChunkIndex records).
+  add_test(NAME mcap_reader_matrix_info COMMAND mpar_bag_cli info ${reader_matrix}/i_stats_only_summary.mcap)
+  set_tests_properties(mcap_reader_matrix_info PROPERTIES FIXTURES_REQUIRED mcap_reader_matrix
+                       PASS_REGULAR_EXPRESSION "Messages: +90\n.*Topic: /alpha \\| Type: mpar_test/msg/Alpha \\| Count: [1-9]")
 elseif(TARGET mpar_bag_interop_tool)
   message(WARNING "node/npm not found: the MCAP interop test is not registered")
 endif()

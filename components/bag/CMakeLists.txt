@@ -15,6 +15,7 @@ add_library(mpar_bag
   src/reader.cpp
   src/reader_read.cpp
   src/reader_scan.cpp
+  src/reader_walk.cpp
   src/record_codec.cpp
   src/recording.cpp
   src/recover.cpp

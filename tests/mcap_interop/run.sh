@@ -3,13 +3,18 @@
 #   tests/mcap_interop/run.sh <path to mpar_bag_interop_tool>
 # or rewrites a bag with the reference stack only (the foreign bag test_foreign_bag plays):
 #   tests/mcap_interop/run.sh --rewrite <in.mcap> <out.mcap>
+# or writes the foreign-writer corpus of the reader test (test_mcap_reader_matrix):
+#   tests/mcap_interop/run.sh --reader-matrix <out dir>
 # Installs the pinned npm packages (package-lock.json) on first use.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-usage="usage: run.sh <mpar_bag_interop_tool> | run.sh --rewrite <in.mcap> <out.mcap>"
+usage="usage: run.sh <mpar_bag_interop_tool> | run.sh --rewrite <in.mcap> <out.mcap> | run.sh --reader-matrix <out dir>"
 arg="${1:?$usage}"
 if [ ! -d "$here/node_modules/@mcap/core" ]; then
   (cd "$here" && npm ci --no-audit --no-fund --loglevel=error)
+fi
+if [ "$arg" = "--reader-matrix" ]; then
+  exec node "$here/reader_matrix.js" "${2:?$usage}"
 fi
 if [ "$arg" = "--rewrite" ]; then
   in="${2:?$usage}"

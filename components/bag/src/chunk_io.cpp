@@ -16,9 +16,13 @@ Status read_record_prefix(const FileReader& file, uint64_t offset, uint64_t end,
   std::vector<uint8_t> b;
   Status s = file.read(offset, kRecordPrefix, b, "record prefix");
   if (!s.ok()) return s;
+  return decode_record_prefix(b.data(), offset, end, out);
+}
+
+Status decode_record_prefix(const uint8_t* b, uint64_t offset, uint64_t end, RecordPrefix& out) {
   out.offset = offset;
   out.opcode = b[0];
-  out.length = load_u64(b.data() + 1);
+  out.length = load_u64(b + 1);
   if (!opcode_allowed(out.opcode)) {
     return Status::error(ErrorCode::kMalformed, offset,
                          "opcode " + std::to_string(out.opcode) +

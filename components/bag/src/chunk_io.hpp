@@ -20,6 +20,8 @@ struct RecordPrefix {
 
 /// Reads the opcode and length at `offset`; the record must end at or before `end`.
 Status read_record_prefix(const FileReader& file, uint64_t offset, uint64_t end, RecordPrefix& out);
+/// The same checks on 9 bytes already read (`end - offset >= 9` is the caller's).
+Status decode_record_prefix(const uint8_t* bytes, uint64_t offset, uint64_t end, RecordPrefix& out);
 
 /// True for opcodes the specification defines (0x01..0x0F) or leaves to users (>= 0x80).
 bool opcode_allowed(uint8_t opcode);

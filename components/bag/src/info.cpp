@@ -17,6 +17,8 @@ BagInfo McapReader::info() const {
   info.duration_ns = stats_.message_end_time - stats_.message_start_time;
   info.chunk_count = static_cast<uint32_t>(chunk_indexes_.size());
   info.indexed = indexed_;
+  info.attachment_count = static_cast<uint32_t>(attachments_.size());
+  info.metadata_count = static_cast<uint32_t>(metadata_.size());
   std::set<std::string> comp;
   for (const auto& ci : chunk_indexes_) comp.insert(ci.compression);
   info.compression.assign(comp.begin(), comp.end());
@@ -72,6 +74,8 @@ std::string format_info(const BagInfo& info) {
   }
   o << (info.compression.empty() ? "none" : "") << "\n";
   o << "Index:             " << (info.indexed ? "summary" : "none (linear scan)") << "\n";
+  o << "Attachments:       " << info.attachment_count << "\n";
+  o << "Metadata records:  " << info.metadata_count << "\n";
   o << "Topic information: ";
   for (size_t i = 0; i < info.topics.size(); ++i) {
     const auto& t = info.topics[i];

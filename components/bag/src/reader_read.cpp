@@ -1,9 +1,10 @@
-#include "mpar/bag/reader.hpp"
-
 #include <algorithm>
+#include <memory>
+#include <queue>
 #include <set>
 
-#include "chunk_io.hpp"
+#include "mpar/bag/crc32.hpp"
+#include "mpar/bag/reader.hpp"
 #include "reader_impl.hpp"
 
 namespace mpar::bag {
@@ -12,12 +13,25 @@ using detail::Bytes;
 using detail::Cursor;
 using detail::kRecordPrefix;
 
-// Message reads: through chunk + message indexes, or record by record for unchunked files.
+// Message reads: a k-way merge by log time over "sources" (chunks, and runs of messages outside
+// chunks), each loaded when the merge reaches its start time and released when it is used up,
+// so that only sources overlapping in time are in memory together.
 namespace {
 
-struct Pending {
-  size_t chunk_slot = 0;
-  detail::MessageRecord msg;
+struct Source {
+  uint64_t start_time = 0;
+  uint64_t end_time = 0;
+  uint64_t offset = 0;  ///< file offset: orders equal log times as in the file
+  const ChunkIndex* chunk = nullptr;
+  const detail::LooseRun* run = nullptr;
+};
+
+// A source's wanted messages, in log-time order, pointing into its buffers.
+struct Loaded {
+  detail::LoadedChunk chunk;  ///< chunk sources: raw + decompressed records; runs: raw only
+  std::vector<detail::MessageRecord> msgs;
+  size_t next = 0;
+  uint64_t offset = 0;
 };
 
 std::set<uint16_t> wanted_channels(const std::map<uint16_t, Channel>& channels,
@@ -34,184 +48,163 @@ std::set<uint16_t> wanted_channels(const std::map<uint16_t, Channel>& channels,
 Status McapReader::read_messages(const ReadFilter& filter, const MessageCallback& callback) {
   if (file_size_ == 0) return Status::error(ErrorCode::kNotOpen, 0, "read_messages: reader not open");
   if (filter.start_time_ns >= filter.end_time_ns) return {};
-  if (unchunked_messages_) return read_linear(filter, callback);
-  return read_indexed(filter, callback);
-}
-
-Status McapReader::read_indexed(const ReadFilter& filter, const MessageCallback& callback) {
   const std::set<uint16_t> wanted = wanted_channels(channels_, filter.topics);
   if (wanted.empty()) return {};
-  std::vector<const ChunkIndex*> selected;
+  auto in_window = [&](uint64_t lo, uint64_t hi) { return hi >= filter.start_time_ns && lo < filter.end_time_ns; };
+
+  std::vector<Source> sources;
   for (const auto& ci : chunk_indexes_) {
-    if (ci.message_end_time < filter.start_time_ns || ci.message_start_time >= filter.end_time_ns) continue;
-    bool any = ci.message_index_offsets.empty();
+    if (!in_window(ci.message_start_time, ci.message_end_time)) continue;
+    bool any = ci.message_index_offsets.empty();  // without message indexes: may hold any channel
     for (const auto& [id, off] : ci.message_index_offsets) any = any || wanted.count(id) > 0;
-    if (any) selected.push_back(&ci);
+    if (any) sources.push_back({ci.message_start_time, ci.message_end_time, ci.chunk_start_offset, &ci, nullptr});
   }
-  std::stable_sort(selected.begin(), selected.end(), [](const ChunkIndex* a, const ChunkIndex* b) {
-    return a->message_start_time != b->message_start_time ? a->message_start_time < b->message_start_time
-                                                          : a->chunk_start_offset < b->chunk_start_offset;
+  for (const auto& run : impl_->loose) {
+    if (in_window(run.start_time, run.end_time)) sources.push_back({run.start_time, run.end_time, run.offset, nullptr, &run});
+  }
+  std::sort(sources.begin(), sources.end(), [](const Source& a, const Source& b) {
+    return a.start_time != b.start_time ? a.start_time < b.start_time : a.offset < b.offset;
   });
 
   auto& file = impl_->file;
-  std::vector<detail::LoadedChunk> slots;
-  std::vector<Pending> pending;
-  Bytes idx;
-  size_t i = 0;
-  while (i < selected.size()) {
-    // Chunks whose time ranges overlap are merged so the output stays in log-time order.
-    size_t j = i + 1;
-    uint64_t cluster_end = selected[i]->message_end_time;
-    while (j < selected.size() && selected[j]->message_start_time < cluster_end) {
-      cluster_end = std::max(cluster_end, selected[j]->message_end_time);
-      ++j;
+  std::vector<std::unique_ptr<Loaded>> spare;  // buffers reused across sources
+  auto load = [&](const Source& src, std::unique_ptr<Loaded>& out) -> Status {
+    if (spare.empty()) {
+      out = std::make_unique<Loaded>();
+    } else {
+      out = std::move(spare.back());
+      spare.pop_back();
     }
-    slots.resize(std::max(slots.size(), j - i));
-    pending.clear();
-    for (size_t k = i; k < j; ++k) {
-      const ChunkIndex& ci = *selected[k];
-      detail::LoadedChunk& lc = slots[k - i];
+    Loaded& l = *out;
+    l.msgs.clear();
+    l.next = 0;
+    l.offset = src.offset;
+    const Bytes* records = nullptr;
+    uint64_t where = src.offset;
+    if (src.chunk != nullptr) {
+      const ChunkIndex& ci = *src.chunk;
       detail::RecordPrefix p;
       Status s = detail::read_record_prefix(file, ci.chunk_start_offset, ci.chunk_start_offset + ci.chunk_length, p);
       if (!s.ok()) return s;
       if (p.end() != ci.chunk_start_offset + ci.chunk_length) {
-        return Status::error(ErrorCode::kMalformed, p.offset,
-                             "Chunk record length disagrees with its ChunkIndex chunk_length");
+        return Status::error(ErrorCode::kMalformed, p.offset, "Chunk record length disagrees with its ChunkIndex chunk_length");
       }
-      s = detail::load_chunk(file, p, options_.max_chunk_uncompressed_bytes, options_.verify_crcs, lc);
+      s = detail::load_chunk(file, p, options_.max_chunk_uncompressed_bytes, options_.verify_crcs, l.chunk);
       if (!s.ok()) return s;
-      auto take = [&](const detail::MessageRecord& m) -> Status {
-        if (m.log_time < filter.start_time_ns || m.log_time >= filter.end_time_ns) return {};
-        if (wanted.count(m.channel_id) == 0) {
-          if (channels_.count(m.channel_id) == 0) {
-            return Status::error(ErrorCode::kMalformed, p.offset,
-                                 "Chunk holds a Message on unknown channel " + std::to_string(m.channel_id));
-          }
-          return {};
+      records = &l.chunk.records;
+    } else {
+      Status s = file.read(src.run->offset, src.run->end - src.run->offset, l.chunk.raw, "Message records");
+      if (!s.ok()) return s;
+      records = &l.chunk.raw;
+    }
+    Status s = detail::walk_chunk_records(*records, where, [&](uint8_t op, Cursor& c, size_t) -> Status {
+      if (op != static_cast<uint8_t>(Opcode::kMessage)) return {};
+      const detail::MessageRecord m = detail::parse_message(c);
+      if (!c.ok()) return c.status();
+      // The merge relies on each source's declared time range.
+      if (m.log_time < src.start_time || m.log_time > src.end_time) {
+        return Status::error(ErrorCode::kMalformed, where,
+                             "Chunk declares messages in [" + std::to_string(src.start_time) + ", " +
+                                 std::to_string(src.end_time) + "] but holds one at log time " +
+                                 std::to_string(m.log_time));
+      }
+      if (wanted.count(m.channel_id) == 0) {
+        if (channels_.count(m.channel_id) == 0) {
+          return Status::error(ErrorCode::kMalformed, where,
+                               "a Message on channel " + std::to_string(m.channel_id) +
+                                   ", which no Channel record defines");
         }
-        pending.push_back({k - i, m});
         return {};
-      };
-      if (ci.message_index_offsets.empty()) {
-        s = detail::walk_chunk_records(lc.records, p.offset, [&](uint8_t op, Cursor& c, size_t) -> Status {
-          if (op != static_cast<uint8_t>(Opcode::kMessage)) return {};
-          const detail::MessageRecord m = detail::parse_message(c);
-          if (!c.ok()) return c.status();
-          return take(m);
-        });
-        if (!s.ok()) return s;
+      }
+      if (m.log_time >= filter.start_time_ns && m.log_time < filter.end_time_ns) l.msgs.push_back(m);
+      return {};
+    });
+    if (!s.ok()) return s;
+    auto by_time = [](const detail::MessageRecord& a, const detail::MessageRecord& b) { return a.log_time < b.log_time; };
+    if (!std::is_sorted(l.msgs.begin(), l.msgs.end(), by_time)) std::stable_sort(l.msgs.begin(), l.msgs.end(), by_time);
+    return {};
+  };
+
+  // Min-heap on (log time of the next message, source offset).
+  auto later = [](const std::unique_ptr<Loaded>& a, const std::unique_ptr<Loaded>& b) {
+    const uint64_t ta = a->msgs[a->next].log_time, tb = b->msgs[b->next].log_time;
+    return ta != tb ? ta > tb : a->offset > b->offset;
+  };
+  std::vector<std::unique_ptr<Loaded>> heap;
+  size_t next_source = 0;
+  uint64_t delivered = 0;
+  bool stopped = false;
+  while (!stopped) {
+    // Load every source that may hold a message no later than the earliest one in hand.
+    while (next_source < sources.size() &&
+           (heap.empty() || sources[next_source].start_time <= heap.front()->msgs[heap.front()->next].log_time)) {
+      std::unique_ptr<Loaded> l;
+      Status s = load(sources[next_source++], l);
+      if (!s.ok()) return s;
+      if (l->msgs.empty()) {
+        spare.push_back(std::move(l));
         continue;
       }
-      const uint64_t idx_start = ci.chunk_start_offset + ci.chunk_length;
-      s = file.read(idx_start, ci.message_index_length, idx, "MessageIndex records");
-      if (!s.ok()) return s;
-      for (const auto& [id, mio] : ci.message_index_offsets) {
-        if (wanted.count(id) == 0) continue;
-        const size_t at = static_cast<size_t>(mio - idx_start);
-        if (idx.size() - at < kRecordPrefix || idx[at] != static_cast<uint8_t>(Opcode::kMessageIndex)) {
-          return Status::error(ErrorCode::kMalformed, mio, "ChunkIndex message index offset does not point to a MessageIndex record");
-        }
-        const uint64_t len = detail::load_u64(idx.data() + at + 1);
-        if (len > idx.size() - at - kRecordPrefix) {
-          return Status::error(ErrorCode::kTruncated, mio, "MessageIndex record runs past message_index_length");
-        }
-        Cursor c(idx.data() + at + kRecordPrefix, static_cast<size_t>(len), mio + kRecordPrefix, "MessageIndex");
-        uint16_t channel_id = 0;
-        const auto entries = detail::parse_message_index(c, &channel_id);
-        if (!c.ok()) return c.status();
-        if (channel_id != id) {
-          return Status::error(ErrorCode::kMalformed, mio, "MessageIndex channel id differs from its ChunkIndex key");
-        }
-        for (const auto& e : entries) {
-          if (e.log_time < filter.start_time_ns || e.log_time >= filter.end_time_ns) continue;
-          const auto& rec = lc.records;
-          if (e.offset > rec.size() || rec.size() - e.offset < kRecordPrefix ||
-              rec[e.offset] != static_cast<uint8_t>(Opcode::kMessage)) {
-            return Status::error(ErrorCode::kMalformed, mio,
-                                 "MessageIndex entry offset " + std::to_string(e.offset) +
-                                     " does not point to a Message record in its chunk");
-          }
-          const uint64_t mlen = detail::load_u64(rec.data() + e.offset + 1);
-          if (mlen > rec.size() - e.offset - kRecordPrefix) {
-            return Status::error(ErrorCode::kTruncated, mio, "indexed Message record runs past its chunk");
-          }
-          Cursor mc(rec.data() + e.offset + kRecordPrefix, static_cast<size_t>(mlen), e.offset, "Message");
-          const detail::MessageRecord m = detail::parse_message(mc);
-          if (!mc.ok()) return mc.status();
-          if (m.channel_id != id || m.log_time != e.log_time) {
-            return Status::error(ErrorCode::kMalformed, mio,
-                                 "MessageIndex entry disagrees with the Message it points to (channel/log_time)");
-          }
-          s = take(m);
-          if (!s.ok()) return s;
-        }
-      }
+      heap.push_back(std::move(l));
+      std::push_heap(heap.begin(), heap.end(), later);
     }
-    std::stable_sort(pending.begin(), pending.end(), [](const Pending& a, const Pending& b) {
-      return a.msg.log_time < b.msg.log_time;
-    });
-    for (const Pending& pm : pending) {
-      MessageView v;
-      v.channel = &channels_.at(pm.msg.channel_id);
-      auto sit = schemas_.find(v.channel->schema_id);
-      v.schema = sit == schemas_.end() ? nullptr : &sit->second;
-      v.sequence = pm.msg.sequence;
-      v.log_time_ns = pm.msg.log_time;
-      v.publish_time_ns = pm.msg.publish_time;
-      v.data = pm.msg.data;
-      v.size = pm.msg.size;
-      if (!callback(v)) return {};
-    }
-    i = j;
-  }
-  return {};
-}
-
-Status McapReader::read_linear(const ReadFilter& filter, const MessageCallback& callback) {
-  const std::set<uint16_t> wanted = wanted_channels(channels_, filter.topics);
-  auto& file = impl_->file;
-  uint64_t pos = impl_->header_end;
-  detail::LoadedChunk chunk;
-  Bytes b;
-  bool stop = false;
-  auto emit = [&](const detail::MessageRecord& m) {
-    if (m.log_time < filter.start_time_ns || m.log_time >= filter.end_time_ns) return;
-    if (wanted.count(m.channel_id) == 0 || stop) return;
+    if (heap.empty()) break;
+    std::pop_heap(heap.begin(), heap.end(), later);
+    Loaded& top = *heap.back();
+    const detail::MessageRecord& m = top.msgs[top.next++];
     MessageView v;
     v.channel = &channels_.at(m.channel_id);
     auto sit = schemas_.find(v.channel->schema_id);
-    v.schema = sit == schemas_.end() ? nullptr : &sit->second;
+    v.schema = v.channel->schema_id == 0 || sit == schemas_.end() ? nullptr : &sit->second;
     v.sequence = m.sequence;
     v.log_time_ns = m.log_time;
     v.publish_time_ns = m.publish_time;
     v.data = m.data;
     v.size = m.size;
-    stop = !callback(v);
-  };
-  while (pos < data_end_ && !stop) {
-    detail::RecordPrefix p;
-    Status s = detail::read_record_prefix(file, pos, data_end_, p);
-    if (!s.ok()) return s;
-    if (p.opcode == static_cast<uint8_t>(Opcode::kMessage)) {
-      s = file.read(p.offset + kRecordPrefix, p.length, b, "Message");
-      if (!s.ok()) return s;
-      Cursor c(b.data(), b.size(), p.offset + kRecordPrefix, "Message");
-      emit(detail::parse_message(c));
-      if (!c.ok()) return c.status();
-    } else if (p.opcode == static_cast<uint8_t>(Opcode::kChunk)) {
-      s = detail::load_chunk(file, p, options_.max_chunk_uncompressed_bytes, options_.verify_crcs, chunk);
-      if (!s.ok()) return s;
-      std::vector<detail::MessageRecord> msgs;
-      s = detail::walk_chunk_records(chunk.records, p.offset, [&](uint8_t op, Cursor& c, size_t) -> Status {
-        if (op == static_cast<uint8_t>(Opcode::kMessage)) msgs.push_back(detail::parse_message(c));
-        return c.status();
-      });
-      if (!s.ok()) return s;
-      std::stable_sort(msgs.begin(), msgs.end(), [](const auto& x, const auto& y) { return x.log_time < y.log_time; });
-      for (const auto& m : msgs) emit(m);
+    ++delivered;
+    stopped = !callback(v);
+    if (top.next < top.msgs.size()) {
+      std::push_heap(heap.begin(), heap.end(), later);
+    } else {
+      spare.push_back(std::move(heap.back()));
+      heap.pop_back();
     }
-    pos = p.end();
   }
+  // A whole-file read must deliver what the statistics promise (a summary can be wrong).
+  const bool whole_file = filter.start_time_ns == 0 && filter.end_time_ns == UINT64_MAX && filter.topics.empty();
+  if (whole_file && !stopped && stats_.message_end_time != UINT64_MAX && delivered != stats_.message_count) {
+    return Status::error(ErrorCode::kMalformed, 0,
+                         "read " + std::to_string(delivered) + " messages but the " +
+                             (indexed_ ? "summary's Statistics record says " : "data section holds ") +
+                             std::to_string(stats_.message_count));
+  }
+  return {};
+}
+
+Status McapReader::read_attachment(const AttachmentInfo& a, std::vector<uint8_t>& data) const {
+  if (file_size_ == 0) return Status::error(ErrorCode::kNotOpen, 0, "read_attachment: reader not open");
+  Bytes b;
+  Status s = impl_->file.read(a.offset, a.length, b, "Attachment record");
+  if (!s.ok()) return s;
+  if (a.length < kRecordPrefix || b[0] != static_cast<uint8_t>(Opcode::kAttachment) ||
+      detail::load_u64(b.data() + 1) != a.length - kRecordPrefix) {
+    return Status::error(ErrorCode::kMalformed, a.offset, "no Attachment record of that length at this offset");
+  }
+  Cursor c(b.data() + kRecordPrefix, static_cast<size_t>(a.length - kRecordPrefix), a.offset + kRecordPrefix, "Attachment");
+  uint64_t covered = 0;
+  const AttachmentInfo head = detail::parse_attachment_head(c, &covered);
+  const uint8_t* p = c.bytes(head.data_size, "attachment.data");
+  const uint32_t stored = c.u32();
+  if (!c.ok()) return c.status();
+  if (options_.verify_crcs && stored != 0) {
+    const uint32_t crc = crc32(b.data() + kRecordPrefix, static_cast<size_t>(covered));
+    if (crc != stored) {
+      return Status::error(ErrorCode::kCrcMismatch, a.offset,
+                           "Attachment " + head.name + " crc is " + std::to_string(stored) + " but its fields give " +
+                               std::to_string(crc));
+    }
+  }
+  data.assign(p, p + head.data_size);
   return {};
 }
 

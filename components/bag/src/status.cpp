@@ -14,6 +14,7 @@ const char* to_string(ErrorCode code) {
     case ErrorCode::kLimit: return "limit exceeded";
     case ErrorCode::kInvalidArgument: return "invalid argument";
     case ErrorCode::kNotOpen: return "not open";
+    case ErrorCode::kIncomplete: return "summary incomplete";
   }
   return "unknown";
 }

@@ -1,8 +1,11 @@
 #pragma once
-// MCAP reader: indexed reads through the summary (footer -> summary offsets -> chunk indexes ->
-// message indexes), or a linear scan when the summary is missing or corrupt. Every malformed
-// input gives a Status naming the offset and the rule; lengths are checked against the file
-// size and `ReaderOptions` limits before anything is allocated.
+// MCAP reader. `open` walks the data section's top-level records (record prefixes and small
+// record heads only, never chunk contents) and takes schemas, channels, statistics and chunk
+// indexes from the summary when the summary is consistent with that walk and complete; what the
+// summary lacks (it is optional in the specification) is rebuilt by scanning the data section,
+// chunk contents included. A file never reads as fewer messages than it holds without an error.
+// Every malformed input gives a Status naming the offset and the rule; lengths are checked
+// against the file size and `ReaderOptions` limits before anything is allocated.
 
 #include <cstdint>
 #include <functional>
@@ -15,6 +18,9 @@
 #include "mpar/bag/status.hpp"
 
 namespace mpar::bag {
+namespace detail {
+struct DataWalk;
+}
 
 struct ReaderOptions {
   /// Largest decompressed chunk accepted (guards against absurd uncompressed_size fields).
@@ -45,6 +51,24 @@ struct MessageView {
   size_t size = 0;
 };
 
+/// An Attachment record found in the data section (its data is read by `read_attachment`).
+struct AttachmentInfo {
+  uint64_t offset = 0;  ///< file offset of the Attachment record
+  uint64_t length = 0;  ///< whole record incl. opcode and length prefix
+  uint64_t log_time_ns = 0;
+  uint64_t create_time_ns = 0;
+  std::string name;
+  std::string media_type;
+  uint64_t data_size = 0;
+};
+
+/// A Metadata record found in the data section.
+struct MetadataInfo {
+  uint64_t offset = 0;  ///< file offset of the Metadata record
+  std::string name;
+  std::map<std::string, std::string> metadata;
+};
+
 /// Return false to stop reading early.
 using MessageCallback = std::function<bool(const MessageView&)>;
 
@@ -67,6 +91,8 @@ struct BagInfo {
   uint32_t chunk_count = 0;
   std::vector<std::string> compression;  ///< distinct chunk compressions ("" shown as none)
   bool indexed = false;                  ///< summary used (false: linear scan)
+  uint32_t attachment_count = 0;
+  uint32_t metadata_count = 0;
   std::vector<TopicInfo> topics;
 };
 
@@ -80,32 +106,43 @@ class McapReader {
   McapReader(const McapReader&) = delete;
   McapReader& operator=(const McapReader&) = delete;
 
-  /// Checks magic and header, loads the summary or (if missing/corrupt) scans the data section.
+  /// Checks magic and header, walks the data section's records, uses the summary where it is
+  /// complete and consistent with them, and scans chunk contents for what it lacks.
   Status open(const std::string& path, const ReaderOptions& options = {});
   void close();
 
-  /// True when reads go through the summary indexes.
+  /// True when the summary (checked against the data section) gave schemas, channels and
+  /// statistics; false when they were rebuilt by scanning the chunks' contents.
   bool indexed() const { return indexed_; }
-  /// Why the summary was not used (ok when it was).
+  /// Why the summary was not used (ok when it was; kIncomplete when it lacks records).
   const Status& summary_status() const { return summary_status_; }
 
   const Header& header() const { return header_; }
   const std::map<uint16_t, Schema>& schemas() const { return schemas_; }
   const std::map<uint16_t, Channel>& channels() const { return channels_; }
   const Statistics& statistics() const { return stats_; }
+  /// One per Chunk record of the data section, in file order (message_index_offsets from the
+  /// MessageIndex records that follow each chunk; empty when it has none).
   const std::vector<ChunkIndex>& chunk_indexes() const { return chunk_indexes_; }
+  /// Attachment and Metadata records of the data section, in file order.
+  const std::vector<AttachmentInfo>& attachments() const { return attachments_; }
+  const std::vector<MetadataInfo>& metadata() const { return metadata_; }
   uint64_t file_size() const { return file_size_; }
 
-  /// Calls `callback` for each message in the filter, in log-time order (ties in file order).
+  /// Calls `callback` for each message in the filter, in log-time order (equal log times in
+  /// file order), across chunks, within chunks and outside chunks. Chunks and runs of unchunked
+  /// messages whose time ranges overlap are held in memory together.
   Status read_messages(const ReadFilter& filter, const MessageCallback& callback);
+  /// Reads an attachment's data, checking its CRC (when stored and `verify_crcs`).
+  Status read_attachment(const AttachmentInfo& attachment, std::vector<uint8_t>& data) const;
   BagInfo info() const;
 
  private:
   struct Impl;
-  Status load_summary(uint64_t footer_offset);
-  Status linear_scan();
-  Status read_indexed(const ReadFilter& filter, const MessageCallback& callback);
-  Status read_linear(const ReadFilter& filter, const MessageCallback& callback);
+  struct Summary;
+  Status load_summary(uint64_t footer_offset, Summary& summary);
+  Status merge_summary(const Summary& summary, const detail::DataWalk& walk);
+  Status scan_chunk_contents(const detail::DataWalk& walk, const Summary* summary);
 
   ReaderOptions options_;
   std::unique_ptr<Impl> impl_;
@@ -118,7 +155,8 @@ class McapReader {
   std::map<uint16_t, Channel> channels_;
   Statistics stats_;
   std::vector<ChunkIndex> chunk_indexes_;
-  bool unchunked_messages_ = false;
+  std::vector<AttachmentInfo> attachments_;
+  std::vector<MetadataInfo> metadata_;
 };
 
 }  // namespace mpar::bag

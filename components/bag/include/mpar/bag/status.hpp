@@ -18,6 +18,7 @@ enum class ErrorCode {
   kLimit,         ///< a length exceeds a configured safety limit
   kInvalidArgument,
   kNotOpen,
+  kIncomplete,    ///< legal but incomplete summary: the reader scanned the data section instead
 };
 
 const char* to_string(ErrorCode code);
