@@ -10,7 +10,7 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 usage="usage: run.sh <mpar_bag_interop_tool> | run.sh --rewrite <in.mcap> <out.mcap> | run.sh --reader-matrix <out dir>"
 arg="${1:?$usage}"
-if [ ! -d "$here/node_modules/@mcap/core" ]; then
+if [ ! -d "$here/node_modules/@mcap/core" ] || [ ! -d "$here/node_modules/yaml" ]; then
   (cd "$here" && npm ci --no-audit --no-fund --loglevel=error)
 fi
 if [ "$arg" = "--reader-matrix" ]; then
@@ -24,4 +24,4 @@ if [ "$arg" = "--rewrite" ]; then
 fi
 tool="$(cd "$(dirname "$arg")" && pwd)/$(basename "$arg")"
 cd "$here"
-MPAR_BAG_INTEROP_TOOL="$tool" exec node --test interop.test.js
+MPAR_BAG_INTEROP_TOOL="$tool" exec node --test interop.test.js rosbag2_metadata.test.js

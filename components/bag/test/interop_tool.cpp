@@ -1,6 +1,8 @@
 // Interop helper for tests/mcap_interop:
 //   mpar_bag_interop_tool write-sample <out.mcap> <none|zstd|lz4>
 //   mpar_bag_interop_tool check-foreign <in.mcap> <frames>
+//   mpar_bag_interop_tool write-recording <out.mcap>   (the sample through Recording: rosbag2 layout
+//                                                      with topic_type_hash and the rosbag2 record)
 // check-foreign reads a bag written by the reference TypeScript writer and checks every field.
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +12,7 @@
 #include <string>
 
 #include "mpar/bag/reader.hpp"
+#include "mpar/bag/recording.hpp"
 #include "sample_bag.hpp"
 
 using namespace mpar::bag;
@@ -35,6 +38,35 @@ int write_sample(const std::string& path, const std::string& compression) {
     return 1;
   }
   std::printf("wrote %s (%s)\n", path.c_str(), compression.c_str());
+  return 0;
+}
+
+int write_recording(const std::string& path) {
+  const testing::SampleSpec spec;
+  WriterOptions o;
+  o.chunk_size_bytes = 2048;
+  Recording rec;
+  Status s = rec.open(path, o);
+  if (s.ok()) s = rec.add_topic(testing::kImageTopic, "sensor_msgs/msg/Image", {QosProfile::sensor_data()});
+  if (s.ok()) s = rec.add_topic(testing::kTfTopic, "tf2_msgs/msg/TFMessage", {QosProfile::default_profile()});
+  if (s.ok()) s = rec.add_topic(testing::kCloudTopic, "sensor_msgs/msg/PointCloud2", {QosProfile::sensor_data()});
+  rec.set_bag_info(Rosbag2BagInfo{"", "jazzy", {{"recorded_by", "mpar_bag_interop_tool"}}});
+  for (int f = 0; s.ok() && f < spec.frames; ++f) {
+    const uint64_t t = spec.t0_ns + static_cast<uint64_t>(f) * spec.period_ns;
+    const auto image = testing::image_cdr(spec, f);
+    const auto tf = testing::tf_cdr(spec, f);
+    const auto cloud = testing::cloud_cdr(spec, f);
+    s = rec.write(testing::kImageTopic, t, t, image.data(), image.size());
+    if (s.ok()) s = rec.write(testing::kTfTopic, t + 1000, t + 1000, tf.data(), tf.size());
+    if (s.ok()) s = rec.write(testing::kCloudTopic, t + 2000, t + 2000, cloud.data(), cloud.size());
+  }
+  const Status c = rec.close();
+  if (s.ok()) s = c;
+  if (!s.ok()) {
+    std::fprintf(stderr, "write-recording: %s\n", s.to_string().c_str());
+    return 1;
+  }
+  std::printf("wrote %s\n", path.c_str());
   return 0;
 }
 
@@ -98,6 +130,7 @@ int check_foreign(const std::string& path, int frames, bool use_summary) {
 
 int main(int argc, char** argv) {
   if (argc == 4 && std::strcmp(argv[1], "write-sample") == 0) return write_sample(argv[2], argv[3]);
+  if (argc == 3 && std::strcmp(argv[1], "write-recording") == 0) return write_recording(argv[2]);
   if (argc == 4 && std::strcmp(argv[1], "check-foreign") == 0) {
     const int frames = std::atoi(argv[3]);
     const int a = check_foreign(argv[2], frames, true);
@@ -106,7 +139,8 @@ int main(int argc, char** argv) {
   }
   std::fprintf(stderr,
                "usage: %s write-sample <out.mcap> <none|zstd|lz4>\n"
-               "       %s check-foreign <in.mcap> <frames>\n",
-               argv[0], argv[0]);
+               "       %s check-foreign <in.mcap> <frames>\n"
+               "       %s write-recording <out.mcap>\n",
+               argv[0], argv[0], argv[0]);
   return 2;
 }
