@@ -6,6 +6,7 @@ find_package(yaml-cpp REQUIRED)
 
 add_library(mpar_planar_pose_core SHARED
   src/camera_info.cpp
+  src/camera_info_matcher.cpp
   src/distortion.cpp
   src/homography.cpp
   src/pose_estimator.cpp
@@ -23,9 +24,16 @@ target_link_libraries(mpar_planar_pose_core
 
 mpar_add_gtest(test_planar_pose
   SOURCES test/test_camera_info.cpp test/test_tag_map.cpp test/test_homography.cpp
-          test/test_pose_estimator.cpp test/synthetic_view.cpp
+          test/test_pose_estimator.cpp test/test_robust_pose.cpp test/test_camera_info_matcher.cpp
+          test/synthetic_view.cpp
   LIBS mpar::planar_pose_core)
 target_compile_definitions(test_planar_pose PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
+
+# Tags cut by the image border: OpenCV-drawn views through the AprilTag detector core.
+mpar_add_gtest(test_planar_pose_border
+  SOURCES test/test_border_tags.cpp test/tag_board_image.cpp test/synthetic_view.cpp
+  LIBS mpar::planar_pose_core mpar::apriltag_detector_core opencv_imgproc)
+target_compile_definitions(test_planar_pose_border PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
 
 if(MPAR_BUILD_BENCHMARKS)
   add_executable(bench_planar_pose bench/bench_pose.cpp test/synthetic_view.cpp)

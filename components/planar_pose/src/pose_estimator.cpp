@@ -1,5 +1,6 @@
 #include "mpar/planar_pose/pose_estimator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -19,9 +20,17 @@ struct Correspondences {
   std::vector<Eigen::Vector2d> board_m;   // the paper's X~_w (board plane, Z = 0)
   std::vector<Eigen::Vector3d> world_m;
   std::vector<Eigen::Vector2d> pixels;    // ideal (undistorted) pixels
+  std::vector<int> ids;                   // the tag of each corner
   int tags = 0;
   int ignored = 0;
+  std::vector<int> border_rejected;
   std::string notes;
+
+  int distinct_tags() const {
+    std::vector<int> u = ids;
+    std::sort(u.begin(), u.end());
+    return static_cast<int>(std::unique(u.begin(), u.end()) - u.begin());
+  }
 };
 
 void append(std::string& reasons, const std::string& reason) {
@@ -29,7 +38,29 @@ void append(std::string& reasons, const std::string& reason) {
   reasons += (reasons.empty() ? "" : "; ") + reason;
 }
 
-Correspondences gather(const TagMap& map, const CameraInfo& camera, const std::vector<TagObservation>& observations) {
+std::string id_list(const std::vector<int>& ids) {
+  std::string out;
+  for (std::size_t i = 0; i < ids.size(); ++i) out += (i ? ", " : "") + std::to_string(ids[i]);
+  return out;
+}
+
+std::string number(double v) {
+  std::ostringstream out;
+  out.precision(3);
+  out << v;
+  return out.str();
+}
+
+// A corner within `margin` px of the image border (raw pixels, OpenCV convention: the image
+// spans [-0.5, size - 0.5]); libapriltag clamps the corners of a cut tag there.
+bool near_border(const Eigen::Vector2d& p, const CameraInfo& camera, double margin) {
+  if (margin <= 0.0) return false;
+  return p.x() < margin - 0.5 || p.y() < margin - 0.5 || p.x() > camera.width_px - 0.5 - margin ||
+         p.y() > camera.height_px - 0.5 - margin;
+}
+
+Correspondences gather(const TagMap& map, const CameraInfo& camera, const std::vector<TagObservation>& observations,
+                       const PoseSettings& settings) {
   Correspondences out;
   std::map<int, int> seen;
   for (const auto& obs : observations) {
@@ -47,23 +78,36 @@ Correspondences gather(const TagMap& map, const CameraInfo& camera, const std::v
       ++duplicated;
       continue;
     }
-    bool finite = true;
-    for (const auto& c : obs.corners_px) finite = finite && c.allFinite();
+    bool finite = true, cut = false;
+    for (const auto& c : obs.corners_px) {
+      finite = finite && c.allFinite();
+      cut = cut || near_border(c, camera, settings.border_margin_px);
+    }
     if (!finite) {
       ++bad;
+      continue;
+    }
+    if (cut) {
+      out.border_rejected.push_back(obs.id);
       continue;
     }
     for (int k = 0; k < 4; ++k) {
       raw.push_back(obs.corners_px[k]);
       out.board_m.push_back(map.corners_board_m[static_cast<std::size_t>(index)][k]);
       out.world_m.push_back(map.tags[static_cast<std::size_t>(index)].corners_world_m[k]);
+      out.ids.push_back(obs.id);
     }
     ++out.tags;
   }
   out.ignored = unknown + duplicated + bad;
+  std::sort(out.border_rejected.begin(), out.border_rejected.end());
   if (unknown) append(out.notes, std::to_string(unknown) + " tag(s) not in map '" + map.name + "' ignored");
   if (duplicated) append(out.notes, std::to_string(duplicated) + " detections of duplicated ids ignored");
   if (bad) append(out.notes, std::to_string(bad) + " tag(s) with non-finite corners ignored");
+  if (!out.border_rejected.empty()) {
+    append(out.notes, "tag(s) " + id_list(out.border_rejected) + " rejected: a corner within border_margin_px " +
+                          number(settings.border_margin_px) + " of the image border");
+  }
   out.pixels = undistort_pixels(camera, raw);
   return out;
 }
@@ -99,17 +143,68 @@ std::optional<Eigen::Isometry3d> solve_ippe(const Correspondences& c, const Eige
 // LM on the reprojection error from two starts (the paper's homography pose and IPPE), keeping
 // the lower cost: guards against a bad start and the planar two-fold ambiguity.
 std::optional<Eigen::Isometry3d> solve_refined(const Correspondences& c, const Eigen::Matrix3d& k,
-                                               const std::optional<Eigen::Isometry3d>& from_homography) {
+                                               const std::optional<Eigen::Isometry3d>& from_homography,
+                                               double huber_delta_px) {
   std::vector<Eigen::Vector3d> object;
   for (const auto& b : c.board_m) object.emplace_back(b.x(), b.y(), 0.0);
   std::optional<detail::LmResult> best;
   for (const auto& start : {from_homography, solve_ippe(c, k)}) {
     if (!start || !start->matrix().allFinite()) continue;
-    const detail::LmResult lm = detail::refine_pose_lm(*start, object, c.pixels, k);
+    const detail::LmResult lm = detail::refine_pose_lm(*start, object, c.pixels, k, huber_delta_px);
     if (lm.finite && std::isfinite(lm.cost) && (!best || lm.cost < best->cost)) best = lm;
   }
   if (!best) return std::nullopt;
   return best->T_camera_object;
+}
+
+// Drops the corners whose residual at T_camera_board is far above the rest (max(min_px,
+// factor x median)) and solves again from that pose, until none is dropped (at most 3 rounds, and
+// never below 4 corners). Returns the tags that lost corners.
+std::vector<int> reject_outliers(Correspondences& c, const Eigen::Matrix3d& k, Eigen::Isometry3d& T_camera_board,
+                                 const PoseSettings& settings, int& corners_rejected, double& threshold_px) {
+  std::vector<int> tags;
+  if (settings.outlier_factor <= 0.0) return tags;
+  for (int round = 0; round < 3; ++round) {
+    std::vector<Eigen::Vector3d> object;
+    for (const auto& b : c.board_m) object.emplace_back(b.x(), b.y(), 0.0);
+    const std::vector<double> e = detail::residual_lengths_px(T_camera_board, object, c.pixels, k);
+    std::vector<double> sorted = e;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+    const double median = sorted[sorted.size() / 2];
+    const double limit = std::max(settings.outlier_min_px, settings.outlier_factor * median);
+    std::vector<bool> keep(e.size());
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < e.size(); ++i) kept += (keep[i] = e[i] <= limit) ? 1 : 0;
+    if (kept == e.size() || kept < 4) break;
+    Correspondences in = c;
+    in.board_m.clear();
+    in.world_m.clear();
+    in.pixels.clear();
+    in.ids.clear();
+    for (std::size_t i = 0; i < e.size(); ++i) {
+      if (keep[i]) {
+        in.board_m.push_back(c.board_m[i]);
+        in.world_m.push_back(c.world_m[i]);
+        in.pixels.push_back(c.pixels[i]);
+        in.ids.push_back(c.ids[i]);
+      } else {
+        tags.push_back(c.ids[i]);
+      }
+    }
+    const detail::LmResult lm = detail::refine_pose_lm(T_camera_board, [&] {
+      std::vector<Eigen::Vector3d> o;
+      for (const auto& b : in.board_m) o.emplace_back(b.x(), b.y(), 0.0);
+      return o;
+    }(), in.pixels, k, settings.huber_delta_px);
+    if (!lm.finite) break;
+    corners_rejected += static_cast<int>(e.size() - kept);
+    threshold_px = limit;
+    c = std::move(in);
+    T_camera_board = lm.T_camera_object;
+  }
+  std::sort(tags.begin(), tags.end());
+  tags.erase(std::unique(tags.begin(), tags.end()), tags.end());
+  return tags;
 }
 
 // Residuals (predicted - observed) in ideal pixels; false if any point is behind the camera.
@@ -160,19 +255,21 @@ Eigen::Matrix<double, 6, 6> covariance(const Eigen::Isometry3d& T_world_camera, 
 
 }  // namespace
 
-PoseResult solve_pose(const TagMap& map, const CameraInfo& camera, const Eigen::Isometry3d& T_camera_projector,
+PoseResult solve_pose(const TagMap& map, const CameraInfo& camera, const std::optional<Eigen::Isometry3d>& T_camera_projector,
                       const std::vector<TagObservation>& observations, PoseMethod method,
                       const PoseSettings& settings) {
   PoseResult result;
   result.method = method;
+  result.T_world_projector.matrix().setConstant(std::numeric_limits<double>::quiet_NaN());
   if (map.corners_board_m.size() != map.tags.size()) {
     result.reason = "tag map not built by make_tag_map/load_tag_map";
     return result;
   }
-  const Correspondences c = gather(map, camera, observations);
+  Correspondences c = gather(map, camera, observations, settings);
   result.tags_used = c.tags;
   result.corners_used = static_cast<int>(c.pixels.size());
   result.tags_ignored = c.ignored;
+  result.border_rejected_ids = c.border_rejected;
 
   auto lost = [&](const std::string& why) {
     result.status = TrackingStatus::lost;
@@ -191,12 +288,27 @@ PoseResult solve_pose(const TagMap& map, const CameraInfo& camera, const Eigen::
   if (method == PoseMethod::homography) {
     if (!h) return lost("degenerate homography (collinear or non-finite corners)");
   } else {
-    T_camera_board = solve_refined(c, camera.K, T_camera_board);
+    T_camera_board = solve_refined(c, camera.K, T_camera_board, settings.huber_delta_px);
+    if (T_camera_board && T_camera_board->matrix().allFinite()) {
+      double threshold_px = 0.0;
+      result.outlier_rejected_ids =
+          reject_outliers(c, camera.K, *T_camera_board, settings, result.corners_rejected, threshold_px);
+      if (!result.outlier_rejected_ids.empty()) {
+        append(c.notes, std::to_string(result.corners_rejected) + " corner(s) of tag(s) " +
+                            id_list(result.outlier_rejected_ids) + " rejected: residual > " + number(threshold_px) + " px");
+        c.tags = c.distinct_tags();
+        result.tags_used = c.tags;
+        result.corners_used = static_cast<int>(c.pixels.size());
+      }
+    }
   }
   if (!T_camera_board || !T_camera_board->matrix().allFinite()) return lost("pose solver failed (non-finite pose)");
 
   result.T_world_camera = map.T_world_board * T_camera_board->inverse();
-  result.T_world_projector = result.T_world_camera * T_camera_projector;
+  if (T_camera_projector) {
+    result.T_world_projector = result.T_world_camera * *T_camera_projector;
+    result.has_projector_pose = true;
+  }
   const Eigen::Vector3d camera_in_board = T_camera_board->inverse().translation();
   if (!(camera_in_board.z() > 0.0)) return lost("camera behind the board");
 
@@ -206,43 +318,44 @@ PoseResult solve_pose(const TagMap& map, const CameraInfo& camera, const Eigen::
   const double ssr = r.squaredNorm();
   result.rms_px = std::sqrt(ssr / static_cast<double>(c.pixels.size()));
   result.covariance = covariance(result.T_world_camera, camera.K, c, ssr, settings.covariance_min_sigma_px);
-  if (!std::isfinite(result.rms_px) || !result.T_world_projector.matrix().allFinite()) {
+  if (!std::isfinite(result.rms_px) || !result.T_world_camera.matrix().allFinite() ||
+      (result.has_projector_pose && !result.T_world_projector.matrix().allFinite())) {
     return lost("non-finite pose or residual");
   }
-  std::ostringstream rms;
-  rms.precision(3);
-  rms << result.rms_px;
+  const std::string rms = number(result.rms_px);
   if (result.rms_px > settings.max_rms_px) {
-    std::ostringstream limit;
-    limit << settings.max_rms_px;
-    return lost("reprojection RMS " + rms.str() + " px > max_rms_px " + limit.str());
+    return lost("reprojection RMS " + rms + " px > max_rms_px " + number(settings.max_rms_px));
   }
 
   std::string soft;
   if (c.tags < settings.min_tags_ok) {
     append(soft, "only " + std::to_string(c.tags) + " tag(s) < min_tags_ok " + std::to_string(settings.min_tags_ok));
   }
-  if (result.rms_px > settings.warn_rms_px) append(soft, "reprojection RMS " + rms.str() + " px > warn_rms_px");
+  if (result.rms_px > settings.warn_rms_px) append(soft, "reprojection RMS " + rms + " px > warn_rms_px");
   result.status = soft.empty() ? TrackingStatus::ok : TrackingStatus::degraded;
   result.reason = soft;
   append(result.reason, c.notes);
   return result;
 }
 
-PoseEstimator::PoseEstimator(TagMap map, CameraInfo camera, Eigen::Isometry3d T_camera_projector,
+PoseEstimator::PoseEstimator(TagMap map, CameraInfo camera, std::optional<Eigen::Isometry3d> T_camera_projector,
                              PoseSettings settings)
     : map_(std::move(map)),
       camera_(std::move(camera)),
-      T_camera_projector_(T_camera_projector),
       settings_(std::move(settings)),
       method_(PoseMethod::refined) {
   settings_.validate();
   camera_.validate("planar_pose camera");
-  if (!T_camera_projector_.matrix().allFinite()) throw std::invalid_argument("T_camera_projector: must be finite");
+  if (T_camera_projector) set_T_camera_projector(*T_camera_projector);
   if (map_.tags.empty() || map_.corners_board_m.size() != map_.tags.size()) {
     throw std::invalid_argument("tag map: empty or not built by make_tag_map/load_tag_map");
   }
   method_ = *parse_pose_method(settings_.method);
+}
+
+void PoseEstimator::set_T_camera_projector(const Eigen::Isometry3d& T_camera_projector) {
+  if (!T_camera_projector.matrix().allFinite()) throw std::invalid_argument("T_camera_projector: must be finite");
+  T_camera_projector_ = T_camera_projector;
 }
 
 PoseResult PoseEstimator::estimate(const std::vector<TagObservation>& observations, double stamp_s) {

@@ -45,6 +45,16 @@ void PoseSettings::validate(const std::string& source) const {
   positive(max_jump_rad, "max_jump_rad");
   if (!std::isfinite(jump_window_s) || jump_window_s < 0.0) errors.push_back("jump_window_s: must be finite and >= 0");
   positive(covariance_min_sigma_px, "covariance_min_sigma_px");
+  auto non_negative = [&](double v, const char* key) {
+    if (!std::isfinite(v) || v < 0.0) errors.push_back(std::string(key) + ": must be finite and >= 0 (0 = off)");
+  };
+  non_negative(border_margin_px, "border_margin_px");
+  non_negative(huber_delta_px, "huber_delta_px");
+  non_negative(outlier_factor, "outlier_factor");
+  if (std::isfinite(outlier_factor) && outlier_factor > 0.0 && outlier_factor < 1.0) {
+    errors.push_back("outlier_factor: must be >= 1 (times the median residual) or 0 (off)");
+  }
+  non_negative(outlier_min_px, "outlier_min_px");
   if (errors.empty()) return;
   std::ostringstream out;
   out << source << ": ";

@@ -8,13 +8,19 @@
 namespace mpar::planar_pose::detail {
 namespace {
 
+// Huber loss of a residual of squared length e2 (plain e2 when delta <= 0).
+double loss(double e2, double delta) {
+  if (delta <= 0.0 || e2 <= delta * delta) return e2;
+  return 2.0 * delta * std::sqrt(e2) - delta * delta;
+}
+
 double cost_of(const Eigen::Isometry3d& T, const std::vector<Eigen::Vector3d>& object,
-               const std::vector<Eigen::Vector2d>& pixels, const Eigen::Matrix3d& K) {
+               const std::vector<Eigen::Vector2d>& pixels, const Eigen::Matrix3d& K, double delta) {
   double cost = 0.0;
   for (std::size_t i = 0; i < object.size(); ++i) {
     const Eigen::Vector3d q = K * (T * object[i]);
     if (!(q.z() > 0.0)) return std::numeric_limits<double>::infinity();
-    cost += (q.head<2>() / q.z() - pixels[i]).squaredNorm();
+    cost += loss((q.head<2>() / q.z() - pixels[i]).squaredNorm(), delta);
   }
   return cost;
 }
@@ -22,10 +28,12 @@ double cost_of(const Eigen::Isometry3d& T, const std::vector<Eigen::Vector3d>& o
 }  // namespace
 
 LmResult refine_pose_lm(const Eigen::Isometry3d& initial, const std::vector<Eigen::Vector3d>& object,
-                        const std::vector<Eigen::Vector2d>& pixels, const Eigen::Matrix3d& K, int max_iterations) {
+                        const std::vector<Eigen::Vector2d>& pixels, const Eigen::Matrix3d& K, double huber_delta_px,
+                        int max_iterations) {
+  const double delta = huber_delta_px;
   LmResult out;
   out.T_camera_object = initial;
-  out.cost = cost_of(initial, object, pixels, K);
+  out.cost = cost_of(initial, object, pixels, K, delta);
   if (!std::isfinite(out.cost) || object.size() != pixels.size() || object.size() < 3) return out;
   double lambda = 1e-3;
   for (int it = 0; it < max_iterations; ++it) {
@@ -48,8 +56,11 @@ LmResult refine_pose_lm(const Eigen::Isometry3d& initial, const std::vector<Eige
       j.leftCols<3>() = -dpi * skew;
       j.rightCols<3>() = dpi;
       const Eigen::Vector2d r(u - pixels[i].x(), v - pixels[i].y());
-      jtj += j.transpose() * j;
-      jtr += j.transpose() * r;
+      // Iteratively reweighted: the Huber weight of this point at the current pose.
+      const double e = r.norm();
+      const double w = (delta > 0.0 && e > delta) ? delta / e : 1.0;
+      jtj += w * j.transpose() * j;
+      jtr += w * j.transpose() * r;
     }
     bool improved = false;
     for (int attempt = 0; attempt < 10 && !improved; ++attempt) {
@@ -64,7 +75,7 @@ LmResult refine_pose_lm(const Eigen::Isometry3d& initial, const std::vector<Eige
             Eigen::AngleAxisd(angle, step.head<3>() / angle).toRotationMatrix() * candidate.linear();
       }
       candidate.translation() += step.tail<3>();
-      const double cost = cost_of(candidate, object, pixels, K);
+      const double cost = cost_of(candidate, object, pixels, K, delta);
       if (cost < out.cost) {
         const double gain = out.cost - cost;
         out.T_camera_object = candidate;
@@ -85,6 +96,16 @@ LmResult refine_pose_lm(const Eigen::Isometry3d& initial, const std::vector<Eige
   const Eigen::Quaterniond q(out.T_camera_object.linear());
   out.T_camera_object.linear() = q.normalized().toRotationMatrix();
   out.finite = out.T_camera_object.matrix().allFinite();
+  return out;
+}
+
+std::vector<double> residual_lengths_px(const Eigen::Isometry3d& T_camera_object, const std::vector<Eigen::Vector3d>& object,
+                                        const std::vector<Eigen::Vector2d>& pixels, const Eigen::Matrix3d& K) {
+  std::vector<double> out(object.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < object.size() && i < pixels.size(); ++i) {
+    const Eigen::Vector3d q = K * (T_camera_object * object[i]);
+    if (q.z() > 0.0) out[i] = (q.head<2>() / q.z() - pixels[i]).norm();
+  }
   return out;
 }
 

@@ -176,20 +176,35 @@ TEST_F(PlanarPose, LostAndDegradedReasons) {
   EXPECT_EQ(r.status, TrackingStatus::lost);
   EXPECT_EQ(r.reason, "too few tags: 2 < min_tags 3");
 
-  // A tag whose corners are 12 px off: RMS too high, lost.
+  // A tag whose corners are 12 px off: with plain least squares (the outlier test off), RMS too
+  // high, lost; the robust default drops those corners and keeps the exact pose.
+  PoseSettings plain = settings;
+  plain.huber_delta_px = 0.0;
+  plain.outlier_factor = 0.0;
   auto corrupted = obs;
   for (auto& c : corrupted[5].corners_px) c += Eigen::Vector2d(12.0, -9.0);
   for (auto& c : corrupted[6].corners_px) c += Eigen::Vector2d(-12.0, 9.0);
-  r = solve_pose(map, camera, T_camera_projector, corrupted, PoseMethod::refined, settings);
+  r = solve_pose(map, camera, T_camera_projector, corrupted, PoseMethod::refined, plain);
   EXPECT_EQ(r.status, TrackingStatus::lost);
   EXPECT_NE(r.reason.find("> max_rms_px 3"), std::string::npos) << r.reason;
+  r = solve_pose(map, camera, T_camera_projector, corrupted, PoseMethod::refined, settings);
+  EXPECT_EQ(r.status, TrackingStatus::ok) << r.reason;
+  EXPECT_EQ(r.outlier_rejected_ids, (std::vector<int>{obs[5].id, obs[6].id}));
+  EXPECT_EQ(r.corners_rejected, 8);
+  EXPECT_EQ(r.corners_used, 4 * (static_cast<int>(obs.size()) - 2));
+  EXPECT_NE(r.reason.find("8 corner(s) of tag(s) 5, 6 rejected: residual > 1 px"), std::string::npos) << r.reason;
+  EXPECT_LT((r.T_world_camera.translation() - truth.translation()).norm(), 1e-6);
 
-  // Slightly off: degraded.
+  // Slightly off: degraded without the outlier test; with it, that tag's corners are dropped.
   auto shifted = obs;
   for (auto& c : shifted[5].corners_px) c += Eigen::Vector2d(7.0, 0.0);
-  r = solve_pose(map, camera, T_camera_projector, shifted, PoseMethod::refined, settings);
+  r = solve_pose(map, camera, T_camera_projector, shifted, PoseMethod::refined, plain);
   EXPECT_EQ(r.status, TrackingStatus::degraded);
   EXPECT_NE(r.reason.find("> warn_rms_px"), std::string::npos) << r.reason;
+  r = solve_pose(map, camera, T_camera_projector, shifted, PoseMethod::refined, settings);
+  EXPECT_EQ(r.status, TrackingStatus::ok) << r.reason;
+  EXPECT_EQ(r.outlier_rejected_ids, std::vector<int>{obs[5].id});
+  EXPECT_LT((r.T_world_camera.translation() - truth.translation()).norm(), 1e-6);
 
   // NaN corners: that tag is dropped, the rest still gives an exact pose.
   auto with_nan = obs;

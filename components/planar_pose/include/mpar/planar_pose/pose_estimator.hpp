@@ -33,6 +33,14 @@ struct PoseSettings {
   double max_jump_rad = 0.10;           ///< ...or turned more than this...
   double jump_window_s = 0.25;          ///< ...within this time: degraded
   double covariance_min_sigma_px = 0.1; ///< floor of the residual sigma in the covariance
+  /// A detection with a corner closer than this to the image border is rejected (0 = off):
+  /// libapriltag decodes tags cut by the border and puts the lost corners on the border.
+  double border_margin_px = 4.0;
+  double huber_delta_px = 1.0;          ///< refined: Huber threshold on a corner's residual (0 = least squares)
+  /// refined: after the robust solve, corners whose residual exceeds max(outlier_min_px,
+  /// outlier_factor x the median residual) are rejected and the pose is solved again (0 = off).
+  double outlier_factor = 5.0;
+  double outlier_min_px = 1.0;
 
   /// Throws std::invalid_argument listing every violation, prefixed by `source`.
   void validate(const std::string& source = "planar_pose settings") const;
@@ -50,7 +58,9 @@ struct PoseResult {
   std::string reason;  ///< empty when ok; "; "-separated reasons otherwise
   PoseMethod method = PoseMethod::refined;
   Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
+  /// T_world_camera * T_camera_projector; all NaN when no T_camera_projector was given.
   Eigen::Isometry3d T_world_projector = Eigen::Isometry3d::Identity();
+  bool has_projector_pose = false;  ///< false: camera pose only (no camera -> projector extrinsic yet)
   double rms_px = 0.0;  ///< reprojection RMS over the used corners (ideal pixels)
   /// Covariance of [x y z rx ry rz]: camera position in world (m) and a rotation perturbation
   /// about world axes (rad), R = exp([r]x) R_world_camera; sigma^2 (J^T J)^-1.
@@ -58,23 +68,31 @@ struct PoseResult {
   int tags_used = 0;
   int corners_used = 0;
   int tags_ignored = 0;  ///< unknown id, other family, duplicated or non-finite
+  std::vector<int> border_rejected_ids;   ///< tags with a corner within border_margin_px of the border
+  std::vector<int> outlier_rejected_ids;  ///< tags that lost corners to the residual outlier test
+  int corners_rejected = 0;               ///< corners dropped by the outlier test
 
   bool has_pose() const { return status != TrackingStatus::lost; }
 };
 
 /// Single-frame solve, no history. Never throws on bad observations: status lost + reason.
-PoseResult solve_pose(const TagMap& map, const CameraInfo& camera, const Eigen::Isometry3d& T_camera_projector,
+/// Without `T_camera_projector` (nullopt) the result carries the camera pose only.
+PoseResult solve_pose(const TagMap& map, const CameraInfo& camera, const std::optional<Eigen::Isometry3d>& T_camera_projector,
                       const std::vector<TagObservation>& observations, PoseMethod method,
                       const PoseSettings& settings);
 
 /// solve_pose plus the pose-jump check against the previous pose.
 class PoseEstimator {
  public:
-  /// Throws std::invalid_argument for invalid settings or camera.
-  PoseEstimator(TagMap map, CameraInfo camera, Eigen::Isometry3d T_camera_projector, PoseSettings settings);
+  /// Throws std::invalid_argument for invalid settings or camera. Without `T_camera_projector`
+  /// it estimates the camera pose only until set_T_camera_projector.
+  PoseEstimator(TagMap map, CameraInfo camera, std::optional<Eigen::Isometry3d> T_camera_projector, PoseSettings settings);
 
   PoseResult estimate(const std::vector<TagObservation>& observations, double stamp_s);
   void reset() { have_previous_ = false; }
+  /// The rig extrinsic became known (or changed). Throws std::invalid_argument if not finite.
+  void set_T_camera_projector(const Eigen::Isometry3d& T_camera_projector);
+  bool has_T_camera_projector() const { return T_camera_projector_.has_value(); }
 
   const TagMap& tag_map() const { return map_; }
   const CameraInfo& camera() const { return camera_; }
@@ -83,7 +101,7 @@ class PoseEstimator {
  private:
   TagMap map_;
   CameraInfo camera_;
-  Eigen::Isometry3d T_camera_projector_;
+  std::optional<Eigen::Isometry3d> T_camera_projector_;
   PoseSettings settings_;
   PoseMethod method_;
   bool have_previous_ = false;
