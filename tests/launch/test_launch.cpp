@@ -214,3 +214,46 @@ TEST(Launch, RespawnRestartsAFailingProcessUntilStopped) {
   EXPECT_EQ(launch.wait(std::chrono::seconds(20)), 0) << launch.output();
   for (pid_t child : launch.children()) EXPECT_FALSE(alive(child)) << "child " << child << " still running";
 }
+
+// Values written as strings in the launch file are read as YAML (issue 11, item 12), for a
+// standalone process and for a composed node; the test component logs what it got.
+TEST(Launch, StringValuesReachTheNodesAsTheTypesYamlGivesThem) {
+  Launch launch(here() + "/typed_strings.launch.yaml");
+  const std::string node_line =
+      "[typed_strings/echo_node]: param_echo: ratio=2.25 (double) count=7 (integer) enabled=true (bool) "
+      "label=\"2.0\" (string) names=[a, b] (string array) weights=[0.5, 1, 2.5] (double array) "
+      "ids=[1, 2, 3] (integer array) flags=[true, false] (bool array)";
+  const std::string composed_line =
+      "[typed_strings/echo_composed]: param_echo: ratio=0.75 (double) count=-3 (integer) enabled=false (bool) "
+      "label=\"key: value\" (string) names=[x, 1, 2] (string array) weights=[1, 2.5] (double array) "
+      "ids=[] (integer array) flags=[true, false] (bool array)";
+  const bool both = launch.wait_for_output([&](const std::string& out) {
+    return out.find(node_line) != std::string::npos && out.find(composed_line) != std::string::npos;
+  }, 30s);
+  EXPECT_TRUE(both) << launch.output();
+  kill(launch.pid, SIGINT);
+  EXPECT_EQ(launch.wait(20s), 0) << launch.output();
+}
+
+// A string value whose YAML type does not fit the declared parameter: the launch fails with an
+// error naming the launch file and entry, the node, the key and the rule.
+TEST(Launch, StringValueOfTheWrongTypeFailsNamingFileNodeKeyAndRule) {
+  {
+    Launch launch(here() + "/bad_typed_node.launch.yaml");
+    EXPECT_EQ(launch.wait(30s), 1);
+    const std::string out = launch.output();
+    EXPECT_NE(out.find(here() + "/bad_typed_node.launch.yaml: launch[0].node: node '/bad_typed_node/echo': parameter "
+                                "'ratio': expected double, got double array [1.5, 2]"),
+              std::string::npos)
+        << out;
+  }
+  {
+    Launch launch(here() + "/bad_typed_container.launch.yaml");
+    EXPECT_EQ(launch.wait(30s), 1);
+    const std::string out = launch.output();
+    EXPECT_NE(out.find(here() + "/bad_typed_container.launch.yaml: launch[0].node_container: node "
+                                "'/bad_typed_container/echo': parameter 'count': expected integer, got double 2.5"),
+              std::string::npos)
+        << out;
+  }
+}

@@ -1,6 +1,7 @@
 #include "mpar/runtime/node.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 #include <mpar/msgs/rosgraph_msgs/Clock.hpp>
@@ -129,9 +130,13 @@ Node::Node(const NodeOptions& options)
   for (const auto& file : options.parameter_files) {
     for (auto& [k, v] : load_parameter_file(file, fqn_)) overrides_[k] = v;
   }
+  // mpar_launch names the launch file and entry these values come from, so that an error
+  // points there rather than at a command line the user never wrote.
+  const char* launch_source = std::getenv("MPAR_LAUNCH_PARAMETER_SOURCE");
+  const std::string source = launch_source && *launch_source ? launch_source : "command line";
   for (const auto& [k, text] : options.parameter_overrides) {
-    const std::string where = "command line: node '" + fqn_ + "': parameter '" + k + "'";
-    overrides_[k] = ParameterOverride{parse_parameter_value(text, where), "command line", false};
+    const std::string where = source + ": node '" + fqn_ + "': parameter '" + k + "'";
+    overrides_[k] = ParameterOverride{parse_parameter_value(text, where), source, false};
   }
   ParameterDescriptor sim_time;
   sim_time.description = "take time from the 'clock' topic instead of the system clock";

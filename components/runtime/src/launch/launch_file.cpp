@@ -5,6 +5,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "launch/param_value_text.hpp"
+
 namespace mpar::launch {
 
 namespace {
@@ -74,16 +76,18 @@ void check_keys(const YAML::Node& n, const std::set<std::string>& known, const s
   }
 }
 
-// A param value given inline becomes YAML text, substitutions applied to every scalar.
+// A param value given inline becomes YAML text, substitutions applied to every scalar; string
+// values are read as YAML as ROS 2 launch does (param_value_text.hpp).
 std::string value_text(const YAML::Node& n, const Ctx& c, const std::string& where) {
-  if (n.IsScalar()) {
-    const std::string s = str(n, c, where);
-    return n.Tag() == "!" ? "'" + s + "'" : s;
-  }
+  if (n.IsScalar()) return scalar_value_text(str(n, c, where), where);
   if (n.IsSequence()) {
-    std::string out = "[";
-    for (std::size_t i = 0; i < n.size(); ++i) out += (i ? ", " : "") + value_text(n[i], c, where);
-    return out + "]";
+    std::vector<std::string> items;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string w = where + "[" + std::to_string(i) + "]";
+      if (!n[i].IsScalar()) throw LaunchError(w + ": list elements must be scalars");
+      items.push_back(str(n[i], c, w));
+    }
+    return list_value_text(items, where);
   }
   throw LaunchError(where + ": parameter value must be a scalar or a list");
 }
@@ -222,6 +226,7 @@ LaunchPlan load_launch_file(const std::string& path, const std::map<std::string,
       const Wiring wiring = read_wiring(n, c, w);
       for (auto& a : ros_args(wiring)) p.argv.push_back(a);
       p.label = wiring.name.empty() ? n["exec"].as<std::string>() : wiring.name;
+      p.parameter_source = w;
       read_respawn(n, c, w, p);
       plan.processes.push_back(std::move(p));
     } else if (kind == "node_container") {
@@ -230,6 +235,7 @@ LaunchPlan load_launch_file(const std::string& path, const std::map<std::string,
       p.argv.push_back(executable(n, c, w));
       const Wiring wiring = read_wiring(n, c, w);
       p.label = wiring.name.empty() ? "container" + std::to_string(containers) : wiring.name;
+      p.parameter_source = w;
       p.spec_path = env.scratch_dir + "/" + p.label + "_" + std::to_string(containers++) + ".components.yaml";
       p.argv.push_back("--components");
       p.argv.push_back(p.spec_path);

@@ -24,6 +24,10 @@ struct ProcessSpec {
   /// For containers: the component spec file the launcher writes before starting it.
   std::string spec_path;
   std::string spec_content;
+  /// The launch file and entry the process's parameter values come from ("f.launch.yaml:
+  /// launch[2].node"); the process gets it in MPAR_LAUNCH_PARAMETER_SOURCE, so that a value
+  /// the node refuses is reported against the launch file instead of "command line".
+  std::string parameter_source;
 };
 
 struct LaunchPlan {

@@ -34,6 +34,17 @@ pid_t start(const ProcessSpec& p, const sigset_t& original_mask) {
       return -1;
     }
   }
+  // The child's environment, built before fork (the child only execs): ours, with the launch
+  // entry its parameters come from (see ProcessSpec::parameter_source).
+  static const std::string kSourceVar = "MPAR_LAUNCH_PARAMETER_SOURCE";
+  std::vector<std::string> env;
+  for (char** e = environ; *e != nullptr; ++e) {
+    if (std::strncmp(*e, (kSourceVar + "=").c_str(), kSourceVar.size() + 1) != 0) env.emplace_back(*e);
+  }
+  if (!p.parameter_source.empty()) env.push_back(kSourceVar + "=" + p.parameter_source);
+  std::vector<char*> envp;
+  for (auto& e : env) envp.push_back(e.data());
+  envp.push_back(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
     // Own process group: a terminal's Ctrl-C reaches the launcher only, which forwards it, so
@@ -43,7 +54,7 @@ pid_t start(const ProcessSpec& p, const sigset_t& original_mask) {
     std::vector<char*> argv;
     for (const auto& a : p.argv) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
-    execv(argv[0], argv.data());
+    execve(argv[0], argv.data(), envp.data());
     std::fprintf(stderr, "[launch] cannot execute %s: %s\n", argv[0], std::strerror(errno));
     _exit(127);
   }
