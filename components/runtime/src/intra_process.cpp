@@ -52,7 +52,7 @@ std::vector<std::shared_ptr<IntraProcessSink>> IntraProcess::sinks(const std::st
   if (it == sinks_.end()) return out;
   for (const auto& w : it->second) {
     auto s = w.lock();
-    if (s && s->ros_type() == type && QoS::compatible(offered, s->qos())) out.push_back(std::move(s));
+    if (s && s->ros_type() == type && QoS::accepts(offered, s->qos())) out.push_back(std::move(s));
   }
   return out;
 }
@@ -70,7 +70,7 @@ std::size_t IntraProcess::source_count(const std::string& topic, const std::stri
   auto it = sources_.find(topic);
   if (it == sources_.end()) return 0;
   return static_cast<std::size_t>(std::count_if(it->second.begin(), it->second.end(), [&](const IntraProcessSource* s) {
-    return s->ros_type() == type && QoS::compatible(s->qos(), requested);
+    return s->ros_type() == type && QoS::accepts(s->qos(), requested);
   }));
 }
 

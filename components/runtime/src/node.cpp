@@ -108,6 +108,7 @@ class ClockSubscription : public Subscription<rosgraph_msgs::msg::Clock> {
         clock_(std::move(clock)) {}
   void deliver(const std::shared_ptr<const void>& msg) override {
     clock_->set_sim_time(Time::from_msg(static_cast<const rosgraph_msgs::msg::Clock*>(msg.get())->clock()));
+    count_delivery();
   }
 
  private:
@@ -186,6 +187,8 @@ void Node::add_executable(std::shared_ptr<Executable> e) {
   }
   context_->notifier()->notify();
 }
+
+std::shared_ptr<SubscriptionBase> Node::clock_subscription() const { return clock_subscription_; }
 
 std::vector<std::shared_ptr<Executable>> Node::executables() const {
   std::lock_guard<std::mutex> lock(mutex_);

@@ -4,6 +4,7 @@
 
 #include <fastdds/rtps/common/InstanceHandle.h>
 
+#include "companion_reader.hpp"
 #include "dds_qos.hpp"
 #include "mpar/runtime/names.hpp"
 
@@ -66,11 +67,26 @@ void PublisherBase::on_publication_matched(dds::DataWriter* writer, const dds::P
       remote_readers_.erase(info.last_subscription_handle);
     }
     remote_count_.store(remote_readers_.size());
+    remote_subscriptions_.store(count_subscriptions(remote_readers_));
   }
   matched_cv_.notify_all();
 }
 
-std::size_t PublisherBase::remote_subscription_count() const { return remote_count_.load(); }
+std::size_t PublisherBase::count_subscriptions(const std::set<eprosima::fastrtps::rtps::InstanceHandle_t>& readers) {
+  // A subscription's best-effort companion reader is not a subscription of its own: it counts
+  // only while its requested reader is not matched (this writer offers less than requested).
+  std::set<eprosima::fastrtps::rtps::GUID_t> guids;
+  for (const auto& h : readers) guids.insert(eprosima::fastrtps::rtps::iHandle2GUID(h));
+  std::size_t n = 0;
+  for (const auto& guid : guids) {
+    const auto sibling = companion_sibling(guid);
+    if (sibling && guids.count(*sibling) > 0) continue;
+    ++n;
+  }
+  return n;
+}
+
+std::size_t PublisherBase::remote_subscription_count() const { return remote_subscriptions_.load(); }
 
 bool PublisherBase::wait_for_acknowledgments(std::chrono::milliseconds timeout) const {
   const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();

@@ -1,5 +1,7 @@
 #include "serialized_type.hpp"
 
+#include "mpar/runtime/discard.hpp"
+
 #include <cstring>
 #include <stdexcept>
 
@@ -45,6 +47,7 @@ bool SerializedPubSubType::serialize(void* data, eprosima::fastrtps::rtps::Seria
 }
 
 bool SerializedPubSubType::deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) {
+  if (discarding_sample()) return true;
   auto& msg = *static_cast<SerializedMessage*>(data);
   msg.data.assign(payload->data, payload->data + payload->length);
   return true;

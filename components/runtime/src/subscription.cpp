@@ -5,7 +5,9 @@
 
 #include <fastdds/rtps/common/InstanceHandle.h>
 
+#include "companion_reader.hpp"
 #include "dds_qos.hpp"
+#include "mpar/runtime/discard.hpp"
 #include "mpar/runtime/names.hpp"
 #include "mpar/runtime/time.hpp"
 
@@ -38,7 +40,28 @@ void SubscriptionBase::start() {
     listening_ = false;
     throw std::runtime_error("DDS: cannot create a reader for '" + topic_ + "' (" + qos_.to_string() + ")");
   }
+  if (qos_.needs_companion()) create_companion(t);
   if (endpoints_ == Endpoints::kTyped) context_->intra_process().add_sink(topic_, shared_from_this());
+}
+
+void SubscriptionBase::create_companion(dds::Topic* topic) {
+  const auto entity_id = companion_entity_id(reader_->guid());
+  if (!entity_id) {
+    logger_.warn("'%s': no entity id left for a best-effort companion reader; only writers offering %s are taken",
+                 topic_.c_str(), qos_.to_string().c_str());
+    return;
+  }
+  QoS companion_qos = qos_;
+  companion_qos.reliability = QoS::Reliability::kBestEffort;
+  companion_qos.durability = QoS::Durability::kVolatile;
+  dds::DataReaderQos q = to_reader_qos(companion_qos);
+  q.endpoint().entity_id = *entity_id;
+  companion_ = context_->dds_subscriber(endpoints_)->create_datareader(
+      topic, q, &companion_listener_, dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
+  if (!companion_) {
+    stop();
+    throw std::runtime_error("DDS: cannot create the best-effort companion reader for '" + topic_ + "'");
+  }
 }
 
 void SubscriptionBase::stop() {
@@ -47,11 +70,12 @@ void SubscriptionBase::stop() {
     std::lock_guard<std::mutex> lock(listener_mutex_);
     listening_ = false;
   }
-  if (reader_) {
-    reader_->set_listener(nullptr);
-    context_->forget_endpoint(reader_->guid());
-    context_->dds_subscriber(endpoints_)->delete_datareader(reader_);
-    reader_ = nullptr;
+  for (dds::DataReader** r : {&companion_, &reader_}) {
+    if (!*r) continue;
+    (*r)->set_listener(nullptr);
+    context_->forget_endpoint((*r)->guid());
+    context_->dds_subscriber(endpoints_)->delete_datareader(*r);
+    *r = nullptr;
   }
 }
 
@@ -66,6 +90,10 @@ void SubscriptionBase::deliver(const std::shared_ptr<const void>& msg) {
     }
     queue_.push_back(msg);
   }
+  count_delivery();
+}
+
+void SubscriptionBase::count_delivery() {
   received_.fetch_add(1);
   context_->notifier()->notify();
 }
@@ -94,68 +122,131 @@ void SubscriptionBase::execute() {
   }
 }
 
-void SubscriptionBase::on_data_available(dds::DataReader* reader) {
+void SubscriptionBase::on_data_available(dds::DataReader* reader) { take_all(reader, false); }
+
+bool& discarding_sample() {
+  thread_local bool discarding = false;
+  return discarding;
+}
+
+void SubscriptionBase::take_all(dds::DataReader* reader, bool companion) {
   std::lock_guard<std::mutex> gate(listener_mutex_);
   if (!listening_) return;
   dds::SampleInfo info;
   while (true) {
+    // The companion looks at the writer before it takes: a sample that the requested reader
+    // delivers (or this process delivered intra-process) is taken without being decoded.
+    bool discard = false;
+    if (companion) {
+      if (reader->get_first_untaken_info(&info) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) break;
+      discard = own_sample(info) || !companion_takes(info.sample_identity.writer_guid());
+    }
     std::shared_ptr<void> msg;
     try {
-      msg = take_one(reader, info);
+      if (discard) {
+        DiscardScope scope;
+        msg = take_one(reader, info);
+      } else {
+        msg = take_one(reader, info);
+      }
     } catch (const std::exception& e) {
       logger_.error("cannot decode a sample on '%s': %s", topic_.c_str(), e.what());
       continue;
     }
     if (!msg) break;
-    if (!info.valid_data) continue;
+    if (discard || !info.valid_data) continue;
     // This process's own typed samples were already delivered intra-process.
-    if (endpoints_ == Endpoints::kTyped && info.sample_identity.writer_guid().guidPrefix == context_->guid_prefix()) continue;
+    if (own_sample(info)) continue;
+    if (!first_delivery(info.sample_identity, companion)) continue;
     deliver(msg);
   }
 }
 
+bool SubscriptionBase::own_sample(const dds::SampleInfo& info) const {
+  return endpoints_ == Endpoints::kTyped && info.sample_identity.writer_guid().guidPrefix == context_->guid_prefix();
+}
+
+bool SubscriptionBase::companion_takes(const eprosima::fastrtps::rtps::GUID_t& writer) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return requested_writers_.count(writer) == 0;
+}
+
+bool SubscriptionBase::first_delivery(const eprosima::fastrtps::rtps::SampleIdentity& id, bool companion) {
+  if (!qos_.needs_companion()) return true;
+  // Bounded: only samples of writers that the requested reader had not matched when they came,
+  // and only the newest of those can still race a match.
+  constexpr std::size_t kRemembered = 256;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!companion) {
+    if (companion_delivered_.erase(id) > 0) return false;
+    return true;
+  }
+  if (requested_writers_.count(id.writer_guid()) > 0) return false;  // the requested reader takes it
+  if (companion_delivered_.insert(id).second) {
+    companion_delivered_order_.push_back(id);
+    if (companion_delivered_order_.size() > kRemembered) {
+      companion_delivered_.erase(companion_delivered_order_.front());
+      companion_delivered_order_.pop_front();
+    }
+  }
+  return true;
+}
+
 void SubscriptionBase::on_subscription_matched(dds::DataReader* reader, const dds::SubscriptionMatchedStatus& info) {
+  matched(reader, info, false);
+}
+
+void SubscriptionBase::matched(dds::DataReader* reader, const dds::SubscriptionMatchedStatus& info, bool companion) {
   std::lock_guard<std::mutex> gate(listener_mutex_);
   if (!listening_) return;
   eprosima::fastrtps::rtps::GUID_t guid;
   eprosima::fastrtps::rtps::iHandle2GUID(guid, info.last_publication_handle);
   // Writers of this process wait on this before their first sample (asymmetric discovery).
   if (info.current_count_change != 0) context_->note_match(reader->guid(), guid, info.current_count_change > 0);
-  if (endpoints_ == Endpoints::kTyped && guid.guidPrefix == context_->guid_prefix()) return;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (info.current_count_change > 0) remote_writers_.insert(guid);
-    if (info.current_count_change < 0) remote_writers_.erase(guid);
+    auto& writers = companion ? companion_writers_ : requested_writers_;
+    if (info.current_count_change > 0) writers.insert(guid);
+    if (info.current_count_change < 0) writers.erase(guid);
   }
   matched_cv_.notify_all();
 }
 
-std::size_t SubscriptionBase::publisher_count() const {
-  std::size_t remote;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    remote = remote_writers_.size();
+std::set<eprosima::fastrtps::rtps::GUID_t> SubscriptionBase::remote_writers() const {
+  std::set<eprosima::fastrtps::rtps::GUID_t> out;
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto* writers : {&requested_writers_, &companion_writers_}) {
+    for (const auto& w : *writers) {
+      // Typed writers of this process are counted through the intra-process table.
+      if (endpoints_ == Endpoints::kTyped && w.guidPrefix == context_->guid_prefix()) continue;
+      out.insert(w);
+    }
   }
+  return out;
+}
+
+std::size_t SubscriptionBase::publisher_count() const {
+  const std::size_t remote = remote_writers().size();
   if (endpoints_ != Endpoints::kTyped) return remote;
   return remote + context_->intra_process().source_count(topic_, ros_type_, qos_);
 }
 
 bool SubscriptionBase::wait_for_publishers(std::size_t n, std::chrono::milliseconds timeout) const {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
+  // A writer of this process (on the other participant) that has not matched us yet would not
+  // send us its samples: the reader that takes it (requested, else companion) must be matched.
   auto writers_matched_back = [this] {
-    std::vector<eprosima::fastrtps::rtps::GUID_t> writers;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      writers.assign(remote_writers_.begin(), remote_writers_.end());
-    }
-    const eprosima::fastrtps::rtps::GUID_t self = reader_ ? reader_->guid() : eprosima::fastrtps::rtps::GUID_t();
-    for (const auto& w : writers) {
-      if (!context_->endpoint_has_matched(w, self)) return false;
+    for (const auto& w : remote_writers()) {
+      bool by_requested;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        by_requested = requested_writers_.count(w) > 0;
+      }
+      const dds::DataReader* taker = by_requested ? reader_ : companion_;
+      if (!taker || !context_->endpoint_has_matched(w, taker->guid())) return false;
     }
     return true;
   };
-  // A writer of this process (on the other participant) that has not matched us yet would not
-  // send us its samples.
   while (publisher_count() < n || !writers_matched_back()) {
     const auto now = std::chrono::steady_clock::now();
     if (now >= deadline) return false;

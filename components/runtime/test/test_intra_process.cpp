@@ -72,14 +72,17 @@ TEST(IntraProcess, SubscriberGetsThePublishedObjectItself) {
   }
 }
 
-TEST(IntraProcess, BestEffortOfferDoesNotReachReliableRequest) {
+TEST(IntraProcess, BestEffortOfferDoesNotReachStrictReliableRequest) {
   auto node = std::make_shared<Node>(named("qos"));
   int calls = 0;
-  auto sub = node->create_subscription<std_msgs::msg::Header>("qos_topic", QoS().reliable(), [&](const auto&) { ++calls; });
+  auto sub = node->create_subscription<std_msgs::msg::Header>("qos_topic", QoS().reliable().strict(), [&](const auto&) { ++calls; });
   auto pub = node->create_publisher<std_msgs::msg::Header>("qos_topic", QoS::sensor_data());
   EXPECT_EQ(pub->local_subscription_count(), 0u);
   auto sensor_sub = node->create_subscription<std_msgs::msg::Header>("qos_topic", QoS::sensor_data(), [&](const auto&) {});
   EXPECT_EQ(pub->local_subscription_count(), 1u);
+  // Without strict(), a reliable request takes best-effort writers too (docs/qos.md).
+  auto accepting = node->create_subscription<std_msgs::msg::Header>("qos_topic", QoS().reliable(), [&](const auto&) {});
+  EXPECT_EQ(pub->local_subscription_count(), 2u);
 }
 
 TEST(IntraProcess, RemoteSubscriberStillReceivesAndNobodyGetsItTwice) {

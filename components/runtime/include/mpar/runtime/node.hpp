@@ -103,6 +103,9 @@ class Node {
   /// declared. Containers and standalone executables call it right after construction.
   void finalize_parameters() const;
 
+  /// The /clock subscription under use_sim_time (applied on arrival, not executed), else null.
+  std::shared_ptr<SubscriptionBase> clock_subscription() const;
+
   /// Every subscription and timer of this node, for executors.
   std::vector<std::shared_ptr<Executable>> executables() const;
 

@@ -12,6 +12,7 @@
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 
 #include "mpar/runtime/context.hpp"
+#include "mpar/runtime/discard.hpp"
 #include "mpar/runtime/qos.hpp"
 #include "mpar/runtime/type_support.hpp"
 
@@ -55,6 +56,7 @@ class PublisherBase : public IntraProcessSource, private eprosima::fastdds::dds:
   void publish_erased(const std::shared_ptr<const void>& msg, const void* raw);
 
  private:
+  static std::size_t count_subscriptions(const std::set<eprosima::fastrtps::rtps::InstanceHandle_t>& readers);
   void on_publication_matched(eprosima::fastdds::dds::DataWriter* writer,
                               const eprosima::fastdds::dds::PublicationMatchedStatus& info) override;
 
@@ -69,7 +71,8 @@ class PublisherBase : public IntraProcessSource, private eprosima::fastdds::dds:
   mutable std::mutex mutex_;
   mutable std::condition_variable matched_cv_;
   std::set<eprosima::fastrtps::rtps::InstanceHandle_t> remote_readers_;
-  std::atomic<std::size_t> remote_count_{0};
+  std::atomic<std::size_t> remote_count_{0};          // matched remote readers: write to DDS when > 0
+  std::atomic<std::size_t> remote_subscriptions_{0};  // the subscriptions behind them (companions folded)
   std::deque<std::shared_ptr<const void>> latched_;
   std::atomic<std::uint64_t> published_{0};
 };
@@ -81,7 +84,7 @@ class Publisher : public PublisherBase {
  public:
   Publisher(std::shared_ptr<Context> context, std::string topic, const QoS& qos)
       : PublisherBase(std::move(context), std::move(topic), TypeSupport<T>::ros_name(),
-                      eprosima::fastdds::dds::TypeSupport(new typename TypeSupport<T>::PubSubType()), qos) {}
+                      eprosima::fastdds::dds::TypeSupport(new DiscardablePubSubType<typename TypeSupport<T>::PubSubType>()), qos) {}
 
   void publish(std::shared_ptr<const T> msg) { publish_erased(msg, msg.get()); }
   void publish(std::unique_ptr<T> msg) { publish(std::shared_ptr<const T>(std::move(msg))); }

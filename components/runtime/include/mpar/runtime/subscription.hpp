@@ -1,6 +1,7 @@
 #pragma once
 
 #include <atomic>
+#include <condition_variable>
 #include <deque>
 #include <functional>
 #include <memory>
@@ -13,6 +14,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "mpar/runtime/context.hpp"
+#include "mpar/runtime/discard.hpp"
 #include "mpar/runtime/executable.hpp"
 #include "mpar/runtime/logger.hpp"
 #include "mpar/runtime/qos.hpp"
@@ -22,7 +24,10 @@ namespace mpar::rt {
 
 /// The type-independent part of a subscription: a keep-last queue of shared messages fed by
 /// local publishers and by a DDS reader (which ignores writers of this same process, so no
-/// message arrives twice), drained by an executor.
+/// message arrives twice), drained by an executor. With QoS::accept_best_effort (the default) a
+/// reliable or transient-local request gets a best-effort volatile companion reader for the
+/// writers the requested reader cannot match (see companion_reader.hpp); each sample is still
+/// delivered once.
 class SubscriptionBase : public Executable,
                          public IntraProcessSink,
                          public std::enable_shared_from_this<SubscriptionBase>,
@@ -61,6 +66,8 @@ class SubscriptionBase : public Executable,
   void execute() override;
 
  protected:
+  /// For a deliver() override that consumes the message itself: counts it and wakes waiters.
+  void count_delivery();
   /// Takes one sample from the reader into a new message; nullptr when none is left.
   virtual std::shared_ptr<void> take_one(eprosima::fastdds::dds::DataReader* reader,
                                          eprosima::fastdds::dds::SampleInfo& info) = 0;
@@ -71,6 +78,33 @@ class SubscriptionBase : public Executable,
   void on_subscription_matched(eprosima::fastdds::dds::DataReader* reader,
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& info) override;
 
+  /// The companion reader's listener: the same handling, told apart from the requested reader.
+  class CompanionListener : public eprosima::fastdds::dds::DataReaderListener {
+   public:
+    explicit CompanionListener(SubscriptionBase& owner) : owner_(owner) {}
+    void on_data_available(eprosima::fastdds::dds::DataReader* reader) override { owner_.take_all(reader, true); }
+    void on_subscription_matched(eprosima::fastdds::dds::DataReader* reader,
+                                 const eprosima::fastdds::dds::SubscriptionMatchedStatus& info) override {
+      owner_.matched(reader, info, true);
+    }
+
+   private:
+    SubscriptionBase& owner_;
+  };
+
+  void take_all(eprosima::fastdds::dds::DataReader* reader, bool companion);
+  void matched(eprosima::fastdds::dds::DataReader* reader, const eprosima::fastdds::dds::SubscriptionMatchedStatus& info,
+               bool companion);
+  /// Whether a sample taken by one of the two readers is delivered (the other one has or will).
+  bool first_delivery(const eprosima::fastrtps::rtps::SampleIdentity& id, bool companion);
+  void create_companion(eprosima::fastdds::dds::Topic* topic);
+  /// A sample a typed publisher of this process wrote (already delivered intra-process).
+  bool own_sample(const eprosima::fastdds::dds::SampleInfo& info) const;
+  /// Whether the companion delivers this writer's samples (the requested reader has not matched it).
+  bool companion_takes(const eprosima::fastrtps::rtps::GUID_t& writer) const;
+  /// Matched writers outside this process's intra-process table, from both readers.
+  std::set<eprosima::fastrtps::rtps::GUID_t> remote_writers() const;
+
   std::shared_ptr<Context> context_;
   std::string topic_;
   std::string ros_type_;
@@ -79,12 +113,21 @@ class SubscriptionBase : public Executable,
   eprosima::fastdds::dds::TypeSupport type_;
   Endpoints endpoints_;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  eprosima::fastdds::dds::DataReader* companion_ = nullptr;
+  CompanionListener companion_listener_{*this};
   std::mutex listener_mutex_;  // held by DDS callbacks; stop() closes the gate under it
   bool listening_ = false;
   mutable std::mutex mutex_;
   mutable std::condition_variable matched_cv_;
   std::deque<std::shared_ptr<const void>> queue_;
-  std::set<eprosima::fastrtps::rtps::GUID_t> remote_writers_;
+  // Writers matched by the requested reader and by the companion (own-process typed writers
+  // included: they matter for de-duplication, not for counting).
+  std::set<eprosima::fastrtps::rtps::GUID_t> requested_writers_;
+  std::set<eprosima::fastrtps::rtps::GUID_t> companion_writers_;
+  // Samples the companion delivered from writers the requested reader had not matched (yet):
+  // the requested reader skips them if they reach it too (a match racing a sample).
+  std::set<eprosima::fastrtps::rtps::SampleIdentity> companion_delivered_;
+  std::deque<eprosima::fastrtps::rtps::SampleIdentity> companion_delivered_order_;
   std::atomic<std::uint64_t> received_{0};
   std::atomic<std::uint64_t> dropped_{0};
   std::atomic<std::uint64_t> failed_{0};
@@ -97,7 +140,7 @@ class Subscription : public SubscriptionBase {
 
   Subscription(std::shared_ptr<Context> context, std::string topic, const QoS& qos, Callback callback, Logger logger)
       : SubscriptionBase(std::move(context), std::move(topic), TypeSupport<T>::ros_name(),
-                         eprosima::fastdds::dds::TypeSupport(new typename TypeSupport<T>::PubSubType()), qos,
+                         eprosima::fastdds::dds::TypeSupport(new DiscardablePubSubType<typename TypeSupport<T>::PubSubType>()), qos,
                          std::move(logger)),
         callback_(std::move(callback)) {}
   ~Subscription() override { stop(); }
