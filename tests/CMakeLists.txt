@@ -104,3 +104,16 @@ mpar_add_gtest(test_corner_closed_loop SOURCES corner_closed_loop/test_corner_cl
 target_compile_definitions(test_corner_closed_loop PRIVATE MPAR_BRINGUP_DIR="${MPAR_SOURCE_DIR}/bringup")
 add_dependencies(test_corner_closed_loop mpar_launch mpar_container mpar_sim_rig_component mpar_apriltag_detector
                  mpar_planar_pose mpar_icp_tracker mpar_projection_render mpar_projector_output mpar_projection_evaluator)
+
+# docs/qos.md row by row: each component subscription is reached by best-effort and reliable publishers.
+mpar_add_gtest(test_subscription_qos SOURCES qos/test_subscription_qos.cpp LIBS mpar::runtime TIMEOUT 300)
+target_compile_definitions(test_subscription_qos PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}"
+  MPAR_SOURCE_DIR="${MPAR_SOURCE_DIR}" MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
+add_dependencies(test_subscription_qos mpar_apriltag_detector mpar_planar_pose mpar_projection_planar mpar_projector_output
+                 mpar_sim_rig_component mpar_projection_evaluator mpar_icp_tracker mpar_projection_render)
+# The planar pipeline fed by a best-effort (sensor-data QoS) camera over DDS: a pose per frame.
+mpar_add_gtest(test_best_effort_camera SOURCES qos/test_best_effort_camera.cpp
+  LIBS mpar::runtime mpar::bag mpar::conversions opencv_core TIMEOUT 300)
+target_compile_definitions(test_best_effort_camera PRIVATE MPAR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}" MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
+add_dependencies(test_best_effort_camera mpar_apriltag_detector mpar_planar_pose)
