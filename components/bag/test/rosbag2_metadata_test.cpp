@@ -262,6 +262,7 @@ TEST(Rosbag2Metadata, EmptyBagAsRosbag2WritesIt) {
   EXPECT_EQ(m["message_count"].as<uint64_t>(), 0u);
   ASSERT_EQ(m["topics_with_message_count"].size(), 1u);
   EXPECT_EQ(m["topics_with_message_count"][0]["message_count"].as<uint64_t>(), 0u);
+  // rosgraph_msgs/msg/Clock as published (type_hash_test.cpp, source C).
   EXPECT_EQ(m["topics_with_message_count"][0]["topic_metadata"]["type_description_hash"].as<std::string>(),
             "RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564");
   EXPECT_EQ(m["custom_data"]["operator"].as<std::string>(), "site 4");

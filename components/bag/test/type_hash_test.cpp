@@ -58,6 +58,8 @@ TEST(Sha256, PaddingBoundariesAgreeWithPythonHashlib) {
 //      by the code index (repository names not resolvable there), and the same value in CARLA's
 //      TypeHash golden test, which took it from osrf/ros:jazzy-desktop
 //      /opt/ros/jazzy/share/tf2_msgs/msg/TFMessage.json.
+//  [C] that CARLA golden list alone (osrf/ros:jazzy-desktop JSON files); [U] EXPECTED_HASH in a
+//      public colcon build tree found by the code index (repository name not resolvable there).
 struct Published {
   const char* type;
   const char* hash;
@@ -78,6 +80,10 @@ const std::vector<Published>& published() {
       {"geometry_msgs/msg/Quaternion", "RIHS01_8a765f66778c8ff7c8ab94afcc590a2ed5325a1d9a076ffff38fbce36f458684", "K R"},
       {"geometry_msgs/msg/Vector3", "RIHS01_cc12fe83e4c02719f1ce8070bfd14aecd40f75a96696a67a2a1f37f7dbb0765d", "K"},
       {"geometry_msgs/msg/Transform", "RIHS01_beb83fbe698636351461f6f35d1abb20010c43d55374d81bd041f1ba2581fddc", "K"},
+      {"sensor_msgs/msg/PointCloud2", "RIHS01_9198cabf7da3796ae6fe19c4cb3bdd3525492988c70522628af5daa124bae2b5", "K"},
+      {"sensor_msgs/msg/PointField", "RIHS01_5c6a4750728c2bcfbbf7037225b20b02d4429634732146b742dee1726637ef01", "K"},
+      {"sensor_msgs/msg/CompressedImage", "RIHS01_15640771531571185e2efc8a100baf923961a4d15d5569652e6cb6691e8e371a", "U"},
+      {"rosgraph_msgs/msg/Clock", "RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564", "C"},
       {"geometry_msgs/msg/PoseStamped", "RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8", "A"},
       {"tf2_msgs/msg/TFMessage", "RIHS01_e369d0f05a23ae52508854b66f6aa0437f3449d652e8cbf22d5abe85d020f087", "T"},
   };
