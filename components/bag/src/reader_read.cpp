@@ -104,7 +104,8 @@ Status McapReader::read_messages(const ReadFilter& filter, const MessageCallback
       // The merge relies on each source's declared time range.
       if (m.log_time < src.start_time || m.log_time > src.end_time) {
         return Status::error(ErrorCode::kMalformed, where,
-                             "Chunk declares messages in [" + std::to_string(src.start_time) + ", " +
+                             std::string(src.chunk != nullptr ? "Chunk" : "Message run") + " declares messages in [" +
+                                 std::to_string(src.start_time) + ", " +
                                  std::to_string(src.end_time) + "] but holds one at log time " +
                                  std::to_string(m.log_time));
       }
