@@ -1,9 +1,10 @@
 # AprilTag detector core: libapriltag on cv::Mat, no middleware.
 # Core library target: mpar_apriltag_detector_core (alias mpar::apriltag_detector_core); the DDS component wraps it.
-find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(apriltag REQUIRED)
 
 add_library(mpar_apriltag_detector_core SHARED
+  src/adaptive_decimation.cpp
   src/detector.cpp
   src/family.cpp
   src/overlay.cpp
@@ -18,12 +19,22 @@ target_link_libraries(mpar_apriltag_detector_core
 
 mpar_add_gtest(test_apriltag_detector
   SOURCES test/test_detector.cpp test/test_tag_image.cpp test/synthetic_tag.cpp
-  LIBS mpar::apriltag_detector_core opencv_imgproc)
+          test/test_real_photos.cpp test/photo_reference.cpp test/test_adaptive_decimation.cpp
+  LIBS mpar::apriltag_detector_core opencv_imgproc opencv_imgcodecs)
+# Real photographs with reference corners (test/data/README.md: origin and licence).
+target_compile_definitions(test_apriltag_detector PRIVATE MPAR_APRILTAG_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
 
 if(MPAR_BUILD_BENCHMARKS)
   add_executable(bench_apriltag_detector bench/bench_detector.cpp test/synthetic_tag.cpp)
   target_include_directories(bench_apriltag_detector PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
   target_link_libraries(bench_apriltag_detector PRIVATE mpar::apriltag_detector_core opencv_imgproc mpar::defaults)
+  # Settings sweep on the real photographs and the simulator's views; writes JSON.
+  add_executable(bench_apriltag_detector_sweep bench/bench_detector_sweep.cpp test/photo_reference.cpp)
+  target_include_directories(bench_apriltag_detector_sweep PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  target_link_libraries(bench_apriltag_detector_sweep PRIVATE mpar::apriltag_detector_core mpar::sim_rig
+    apriltag::apriltag opencv_imgproc opencv_imgcodecs mpar::defaults)
+  target_compile_definitions(bench_apriltag_detector_sweep PRIVATE
+    MPAR_APRILTAG_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data" MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
 endif()
 
 # The DDS node: camera/image_raw -> tags/detections (+ tags/overlay while subscribed).

@@ -26,9 +26,10 @@ class AprilTagDetectorComponent : public rt::Node {
     rt::ParameterDescriptor family;
     family.choices = supported_families();
     s.family = declare_parameter<std::string>("family", s.family, family);
+    // Descriptions say what each setting trades (README "Parameters"); defaults from DetectorSettings.
     rt::ParameterDescriptor decimate;
     decimate.min = 1.0;
-    decimate.description = "quad search on an image decimated by this factor";
+    decimate.description = "quad search on an image decimated by this factor (1.5 or whole): faster, but tags below ~10 px x factor are lost";
     s.quad_decimate = declare_parameter<double>("quad_decimate", s.quad_decimate, decimate);
     rt::ParameterDescriptor threads;
     threads.min = 1;
@@ -36,8 +37,17 @@ class AprilTagDetectorComponent : public rt::Node {
     s.nthreads = static_cast<int>(declare_parameter<int>("nthreads", s.nthreads, threads));
     rt::ParameterDescriptor sigma;
     sigma.min = 0.0;
+    sigma.description = "blur of the quad-search image, px (< 0.5 = off): less noise, fewer small tags";
     s.quad_sigma_px = declare_parameter<double>("quad_sigma_px", s.quad_sigma_px, sigma);
-    s.refine_edges = declare_parameter<bool>("refine_edges", s.refine_edges);
+    rt::ParameterDescriptor refine;
+    refine.description = "re-fit quad edges on the full image: accurate corners when decimating";
+    s.refine_edges = declare_parameter<bool>("refine_edges", s.refine_edges, refine);
+    rt::ParameterDescriptor contrast;
+    contrast.min = 0;
+    contrast.max = 255;
+    contrast.description = "grey-level contrast below which the quad search ignores a region: faster on noise, loses faint tags";
+    s.min_white_black_diff =
+        static_cast<int>(declare_parameter<int>("min_white_black_diff", s.min_white_black_diff, contrast));
     rt::ParameterDescriptor hamming;
     hamming.min = 0;
     hamming.max = 3;
@@ -48,6 +58,26 @@ class AprilTagDetectorComponent : public rt::Node {
     rt::ParameterDescriptor margin;
     margin.min = 0.0;
     s.min_decision_margin = declare_parameter<double>("min_decision_margin", s.min_decision_margin, margin);
+    rt::ParameterDescriptor adaptive;
+    adaptive.description = "choose decimation per frame in [quad_decimate, quad_decimate_max] from recent tag sizes";
+    s.adaptive_decimation = declare_parameter<bool>("adaptive_decimation", s.adaptive_decimation, adaptive);
+    rt::ParameterDescriptor decimate_max;
+    decimate_max.min = 1.0;
+    s.quad_decimate_max = declare_parameter<double>("quad_decimate_max", s.quad_decimate_max, decimate_max);
+    rt::ParameterDescriptor edge;
+    edge.min = 0.0;
+    edge.description = "adaptive: smallest recent tag's edge kept on the decimated image, px";
+    s.adaptive_min_tag_edge_px = declare_parameter<double>("adaptive_min_tag_edge_px", s.adaptive_min_tag_edge_px, edge);
+    rt::ParameterDescriptor window;
+    window.min = 1;
+    window.max = 1000;
+    s.adaptive_window_frames = static_cast<int>(declare_parameter<int>("adaptive_window_frames", s.adaptive_window_frames, window));
+    rt::ParameterDescriptor every;
+    every.min = 0;
+    every.max = 1000;
+    every.description = "adaptive: every n-th frame searched at quad_decimate to find new far tags (0 = never)";
+    s.adaptive_full_search_every =
+        static_cast<int>(declare_parameter<int>("adaptive_full_search_every", s.adaptive_full_search_every, every));
     s.validate("node '" + fully_qualified_name() + "'");
     return s;
   }
@@ -99,7 +129,8 @@ class AprilTagDetectorComponent : public rt::Node {
         overlay_pub_->publish(std::move(o));
       }
     }
-    logger().debug("%zu tags in %.2f ms", result.detections.size(), static_cast<double>(rt::steady_now_ns() - t0) * 1e-6);
+    logger().debug("%zu tags in %.2f ms (decimate %.1f)", result.detections.size(),
+                   static_cast<double>(rt::steady_now_ns() - t0) * 1e-6, result.quad_decimate);
   }
 
   Detector detector_;

@@ -1,11 +1,14 @@
 #include "mpar/apriltag_detector/detector.hpp"
 
+#include <algorithm>
+#include <memory>
 #include <stdexcept>
 #include <utility>
 
 #include <opencv2/imgproc.hpp>
 
 #include "family.hpp"
+#include "mpar/apriltag_detector/adaptive_decimation.hpp"
 
 namespace mpar::apriltag {
 
@@ -13,6 +16,7 @@ struct Detector::Impl {
   detail::FamilyPtr family;
   apriltag_detector_t* detector = nullptr;
   cv::Mat gray;  // reused conversion buffer
+  std::unique_ptr<DecimationChooser> chooser;  // only with adaptive_decimation
 
   // The detector references the family: it goes first (the body runs before members die).
   ~Impl() {
@@ -32,7 +36,17 @@ Detector::Detector(DetectorSettings settings) : settings_(std::move(settings)), 
   impl_->detector->nthreads = settings_.nthreads;
   impl_->detector->refine_edges = settings_.refine_edges;
   impl_->detector->decode_sharpening = settings_.decode_sharpening;
+  impl_->detector->qtp.min_white_black_diff = settings_.min_white_black_diff;
   impl_->detector->debug = false;
+  if (settings_.adaptive_decimation) {
+    AdaptiveDecimationSettings a;
+    a.min_decimate = settings_.quad_decimate;
+    a.max_decimate = settings_.quad_decimate_max;
+    a.min_tag_edge_px = settings_.adaptive_min_tag_edge_px;
+    a.window_frames = settings_.adaptive_window_frames;
+    a.full_search_every_frames = settings_.adaptive_full_search_every;
+    impl_->chooser = std::make_unique<DecimationChooser>(a);
+  }
 }
 
 Detector::~Detector() = default;
@@ -68,8 +82,18 @@ DetectResult Detector::detect(const cv::Mat& image, const std::string& encoding)
     cv::cvtColor(image, impl_->gray, cv::COLOR_RGB2GRAY);
     gray = &impl_->gray;
   }
+  result.quad_decimate = impl_->chooser ? impl_->chooser->next() : settings_.quad_decimate;
+  // libapriltag 3.3 blurs the quad-search image in place; without decimation that image is the
+  // caller's (a received message, maybe shared with other subscribers): blur a copy instead.
+  // Its kernel is int(4 sigma) rounded up to odd, so sigma < 0.5 does not blur.
+  if (gray == &image && result.quad_decimate <= 1.0 && settings_.quad_sigma_px >= 0.5) {
+    image.copyTo(impl_->gray);
+    gray = &impl_->gray;
+  }
   image_u8_t view{gray->cols, gray->rows, static_cast<int32_t>(gray->step[0]),
                   const_cast<uint8_t*>(gray->ptr<uint8_t>(0))};
+  // libapriltag reads quad_decimate on every call, so it may change between frames.
+  impl_->detector->quad_decimate = static_cast<float>(result.quad_decimate);
   zarray_t* found = apriltag_detector_detect(impl_->detector, &view);
   if (found == nullptr) {
     result.error = "apriltag_detector_detect failed";
@@ -98,6 +122,15 @@ DetectResult Detector::detect(const cv::Mat& image, const std::string& encoding)
     result.detections.push_back(std::move(out));
   }
   apriltag_detections_destroy(found);
+  if (impl_->chooser) {
+    std::vector<double> edges;
+    for (const auto& d : result.detections) {
+      double e = cv::norm(d.corners_px[1] - d.corners_px[0]);
+      for (int k = 1; k < 4; ++k) e = std::min(e, cv::norm(d.corners_px[(k + 1) % 4] - d.corners_px[k]));
+      edges.push_back(e);
+    }
+    impl_->chooser->observe(edges);
+  }
   result.ok = true;
   return result;
 }

@@ -40,6 +40,7 @@ DetectorSettings precise_settings(const std::string& family = "tag36h11") {
   s.family = family;
   s.quad_decimate = 1.0;
   s.quad_sigma_px = 0.0;
+  s.adaptive_decimation = false;  // the same detector sees several images
   return s;
 }
 
@@ -104,7 +105,7 @@ TEST(Detector, HomographyMapsTagSquareToCorners) {
 }
 
 TEST(Detector, ManyTagsDecimatedWithNoise) {
-  DetectorSettings s;  // defaults: decimate 2, sigma 0.8
+  DetectorSettings s;  // defaults (first frame: decimate 1, sigma 0)
   Detector detector(s);
   std::vector<SyntheticTag> tags;
   for (int id = 0; id < 14; ++id) {

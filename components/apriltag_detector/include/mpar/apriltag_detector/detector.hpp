@@ -9,16 +9,39 @@
 
 namespace mpar::apriltag {
 
-/// Tuning of libapriltag. Defaults suit noisy 720p/1080p frames (DESIGN §10).
+/// Tuning of libapriltag. Defaults chosen on real photographs and the simulator's views
+/// (bench_apriltag_detector_sweep, README "How the defaults were chosen"); each comment says what
+/// the setting trades.
 struct DetectorSettings {
   std::string family = "tag36h11";  ///< tag36h11 | tag25h9 | tag16h5 | tagStandard41h12
-  double quad_decimate = 2.0;       ///< >= 1; quad search on a decimated image
-  int nthreads = 1;                 ///< 1..64
-  double quad_sigma_px = 0.8;       ///< Gaussian blur sigma for quad search, 0 = off
+  /// Quad search on an image point-sampled down by this factor (1.5 or a whole number >= 1;
+  /// libapriltag truncates other values). Higher: faster (about 1/d^2 of the search), but tags
+  /// whose edge is below ~10 px x d are lost (range). Corners are refined at full resolution
+  /// when refine_edges is on. With adaptive_decimation this is the lower bound.
+  double quad_decimate = 1.0;
+  int nthreads = 1;                 ///< 1..64; a second thread does not pay on 2 shared cores
+  /// Gaussian blur of the (decimated) quad-search image, px. Below 0.5 it does nothing (kernel
+  /// of 1 px). More: suppresses sensor noise in the search, but merges small tags' borders
+  /// (range) and biases corners when refine_edges is off.
+  double quad_sigma_px = 0.0;
+  /// Re-fit each quad edge on the full-resolution image along its gradient: costs little,
+  /// needed for accurate corners whenever quad_decimate > 1.
   bool refine_edges = true;
-  int max_hamming = 2;              ///< bits corrected, 0..3 (3 costs a large decode table)
-  double decode_sharpening = 0.25;  ///< >= 0
+  /// Local contrast (grey levels, 0..255) below which the quad search ignores a region.
+  /// Higher: noise in flat areas stops producing candidate segments (speed on noisy, dark
+  /// images), but faint tags (low contrast, in shadow, far) are lost. libapriltag's default is 5.
+  int min_white_black_diff = 20;
+  int max_hamming = 2;              ///< bits corrected, 0..3 (more: more range on blurry tags, more false ids; 3 costs a large table)
+  double decode_sharpening = 0.25;  ///< >= 0; sharpens the bit samples: helps small/blurred tags decode
   double min_decision_margin = 0.0; ///< detections below are dropped, >= 0
+  /// Choose quad_decimate per frame in [quad_decimate, quad_decimate_max] from the smallest tag
+  /// of recent frames (adaptive_decimation.hpp): speed when tags are large, full range when one
+  /// is small; a tag appearing far away is found at the next full-search frame.
+  bool adaptive_decimation = true;
+  double quad_decimate_max = 2.0;         ///< upper bound, 1.5 or whole, >= quad_decimate
+  double adaptive_min_tag_edge_px = 24.0; ///< smallest tag's edge kept on the decimated image, > 0
+  int adaptive_window_frames = 10;        ///< 1..1000 frames whose smallest tag counts
+  int adaptive_full_search_every = 10;    ///< every n-th frame at quad_decimate, 0..1000 (0 = never)
 
   /// Throws std::invalid_argument listing every violation, prefixed by `source` (file or node).
   void validate(const std::string& source = "") const;
@@ -49,6 +72,7 @@ struct DetectResult {
   bool ok = false;
   std::string error;
   std::vector<Detection> detections;
+  double quad_decimate = 0.0;  ///< decimation this frame was searched with
 };
 
 /// The offset that converts libapriltag pixel coordinates to OpenCV's (verified by test).
