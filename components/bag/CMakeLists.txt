@@ -50,6 +50,7 @@ mpar_add_gtest(bag_test
     test/crash_test.cpp
     test/msg_definitions_test.cpp
     test/qos_test.cpp
+    test/reader_layout_test.cpp
     test/recording_test.cpp
     test/rosbag2_metadata_test.cpp
     test/sample_bag_test.cpp
