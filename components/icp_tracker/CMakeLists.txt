@@ -65,8 +65,9 @@ mpar_add_component(mpar_icp_tracker CLASS mpar::icp::IcpTrackerComponent EXECUTA
 if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
   # The node composed in-process: synchronisation of depth clouds with the tag pose.
   mpar_add_gtest(test_icp_tracker_node SOURCES test/test_icp_tracker_node.cpp
-    LIBS mpar_icp_tracker mpar::conversions mpar::runtime opencv_core)
-  target_compile_definitions(test_icp_tracker_node PRIVATE MPAR_SOURCE_DIR="${MPAR_SOURCE_DIR}")
+    LIBS mpar_icp_tracker mpar::planar_pose_core mpar::conversions mpar::runtime opencv_core)
+  target_compile_definitions(test_icp_tracker_node PRIVATE MPAR_SOURCE_DIR="${MPAR_SOURCE_DIR}"
+                             MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
   # The component registers itself when its library loads; keep it linked.
   target_link_options(test_icp_tracker_node PRIVATE -Wl,--no-as-needed)
 endif()

@@ -1,5 +1,9 @@
 // planar_pose component: tag detections -> T_world_camera and T_world_projector (paper eq. 2-5,
 // or the refined method), on tf, a covariance pose topic and a tracking status with reasons.
+// The camera pose needs only camera_info; the projector pose is added once the camera ->
+// projector extrinsic is known (tf_static or extrinsics_file).
+#include <algorithm>
+#include <chrono>
 #include <mutex>
 #include <optional>
 
@@ -10,6 +14,7 @@
 #include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
 #include <mpar/planar_pose/camera_info.hpp>
+#include <mpar/planar_pose/camera_info_matcher.hpp>
 #include <mpar/planar_pose/camera_info_msg.hpp>
 #include <mpar/planar_pose/pose_estimator.hpp>
 #include <mpar/planar_pose/rig_extrinsics.hpp>
@@ -34,72 +39,119 @@ class PlanarPoseComponent : public rt::Node {
     settings_.max_jump_m = declare_parameter<double>("max_jump_m", settings_.max_jump_m, rt::ParameterDescriptor::in_range(0.0, 100.0));
     settings_.max_jump_rad = declare_parameter<double>("max_jump_rad", settings_.max_jump_rad, rt::ParameterDescriptor::in_range(0.0, 7.0));
     settings_.jump_window_s = declare_parameter<double>("jump_window_s", settings_.jump_window_s, rt::ParameterDescriptor::in_range(0.0, 100.0));
+    settings_.border_margin_px =
+        declare_parameter<double>("border_margin_px", settings_.border_margin_px, rt::ParameterDescriptor::in_range(0.0, 1000.0));
+    settings_.huber_delta_px =
+        declare_parameter<double>("huber_delta_px", settings_.huber_delta_px, rt::ParameterDescriptor::in_range(0.0, 1000.0));
+    settings_.outlier_factor =
+        declare_parameter<double>("outlier_factor", settings_.outlier_factor, rt::ParameterDescriptor::in_range(0.0, 1000.0));
+    settings_.outlier_min_px =
+        declare_parameter<double>("outlier_min_px", settings_.outlier_min_px, rt::ParameterDescriptor::in_range(0.0, 1000.0));
+    const double wait_s = declare_parameter<double>("camera_info_wait_s", 0.2, rt::ParameterDescriptor::in_range(0.0, 10.0));
     settings_.validate("node '" + fully_qualified_name() + "'");
     if (!extrinsics.empty()) {
       const RigExtrinsics e = load_rig_extrinsics(rt::resolve_share_path(extrinsics));
       T_camera_projector_ = e.T_parent_child;
+      extrinsics_from_file_ = true;
     }
+    matcher_.emplace(static_cast<std::int64_t>(wait_s * 1e9));
 
     outputs_.emplace(*this);
     info_sub_ = create_subscription<sensor_msgs::msg::CameraInfo>(
         "camera/camera_info", rt::QoS().keep_last(1), [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
-          std::lock_guard<std::mutex> lock(mutex_);
-          if (estimator_) return;
           CameraInfo c = planar_pose::from_camera_info_msg(*m);
           c.validate("camera/camera_info");  // throws: logged and dropped at the callback boundary
-          camera_ = c;
-          try_start();
+          std::lock_guard<std::mutex> lock(mutex_);
+          answer(matcher_->add_camera_info(rt::Time::from_msg(m->header().stamp()).ns, c));
         });
     tf_static_sub_ = create_subscription<tf2_msgs::msg::TFMessage>(
         "tf_static", rt::QoS::transient_local().keep_last(10), [this](const std::shared_ptr<const tf2_msgs::msg::TFMessage>& m) {
           std::lock_guard<std::mutex> lock(mutex_);
+          if (extrinsics_from_file_) return;  // the file given as a parameter wins
           for (const auto& t : m->transforms()) {
-            if (t.header().frame_id() == camera_frame_ && t.child_frame_id() == projector_frame_ && !T_camera_projector_) {
-              T_camera_projector_ = conv::from_transform_msg(t.transform());
-              try_start();
+            if (t.header().frame_id() != camera_frame_ || t.child_frame_id() != projector_frame_) continue;
+            const Eigen::Isometry3d T = conv::from_transform_msg(t.transform());
+            if (!T.matrix().allFinite()) {
+              logger().warn("tf_static %s -> %s is not finite: ignored", camera_frame_.c_str(), projector_frame_.c_str());
+              continue;
             }
+            if (!T_camera_projector_) logger().info("camera -> projector calibration received: publishing the projector pose");
+            T_camera_projector_ = T;
+            if (estimator_) estimator_->set_T_camera_projector(T);
           }
         });
     detections_sub_ = create_subscription<apriltag_msgs::msg::AprilTagDetectionArray>(
         "tags/detections", rt::QoS().keep_last(10),
         [this](const std::shared_ptr<const apriltag_msgs::msg::AprilTagDetectionArray>& m) { on_detections(*m); });
+    // Held frames end on their own deadline, not on the next message.
+    if (wait_s > 0.0) {
+      const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(std::clamp(wait_s / 4.0, 0.005, 0.05) * 1e9));
+      expiry_timer_ = create_wall_timer(period, [this] {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (matcher_->held() > 0) answer(matcher_->expire(rt::steady_now_ns()));
+      });
+    }
   }
 
  private:
-  void try_start() {
-    if (estimator_ || !camera_ || !T_camera_projector_) return;
-    estimator_.emplace(map_, *camera_, *T_camera_projector_, settings_);
-    logger().info("tracking with %zu tags, method %s", map_.tags.size(), settings_.method.c_str());
-  }
-
   void on_detections(const apriltag_msgs::msg::AprilTagDetectionArray& m) {
-    const std::int64_t t0 = rt::steady_now_ns();
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto status = std::make_unique<mpar_msgs::msg::TrackingStatus>();
-    status->header().stamp(m.header().stamp());
-    status->header().frame_id(map_.frame_id);
-    if (!estimator_) {
-      status->state(2);
-      status->reason(!camera_ ? "waiting for camera/camera_info" : "waiting for the camera->projector calibration (tf_static)");
-      outputs_->publish(std::move(status), false, camera_frame_);
-      return;
-    }
-    std::vector<TagObservation> observations;
+    CameraInfoMatcher::Frame frame;
+    frame.stamp_ns = rt::Time::from_msg(m.header().stamp()).ns;
     for (const auto& d : m.detections()) {
       TagObservation o;
       o.id = d.id();
       o.family = d.family();
       for (std::size_t i = 0; i < 4; ++i) o.corners_px[i] = Eigen::Vector2d(d.corners()[i].x(), d.corners()[i].y());
-      observations.push_back(o);
+      frame.observations.push_back(o);
     }
-    const PoseResult r = estimator_->estimate(observations, rt::Time::from_msg(m.header().stamp()).seconds());
+    std::lock_guard<std::mutex> lock(mutex_);
+    answer(matcher_->add_frame(std::move(frame), rt::steady_now_ns()));
+  }
+
+  void answer(std::vector<CameraInfoMatcher::Ready> ready) {
+    for (auto& r : ready) process(r);
+  }
+
+  // A calibration that differs from the one in use (new resolution, new K or distortion)
+  // re-initialises the pose core (the pose-jump history does not carry over).
+  void use_camera(const CameraInfo& camera) {
+    if (estimator_ && same_calibration(estimator_->camera(), camera)) return;
+    const bool changed = estimator_.has_value();
+    estimator_.emplace(map_, camera, T_camera_projector_, settings_);
+    logger().info("%s: %dx%d, fx %.1f; tracking with %zu tags, method %s", changed ? "camera_info changed" : "camera_info received",
+                  camera.width_px, camera.height_px, camera.K(0, 0), map_.tags.size(), settings_.method.c_str());
+  }
+
+  void process(const CameraInfoMatcher::Ready& ready) {
+    const std::int64_t t0 = rt::steady_now_ns();
+    auto status = std::make_unique<mpar_msgs::msg::TrackingStatus>();
+    status->header().stamp(rt::Time{ready.frame.stamp_ns}.to_msg());
+    status->header().frame_id(map_.frame_id);
+    status->method(settings_.method);
+    status->world_projector(no_projector_pose());
+    if (!ready.camera) {
+      status->state(2);
+      status->reason("waiting for camera/camera_info (none within camera_info_wait_s)");
+      outputs_->publish(std::move(status), false, camera_frame_);
+      return;
+    }
+    use_camera(*ready.camera);
+    const PoseResult r = estimator_->estimate(ready.frame.observations, static_cast<double>(ready.frame.stamp_ns) * 1e-9);
+    std::string reason = r.reason;
+    auto note = [&](const std::string& n) { reason += (reason.empty() ? "" : "; ") + n; };
+    if (ready.timed_out) note("no camera_info of this stamp within camera_info_wait_s: used the newest");
+    if (r.has_pose() && !r.has_projector_pose) {
+      note("camera pose only: no camera->projector calibration yet (tf_static " + camera_frame_ + " -> " + projector_frame_ +
+           " or extrinsics_file)");
+    }
     status->state(r.status == TrackingStatus::ok ? 0 : r.status == TrackingStatus::degraded ? 1 : 2);
-    status->reason(r.reason);
+    status->reason(reason);
     status->method(to_string(r.method));
     status->features_used(static_cast<std::uint32_t>(r.corners_used));
     status->reprojection_rms_px(r.rms_px);
     status->world_camera(conv::to_pose_msg(r.T_world_camera));
-    status->world_projector(conv::to_pose_msg(r.T_world_projector));
+    // No extrinsic: the projector pose stays all NaN, which consumers take as "no projector pose".
+    if (r.has_projector_pose) status->world_projector(conv::to_pose_msg(r.T_world_projector));
     for (int i = 0; i < 36; ++i) status->covariance()[static_cast<std::size_t>(i)] = r.covariance(i / 6, i % 6);
     status->processing_time_ms(static_cast<double>(rt::steady_now_ns() - t0) * 1e-6);
     outputs_->publish(std::move(status), r.has_pose(), camera_frame_);
@@ -109,13 +161,15 @@ class PlanarPoseComponent : public rt::Node {
   PoseSettings settings_;
   std::string camera_frame_, projector_frame_;
   std::mutex mutex_;
-  std::optional<CameraInfo> camera_;
+  bool extrinsics_from_file_ = false;
   std::optional<Eigen::Isometry3d> T_camera_projector_;
+  std::optional<CameraInfoMatcher> matcher_;
   std::optional<PoseEstimator> estimator_;
   std::optional<PoseOutputs> outputs_;
   std::shared_ptr<rt::Subscription<sensor_msgs::msg::CameraInfo>> info_sub_;
   std::shared_ptr<rt::Subscription<tf2_msgs::msg::TFMessage>> tf_static_sub_;
   std::shared_ptr<rt::Subscription<apriltag_msgs::msg::AprilTagDetectionArray>> detections_sub_;
+  std::shared_ptr<rt::Timer> expiry_timer_;
 };
 
 }  // namespace mpar::planar_pose

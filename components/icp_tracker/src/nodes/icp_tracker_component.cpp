@@ -2,6 +2,10 @@
 // the tags in view) initialises registration of each depth frame against the BIM model cloud;
 // then every frame is tracked from the previous pose. Publishes the rig pose like planar_pose
 // (pose/tracking with both poses, pose/camera, tf), so the projection generators take either.
+// Tracking needs the camera -> depth extrinsic only; the projector pose is added once the camera
+// -> projector extrinsic is known.
+#include <algorithm>
+#include <chrono>
 #include <mutex>
 #include <optional>
 
@@ -33,6 +37,8 @@ class IcpTrackerComponent : public rt::Node {
     max_tag_age_s_ = declare_parameter<double>("max_tag_pose_age_s", 0.1, rt::ParameterDescriptor::in_range(0.0, 10.0));
     tag_sync_tolerance_s_ =
         declare_parameter<double>("tag_sync_tolerance_s", 0.005, rt::ParameterDescriptor::in_range(0.0, 1.0));
+    const double max_hold_s = declare_parameter<double>("max_hold_s", 0.5, rt::ParameterDescriptor::in_range(0.0, 10.0));
+    max_hold_ns_ = static_cast<std::int64_t>(max_hold_s * 1e9);
     IcpSettings s;
     s.constant_velocity_prediction = declare_parameter<bool>("constant_velocity_prediction", s.constant_velocity_prediction);
     s.max_prediction_gap_s = declare_parameter<double>("max_prediction_gap_s", s.max_prediction_gap_s, rt::ParameterDescriptor::in_range(0.0, 10.0));
@@ -54,10 +60,7 @@ class IcpTrackerComponent : public rt::Node {
             if (t.child_frame_id() == projector_frame_) T_camera_projector_ = conv::from_transform_msg(t.transform());
             if (t.child_frame_id() == depth_frame_) T_camera_depth_ = conv::from_transform_msg(t.transform());
           }
-          if (pending_ && ready_for(pending_->stamp_s)) {
-            process(*pending_);
-            pending_.reset();
-          }
+          if (pending_ && ready_for(pending_->stamp_s)) answer_pending("");
         });
     tag_sub_ = create_subscription<mpar_msgs::msg::TrackingStatus>(
         "tag/pose/tracking", rt::QoS().keep_last(10), [this](const std::shared_ptr<const mpar_msgs::msg::TrackingStatus>& m) {
@@ -68,14 +71,21 @@ class IcpTrackerComponent : public rt::Node {
             tag_stamp_s_ = stamp_s;
             T_world_camera_tag_ = conv::from_pose_msg(m->world_camera());
           }
-          if (pending_ && ready_for(pending_->stamp_s)) {
-            process(*pending_);
-            pending_.reset();
-          }
+          if (pending_ && ready_for(pending_->stamp_s)) answer_pending("");
         });
     cloud_sub_ = create_subscription<sensor_msgs::msg::PointCloud2>(
         "camera/depth/points", rt::QoS::sensor_data(),
         [this](const std::shared_ptr<const sensor_msgs::msg::PointCloud2>& m) { on_cloud(*m); });
+    // A held cloud is answered on its own deadline, not when the next message happens to come
+    // (the last cloud of a stream has no next message). Wall time: in a lock-step replay sim
+    // time stands still until the frame is answered.
+    const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(std::clamp(max_hold_s / 4.0, 0.005, 0.05) * 1e9));
+    hold_timer_ = create_wall_timer(period, [this] {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (pending_ && rt::steady_now_ns() >= pending_deadline_ns_) {
+        answer_pending(T_camera_depth_ ? "no tag status of this frame within max_hold_s" : "no calibration within max_hold_s");
+      }
+    });
   }
 
  private:
@@ -95,15 +105,19 @@ class IcpTrackerComponent : public rt::Node {
     std::lock_guard<std::mutex> lock(mutex_);
     // An older cloud still waiting for its frame's tag status (or the calibration) gets none: it
     // is answered without.
-    if (pending_) {
-      process(*pending_);
-      pending_.reset();
-    }
-    if (!ready_for(c.stamp_s)) {
+    if (pending_) answer_pending("the next cloud came first");
+    if (!ready_for(c.stamp_s) && max_hold_ns_ > 0) {
       pending_ = std::move(c);
+      pending_deadline_ns_ = rt::steady_now_ns() + max_hold_ns_;
       return;
     }
-    process(c);
+    process(c, "");
+  }
+
+  void answer_pending(const std::string& why_unsynchronised) {
+    const Cloud c = std::move(*pending_);
+    pending_.reset();
+    process(c, why_unsynchronised);
   }
 
   // The latched calibration can come after the first cloud; without tracking, the cloud needs its
@@ -111,12 +125,14 @@ class IcpTrackerComponent : public rt::Node {
   // taking an older tag pose) makes the result independent of arrival order: replays are
   // deterministic.
   bool ready_for(double cloud_stamp_s) const {
-    if (!T_camera_depth_ || !T_camera_projector_) return false;
+    if (!T_camera_depth_) return false;
     if (tracker_->state() == TrackState::tracking) return true;
     return last_tag_status_s_ && *last_tag_status_s_ >= cloud_stamp_s - tag_sync_tolerance_s_;
   }
 
-  void process(const Cloud& c) {
+  // `note`: why the cloud was answered without its frame's tag status or the calibration, added
+  // to the reason of a frame without a pose.
+  void process(const Cloud& c, const std::string& note) {
     const std::int64_t t0 = rt::steady_now_ns();
     const double stamp_s = c.stamp_s;
     const auto& points = c.points;
@@ -124,9 +140,11 @@ class IcpTrackerComponent : public rt::Node {
     status->header().stamp(c.stamp);
     status->header().frame_id(world_frame_);
     status->method("icp");
-    if (!T_camera_depth_ || !T_camera_projector_) {
+    status->world_projector(planar_pose::no_projector_pose());
+    if (!T_camera_depth_) {
       status->state(2);
-      status->reason("waiting for the rig calibration (tf_static camera->depth and camera->projector)");
+      status->reason("waiting for the rig calibration (tf_static " + camera_frame_ + " -> " + depth_frame_ + ")" +
+                     (note.empty() ? "" : ": " + note));
       outputs_->publish(std::move(status), false, camera_frame_);
       return;
     }
@@ -136,14 +154,21 @@ class IcpTrackerComponent : public rt::Node {
     }
     const TrackResult r = tracker_->update(stamp_s, points, tag);
     status->state(r.pose_valid ? 0 : 2);
-    status->reason(r.pose_valid ? std::string() : r.reason);
+    std::string reason = r.pose_valid ? std::string() : r.reason;
+    if (!r.pose_valid && !note.empty()) reason += " (" + note + ")";
+    if (r.pose_valid && !T_camera_projector_) {
+      reason = "camera pose only: no camera->projector calibration yet (tf_static " + camera_frame_ + " -> " + projector_frame_ + ")";
+    }
+    status->reason(reason);
     status->features_used(static_cast<std::uint32_t>(r.icp.source_points_used));
     status->reprojection_rms_px(0.0);
     status->processing_time_ms(static_cast<double>(rt::steady_now_ns() - t0) * 1e-6);
     if (r.pose_valid) {
       const Eigen::Isometry3d T_world_camera = T_world_camera_from_depth(r.T_world_depth, *T_camera_depth_);
       status->world_camera(conv::to_pose_msg(T_world_camera));
-      status->world_projector(conv::to_pose_msg(T_world_projector_from_depth(r.T_world_depth, *T_camera_depth_, *T_camera_projector_)));
+      if (T_camera_projector_) {
+        status->world_projector(conv::to_pose_msg(T_world_projector_from_depth(r.T_world_depth, *T_camera_depth_, *T_camera_projector_)));
+      }
       for (int i = 0; i < 36; ++i) status->covariance()[static_cast<std::size_t>(i)] = r.icp.covariance(i / 6, i % 6);
     }
     publish_quality(c.stamp, r);
@@ -193,6 +218,8 @@ class IcpTrackerComponent : public rt::Node {
   double tag_sync_tolerance_s_ = 0.005;
   std::optional<double> last_tag_status_s_;  ///< newest stamp of any tag status (ok or lost)
   std::optional<Cloud> pending_;            ///< a cloud waiting for the calibration or its frame's tag status
+  std::int64_t pending_deadline_ns_ = 0;    ///< steady time at which pending_ is answered without
+  std::int64_t max_hold_ns_ = 0;
   std::mutex mutex_;
   std::optional<IcpTracker> tracker_;
   std::optional<Eigen::Isometry3d> T_camera_depth_, T_camera_projector_, T_world_camera_tag_;
@@ -203,6 +230,7 @@ class IcpTrackerComponent : public rt::Node {
   std::shared_ptr<rt::Subscription<tf2_msgs::msg::TFMessage>> tf_static_sub_;
   std::shared_ptr<rt::Subscription<mpar_msgs::msg::TrackingStatus>> tag_sub_;
   std::shared_ptr<rt::Subscription<sensor_msgs::msg::PointCloud2>> cloud_sub_;
+  std::shared_ptr<rt::Timer> hold_timer_;
 };
 
 }  // namespace mpar::icp

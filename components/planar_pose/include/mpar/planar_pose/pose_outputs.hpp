@@ -3,6 +3,8 @@
 // depth): pose/tracking with the verdict and both poses, and, when there is a pose, pose/camera
 // and the world -> camera transform on tf. Nodes only (it needs the runtime).
 
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -13,6 +15,30 @@
 #include <mpar/runtime/node.hpp>
 
 namespace mpar::planar_pose {
+
+/// The world_projector of a TrackingStatus that carries the camera pose only (no camera ->
+/// projector extrinsic known): every field NaN. Consumers (the projection generators) then have
+/// no projector pose and stay dark. Set field by field: NaN must not go through a rotation
+/// decomposition.
+inline geometry_msgs::msg::Pose no_projector_pose() {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  geometry_msgs::msg::Pose p;
+  p.position().x(nan);
+  p.position().y(nan);
+  p.position().z(nan);
+  p.orientation().x(nan);
+  p.orientation().y(nan);
+  p.orientation().z(nan);
+  p.orientation().w(nan);
+  return p;
+}
+
+/// True when a TrackingStatus world_projector is a pose (not the no_projector_pose marker).
+inline bool has_projector_pose(const geometry_msgs::msg::Pose& p) {
+  const auto& q = p.orientation();
+  return std::isfinite(p.position().x()) && std::isfinite(p.position().y()) && std::isfinite(p.position().z()) &&
+         std::isfinite(q.x()) && std::isfinite(q.y()) && std::isfinite(q.z()) && std::isfinite(q.w());
+}
 
 class PoseOutputs {
  public:
