@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "mpar/bag/reader.hpp"
 #include "mpar/bag/recover.hpp"
@@ -24,6 +25,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (r.open(path, o).ok()) {
       (void)r.read_messages({}, [](const mpar::bag::MessageView& v) { return v.size < (1u << 30); });
       (void)r.info();
+      std::vector<uint8_t> bytes;
+      for (const auto& a : r.attachments()) (void)r.read_attachment(a, bytes);
     }
   }
   (void)mpar::bag::recover(path, out);
