@@ -25,8 +25,13 @@ camera_capture:
 apriltag_detector:
   ros__parameters:
     family: tag36h11
-    quad_decimate: 2.0
-    quad_sigma_px: 0.8
+    # Detector defaults chosen on real photographs and the simulator's views (what each trades:
+    # components/apriltag_detector/README.md, Parameters).
+    quad_decimate: 1.0          # lower bound: full-resolution search finds the small/far tags
+    adaptive_decimation: true   # rise to quad_decimate_max while recent tags keep >= 24 px decimated
+    quad_decimate_max: 2.0
+    quad_sigma_px: 0.0          # no blur: blurring loses tags below ~20 px
+    min_white_black_diff: 20    # flat noisy regions skipped (speed) instead of blurring
     nthreads: 1
     refine_edges: true
     max_hamming: 2

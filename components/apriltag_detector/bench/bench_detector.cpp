@@ -42,6 +42,7 @@ int main() {
     for (int threads : {1, 2}) {
       mpar::apriltag::DetectorSettings s;
       s.quad_decimate = decimate;
+      s.adaptive_decimation = false;  // a fixed factor per row
       s.nthreads = threads;
       mpar::apriltag::Detector detector(s);
       std::vector<double> ms;

@@ -297,10 +297,10 @@ int main(int argc, char** argv) {
     std::fprintf(out,
                  "%s{\"name\": \"%s\", \"quad_decimate\": %.2f, \"quad_sigma_px\": %.2f, \"refine_edges\": %s, "
                  "\"decode_sharpening\": %.2f, \"min_white_black_diff\": %d, \"max_hamming\": %d, \"nthreads\": %d, "
-                 "\"adaptive_decimation\": %s, \"quad_decimate_max\": %.1f,\n  \"photos\": {",
+                 "\"adaptive_decimation\": %s, \"quad_decimate_max\": %.1f, \"adaptive_min_tag_edge_px\": %.1f,\n  \"photos\": {",
                  c ? ",\n" : "", cfg.label.c_str(), s.quad_decimate, s.quad_sigma_px, s.refine_edges ? "true" : "false",
                  s.decode_sharpening, s.min_white_black_diff, s.max_hamming, s.nthreads,
-                 s.adaptive_decimation ? "true" : "false", s.quad_decimate_max);
+                 s.adaptive_decimation ? "true" : "false", s.quad_decimate_max, s.adaptive_min_tag_edge_px);
     json_stats(out, ph, s.adaptive_decimation);
     std::fprintf(out, "},\n  \"sim\": {");
     json_stats(out, sm, s.adaptive_decimation);
