@@ -140,13 +140,20 @@ std::optional<Eigen::Isometry3d> solve_ippe(const Correspondences& c, const Eige
   return T_camera_board;
 }
 
+// The corners in the board frame as 3-D points (z = 0), for the LM.
+std::vector<Eigen::Vector3d> board_points(const Correspondences& c) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(c.board_m.size());
+  for (const auto& b : c.board_m) out.emplace_back(b.x(), b.y(), 0.0);
+  return out;
+}
+
 // LM on the reprojection error from two starts (the paper's homography pose and IPPE), keeping
 // the lower cost: guards against a bad start and the planar two-fold ambiguity.
 std::optional<Eigen::Isometry3d> solve_refined(const Correspondences& c, const Eigen::Matrix3d& k,
                                                const std::optional<Eigen::Isometry3d>& from_homography,
                                                double huber_delta_px) {
-  std::vector<Eigen::Vector3d> object;
-  for (const auto& b : c.board_m) object.emplace_back(b.x(), b.y(), 0.0);
+  const std::vector<Eigen::Vector3d> object = board_points(c);
   std::optional<detail::LmResult> best;
   for (const auto& start : {from_homography, solve_ippe(c, k)}) {
     if (!start || !start->matrix().allFinite()) continue;
@@ -165,40 +172,32 @@ std::vector<int> reject_outliers(Correspondences& c, const Eigen::Matrix3d& k, E
   std::vector<int> tags;
   if (settings.outlier_factor <= 0.0) return tags;
   for (int round = 0; round < 3; ++round) {
-    std::vector<Eigen::Vector3d> object;
-    for (const auto& b : c.board_m) object.emplace_back(b.x(), b.y(), 0.0);
-    const std::vector<double> e = detail::residual_lengths_px(T_camera_board, object, c.pixels, k);
+    const std::vector<double> e = detail::residual_lengths_px(T_camera_board, board_points(c), c.pixels, k);
     std::vector<double> sorted = e;
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
-    const double median = sorted[sorted.size() / 2];
-    const double limit = std::max(settings.outlier_min_px, settings.outlier_factor * median);
-    std::vector<bool> keep(e.size());
-    std::size_t kept = 0;
-    for (std::size_t i = 0; i < e.size(); ++i) kept += (keep[i] = e[i] <= limit) ? 1 : 0;
-    if (kept == e.size() || kept < 4) break;
+    const double limit = std::max(settings.outlier_min_px, settings.outlier_factor * sorted[sorted.size() / 2]);
     Correspondences in = c;
     in.board_m.clear();
     in.world_m.clear();
     in.pixels.clear();
     in.ids.clear();
+    std::vector<int> dropped;
     for (std::size_t i = 0; i < e.size(); ++i) {
-      if (keep[i]) {
+      if (e[i] <= limit) {
         in.board_m.push_back(c.board_m[i]);
         in.world_m.push_back(c.world_m[i]);
         in.pixels.push_back(c.pixels[i]);
         in.ids.push_back(c.ids[i]);
       } else {
-        tags.push_back(c.ids[i]);
+        dropped.push_back(c.ids[i]);
       }
     }
-    const detail::LmResult lm = detail::refine_pose_lm(T_camera_board, [&] {
-      std::vector<Eigen::Vector3d> o;
-      for (const auto& b : in.board_m) o.emplace_back(b.x(), b.y(), 0.0);
-      return o;
-    }(), in.pixels, k, settings.huber_delta_px);
+    if (dropped.empty() || in.pixels.size() < 4) break;
+    const detail::LmResult lm = detail::refine_pose_lm(T_camera_board, board_points(in), in.pixels, k, settings.huber_delta_px);
     if (!lm.finite) break;
-    corners_rejected += static_cast<int>(e.size() - kept);
+    corners_rejected += static_cast<int>(dropped.size());
     threshold_px = limit;
+    tags.insert(tags.end(), dropped.begin(), dropped.end());
     c = std::move(in);
     T_camera_board = lm.T_camera_object;
   }
