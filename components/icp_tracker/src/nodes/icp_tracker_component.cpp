@@ -79,13 +79,15 @@ class IcpTrackerComponent : public rt::Node {
     // A held cloud is answered on its own deadline, not when the next message happens to come
     // (the last cloud of a stream has no next message). Wall time: in a lock-step replay sim
     // time stands still until the frame is answered.
-    const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(std::clamp(max_hold_s / 4.0, 0.005, 0.05) * 1e9));
-    hold_timer_ = create_wall_timer(period, [this] {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (pending_ && rt::steady_now_ns() >= pending_deadline_ns_) {
-        answer_pending(T_camera_depth_ ? "no tag status of this frame within max_hold_s" : "no calibration within max_hold_s");
-      }
-    });
+    if (max_hold_ns_ > 0) {
+      const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(std::clamp(max_hold_s / 4.0, 0.005, 0.05) * 1e9));
+      hold_timer_ = create_wall_timer(period, [this] {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (pending_ && rt::steady_now_ns() >= pending_deadline_ns_) {
+          answer_pending(T_camera_depth_ ? "no tag status of this frame within max_hold_s" : "no calibration within max_hold_s");
+        }
+      });
+    }
   }
 
  private:
