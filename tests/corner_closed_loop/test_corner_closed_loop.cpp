@@ -28,17 +28,21 @@ TEST(CornerClosedLoop, Experiment4AccuracyOnEveryPlane) {
   ASSERT_EQ(table.count("pose/tracking"), 1u) << slurp(log);
   std::printf("%s\n", slurp(dir + "/projection_error.csv").c_str());
   const auto& icp = table.at("pose/tracking");
+  // The product targets (issue 5: median <= 3 mm, p95 <= 8 mm at the planned points of each
+  // plane) are far above what the loop measures, so the limits sit near 3x of the measured
+  // figures to catch a regression. Lock-step makes them identical run to run (measured
+  // 2026-12-18, 6 runs, load 3-5).
   // Every plane, distance (90-110 cm) and angle (-30, 0, +30 deg) of the sweep was measured.
   for (const char* b : {"plane/floor", "plane/wall_a", "plane/wall_b", "distance/90cm", "distance/100cm",
                         "distance/110cm", "angle/-30deg", "angle/+0deg", "angle/+30deg"}) {
     ASSERT_GT(icp.count(b), 0u) << b;
     EXPECT_GT(icp.at(b).points, 20u) << b;
-    // Targets (issue 5): median <= 3 mm, p95 <= 8 mm at the planned points of each plane.
-    EXPECT_LE(icp.at(b).median_mm, 3.0) << b;
-    EXPECT_LE(icp.at(b).p95_mm, 8.0) << b;
+    // Measured per bucket: median 0.103-0.158 mm, p95 0.236-0.363 mm (worst: plane/floor).
+    EXPECT_LE(icp.at(b).median_mm, 0.48) << b;
+    EXPECT_LE(icp.at(b).p95_mm, 1.1) << b;
   }
-  EXPECT_LE(icp.at("all/all").median_mm, 3.0);
-  EXPECT_LE(icp.at("all/all").p95_mm, 8.0);
+  EXPECT_LE(icp.at("all/all").median_mm, 0.42);  // measured 0.138
+  EXPECT_LE(icp.at("all/all").p95_mm, 0.90);     // measured 0.295
   // Content was projected for nearly every frame: dark only while ICP re-initialises after the
   // sweep's jumps between poses (8 jumps) and before the first tag pose.
   const auto& projector = table.at("projector");
@@ -67,6 +71,6 @@ TEST(CornerClosedLoop, ModelLeavingTheDepthViewDarkensAndTheTagReinitialises) {
   const auto first_init = out.find("tracking (initialised from the tag)");
   ASSERT_NE(first_init, std::string::npos) << out;
   EXPECT_NE(out.find("tracking (initialised from the tag)", out.find("tracking lost", first_init)), std::string::npos) << out;
-  // Accuracy after the re-initialisation is as good as before.
-  EXPECT_LE(table.at("pose/tracking").at("all/all").p95_mm, 8.0);
+  // Accuracy after the re-initialisation is as good as before (3x the measured p95, as above).
+  EXPECT_LE(table.at("pose/tracking").at("all/all").p95_mm, 0.65);  // measured 0.207
 }

@@ -37,15 +37,18 @@ TEST(PlanarClosedLoop, Experiment3AccuracyBothMethods) {
   for (const char* a : {"-40deg", "-20deg", "+0deg", "+20deg", "+40deg"}) {
     EXPECT_GT(table.at("pose/tracking").count(std::string("angle/") + a), 0u) << a;
   }
-  // Targets (issue 4): refined (default) method median <= 1.0 mm, p95 <= 3.0 mm.
+  // The product targets (issue 4: median <= 1.0 mm, p95 <= 3.0 mm) are far above what the loop
+  // measures, so the limits sit near 3x of the measured figures to catch a regression. Lock-step
+  // makes the refined figures identical run to run (measured 2026-12-18, 8 runs, load 3-5).
   const Row refined = table.at("pose/tracking").at("all/all");
   EXPECT_GT(refined.points, 1000u);
-  EXPECT_LE(refined.median_mm, 1.0);
-  EXPECT_LE(refined.p95_mm, 3.0);
-  // The paper's homography method is measured in the same run; it must at least track.
+  EXPECT_LE(refined.median_mm, 0.33);  // measured 0.108
+  EXPECT_LE(refined.p95_mm, 0.85);     // measured 0.281
+  // The paper's homography method, measured in the same run; its figures vary a little between
+  // runs (5168-5184 points evaluated, one frame more or less).
   const Row homography = table.at("homography/pose/tracking").at("all/all");
   EXPECT_GT(homography.points, 1000u);
-  EXPECT_LE(homography.median_mm, 5.0);
+  EXPECT_LE(homography.median_mm, 0.45);  // measured 0.148-0.149
 }
 
 TEST(PlanarClosedLoop, OccludedTagsDarkenTheProjectorAndTrackingRecovers) {
@@ -66,6 +69,6 @@ TEST(PlanarClosedLoop, OccludedTagsDarkenTheProjectorAndTrackingRecovers) {
   const std::string out = slurp(log);
   EXPECT_NE(out.find("fail-safe (dark frame)"), std::string::npos) << out;
   EXPECT_NE(out.find("pose/tracking: 240 frames evaluated, 30 lost"), std::string::npos) << out;
-  // Accuracy after recovery is as good as before.
-  EXPECT_LE(table.at("pose/tracking").at("all/all").p95_mm, 3.0);
+  // Accuracy after recovery is as good as before (3x the measured p95, as above).
+  EXPECT_LE(table.at("pose/tracking").at("all/all").p95_mm, 0.80);  // measured 0.269
 }
