@@ -1,10 +1,10 @@
-// projection_evaluator component: measures, against the simulator's ground truth, where the
-// content the pipeline projects truly lands; prints a live status line and, at the end, tables
-// per distance and angle (and CSV), then ends the run.
+// projection_evaluator component: the topic adapter of the evaluator core (evaluator.hpp). It
+// converts the simulator's ground truth and the tracking results to core types, publishes each
+// frame's projection error, prints the core's status line and final report, writes its CSV and
+// PNG snapshots, and ends the run after `frames` results.
 #include <sys/stat.h>
 
 #include <cerrno>
-#include <cmath>
 #include <cstring>
 #include <cstdio>
 #include <fstream>
@@ -21,7 +21,7 @@
 #include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
-#include <mpar/projection_evaluator/evaluation.hpp>
+#include <mpar/projection_evaluator/evaluator.hpp>
 #include <mpar/projection_planar/content.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
@@ -42,6 +42,16 @@ render::PinholeIntrinsics intrinsics(const sensor_msgs::msg::CameraInfo& m) {
   return k;
 }
 
+geometry_msgs::msg::Point point_msg(const Eigen::Vector3d& p) {
+  geometry_msgs::msg::Point m;
+  m.x(p.x());
+  m.y(p.y());
+  m.z(p.z());
+  return m;
+}
+
+Eigen::Vector3d vector3(const std::vector<double>& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
+
 }  // namespace
 
 class ProjectionEvaluatorComponent : public rt::Node {
@@ -49,10 +59,12 @@ class ProjectionEvaluatorComponent : public rt::Node {
   explicit ProjectionEvaluatorComponent(const rt::NodeOptions& options) : rt::Node(options) {
     const std::string scene_file = rt::resolve_share_path(declare_parameter<std::string>("scene_file", "params/scene_planar_wall.yaml"));
     const std::string content_file = rt::resolve_share_path(declare_parameter<std::string>("content_file", "params/content_planar.yaml"));
-    methods_ = declare_parameter<std::vector<std::string>>("tracking_topics", {"pose/tracking"});
-    world_frame_ = declare_parameter<std::string>("world_frame", "world");
-    gt_projector_frame_ = declare_parameter<std::string>("ground_truth_projector_frame", "projector_optical_frame_gt");
-    gt_camera_frame_ = declare_parameter<std::string>("ground_truth_camera_frame", "camera_optical_frame_gt");
+    EvaluatorSettings settings;
+    settings.methods = declare_parameter<std::vector<std::string>>("tracking_topics", {"pose/tracking"});
+    settings.truth_frames.world_frame = declare_parameter<std::string>("world_frame", "world");
+    settings.truth_frames.projector_frame =
+        declare_parameter<std::string>("ground_truth_projector_frame", "projector_optical_frame_gt");
+    settings.truth_frames.camera_frame = declare_parameter<std::string>("ground_truth_camera_frame", "camera_optical_frame_gt");
     rt::ParameterDescriptor non_negative;
     non_negative.min = 0;
     frames_ = declare_parameter<int>("frames", 0, non_negative);
@@ -65,68 +77,75 @@ class ProjectionEvaluatorComponent : public rt::Node {
     // Planned points: the BIM model's (drill points on each plane of a non-planar scene) when a
     // bim_file is given, else the planar content's corners.
     const std::string bim_file = declare_parameter<std::string>("bim_file", "");
-    // The sweep's geometry, for the distance and angle tables: distance of the true projector
-    // from `bucket_target_m`, angle of its view about `bucket_up` from `-bucket_normal`.
+    // The sweep's geometry, for the distance and angle tables (see BucketSettings).
     const auto target = declare_parameter<std::vector<double>>("bucket_target_m", {0.0, 0.0, 0.0});
     const auto normal = declare_parameter<std::vector<double>>("bucket_normal", {0.0, 0.0, 1.0});
     const auto up = declare_parameter<std::vector<double>>("bucket_up", {0.0, 1.0, 0.0});
     if (target.size() != 3 || normal.size() != 3 || up.size() != 3) {
       throw std::invalid_argument("node '" + fully_qualified_name() + "': bucket_target_m, bucket_normal and bucket_up take 3 numbers");
     }
-    bucket_target_ = Eigen::Vector3d(target[0], target[1], target[2]);
-    // Angles are measured about the up axis: the normal's horizontal part is the 0 deg direction.
-    const Eigen::Vector3d u = Eigen::Vector3d(up[0], up[1], up[2]).normalized();
-    const Eigen::Vector3d n(normal[0], normal[1], normal[2]);
-    bucket_normal_ = (n - n.dot(u) * u).normalized();
-    bucket_right_ = u.cross(bucket_normal_).normalized();
-    if (!bucket_normal_.allFinite() || !bucket_right_.allFinite()) {
-      throw std::invalid_argument("node '" + fully_qualified_name() + "': bucket_normal and bucket_up must be non-zero and not parallel");
-    }
-    caster_ = std::make_unique<sim_rig::RayCaster>(sim_rig::load_scene(scene_file));
+    settings.buckets.target_world_m = vector3(target);
+    settings.buckets.normal_world = vector3(normal);
+    settings.buckets.up_world = vector3(up);
+    methods_ = settings.methods;
+
+    std::vector<PlannedPoint> planned;
     std::string source = content_file;
     if (!bim_file.empty()) {
       source = rt::resolve_share_path(bim_file);
-      for (const auto& p : bim::load_bim_model_file(source).planned.points) {
-        planned_.push_back(p.position_m);
-        planned_surface_.push_back(p.surface);
-      }
+      for (const auto& p : bim::load_bim_model_file(source).planned.points) planned.push_back({p.position_m, p.surface});
     } else {
       for (const auto& item : projection_planar::load_content(content_file).items) {
-        for (const auto& c : item.corners_world_m) planned_.push_back(c);
+        for (const auto& c : item.corners_world_m) planned.push_back({c, ""});
       }
-      planned_surface_.assign(planned_.size(), "");
     }
-    logger().info("evaluating %zu planned points of %s against %s", planned_.size(), source.c_str(), scene_file.c_str());
+    const std::size_t planned_count = planned.size();
+    try {
+      evaluator_ = std::make_unique<Evaluator>(std::move(settings), sim_rig::RayCaster(sim_rig::load_scene(scene_file)),
+                                               std::move(planned));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("node '" + fully_qualified_name() + "': " + e.what());
+    }
+    logger().info("evaluating %zu planned points of %s against %s", planned_count, source.c_str(), scene_file.c_str());
 
     error_pub_ = create_publisher<mpar_msgs::msg::ProjectionError>("evaluation/projection_error", rt::QoS().keep_last(10));
     given_sub_ = create_subscription<sensor_msgs::msg::CameraInfo>(
         "projector/camera_info", rt::QoS::transient_local(), [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
           std::lock_guard<std::mutex> l(mutex_);
-          given_ = intrinsics(*m);
+          evaluator_->set_given_intrinsics(intrinsics(*m));
         });
     true_info_sub_ = create_subscription<sensor_msgs::msg::CameraInfo>(
         "ground_truth/projector/camera_info", rt::QoS().keep_last(50),
         [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
           std::lock_guard<std::mutex> l(mutex_);
-          truth_[rt::Time::from_msg(m->header().stamp()).ns].K = intrinsics(*m);
+          evaluator_->add_true_projector_intrinsics(rt::Time::from_msg(m->header().stamp()).ns, intrinsics(*m));
           drain();
         });
-    tf_sub_ = create_subscription<tf2_msgs::msg::TFMessage>("tf", rt::QoS().keep_last(200),
-                                                            [this](const std::shared_ptr<const tf2_msgs::msg::TFMessage>& m) {
-                                                              std::lock_guard<std::mutex> l(mutex_);
-                                                              for (const auto& t : m->transforms()) on_transform(t);
-                                                              drain();
-                                                            });
+    tf_sub_ = create_subscription<tf2_msgs::msg::TFMessage>(
+        "tf", rt::QoS().keep_last(200), [this](const std::shared_ptr<const tf2_msgs::msg::TFMessage>& m) {
+          std::lock_guard<std::mutex> l(mutex_);
+          for (const auto& t : m->transforms()) {
+            evaluator_->add_true_transform(rt::Time::from_msg(t.header().stamp()).ns, t.header().frame_id(), t.child_frame_id(),
+                                           conv::from_transform_msg(t.transform()));
+          }
+          drain();
+        });
     status_sub_ = create_subscription<mpar_msgs::msg::ProjectionStatus>(
         "projection/status", rt::QoS().keep_last(50), [this](const std::shared_ptr<const mpar_msgs::msg::ProjectionStatus>& m) {
           std::lock_guard<std::mutex> l(mutex_);
-          ++(m->projecting() ? frames_with_content_ : frames_fail_safe_);
+          evaluator_->count_projector_frame(m->projecting());
         });
-    for (std::size_t i = 0; i < methods_.size(); ++i) {
+    for (const auto& method : methods_) {
       tracking_subs_.push_back(create_subscription<mpar_msgs::msg::TrackingStatus>(
-          methods_[i], rt::QoS().keep_last(50), [this, i](const std::shared_ptr<const mpar_msgs::msg::TrackingStatus>& m) {
+          method, rt::QoS().keep_last(50), [this, method](const std::shared_ptr<const mpar_msgs::msg::TrackingStatus>& m) {
             std::lock_guard<std::mutex> l(mutex_);
-            pending_.emplace_back(i, m);
+            TrackingSample s;
+            s.method = method;
+            s.stamp_ns = rt::Time::from_msg(m->header().stamp()).ns;
+            s.frame_id = m->header().frame_id();
+            s.lost = m->state() == 2;  // TrackingStatus LOST
+            if (!s.lost) s.T_world_projector_estimated = conv::from_pose_msg(m->world_projector());
+            evaluator_->add_tracking(std::move(s));
             drain();
           }));
     }
@@ -152,116 +171,43 @@ class ProjectionEvaluatorComponent : public rt::Node {
   }
 
  private:
-  struct Truth {
-    std::optional<render::PinholeIntrinsics> K;
-    std::optional<Eigen::Isometry3d> T_world_projector, T_world_camera;
-  };
-
-  void on_transform(const geometry_msgs::msg::TransformStamped& t) {
-    if (t.header().frame_id() != world_frame_) return;
-    auto& truth = truth_[rt::Time::from_msg(t.header().stamp()).ns];
-    if (t.child_frame_id() == gt_projector_frame_) truth.T_world_projector = conv::from_transform_msg(t.transform());
-    if (t.child_frame_id() == gt_camera_frame_) truth.T_world_camera = conv::from_transform_msg(t.transform());
-  }
-
-  // Evaluates every tracking result whose ground truth is complete.
+  // Publishes every result the core could evaluate now, and ends the run after `frames`.
   void drain() {
-    for (auto it = pending_.begin(); it != pending_.end();) {
-      const auto& [method, msg] = *it;
-      const std::int64_t stamp = rt::Time::from_msg(msg->header().stamp()).ns;
-      auto t = truth_.find(stamp);
-      if (!given_ || t == truth_.end() || !t->second.K || !t->second.T_world_projector || !t->second.T_world_camera) {
-        ++it;
-        continue;
+    for (const auto& r : evaluator_->evaluate_ready()) {
+      if (!r.lost) publish(r);
+      const std::int64_t now_ns = rt::steady_now_ns();
+      if (status_period_s_ > 0 && static_cast<double>(now_ns - last_status_ns_) * 1e-9 >= status_period_s_) {
+        last_status_ns_ = now_ns;
+        std::fprintf(stderr, "\r%s", evaluator_->status_line(static_cast<double>(now_ns - started_ns_) * 1e-9).c_str());
       }
-      evaluate(methods_[method], *msg, t->second);
-      it = pending_.erase(it);
+      if (frames_ > 0 && !reported_ && evaluator_->frames_evaluated(methods_.front()) >= static_cast<std::uint64_t>(frames_)) {
+        report();
+        if (shutdown_when_done_) rt::request_shutdown();
+      }
     }
-    // Ground truth older than anything still pending is not needed any more.
-    while (truth_.size() > 400) truth_.erase(truth_.begin());
-    while (pending_.size() > 400) pending_.erase(pending_.begin());
   }
 
-  void evaluate(const std::string& method, const mpar_msgs::msg::TrackingStatus& m, const Truth& truth) {
-    ++results_[method].frames;
-    if (m.state() == 2) {
-      ++results_[method].lost;
-      return;
-    }
-    const Eigen::Isometry3d T_est = conv::from_pose_msg(m.world_projector());
-    const auto points = evaluate_points(*caster_, *given_, T_est, *truth.K, *truth.T_world_projector, planned_);
-    // Buckets: distance of the true projector from the sweep's target, and its viewing angle
-    // about the sweep's up axis (experiment 3: the board origin and its vertical axis).
-    const Eigen::Vector3d p = truth.T_world_projector->translation() - bucket_target_;
-    const Eigen::Vector3d view = truth.T_world_projector->linear().col(2);
-    const double distance_cm = 10.0 * std::round(10.0 * p.norm());
-    double angle_deg = 5.0 * std::round(std::atan2(-view.dot(bucket_right_), -view.dot(bucket_normal_)) * 180.0 / M_PI / 5.0);
-    if (angle_deg == 0.0) angle_deg = 0.0;  // no "-0deg" bucket
-    char dist[32], ang[32];
-    std::snprintf(dist, sizeof dist, "%.0fcm", distance_cm);
-    std::snprintf(ang, sizeof ang, "%+.0fdeg", angle_deg);
+  void publish(const FrameResult& r) {
     auto msg = std::make_unique<mpar_msgs::msg::ProjectionError>();
-    msg->header(m.header());
-    std::vector<double> errs;
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      const auto& e = points[i];
-      if (!e.in_frame || !e.landed_world || !e.visible) continue;
-      table_.add(method, "all", "all", e.error_m);
-      if (!planned_surface_[i].empty()) table_.add(method, "plane", planned_surface_[i], e.error_m);
-      table_.add(method, "distance", dist, e.error_m);
-      table_.add(method, "angle", ang, e.error_m);
-      errs.push_back(e.error_m);
-      geometry_msgs::msg::Point planned, landed;
-      planned.x(e.planned_world.x());
-      planned.y(e.planned_world.y());
-      planned.z(e.planned_world.z());
-      landed.x(e.landed_world->x());
-      landed.y(e.landed_world->y());
-      landed.z(e.landed_world->z());
-      msg->planned().push_back(planned);
-      msg->landed().push_back(landed);
+    msg->header().stamp(rt::Time{r.stamp_ns}.to_msg());
+    msg->header().frame_id(r.frame_id);
+    for (const auto& e : r.points) {
+      msg->planned().push_back(point_msg(e.planned_world_m));
+      msg->landed().push_back(point_msg(*e.landed_world_m));
       msg->error_m().push_back(e.error_m);
     }
-    msg->median_m(percentile(errs, 0.5));
-    msg->p95_m(percentile(errs, 0.95));
-    last_median_mm_[method] = 1e3 * msg->median_m();
+    msg->median_m(r.median_m);
+    msg->p95_m(r.p95_m);
     error_pub_->publish(std::move(msg));
-
-    const std::int64_t now_ns = rt::steady_now_ns();
-    if (status_period_s_ > 0 && static_cast<double>(now_ns - last_status_ns_) * 1e-9 >= status_period_s_) {
-      last_status_ns_ = now_ns;
-      std::string line;
-      for (const auto& [name, r] : results_) {
-        char part[160];
-        std::snprintf(part, sizeof part, "%s: %llu frames, %llu lost, median %.2f mm  ", name.c_str(),
-                      static_cast<unsigned long long>(r.frames), static_cast<unsigned long long>(r.lost),
-                      last_median_mm_[name]);
-        line += part;
-      }
-      std::fprintf(stderr, "\r[evaluator] t=%.1fs %s %s", static_cast<double>(now_ns - started_ns_) * 1e-9, dist, line.c_str());
-    }
-    if (frames_ > 0 && results_[methods_.front()].frames >= static_cast<std::uint64_t>(frames_) && !reported_) {
-      report();
-      if (shutdown_when_done_) rt::request_shutdown();
-    }
   }
 
   void report() {
     reported_ = true;
     std::fprintf(stderr, "\n");
-    std::printf("\nProjection error at the content corners (simulator ground truth)\n%s", table_.format().c_str());
-    for (const auto& [name, r] : results_) {
-      const auto s = table_.summary(name);
-      std::printf("%s: %llu frames evaluated, %llu lost; median %.2f mm, p95 %.2f mm\n", name.c_str(),
-                  static_cast<unsigned long long>(r.frames), static_cast<unsigned long long>(r.lost),
-                  s ? 1e3 * s->first : NAN, s ? 1e3 * s->second : NAN);
-    }
-    std::printf("projector: %llu frames with content, %llu fail-safe frames\n",
-                static_cast<unsigned long long>(frames_with_content_), static_cast<unsigned long long>(frames_fail_safe_));
+    std::printf("%s", evaluator_->report().c_str());
     std::fflush(stdout);
     if (!csv_file_.empty() && mkdir_parent(csv_file_)) {
-      std::ofstream(csv_file_) << table_.csv() << "projector,frames,content," << frames_with_content_ << ",0,0,0\n"
-                               << "projector,frames,fail_safe," << frames_fail_safe_ << ",0,0,0\n";
+      std::ofstream(csv_file_) << evaluator_->csv();
       std::printf("CSV written to %s\n", csv_file_.c_str());
     }
   }
@@ -280,30 +226,17 @@ class ProjectionEvaluatorComponent : public rt::Node {
     cv::imwrite(output_dir_ + name, conv::view(m));
   }
 
-  struct Counts {
-    std::uint64_t frames = 0, lost = 0;
-  };
   std::vector<std::string> methods_;
-  std::string world_frame_, gt_projector_frame_, gt_camera_frame_, csv_file_, output_dir_;
+  std::string csv_file_, output_dir_;
   std::int64_t frames_ = 0, png_every_n_ = 60;
   double status_period_s_ = 1.0;
   bool shutdown_when_done_ = true;
-  std::unique_ptr<sim_rig::RayCaster> caster_;
-  std::vector<Eigen::Vector3d> planned_;
-  std::vector<std::string> planned_surface_;  // model mesh each planned point lies on ("" = none)
-  Eigen::Vector3d bucket_target_, bucket_normal_, bucket_right_;
 
   std::mutex mutex_;
-  std::optional<render::PinholeIntrinsics> given_;
-  std::map<std::int64_t, Truth> truth_;
-  std::vector<std::pair<std::size_t, std::shared_ptr<const mpar_msgs::msg::TrackingStatus>>> pending_;
-  std::map<std::string, Counts> results_;
-  std::map<std::string, double> last_median_mm_;
-  ErrorTable table_;
+  std::unique_ptr<Evaluator> evaluator_;
   bool reported_ = false;
   std::int64_t started_ns_ = 0, last_status_ns_ = 0;
   std::atomic<std::uint64_t> camera_count_{0}, projector_count_{0};
-  std::uint64_t frames_with_content_ = 0, frames_fail_safe_ = 0;
 
   std::shared_ptr<rt::Publisher<mpar_msgs::msg::ProjectionError>> error_pub_;
   std::shared_ptr<rt::Subscription<sensor_msgs::msg::CameraInfo>> given_sub_, true_info_sub_;

@@ -1,8 +1,7 @@
 #pragma once
+// Where planned points truly land: the per-frame error of an estimated projector pose.
 
-#include <map>
 #include <optional>
-#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -16,8 +15,8 @@ namespace mpar::projection_evaluator {
 /// projector pose and the given intrinsics, while the real projector has the true pose and
 /// intrinsics (simulator ground truth).
 struct PointError {
-  Eigen::Vector3d planned_world = Eigen::Vector3d::Zero();
-  std::optional<Eigen::Vector3d> landed_world;  ///< nullopt: the ray leaves the scene
+  Eigen::Vector3d planned_world_m = Eigen::Vector3d::Zero();
+  std::optional<Eigen::Vector3d> landed_world_m;  ///< nullopt: the ray leaves the scene
   Eigen::Vector2d projector_px = Eigen::Vector2d::Zero();
   bool in_frame = false;  ///< the pixel is inside the projector image
   /// The true projector sees the planned point (nothing of the scene stands in between): a
@@ -31,28 +30,13 @@ std::optional<Eigen::Vector2d> drawn_pixel(const render::PinholeIntrinsics& K_gi
                                            const Eigen::Isometry3d& T_world_projector_estimated,
                                            const Eigen::Vector3d& X_world);
 
+/// One PointError per planned point, in order: the pipeline draws each at drawn_pixel(K_given,
+/// estimate); the true projector (K_true, T_world_projector_true) casts that pixel onto `scene`
+/// (exact ray casting), and the error is the distance of the hit from the planned point.
 std::vector<PointError> evaluate_points(const sim_rig::RayCaster& scene, const render::PinholeIntrinsics& K_given,
                                         const Eigen::Isometry3d& T_world_projector_estimated,
                                         const render::PinholeIntrinsics& K_true,
                                         const Eigen::Isometry3d& T_world_projector_true,
-                                        const std::vector<Eigen::Vector3d>& planned_world);
-
-/// Accumulates errors per method and per bucket (e.g. distance, angle) and prints tables.
-class ErrorTable {
- public:
-  /// Adds one error to a bucket. Call add(method, "all", "all", e) once per point for the
-  /// totals, and once per other grouping (distance, angle).
-  void add(const std::string& method, const std::string& bucket_kind, const std::string& bucket, double error_m);
-  /// "method kind bucket n median_mm p95_mm max_mm" rows; the bucket "all" is the total.
-  std::string format() const;
-  std::string csv() const;
-  /// Median and p95 in metres of `method` over everything; nullopt if nothing was added.
-  std::optional<std::pair<double, double>> summary(const std::string& method) const;
-
- private:
-  std::map<std::string, std::map<std::string, std::map<std::string, std::vector<double>>>> errors_;
-};
-
-double percentile(std::vector<double> v, double p);
+                                        const std::vector<Eigen::Vector3d>& planned_world_m);
 
 }  // namespace mpar::projection_evaluator
