@@ -65,7 +65,7 @@ TEST(Detector, SyntheticTagCornersWithin0p3PxOfTruth) {
 }
 
 TEST(Detector, HalfPixelOffsetIsRemoved) {
-  // DESIGN §10: libapriltag reports corners +0.5 px from OpenCV's pixel-centre convention.
+  // libapriltag reports corners +0.5 px from OpenCV's pixel-centre convention (docs/frames.md).
   Detector detector(precise_settings());
   double sum_dx = 0.0, sum_dy = 0.0;
   int n = 0;

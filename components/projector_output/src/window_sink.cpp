@@ -61,7 +61,7 @@ class GuiThread {
   /// Opens a borderless window on the screen the settings name. Throws cv::Exception.
   void open(const SinkSettings& s) {
     run([&] {
-      // Under a window manager (openbox on Xvfb) full screen must be set last (DESIGN §10).
+      // Under a window manager (openbox on Xvfb) full screen must be set last (docs/stack_notes.md).
       cv::namedWindow(s.window_name, cv::WINDOW_NORMAL | cv::WINDOW_GUI_NORMAL);
       cv::moveWindow(s.window_name, s.screen_x, s.screen_y);
       if (s.fullscreen) cv::setWindowProperty(s.window_name, cv::WND_PROP_FULLSCREEN, cv::WINDOW_FULLSCREEN);

@@ -1,4 +1,4 @@
-// The full-screen window sink on a virtual X server (Xvfb + openbox, as DESIGN §10 asks), in the
+// The full-screen window sink on a virtual X server (Xvfb + openbox, see docs/stack_notes.md), in the
 // same process as the OSMesa renderer: what the window shows is read back from the X server and
 // compared with the frame, and a render made after highgui (Qt, which pulls in libGL) has loaded
 // must still come out right.

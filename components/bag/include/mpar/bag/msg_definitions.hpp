@@ -1,5 +1,5 @@
 #pragma once
-// ros2msg schema texts of MPAR's message set (DESIGN §3), field for field as the ROS 2 packages.
+// ros2msg schema texts of MPAR's message set (docs/wire_contract.md), field for field as the ROS 2 packages.
 
 #include <optional>
 #include <string>

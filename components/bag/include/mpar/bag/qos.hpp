@@ -26,7 +26,7 @@ struct QosProfile {
   int64_t liveliness_lease_duration_ns = -1;
   bool avoid_ros_namespace_conventions = false;
 
-  /// DESIGN §3 profiles.
+  /// The ROS 2 profiles MPAR's writers use (docs/wire_contract.md, docs/qos.md).
   static QosProfile sensor_data();      ///< best effort, volatile, keep-last 5
   static QosProfile default_profile();  ///< reliable, volatile, keep-last 10
   static QosProfile latched();          ///< reliable, transient-local, keep-last 1

@@ -4,7 +4,7 @@
 
 namespace mpar::icp {
 
-/// Depth-camera pose from a tag-based RGB-camera pose and the rig's extrinsics (DESIGN §4):
+/// Depth-camera pose from a tag-based RGB-camera pose and the rig's extrinsics (docs/frames.md):
 /// T_world_depth = T_world_camera · T_camera_depth.
 inline Eigen::Isometry3d T_world_depth_from_camera(const Eigen::Isometry3d& T_world_camera,
                                                    const Eigen::Isometry3d& T_camera_depth) {

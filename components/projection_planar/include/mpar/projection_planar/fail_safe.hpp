@@ -9,7 +9,7 @@
 
 namespace mpar::projection_planar {
 
-/// When the generator may show content. Wrong content on a site is worse than none (DESIGN §5).
+/// When the generator may show content. Wrong content on a site is worse than none (docs/architecture.md).
 struct FailSafeSettings {
   double max_pose_age_s = 0.15;      ///< older poses are stale
   double max_future_s = 0.05;        ///< poses stamped further ahead of "now" are rejected (clock error)

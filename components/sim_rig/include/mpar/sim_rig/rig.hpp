@@ -9,7 +9,7 @@
 
 namespace mpar::sim_rig {
 
-/// Intrinsics and extrinsics of the rig. Extrinsics follow DESIGN §4: T_camera_projector maps
+/// Intrinsics and extrinsics of the rig. Extrinsics follow docs/frames.md: T_camera_projector maps
 /// projector-optical coordinates into camera-optical coordinates.
 struct RigCalibration {
   render::PinholeIntrinsics rgb_camera;
