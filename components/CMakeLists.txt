@@ -14,6 +14,8 @@ add_subdirectory(icp_tracker)
 add_subdirectory(apriltag_detector)
 add_subdirectory(planar_pose)
 add_subdirectory(projection_planar)
+# The node side the component nodes share (runtime + messages); the cores link none of it.
+add_subdirectory(node_common)
 add_subdirectory(bim_model)
 add_subdirectory(projection_render)
 

@@ -48,11 +48,11 @@ add_dependencies(test_planar_closed_loop mpar_launch mpar_container mpar_sim_rig
 if(MPAR_BUILD_BENCHMARKS)
   # Latency of the composed planar pipeline (not a test: prints a table).
   add_executable(mpar_planar_pipeline_bench benchmarks/planar_pipeline_bench.cpp)
-  target_link_libraries(mpar_planar_pipeline_bench PRIVATE mpar::runtime mpar::sim_rig mpar::conversions mpar::defaults)
+  target_link_libraries(mpar_planar_pipeline_bench PRIVATE mpar::runtime mpar::node_common_sim mpar::defaults)
   target_compile_definitions(mpar_planar_pipeline_bench PRIVATE MPAR_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}/benchmarks")
   # Latency of the composed corner pipeline (depth frame -> ICP -> rendered projector frame).
   add_executable(mpar_corner_pipeline_bench benchmarks/corner_pipeline_bench.cpp)
-  target_link_libraries(mpar_corner_pipeline_bench PRIVATE mpar::runtime mpar::sim_rig mpar::conversions mpar::defaults)
+  target_link_libraries(mpar_corner_pipeline_bench PRIVATE mpar::runtime mpar::node_common_sim mpar::defaults)
   # Recording over DDS: a camera process at 30 Hz (image + cloud) into the recorder, drops counted.
   add_executable(mpar_record_bench benchmarks/record_bench.cpp)
   target_include_directories(mpar_record_bench PRIVATE ${MPAR_SOURCE_DIR}/components/bag/bench)
@@ -71,7 +71,7 @@ add_dependencies(test_shipped_params mpar_sim_rig_component mpar_apriltag_detect
 
 # Bad input to the running planar pipeline: clear errors, the pipeline keeps running.
 mpar_add_gtest(test_pipeline_bad_input SOURCES planar_bad_input/test_pipeline_bad_input.cpp
-  LIBS mpar::runtime mpar::sim_rig mpar::conversions opencv_imgproc)
+  LIBS mpar::runtime mpar::node_common_sim opencv_imgproc)
 target_compile_definitions(test_pipeline_bad_input PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}"
                            MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
 add_dependencies(test_pipeline_bad_input mpar_apriltag_detector mpar_planar_pose mpar_projection_planar)

@@ -61,11 +61,11 @@ endif()
 
 # The DDS node: camera/depth/points + the tag pose -> pose/tracking, pose/camera, tf.
 mpar_add_component(mpar_icp_tracker CLASS mpar::icp::IcpTrackerComponent EXECUTABLE icp_tracker
-  SOURCES src/nodes/icp_tracker_component.cpp LIBS mpar::icp_tracker_core mpar::bim_model mpar::planar_pose_core mpar::conversions opencv_core)
+  SOURCES src/nodes/icp_tracker_component.cpp LIBS mpar::icp_tracker_core mpar::bim_model mpar::planar_pose_core mpar::node_common opencv_core)
 if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
   # The node composed in-process: synchronisation of depth clouds with the tag pose.
   mpar_add_gtest(test_icp_tracker_node SOURCES test/test_icp_tracker_node.cpp
-    LIBS mpar_icp_tracker mpar::planar_pose_core mpar::conversions mpar::runtime opencv_core)
+    LIBS mpar_icp_tracker mpar::planar_pose_core mpar::node_common mpar::runtime opencv_core)
   target_compile_definitions(test_icp_tracker_node PRIVATE MPAR_SOURCE_DIR="${MPAR_SOURCE_DIR}"
                              MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
   # The component registers itself when its library loads; keep it linked.

@@ -44,12 +44,12 @@ endif()
 
 # The DDS node: tags/detections -> pose/tracking, pose/camera, tf.
 mpar_add_component(mpar_planar_pose CLASS mpar::planar_pose::PlanarPoseComponent EXECUTABLE planar_pose
-  SOURCES src/planar_pose_component.cpp LIBS mpar::planar_pose_core mpar::conversions)
+  SOURCES src/planar_pose_component.cpp LIBS mpar::planar_pose_core mpar::node_common)
 if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
   # The node composed in-process (projection_planar loaded by class name from the component
   # index, no link dependency): camera pose without the extrinsic, held detections, deadlines.
   mpar_add_gtest(test_planar_pose_node SOURCES test/test_planar_pose_node.cpp test/synthetic_view.cpp
-    LIBS mpar_planar_pose mpar::planar_pose_core mpar::conversions mpar::runtime)
+    LIBS mpar_planar_pose mpar::planar_pose_core mpar::node_common mpar::runtime)
   target_compile_definitions(test_planar_pose_node PRIVATE MPAR_SOURCE_DIR="${MPAR_SOURCE_DIR}"
                              MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
   target_link_options(test_planar_pose_node PRIVATE -Wl,--no-as-needed)

@@ -34,14 +34,9 @@ if(MPAR_BUILD_BENCHMARKS AND TARGET mpar_apriltag_detector_core)
     opencv_imgproc mpar::defaults)
 endif()
 
-# The DDS side shared by the projection generator nodes (planar here, rendered model in
-# projection_render): fail-safe parameters, pose in, projector frames out, watchdog.
-add_library(mpar_projection_node SHARED src/projection_node.cpp)
-add_library(mpar::projection_node ALIAS mpar_projection_node)
-target_link_libraries(mpar_projection_node PUBLIC mpar::runtime mpar::projection_planar_core opencv_core
-  PRIVATE mpar::conversions mpar::defaults)
-
-# The DDS node: pose/tracking -> projector/image (with the fail-safe).
+# The DDS node: pose/tracking -> projector/image (with the fail-safe). Its DDS side (fail-safe
+# parameters, pose in, projector frames out, watchdog) is node_common's ProjectionNode, shared
+# with projection_render.
 mpar_add_component(mpar_projection_planar CLASS mpar::projection_planar::ProjectionPlanarComponent
   EXECUTABLE projection_planar SOURCES src/projection_planar_component.cpp
-  LIBS mpar::projection_node mpar::projection_planar_core)
+  LIBS mpar::node_common mpar::projection_planar_core)

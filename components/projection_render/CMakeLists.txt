@@ -34,4 +34,4 @@ endif()
 # The DDS node: pose/tracking -> projector/image of the rendered BIM model (with the fail-safe).
 mpar_add_component(mpar_projection_render CLASS mpar::projection_render::ProjectionRenderComponent
   EXECUTABLE projection_render SOURCES src/nodes/projection_render_component.cpp
-  LIBS mpar::projection_node mpar::projection_render_core mpar::bim_model)
+  LIBS mpar::node_common mpar::projection_render_core mpar::bim_model)

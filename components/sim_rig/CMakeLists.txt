@@ -41,4 +41,4 @@ endif()
 
 # The DDS node over the core: same topics as a hardware rig.
 mpar_add_component(mpar_sim_rig_component CLASS mpar::sim_rig::SimRigComponent EXECUTABLE sim_rig
-  SOURCES src/sim_rig_component.cpp LIBS mpar::sim_rig mpar::conversions opencv_imgproc)
+  SOURCES src/sim_rig_component.cpp LIBS mpar::sim_rig mpar::node_common_sim opencv_imgproc)

@@ -28,7 +28,7 @@
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
-#include <mpar/sim_rig/calibration_msgs.hpp>
+#include <mpar/node_common/sim_calibration_msgs.hpp>
 #include <mpar/sim_rig/sim_rig.hpp>
 
 using namespace mpar;
@@ -144,10 +144,10 @@ int main(int argc, char** argv) {
   rt::Executor executor(2);
   for (auto& n : nodes) executor.add_node(n);
   executor.start();
-  tf_static_pub->publish(sim_rig::calibration_tf_static(given, "camera_optical_frame", "projector_optical_frame",
+  tf_static_pub->publish(node_common::calibration_tf_static(given, "camera_optical_frame", "projector_optical_frame",
                                                         "depth_optical_frame"));
-  projector_info_pub->publish(sim_rig::camera_info_msg(given.projector, "projector_optical_frame"));
-  const auto cinfo = sim_rig::camera_info_msg(given.rgb_camera, "camera_optical_frame");
+  projector_info_pub->publish(node_common::camera_info_msg(given.projector, "projector_optical_frame"));
+  const auto cinfo = node_common::camera_info_msg(given.rgb_camera, "camera_optical_frame");
 
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate));
   auto next = std::chrono::steady_clock::now();

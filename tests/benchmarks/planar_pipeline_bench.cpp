@@ -29,7 +29,7 @@
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
-#include <mpar/sim_rig/calibration_msgs.hpp>
+#include <mpar/node_common/sim_calibration_msgs.hpp>
 #include <mpar/sim_rig/sim_rig.hpp>
 
 using namespace mpar;
@@ -144,11 +144,11 @@ int main(int argc, char** argv) {
   for (auto& n : nodes) executor.add_node(n);
   executor.start();
 
-  const auto statics = sim_rig::calibration_tf_static(given, "camera_optical_frame", "projector_optical_frame",
+  const auto statics = node_common::calibration_tf_static(given, "camera_optical_frame", "projector_optical_frame",
                                                       "depth_optical_frame");
   tf_static_pub->publish(statics);
-  projector_info_pub->publish(sim_rig::camera_info_msg(given.projector, "projector_optical_frame"));
-  const auto cinfo = sim_rig::camera_info_msg(given.rgb_camera, "camera_optical_frame");
+  projector_info_pub->publish(node_common::camera_info_msg(given.projector, "projector_optical_frame"));
+  const auto cinfo = node_common::camera_info_msg(given.rgb_camera, "camera_optical_frame");
 
   if (processes) {
     // Every process discovered: the detector reads our images, and the projector frames come.

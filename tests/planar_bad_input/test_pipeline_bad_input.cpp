@@ -18,7 +18,7 @@
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
-#include <mpar/sim_rig/calibration_msgs.hpp>
+#include <mpar/node_common/sim_calibration_msgs.hpp>
 #include <mpar/sim_rig/sim_rig.hpp>
 
 using namespace mpar;
@@ -102,11 +102,11 @@ TEST(PipelineBadInput, ClearErrorsAndThePipelineKeepsRunning) {
   for (auto& n : nodes) executor.add_node(n);
   executor.start();
 
-  const auto statics = sim_rig::calibration_tf_static(given, "camera_optical_frame", "projector_optical_frame",
+  const auto statics = node_common::calibration_tf_static(given, "camera_optical_frame", "projector_optical_frame",
                                                       "depth_optical_frame");
   static_pub->publish(statics);
-  pinfo_pub->publish(sim_rig::camera_info_msg(given.projector, "projector_optical_frame"));
-  auto camera_info = sim_rig::camera_info_msg(given.rgb_camera, "camera_optical_frame");
+  pinfo_pub->publish(node_common::camera_info_msg(given.projector, "projector_optical_frame"));
+  auto camera_info = node_common::camera_info_msg(given.rgb_camera, "camera_optical_frame");
   // Frames are stamped now (the fail-safe checks their age); returns the stamp.
   auto publish_frame = [&](const std::string& encoding) {
     const rt::Time stamp{rt::system_now_ns()};

@@ -20,7 +20,7 @@
 #include <mpar/msgs/mpar_msgs/TrackingStatus.hpp>
 #include <mpar/msgs/sensor_msgs/PointCloud2.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
-#include <mpar/planar_pose/pose_outputs.hpp>
+#include <mpar/node_common/pose_outputs.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
 
@@ -250,7 +250,7 @@ TEST_F(IcpTrackerNode, TracksTheDepthCameraWithoutTheProjectorCalibration) {
   ASSERT_EQ(s->state(), 0) << s->reason();
   // Measured 0.03 mm on both frames (1 mm point noise, 6000 points).
   EXPECT_LT((conv::from_pose_msg(s->world_camera()).translation() - truth.translation()).norm(), 0.1e-3);
-  EXPECT_FALSE(planar_pose::has_projector_pose(s->world_projector()));
+  EXPECT_FALSE(node_common::has_projector_pose(s->world_projector()));
   EXPECT_NE(s->reason().find("camera pose only"), std::string::npos) << s->reason();
   // projection_render has no projector pose: that frame is dark.
   std::shared_ptr<const mpar_msgs::msg::ProjectionStatus> dark;
@@ -271,7 +271,7 @@ TEST_F(IcpTrackerNode, TracksTheDepthCameraWithoutTheProjectorCalibration) {
   const double error_m = (conv::from_pose_msg(s->world_camera()).translation() - moved.translation()).norm();
   std::printf("tracked without the projector calibration: camera position error %.2f mm\n", error_m * 1e3);
   EXPECT_LT(error_m, 0.1e-3);
-  EXPECT_FALSE(planar_pose::has_projector_pose(s->world_projector()));
+  EXPECT_FALSE(node_common::has_projector_pose(s->world_projector()));
 
   // The projector calibration comes: from some frame on, the projector pose is there too.
   tf2_msgs::msg::TFMessage calibration;
@@ -284,7 +284,7 @@ TEST_F(IcpTrackerNode, TracksTheDepthCameraWithoutTheProjectorCalibration) {
     stamp = probe_->now().ns;
     publish_corner_cloud(stamp, moved);
     ASSERT_TRUE(statuses_.wait_for(++n, 20s));
-    if (planar_pose::has_projector_pose(last()->world_projector())) both = last();
+    if (node_common::has_projector_pose(last()->world_projector())) both = last();
   }
   ASSERT_TRUE(both) << "tf_static with the projector never taken";
   EXPECT_EQ(both->state(), 0) << both->reason();

@@ -13,13 +13,13 @@
 #include <mpar/msgs/mpar_msgs/TrackingStatus.hpp>
 #include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
+#include <mpar/node_common/camera_info_msg.hpp>
+#include <mpar/node_common/pose_outputs.hpp>
 #include <mpar/planar_pose/camera_info.hpp>
 #include <mpar/planar_pose/camera_info_matcher.hpp>
-#include <mpar/planar_pose/camera_info_msg.hpp>
 #include <mpar/planar_pose/pose_estimator.hpp>
 #include <mpar/planar_pose/rig_extrinsics.hpp>
 #include <mpar/planar_pose/tag_map.hpp>
-#include <mpar/planar_pose/pose_outputs.hpp>
 #include <mpar/runtime/component.hpp>
 
 namespace mpar::planar_pose {
@@ -59,7 +59,7 @@ class PlanarPoseComponent : public rt::Node {
     outputs_.emplace(*this);
     info_sub_ = create_subscription<sensor_msgs::msg::CameraInfo>(
         "camera/camera_info", rt::QoS().keep_last(1), [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
-          CameraInfo c = planar_pose::from_camera_info_msg(*m);
+          CameraInfo c = node_common::from_camera_info_msg(*m);
           c.validate("camera/camera_info");  // throws: logged and dropped at the callback boundary
           std::lock_guard<std::mutex> lock(mutex_);
           answer(matcher_->add_camera_info(rt::Time::from_msg(m->header().stamp()).ns, c));
@@ -128,7 +128,7 @@ class PlanarPoseComponent : public rt::Node {
     status->header().stamp(rt::Time{ready.frame.stamp_ns}.to_msg());
     status->header().frame_id(map_.frame_id);
     status->method(settings_.method);
-    status->world_projector(no_projector_pose());
+    status->world_projector(node_common::no_projector_pose());
     if (!ready.camera) {
       status->state(2);
       status->reason("waiting for camera/camera_info (none within camera_info_wait_s)");
@@ -165,7 +165,7 @@ class PlanarPoseComponent : public rt::Node {
   std::optional<Eigen::Isometry3d> T_camera_projector_;
   std::optional<CameraInfoMatcher> matcher_;
   std::optional<PoseEstimator> estimator_;
-  std::optional<PoseOutputs> outputs_;
+  std::optional<node_common::PoseOutputs> outputs_;
   std::shared_ptr<rt::Subscription<sensor_msgs::msg::CameraInfo>> info_sub_;
   std::shared_ptr<rt::Subscription<tf2_msgs::msg::TFMessage>> tf_static_sub_;
   std::shared_ptr<rt::Subscription<apriltag_msgs::msg::AprilTagDetectionArray>> detections_sub_;

@@ -21,7 +21,7 @@
 #include <mpar/msgs/mpar_msgs/TrackingStatus.hpp>
 #include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
-#include <mpar/planar_pose/pose_outputs.hpp>
+#include <mpar/node_common/pose_outputs.hpp>
 #include <mpar/planar_pose/rig_extrinsics.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
@@ -172,7 +172,7 @@ TEST_F(PlanarPoseNode, CameraPoseWithoutTheExtrinsicAndTheProjectorPoseOnceTfSta
   ASSERT_TRUE(s);
   EXPECT_EQ(s->state(), 0) << s->reason();
   EXPECT_LT(position_error_m(s->world_camera(), truth_), 1e-6);
-  EXPECT_FALSE(planar_pose::has_projector_pose(s->world_projector()));
+  EXPECT_FALSE(node_common::has_projector_pose(s->world_projector()));
   EXPECT_NE(s->reason().find("camera pose only"), std::string::npos) << s->reason();
   // pose/camera and tf world -> camera for that frame.
   ASSERT_TRUE(poses_.wait_for(1, 10s));
@@ -199,7 +199,7 @@ TEST_F(PlanarPoseNode, CameraPoseWithoutTheExtrinsicAndTheProjectorPoseOnceTfSta
     publish_detections(camera_, truth_, stamp);
     const auto a = answer(n, stamp);
     ASSERT_TRUE(a) << "frame " << n << " not answered";
-    if (planar_pose::has_projector_pose(a->world_projector())) both = a;
+    if (node_common::has_projector_pose(a->world_projector())) both = a;
   }
   ASSERT_TRUE(both) << "tf_static never taken";
   EXPECT_EQ(both->state(), 0) << both->reason();

@@ -3,13 +3,13 @@
 // the pose is stale, lost or implausible.
 #include <optional>
 
+#include <mpar/node_common/projection_node.hpp>
 #include <mpar/projection_planar/generator.hpp>
-#include <mpar/projection_planar/projection_node.hpp>
 #include <mpar/runtime/component.hpp>
 
 namespace mpar::projection_planar {
 
-class ProjectionPlanarComponent : public ProjectionNode {
+class ProjectionPlanarComponent : public node_common::ProjectionNode {
  public:
   explicit ProjectionPlanarComponent(const rt::NodeOptions& options) : ProjectionNode(options) {
     content_ = load_content(rt::resolve_share_path(declare_parameter<std::string>("content_file", "params/content_planar.yaml")));

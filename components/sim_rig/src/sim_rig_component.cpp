@@ -14,8 +14,8 @@
 #include <mpar/msgs/sensor_msgs/Image.hpp>
 #include <mpar/msgs/sensor_msgs/PointCloud2.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
+#include <mpar/node_common/sim_calibration_msgs.hpp>
 #include <mpar/runtime/component.hpp>
-#include <mpar/sim_rig/calibration_msgs.hpp>
 #include <mpar/sim_rig/sim_rig.hpp>
 
 namespace mpar::sim_rig {
@@ -86,8 +86,8 @@ class SimRigComponent : public rt::Node {
                   sim_->renderer_description().c_str(), lockstep_ ? "lock-step" : "real time", rate_hz_);
 
     const auto& given = sim_->rig().given;
-    camera_info_ = camera_info_msg(given.rgb_camera, camera_frame_);
-    projector_info_ = camera_info_msg(given.projector, projector_frame_);
+    camera_info_ = node_common::camera_info_msg(given.rgb_camera, camera_frame_);
+    projector_info_ = node_common::camera_info_msg(given.projector, projector_frame_);
 
     image_pub_ = create_publisher<sensor_msgs::msg::Image>("camera/image_raw", rt::QoS().keep_last(5));
     info_pub_ = create_publisher<sensor_msgs::msg::CameraInfo>("camera/camera_info", rt::QoS().keep_last(5));
@@ -101,7 +101,7 @@ class SimRigComponent : public rt::Node {
     if (lockstep_) clock_pub_ = create_publisher<rosgraph_msgs::msg::Clock>("/clock", rt::QoS().keep_last(10));
 
     // The calibration the pipeline is given, latched.
-    tf_static_pub_->publish(calibration_tf_static(given, camera_frame_, projector_frame_, depth_frame_));
+    tf_static_pub_->publish(node_common::calibration_tf_static(given, camera_frame_, projector_frame_, depth_frame_));
     projector_info_pub_->publish(projector_info_);
 
     projector_sub_ = create_subscription<sensor_msgs::msg::Image>(
@@ -161,7 +161,7 @@ class SimRigComponent : public rt::Node {
 
     if (true_projector_info_pub_->subscription_count() > 0) {
       auto truth = std::make_unique<sensor_msgs::msg::CameraInfo>(
-          camera_info_msg(frame.projector_intrinsics_true, projector_frame_ + gt_suffix_));
+          node_common::camera_info_msg(frame.projector_intrinsics_true, projector_frame_ + gt_suffix_));
       truth->header().stamp(s);
       true_projector_info_pub_->publish(std::move(truth));
     }

@@ -19,7 +19,7 @@
 #include <mpar/msgs/mpar_msgs/TrackingStatus.hpp>
 #include <mpar/msgs/sensor_msgs/PointCloud2.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
-#include <mpar/planar_pose/pose_outputs.hpp>
+#include <mpar/node_common/pose_outputs.hpp>
 #include <mpar/runtime/component.hpp>
 
 namespace mpar::icp {
@@ -142,7 +142,7 @@ class IcpTrackerComponent : public rt::Node {
     status->header().stamp(c.stamp);
     status->header().frame_id(world_frame_);
     status->method("icp");
-    status->world_projector(planar_pose::no_projector_pose());
+    status->world_projector(node_common::no_projector_pose());
     if (!T_camera_depth_) {
       status->state(2);
       status->reason("waiting for the rig calibration (tf_static " + camera_frame_ + " -> " + depth_frame_ + ")" +
@@ -227,7 +227,7 @@ class IcpTrackerComponent : public rt::Node {
   std::optional<Eigen::Isometry3d> T_camera_depth_, T_camera_projector_, T_world_camera_tag_;
   double tag_stamp_s_ = 0.0;
   TrackState last_state_ = TrackState::uninitialised;
-  std::optional<planar_pose::PoseOutputs> outputs_;
+  std::optional<node_common::PoseOutputs> outputs_;
   std::shared_ptr<rt::Publisher<diagnostic_msgs::msg::DiagnosticArray>> quality_pub_;
   std::shared_ptr<rt::Subscription<tf2_msgs::msg::TFMessage>> tf_static_sub_;
   std::shared_ptr<rt::Subscription<mpar_msgs::msg::TrackingStatus>> tag_sub_;

@@ -4,13 +4,13 @@
 #include <optional>
 
 #include <mpar/bim_model/bim_model_file.hpp>
-#include <mpar/projection_planar/projection_node.hpp>
+#include <mpar/node_common/projection_node.hpp>
 #include <mpar/projection_render/generator.hpp>
 #include <mpar/runtime/component.hpp>
 
 namespace mpar::projection_render {
 
-class ProjectionRenderComponent : public projection_planar::ProjectionNode {
+class ProjectionRenderComponent : public node_common::ProjectionNode {
  public:
   explicit ProjectionRenderComponent(const rt::NodeOptions& options) : ProjectionNode(options) {
     const auto file = bim::load_bim_model_file(rt::resolve_share_path(declare_parameter<std::string>("bim_file", "params/bim_corner.yaml")));

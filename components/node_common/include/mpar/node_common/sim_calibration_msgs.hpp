@@ -6,13 +6,13 @@
 #include <sensor_msgs/msg/CameraInfo.h>
 #include <tf2_msgs/msg/TFMessage.h>
 
-#include "mpar/renderer/camera_model.hpp"
-#include "mpar/sim_rig/rig.hpp"
+#include <mpar/renderer/camera_model.hpp>
+#include <mpar/sim_rig/rig.hpp>
 
-namespace mpar::sim_rig {
+namespace mpar::node_common {
 
-/// A pinhole camera_info (no distortion) for `intrinsics`. Header-only: the sim core library
-/// itself stays free of message types; the node, benchmarks and tests include this.
+/// A pinhole camera_info (no distortion) for `intrinsics`. Header-only and node-side: the sim
+/// core library stays free of message types; the sim_rig node, benchmarks and tests include this.
 inline sensor_msgs::msg::CameraInfo camera_info_msg(const render::PinholeIntrinsics& intrinsics,
                                                     const std::string& frame_id) {
   auto info = conv::to_camera_info(intrinsics.K(), Eigen::VectorXd::Zero(5), static_cast<std::uint32_t>(intrinsics.width),
@@ -23,7 +23,7 @@ inline sensor_msgs::msg::CameraInfo camera_info_msg(const render::PinholeIntrins
 
 /// The rig's static calibration as tf_static publishes it: camera -> projector and
 /// camera -> depth, stamped zero.
-inline tf2_msgs::msg::TFMessage calibration_tf_static(const RigCalibration& calibration, const std::string& camera_frame,
+inline tf2_msgs::msg::TFMessage calibration_tf_static(const sim_rig::RigCalibration& calibration, const std::string& camera_frame,
                                                       const std::string& projector_frame, const std::string& depth_frame) {
   tf2_msgs::msg::TFMessage statics;
   auto add = [&](const Eigen::Isometry3d& T, const std::string& child) {
@@ -38,4 +38,4 @@ inline tf2_msgs::msg::TFMessage calibration_tf_static(const RigCalibration& cali
   return statics;
 }
 
-}  // namespace mpar::sim_rig
+}  // namespace mpar::node_common

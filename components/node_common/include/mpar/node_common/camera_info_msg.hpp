@@ -2,14 +2,14 @@
 
 #include <sensor_msgs/msg/CameraInfo.h>
 
-#include "mpar/planar_pose/camera_info.hpp"
+#include <mpar/planar_pose/camera_info.hpp>
 
-namespace mpar::planar_pose {
+namespace mpar::node_common {
 
 /// The calibration carried by a sensor_msgs/CameraInfo (not validated: call validate()).
-/// Header-only so that the core library itself stays free of message types.
-inline CameraInfo from_camera_info_msg(const sensor_msgs::msg::CameraInfo& m) {
-  CameraInfo c;
+/// Header-only; node-side so that the planar_pose core stays free of message types.
+inline planar_pose::CameraInfo from_camera_info_msg(const sensor_msgs::msg::CameraInfo& m) {
+  planar_pose::CameraInfo c;
   c.camera_name = m.header().frame_id();
   c.width_px = static_cast<int>(m.width());
   c.height_px = static_cast<int>(m.height());
@@ -25,4 +25,4 @@ inline CameraInfo from_camera_info_msg(const sensor_msgs::msg::CameraInfo& m) {
   return c;
 }
 
-}  // namespace mpar::planar_pose
+}  // namespace mpar::node_common

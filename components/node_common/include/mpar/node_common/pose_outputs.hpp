@@ -14,7 +14,7 @@
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
 #include <mpar/runtime/node.hpp>
 
-namespace mpar::planar_pose {
+namespace mpar::node_common {
 
 /// The world_projector of a TrackingStatus that carries the camera pose only (no camera ->
 /// projector extrinsic known): every field NaN. Consumers (the projection generators) then have
@@ -73,4 +73,4 @@ class PoseOutputs {
   std::shared_ptr<rt::Publisher<mpar_msgs::msg::TrackingStatus>> status_pub_;
 };
 
-}  // namespace mpar::planar_pose
+}  // namespace mpar::node_common

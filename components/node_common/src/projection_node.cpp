@@ -1,12 +1,12 @@
-#include "mpar/projection_planar/projection_node.hpp"
+#include "mpar/node_common/projection_node.hpp"
 
 #include <cstring>
 
 #include <mpar/conversions/geometry.hpp>
-#include <mpar/planar_pose/camera_info_msg.hpp>
+#include <mpar/node_common/camera_info_msg.hpp>
 #include <mpar/runtime/component.hpp>
 
-namespace mpar::projection_planar {
+namespace mpar::node_common {
 
 ProjectionNode::ProjectionNode(const rt::NodeOptions& options) : rt::Node(options) {
   projector_file_ = declare_parameter<std::string>("projector_info_file", "");
@@ -30,7 +30,7 @@ void ProjectionNode::start_io() {
       "projector/camera_info", rt::QoS::transient_local(), [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
         std::lock_guard<std::mutex> lock(mutex_);
         if (configured()) return;
-        start(planar_pose::from_camera_info_msg(*m));
+        start(from_camera_info_msg(*m));
         // A pose that came before the calibration still gets its frame (lock-step players wait for it).
         if (pose_.valid) publish_frame();
       });
@@ -97,4 +97,4 @@ void ProjectionNode::publish_frame() {
   status_pub_->publish(std::move(status));
 }
 
-}  // namespace mpar::projection_planar
+}  // namespace mpar::node_common

@@ -19,7 +19,7 @@
 #include <mpar/projection_planar/fail_safe.hpp>
 #include <mpar/runtime/node.hpp>
 
-namespace mpar::projection_planar {
+namespace mpar::node_common {
 
 class ProjectionNode : public rt::Node {
  public:
@@ -40,9 +40,9 @@ class ProjectionNode : public rt::Node {
   virtual void configure(const planar_pose::CameraInfo& projector) = 0;
   virtual bool configured() const = 0;
   /// Projector frame for `pose` at `now_s` into `frame` (projector size, bgr8), under the lock.
-  virtual Frame render(const PoseInput& pose, double now_s, cv::Mat& frame) = 0;
+  virtual Frame render(const projection_planar::PoseInput& pose, double now_s, cv::Mat& frame) = 0;
 
-  FailSafeSettings fail_safe_;
+  projection_planar::FailSafeSettings fail_safe_;
 
  private:
   void start(const planar_pose::CameraInfo& projector);
@@ -53,7 +53,7 @@ class ProjectionNode : public rt::Node {
   double watchdog_hz_ = 30.0;
   int width_ = 0, height_ = 0;
   std::mutex mutex_;
-  PoseInput pose_;
+  projection_planar::PoseInput pose_;
   builtin_interfaces::msg::Time last_stamp_;
   bool showing_content_ = false;
   std::string last_reason_;
@@ -64,4 +64,4 @@ class ProjectionNode : public rt::Node {
   std::shared_ptr<rt::Timer> watchdog_;
 };
 
-}  // namespace mpar::projection_planar
+}  // namespace mpar::node_common
