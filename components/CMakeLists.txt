@@ -16,6 +16,8 @@ add_subdirectory(planar_pose)
 add_subdirectory(projection_planar)
 # The node side the component nodes share (runtime + messages); the cores link none of it.
 add_subdirectory(node_common)
+# Test helpers that several components' tests and benchmarks share.
+add_subdirectory(testing)
 add_subdirectory(bim_model)
 add_subdirectory(projection_render)
 

@@ -18,16 +18,15 @@ target_link_libraries(mpar_apriltag_detector_core
   PRIVATE opencv_imgproc apriltag::apriltag mpar::defaults)
 
 mpar_add_gtest(test_apriltag_detector
-  SOURCES test/test_detector.cpp test/test_tag_image.cpp test/synthetic_tag.cpp
+  SOURCES test/test_detector.cpp test/test_tag_image.cpp
           test/test_real_photos.cpp test/photo_reference.cpp test/test_adaptive_decimation.cpp
-  LIBS mpar::apriltag_detector_core opencv_imgproc opencv_imgcodecs)
+  LIBS mpar::apriltag_detector_core mpar::testing opencv_imgproc opencv_imgcodecs)
 # Real photographs with reference corners (test/data/README.md: origin and licence).
 target_compile_definitions(test_apriltag_detector PRIVATE MPAR_APRILTAG_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
 
 if(MPAR_BUILD_BENCHMARKS)
-  add_executable(bench_apriltag_detector bench/bench_detector.cpp test/synthetic_tag.cpp)
-  target_include_directories(bench_apriltag_detector PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
-  target_link_libraries(bench_apriltag_detector PRIVATE mpar::apriltag_detector_core opencv_imgproc mpar::defaults)
+  add_executable(bench_apriltag_detector bench/bench_detector.cpp)
+  target_link_libraries(bench_apriltag_detector PRIVATE mpar::apriltag_detector_core mpar::testing opencv_imgproc mpar::defaults)
   # Settings sweep on the real photographs and the simulator's views; writes JSON.
   add_executable(bench_apriltag_detector_sweep bench/bench_detector_sweep.cpp test/photo_reference.cpp)
   target_include_directories(bench_apriltag_detector_sweep PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)

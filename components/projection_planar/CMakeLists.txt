@@ -26,11 +26,9 @@ target_compile_definitions(test_projection_planar PRIVATE MPAR_PARAMS_DIR="${MPA
 if(MPAR_BUILD_BENCHMARKS AND TARGET mpar_apriltag_detector_core)
   # One table for the whole planar chain: detect (1280x720), pose (56 corners), warp (1920x1080).
   # Needs components/apriltag_detector added before this directory.
-  add_executable(bench_planar_pipeline bench/bench_planar_pipeline.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/../apriltag_detector/test/synthetic_tag.cpp)
-  target_include_directories(bench_planar_pipeline PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../apriltag_detector/test)
+  add_executable(bench_planar_pipeline bench/bench_planar_pipeline.cpp)
   target_compile_definitions(bench_planar_pipeline PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
-  target_link_libraries(bench_planar_pipeline PRIVATE mpar::projection_planar_core mpar::apriltag_detector_core
+  target_link_libraries(bench_planar_pipeline PRIVATE mpar::projection_planar_core mpar::apriltag_detector_core mpar::testing
     opencv_imgproc mpar::defaults)
 endif()
 

@@ -6,8 +6,9 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <mpar/testing/synthetic_tag.hpp>
+
 #include "mpar/apriltag_detector/detector.hpp"
-#include "synthetic_tag.hpp"
 
 namespace {
 

@@ -6,9 +6,10 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <mpar/testing/synthetic_tag.hpp>
+
 #include "mpar/apriltag_detector/detector.hpp"
 #include "mpar/apriltag_detector/overlay.hpp"
-#include "synthetic_tag.hpp"
 
 namespace mpar::apriltag {
 namespace {

@@ -11,9 +11,10 @@
 #include <stdexcept>
 #include <unistd.h>
 
+#include <mpar/testing/synthetic_tag.hpp>
+
 #include "mpar/apriltag_detector/detector.hpp"
 #include "photo_reference.hpp"
-#include "synthetic_tag.hpp"
 
 namespace mpar::apriltag {
 namespace {

@@ -11,11 +11,12 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <mpar/testing/synthetic_tag.hpp>
+
 #include "mpar/apriltag_detector/detector.hpp"
 #include "mpar/planar_pose/pose_estimator.hpp"
 #include "mpar/planar_pose/rig_extrinsics.hpp"
 #include "mpar/projection_planar/generator.hpp"
-#include "synthetic_tag.hpp"
 
 namespace {
 

@@ -1,8 +1,8 @@
-#include "synthetic_tag.hpp"
+#include "mpar/testing/synthetic_tag.hpp"
 
 #include <opencv2/imgproc.hpp>
 
-#include "mpar/apriltag_detector/tag_image.hpp"
+#include <mpar/apriltag_detector/tag_image.hpp>
 
 namespace mpar::apriltag::testing {
 namespace {

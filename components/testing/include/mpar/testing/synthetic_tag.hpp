@@ -1,4 +1,7 @@
 #pragma once
+// Synthetic AprilTag images with exactly known corners, for the detector's tests and the
+// detection benchmarks. The namespace stays mpar::apriltag::testing: a namespace mpar::testing
+// would hide gtest's ::testing from unqualified uses inside namespace mpar.
 
 #include <array>
 #include <string>
