@@ -48,15 +48,15 @@ add_dependencies(test_planar_closed_loop mpar_launch mpar_container mpar_sim_rig
 if(MPAR_BUILD_BENCHMARKS)
   # Latency of the composed planar pipeline (not a test: prints a table).
   add_executable(mpar_planar_pipeline_bench benchmarks/planar_pipeline_bench.cpp)
-  target_link_libraries(mpar_planar_pipeline_bench PRIVATE mpar::runtime mpar::node_common_sim mpar::defaults)
+  target_link_libraries(mpar_planar_pipeline_bench PRIVATE mpar::runtime mpar::node_common_sim mpar::bench_report mpar::defaults)
   target_compile_definitions(mpar_planar_pipeline_bench PRIVATE MPAR_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}/benchmarks")
   # Latency of the composed corner pipeline (depth frame -> ICP -> rendered projector frame).
   add_executable(mpar_corner_pipeline_bench benchmarks/corner_pipeline_bench.cpp)
-  target_link_libraries(mpar_corner_pipeline_bench PRIVATE mpar::runtime mpar::node_common_sim mpar::defaults)
+  target_link_libraries(mpar_corner_pipeline_bench PRIVATE mpar::runtime mpar::node_common_sim mpar::bench_report mpar::defaults)
   # Recording over DDS: a camera process at 30 Hz (image + cloud) into the recorder, drops counted.
   add_executable(mpar_record_bench benchmarks/record_bench.cpp)
   target_include_directories(mpar_record_bench PRIVATE ${MPAR_SOURCE_DIR}/components/bag/bench)
-  target_link_libraries(mpar_record_bench PRIVATE mpar::runtime mpar::bag mpar::defaults)
+  target_link_libraries(mpar_record_bench PRIVATE mpar::runtime mpar::bag mpar::bench_report mpar::defaults)
   add_dependencies(mpar_record_bench mpar_bag_recorder)
 endif()
 

@@ -26,12 +26,12 @@ target_compile_definitions(test_apriltag_detector PRIVATE MPAR_APRILTAG_DATA_DIR
 
 if(MPAR_BUILD_BENCHMARKS)
   add_executable(bench_apriltag_detector bench/bench_detector.cpp)
-  target_link_libraries(bench_apriltag_detector PRIVATE mpar::apriltag_detector_core mpar::testing opencv_imgproc mpar::defaults)
+  target_link_libraries(bench_apriltag_detector PRIVATE mpar::apriltag_detector_core mpar::testing opencv_imgproc mpar::bench_report mpar::defaults)
   # Settings sweep on the real photographs and the simulator's views; writes JSON.
   add_executable(bench_apriltag_detector_sweep bench/bench_detector_sweep.cpp test/photo_reference.cpp)
   target_include_directories(bench_apriltag_detector_sweep PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
   target_link_libraries(bench_apriltag_detector_sweep PRIVATE mpar::apriltag_detector_core mpar::sim_rig
-    apriltag::apriltag opencv_imgproc opencv_imgcodecs mpar::defaults)
+    apriltag::apriltag opencv_imgproc opencv_imgcodecs mpar::bench_report mpar::defaults)
   target_compile_definitions(bench_apriltag_detector_sweep PRIVATE
     MPAR_APRILTAG_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data" MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
 endif()

@@ -84,7 +84,7 @@ endif()
 
 if(MPAR_BUILD_BENCHMARKS)
   add_executable(mpar_bag_bench bench/bag_bench.cpp)
-  target_link_libraries(mpar_bag_bench PRIVATE mpar_bag_testing mpar::defaults)
+  target_link_libraries(mpar_bag_bench PRIVATE mpar_bag_testing mpar::bench_report mpar::defaults)
 endif()
 
 # The DDS nodes over the core, and the command line that runs them.

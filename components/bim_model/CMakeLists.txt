@@ -46,6 +46,6 @@ endif()
 
 if(MPAR_BUILD_BENCHMARKS)
   add_executable(bench_bim_model bench/bench_bim_model.cpp)
-  target_link_libraries(bench_bim_model PRIVATE mpar::bim_model mpar::defaults)
+  target_link_libraries(bench_bim_model PRIVATE mpar::bim_model mpar::bench_report mpar::defaults)
   target_compile_definitions(bench_bim_model PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
 endif()

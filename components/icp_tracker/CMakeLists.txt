@@ -55,7 +55,7 @@ endif()
 
 if(MPAR_BUILD_BENCHMARKS)
   add_executable(bench_icp_tracker bench/bench_icp_tracker.cpp)
-  target_link_libraries(bench_icp_tracker PRIVATE mpar::icp_tracker_core mpar::sim_rig mpar::defaults)
+  target_link_libraries(bench_icp_tracker PRIVATE mpar::icp_tracker_core mpar::sim_rig mpar::bench_report mpar::defaults)
   target_compile_definitions(bench_icp_tracker PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
 endif()
 

@@ -39,7 +39,7 @@ if(MPAR_BUILD_BENCHMARKS)
   add_executable(bench_planar_pose bench/bench_pose.cpp test/synthetic_view.cpp)
   target_include_directories(bench_planar_pose PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
   target_compile_definitions(bench_planar_pose PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
-  target_link_libraries(bench_planar_pose PRIVATE mpar::planar_pose_core mpar::defaults)
+  target_link_libraries(bench_planar_pose PRIVATE mpar::planar_pose_core mpar::bench_report mpar::defaults)
 endif()
 
 # The DDS node: tags/detections -> pose/tracking, pose/camera, tf.

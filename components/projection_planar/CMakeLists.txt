@@ -29,7 +29,7 @@ if(MPAR_BUILD_BENCHMARKS AND TARGET mpar_apriltag_detector_core)
   add_executable(bench_planar_pipeline bench/bench_planar_pipeline.cpp)
   target_compile_definitions(bench_planar_pipeline PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
   target_link_libraries(bench_planar_pipeline PRIVATE mpar::projection_planar_core mpar::apriltag_detector_core mpar::testing
-    opencv_imgproc mpar::defaults)
+    opencv_imgproc mpar::bench_report mpar::defaults)
 endif()
 
 # The DDS node: pose/tracking -> projector/image (with the fail-safe). Its DDS side (fail-safe

@@ -27,7 +27,7 @@ endif()
 
 if(MPAR_BUILD_BENCHMARKS)
   add_executable(bench_projection_render bench/bench_projection_render.cpp)
-  target_link_libraries(bench_projection_render PRIVATE mpar::projection_render_core mpar::sim_rig mpar::defaults)
+  target_link_libraries(bench_projection_render PRIVATE mpar::projection_render_core mpar::sim_rig mpar::bench_report mpar::defaults)
   target_compile_definitions(bench_projection_render PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
 endif()
 

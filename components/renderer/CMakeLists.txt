@@ -25,5 +25,5 @@ endif()
 
 if(MPAR_BUILD_BENCHMARKS)
   add_executable(bench_renderer bench/bench_renderer.cpp)
-  target_link_libraries(bench_renderer PRIVATE mpar::renderer mpar::defaults)
+  target_link_libraries(bench_renderer PRIVATE mpar::renderer mpar::bench_report mpar::defaults)
 endif()

@@ -35,7 +35,7 @@ endif()
 
 if(MPAR_BUILD_BENCHMARKS)
   add_executable(bench_sim_rig bench/bench_sim_rig.cpp)
-  target_link_libraries(bench_sim_rig PRIVATE mpar::sim_rig mpar::defaults)
+  target_link_libraries(bench_sim_rig PRIVATE mpar::sim_rig opencv_imgproc mpar::bench_report mpar::defaults)
   target_compile_definitions(bench_sim_rig PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
 endif()
 

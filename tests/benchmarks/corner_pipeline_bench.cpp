@@ -6,7 +6,7 @@
 // backwards so the motion stays continuous. Prints per-stage and end-to-end latency and the
 // frames lost between components.
 //
-//   mpar_corner_pipeline_bench [--frames N] [--rate HZ] [--render-scale S]
+//   mpar_corner_pipeline_bench [--frames N] [--rate HZ] [--render-scale S] [--json FILE]
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,6 +19,7 @@
 #include <sstream>
 #include <thread>
 
+#include <mpar/bench/json_report.hpp>
 #include <mpar/conversions/image.hpp>
 #include <mpar/conversions/point_cloud.hpp>
 #include <mpar/msgs/mpar_msgs/TrackingStatus.hpp>
@@ -64,6 +65,7 @@ std::shared_ptr<rt::Node> load(const std::string& plugin, const std::string& nam
 
 int main(int argc, char** argv) {
   setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST", 0);
+  const std::string json = bench::take_json_flag(argc, argv);
   std::size_t frames = 900;
   double rate = 15.0;
   std::string render_scale;  // "" = as params/sim_corner.yaml says
@@ -73,7 +75,7 @@ int main(int argc, char** argv) {
     else if (a == "--rate" && i + 1 < argc) rate = std::stod(argv[++i]);
     else if (a == "--render-scale" && i + 1 < argc) render_scale = argv[++i];
     else {
-      std::fprintf(stderr, "usage: %s [--frames N] [--rate HZ] [--render-scale S]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--frames N] [--rate HZ] [--render-scale S] [--json FILE]\n", argv[0]);
       return 2;
     }
   }
@@ -206,13 +208,27 @@ int main(int argc, char** argv) {
   std::printf("corner pipeline, composed, 640x576 depth + 1280x720 camera -> 1920x1080 textured render, %zu frames at %.0f Hz, 2 threads\n",
               frames, rate);
   std::printf("%-38s %10s %10s %10s\n", "stage (ms)", "median", "p99", "max");
-  auto row = [](const char* name, const std::vector<double>& v) {
-    std::printf("%-38s %10.2f %10.2f %10.2f\n", name, pct(v, 0.5), pct(v, 0.99), v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()));
+  bench::JsonReport report("mpar_corner_pipeline_bench",
+                           "corner pipeline latency, composed: depth frame -> ICP -> textured 1920x1080 render, with the tag "
+                           "detector and tag pose alongside, pre-rendered frames");
+  report.setting("frames", frames);
+  report.setting("rate_hz", rate);
+  report.setting("textured_render_scale", render_scale.empty() ? std::string("as params/sim_corner.yaml") : render_scale);
+  report.setting("warmup_frames", warmup);
+  report.setting("executor_threads", 2);
+  auto& table = report.table("corner pipeline, composed", {"stage", "median ms", "p99 ms", "max ms", "n"});
+  auto row = [&table](const char* name, const std::vector<double>& v) {
+    const double max = v.empty() ? std::nan("") : *std::max_element(v.begin(), v.end());
+    std::printf("%-38s %10.2f %10.2f %10.2f\n", name, pct(v, 0.5), pct(v, 0.99), v.empty() ? 0.0 : max);
+    table.row({name, v.empty() ? std::nan("") : pct(v, 0.5), v.empty() ? std::nan("") : pct(v, 0.99), max, v.size()});
   };
   row("depth frame -> pose/tracking (ICP)", track);
   row("pose/tracking -> projector/image", render);
   row("depth frame -> projector/image (total)", total);
   std::printf("frames published %zu, projector frames %zu, tracked ok %zu, lost between components %zu\n", frames, projected, ok,
               frames - projected);
-  return 0;
+  report.setting("projector_frames", projected);
+  report.setting("tracked_ok", ok);
+  report.target("total median", total.empty() ? std::nan("") : pct(total, 0.5), "<=", 50.0, "ms");
+  return report.write(json) ? 0 : 1;
 }

@@ -4,7 +4,7 @@
 // rendering is not measured) and published at a fixed rate. Prints per-stage and end-to-end
 // latency and the frames lost between components.
 //
-//   mpar_planar_pipeline_bench [--frames N] [--rate HZ] [--processes]
+//   mpar_planar_pipeline_bench [--frames N] [--rate HZ] [--processes] [--json FILE]
 //
 // --processes runs detector, pose and projection one process each (mpar_launch with
 // planar_pipeline_multiprocess.launch.yaml) instead of composed in this process.
@@ -20,6 +20,7 @@
 #include <mutex>
 #include <thread>
 
+#include <mpar/bench/json_report.hpp>
 #include <mpar/conversions/geometry.hpp>
 #include <mpar/conversions/image.hpp>
 #include <mpar/msgs/apriltag_msgs/AprilTagDetectionArray.hpp>
@@ -62,6 +63,7 @@ std::shared_ptr<rt::Node> load(const std::string& plugin, const std::string& nam
 int main(int argc, char** argv) {
   // Loopback benchmarks: unless told otherwise, discovery stays on loopback and shared memory.
   setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST", 0);
+  const std::string json = bench::take_json_flag(argc, argv);
   std::size_t frames = 3000;
   double rate = 30.0;
   bool processes = false;
@@ -71,7 +73,7 @@ int main(int argc, char** argv) {
     else if (a == "--rate" && i + 1 < argc) rate = std::stod(argv[++i]);
     else if (a == "--processes") processes = true;
     else {
-      std::fprintf(stderr, "usage: %s [--frames N] [--rate HZ] [--processes]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--frames N] [--rate HZ] [--processes] [--json FILE]\n", argv[0]);
       return 2;
     }
   }
@@ -220,8 +222,20 @@ int main(int argc, char** argv) {
   std::printf("planar pipeline, %s, 1280x720 camera -> 1920x1080 projector, %zu frames at %.0f Hz, 2 threads\n",
               processes ? "one process per component" : "composed", frames, rate);
   std::printf("%-34s %10s %10s %10s\n", "stage (ms)", "median", "p99", "max");
-  auto row = [](const char* name, const std::vector<double>& v) {
-    std::printf("%-34s %10.2f %10.2f %10.2f\n", name, pct(v, 0.5), pct(v, 0.99), v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()));
+  bench::JsonReport report("mpar_planar_pipeline_bench",
+                           std::string("planar pipeline latency, ") + (processes ? "one process per component" : "composed") +
+                               ": camera message -> projector frame, 1280x720 -> 1920x1080, pre-rendered camera frames");
+  report.setting("variant", processes ? "processes" : "composed");
+  report.setting("frames", frames);
+  report.setting("rate_hz", rate);
+  report.setting("warmup_frames", warmup);
+  report.setting("executor_threads", 2);
+  auto& table = report.table(processes ? "planar pipeline, one process per component" : "planar pipeline, composed",
+                             {"stage", "median ms", "p99 ms", "max ms", "n"});
+  auto row = [&table](const char* name, const std::vector<double>& v) {
+    const double max = v.empty() ? std::nan("") : *std::max_element(v.begin(), v.end());
+    std::printf("%-34s %10.2f %10.2f %10.2f\n", name, pct(v, 0.5), pct(v, 0.99), v.empty() ? 0.0 : max);
+    table.row({name, v.empty() ? std::nan("") : pct(v, 0.5), v.empty() ? std::nan("") : pct(v, 0.99), max, v.size()});
   };
   row("camera -> tags/detections", detect);
   row("detections -> pose/tracking", pose);
@@ -229,11 +243,16 @@ int main(int argc, char** argv) {
   row("camera -> projector/image (total)", total);
   std::printf("frames published %zu, projector frames %zu, lost between components %zu\n", frames, projected,
               frames - projected);
+  report.setting("projector_frames", projected);
+  report.target("total median", total.empty() ? std::nan("") : pct(total, 0.5), "<=", 15.0, "ms");
+  report.target("total p99", total.empty() ? std::nan("") : pct(total, 0.99), "<=", 30.0, "ms");
+  report.target("frames lost between components", static_cast<double>(frames - projected), "==", 0.0, "frames");
   // Where each lost frame stopped, so a loss can be told from a start-up race.
   for (const auto& [s, t] : times) {
     if (!t.published || t.projected) continue;
     const char* stage = !t.detected ? "camera -> detector" : !t.tracked ? "detector -> pose" : "pose -> projection";
     std::printf("  lost frame %zu at %s\n", t.index, stage);
+    report.note("lost frame " + std::to_string(t.index) + " at " + stage);
   }
-  return 0;
+  return report.write(json) ? 0 : 1;
 }

@@ -7,7 +7,7 @@
 // compression ratio.
 //
 //   mpar_record_bench [--seconds 60] [--rate 30] [--compression zstd|lz4|none] [--level L]
-//                     [--compression-threads T] [--out FILE] [--keep]
+//                     [--compression-threads T] [--out FILE] [--keep] [--json FILE]
 // (level and threads default to the recorder's defaults)
 //
 // Exit code 0 only if nothing was dropped.
@@ -28,6 +28,7 @@
 #include <vector>
 
 #include <mpar/bag/reader.hpp>
+#include <mpar/bench/json_report.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
 #include <mpar/msgs/sensor_msgs/PointCloud2.hpp>
 #include <mpar/runtime/component.hpp>
@@ -194,6 +195,7 @@ int main(int argc, char** argv) {
   // Loopback benchmark: unless told otherwise, discovery stays on loopback and shared memory
   // (inherited by the camera process).
   setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST", 0);
+  const std::string json = bench::take_json_flag(argc, argv);
   Options o;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -213,7 +215,7 @@ int main(int argc, char** argv) {
     else if (a == "--keep") o.keep = true;
     else {
       std::fprintf(stderr, "usage: %s [--seconds 60] [--rate 30] [--compression zstd|lz4|none] [--level L] "
-                           "[--compression-threads T] [--out FILE] [--keep]\n", argv[0]);
+                           "[--compression-threads T] [--out FILE] [--keep] [--json FILE]\n", argv[0]);
       return 2;
     }
   }
@@ -287,6 +289,17 @@ int main(int argc, char** argv) {
   std::printf("\nrecording %d s at %.0f Hz: 1280x720 bgr8 images + 640x576 xyz clouds over DDS, %s level %d, %d compression threads\n",
               o.seconds, o.rate_hz, o.compression.c_str(), level, threads);
   std::printf("| topic | published | recorded | dropped | warm-up dropped | lag median | lag p99 | lag max |\n|---|---|---|---|---|---|---|---|\n");
+  bench::JsonReport report("mpar_record_bench",
+                           "recording over DDS: a camera process publishes 1280x720 bgr8 images + 640x576 xyz clouds into the "
+                           "recorder component in this process; the bag is read back");
+  report.setting("seconds", o.seconds);
+  report.setting("rate_hz", o.rate_hz);
+  report.setting("compression", o.compression);
+  report.setting("level", level);
+  report.setting("compression_threads", threads);
+  report.setting("warmup_frames", warmup);
+  auto& table = report.table("recorded topics (lag = log time - header stamp)",
+                             {"topic", "published", "recorded", "dropped", "warm-up dropped", "lag median ms", "lag p99 ms", "lag max ms"});
   std::size_t dropped = 0;
   for (const char* name : {"camera/image_raw", "camera/depth/points"}) {
     const std::string topic = std::string(kNamespace) + "/" + name;
@@ -301,6 +314,8 @@ int main(int argc, char** argv) {
     std::printf("| %s | %d | %zu | %zu | %zu of %d | %.1f ms | %.1f ms | %.1f ms |\n", topic.c_str(), frames, measured, lost,
                 static_cast<std::size_t>(warmup) - std::min<std::size_t>(warm, warmup), warmup,
                 pct(t.lag_ms, 0.5), pct(t.lag_ms, 0.99), pct(t.lag_ms, 1.0));
+    table.row({topic, frames, measured, lost, static_cast<std::size_t>(warmup) - std::min<std::size_t>(warm, warmup),
+               pct(t.lag_ms, 0.5), pct(t.lag_ms, 0.99), pct(t.lag_ms, 1.0)});
   }
   // Which frames: a stamp one topic has and the other lacks, as a frame number.
   const std::string image_topic = std::string(kNamespace) + "/camera/image_raw";
@@ -313,8 +328,12 @@ int main(int argc, char** argv) {
       const auto& other = pair == &a ? b : a;
       for (const auto st : other) {
         if (!pair->count(st)) {
-          std::printf("missing: frame %+.0f of the measured ones (stamp %+.3f s) on %s\n", static_cast<double>(st - first) * o.rate_hz * 1e-9,
-                      static_cast<double>(st - first) * 1e-9, pair == &a ? image_topic.c_str() : cloud_topic.c_str());
+          char missing[256];
+          std::snprintf(missing, sizeof missing, "missing: frame %+.0f of the measured ones (stamp %+.3f s) on %s",
+                        static_cast<double>(st - first) * o.rate_hz * 1e-9, static_cast<double>(st - first) * 1e-9,
+                        pair == &a ? image_topic.c_str() : cloud_topic.c_str());
+          std::printf("%s\n", missing);
+          report.note(missing);
         }
       }
     }
@@ -324,6 +343,13 @@ int main(int argc, char** argv) {
   std::printf("CPU per second of data: recorder %.2f cores, camera %.2f cores (the machine has %u)\n",
               recorder_cpu_s / o.seconds, camera_cpu_s / o.seconds, std::thread::hardware_concurrency());
   std::printf("%s\n", dropped == 0 && camera_ok ? "nothing dropped" : "DROPPED MESSAGES or the camera failed");
+  report.table("recording cost", {"file MB", "MB of messages", "ratio", "wall s", "recorder CPU cores", "camera CPU cores"})
+      .row({file_bytes / 1e6, raw_bytes / 1e6,
+            file_bytes > 0 ? static_cast<double>(raw_bytes) / static_cast<double>(file_bytes) : std::nan(""), wall_s,
+            recorder_cpu_s / o.seconds, camera_cpu_s / o.seconds});
+  report.target("measured frames dropped", static_cast<double>(dropped), "==", 0.0, "messages");
+  if (!camera_ok) report.note("the camera process failed (see its output)");
+  if (!report.write(json)) return 1;
   if (!o.keep) std::remove(o.out.c_str());
   return dropped == 0 && camera_ok ? 0 : 1;
 }

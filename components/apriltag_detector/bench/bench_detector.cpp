@@ -1,4 +1,5 @@
 // Detection time on a 1280x720 frame with the 14-tag wall poster, as the camera sees it at ~1.2 m.
+// Usage: bench_apriltag_detector [--json FILE]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -6,6 +7,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <mpar/bench/json_report.hpp>
 #include <mpar/testing/synthetic_tag.hpp>
 
 #include "mpar/apriltag_detector/detector.hpp"
@@ -36,7 +38,15 @@ cv::Mat poster_frame() {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  const std::string json = mpar::bench::take_json_flag(argc, argv);
+  if (argc > 1) {
+    std::fprintf(stderr, "usage: %s [--json FILE]\n", argv[0]);
+    return 2;
+  }
+  mpar::bench::JsonReport report("bench_apriltag_detector",
+                                 "AprilTag detection of the 14-tag poster on a 1280x720 frame (grey noise sigma 3), fixed decimation");
+  auto& table = report.table("detect 1280x720, 14 tags", {"case", "runs", "median ms", "p95 ms", "max ms", "tags found"});
   const cv::Mat frame = poster_frame();
   std::printf("%-36s %10s %10s %10s %6s\n", "case (1280x720, 14 tags)", "median ms", "p95 ms", "max ms", "tags");
   for (double decimate : {2.0, 1.0}) {
@@ -60,7 +70,8 @@ int main() {
       std::snprintf(name, sizeof name, "detect decimate=%.0f threads=%d", decimate, threads);
       std::printf("%-36s %10.2f %10.2f %10.2f %6zu\n", name, ms[ms.size() / 2], ms[ms.size() * 95 / 100],
                   ms.back(), found);
+      table.row({name, runs, ms[ms.size() / 2], ms[ms.size() * 95 / 100], ms.back(), found});
     }
   }
-  return 0;
+  return report.write(json) ? 0 : 1;
 }

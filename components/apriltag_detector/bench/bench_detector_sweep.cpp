@@ -1,6 +1,6 @@
 // Detector settings sweep on real photographs (test/data/, reference corners) and on the
 // simulator's experiment-3 views (projected true corners): tags found, corner error, time.
-// Writes JSON (--out, default stdout) and a summary table on stderr. This is how the defaults of
+// Writes JSON (--out or --json, default stdout) and a summary table on stderr. This is how the defaults of
 // DetectorSettings were chosen (README "How the defaults were chosen").
 #include <algorithm>
 #include <chrono>
@@ -179,13 +179,13 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--out") out_path = value("--out");
+    if (a == "--out" || a == "--json") out_path = value("--out");
     else if (a == "--repeats") repeats = std::max(1, std::atoi(value("--repeats").c_str()));
     else if (a == "--sim-frames") sim_frames = std::clamp(std::atoi(value("--sim-frames").c_str()), 0, 54);
     else if (a == "--data") data_dir = value("--data");
     else if (a == "--params") params_dir = value("--params");
     else {
-      std::fprintf(stderr, "usage: %s [--out FILE.json] [--repeats N] [--sim-frames 0..54] [--data DIR] [--params DIR]\n",
+      std::fprintf(stderr, "usage: %s [--out|--json FILE.json] [--repeats N] [--sim-frames 0..54] [--data DIR] [--params DIR]\n",
                    argv[0]);
       return 2;
     }

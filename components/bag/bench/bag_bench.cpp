@@ -1,7 +1,7 @@
 // Recording benchmark: 1280x720 bgr8 images at 30 Hz + 640x576 xyz float32 clouds at 30 Hz,
 // `--seconds` of data written as fast as possible, then read back through the index.
 //   mpar_bag_bench [--seconds 60] [--compression zstd|lz4|none] [--level 1] [--threads 0]
-//                  [--chunk-mib 4] [--background] [--no-data-crc] [--out FILE] [--keep]
+//                  [--chunk-mib 4] [--background] [--no-data-crc] [--out FILE] [--keep] [--json FILE]
 // "Keeps up" means the data's duration exceeds the wall time needed to write it.
 #include <sys/resource.h>
 
@@ -12,6 +12,8 @@
 #include <cstring>
 #include <string>
 #include <vector>
+
+#include <mpar/bench/json_report.hpp>
 
 #include "cdr.hpp"
 #include "mpar/bag/msg_definitions.hpp"
@@ -78,6 +80,7 @@ double cpu_seconds() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const std::string json = mpar::bench::take_json_flag(argc, argv);
   int seconds = 60;
   std::string out = "/tmp/mpar_bag_bench.mcap";
   WriterOptions o;
@@ -105,7 +108,7 @@ int main(int argc, char** argv) {
     } else if (a == "--keep") {
       keep = true;
     } else {
-      std::fprintf(stderr, "usage: %s [--seconds N] [--compression zstd|lz4|none] [--level L] [--threads T] [--chunk-mib M] [--background] [--no-data-crc] [--out FILE] [--keep]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--seconds N] [--compression zstd|lz4|none] [--level L] [--threads T] [--chunk-mib M] [--background] [--no-data-crc] [--out FILE] [--keep] [--json FILE]\n", argv[0]);
       return 2;
     }
   }
@@ -161,6 +164,20 @@ int main(int argc, char** argv) {
               raw_mb, file_mb, raw_mb / file_mb, write_s, raw_mb / write_s, seconds / write_s, max_write_s * 1e3,
               write_s < seconds ? "keeps up" : "DOES NOT keep up");
   std::printf("write: CPU %.2f core-seconds per second of data (the machine has 2 cores)\n", write_cpu_s / seconds);
+  mpar::bench::JsonReport report("mpar_bag_bench",
+                                 "MCAP writer then reader: 1280x720 bgr8 images + 640x576 xyz clouds at 30 Hz each, written as fast as possible");
+  report.setting("seconds_of_data", seconds);
+  report.setting("compression", *compression_name(o.compression) != 0 ? compression_name(o.compression) : "none");
+  report.setting("level", o.compression_level);
+  report.setting("compression_threads", o.compression_threads);
+  report.setting("chunk_mib", static_cast<double>(o.chunk_size_bytes) / 1048576.0);
+  report.setting("background_thread", o.background_thread);
+  report.setting("data_crc", o.compute_data_crc);
+  report.table("write", {"raw MB", "file MB", "ratio", "wall s", "raw MB/s", "real-time factor", "slowest frame pair ms",
+                         "CPU core-s per s of data"})
+      .row({raw_mb, file_mb, raw_mb / file_mb, write_s, raw_mb / write_s, seconds / write_s, max_write_s * 1e3,
+            write_cpu_s / seconds});
+  report.target("writer keeps up (real-time factor)", seconds / write_s, ">=", 1.0, "x");
 
   McapReader r;
   const auto tr = Clock::now();
@@ -182,6 +199,10 @@ int main(int argc, char** argv) {
   std::printf("read:  %llu messages, %.0f MB in %.2f s: %.0f MB/s of messages (%.0f MB/s of file)\n",
               static_cast<unsigned long long>(read_msgs), static_cast<double>(read_bytes) / 1e6, read_s,
               static_cast<double>(read_bytes) / 1e6 / read_s, file_mb / read_s);
+  report.table("read back through the index", {"messages", "MB of messages", "wall s", "MB/s of messages", "MB/s of file"})
+      .row({read_msgs, static_cast<double>(read_bytes) / 1e6, read_s, static_cast<double>(read_bytes) / 1e6 / read_s,
+            file_mb / read_s});
+  if (!report.write(json)) return 1;
   if (!keep) std::remove(out.c_str());
   return read_msgs == static_cast<uint64_t>(2 * frames) ? 0 : 1;
 }

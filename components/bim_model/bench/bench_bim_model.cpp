@@ -1,7 +1,8 @@
 // Load + sample time of a BIM model (default: the shipped corner model) at 10 mm and 5 mm spacing.
-// Usage: bench_bim_model [bim yaml] [repetitions]
+// Usage: bench_bim_model [bim yaml] [repetitions] [--json FILE]
 #include <mpar/bim_model/bim_model_file.hpp>
 #include <mpar/bim_model/model_cloud.hpp>
+#include <mpar/bench/json_report.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -24,6 +25,7 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const std::string json = mpar::bench::take_json_flag(argc, argv);
   const std::string yaml = argc > 1 ? argv[1] : std::string(MPAR_PARAMS_DIR) + "/bim_corner.yaml";
   const int reps = argc > 2 ? std::max(1, std::atoi(argv[2])) : 20;
   const mpar::bim::BimModelFile file = mpar::bim::load_bim_model_file(yaml);
@@ -37,6 +39,14 @@ int main(int argc, char** argv) {
   std::printf("%s: %zu meshes, %zu triangles, %.3f m^2\n", file.model.file.c_str(), model.meshes.size(),
               model.triangle_count, mpar::bim::surface_area_m2(model.meshes));
   std::printf("load (Assimp + textures): median %.2f ms over %d\n", median(load_ms), reps);
+  mpar::bench::JsonReport report("bench_bim_model", "load and surface sampling of a BIM model (medians)");
+  report.setting("model", file.model.file);
+  report.setting("meshes", model.meshes.size());
+  report.setting("triangles", model.triangle_count);
+  report.setting("area_m2", mpar::bim::surface_area_m2(model.meshes));
+  report.setting("repetitions", reps);
+  auto& table = report.table("BIM model load and sampling", {"step", "points", "median ms"});
+  table.row({"load_bim_model (Assimp + textures)", std::nan(""), median(load_ms)});
   for (double spacing : {0.01, 0.005}) {
     std::vector<double> ms;
     std::size_t points = 0;
@@ -47,6 +57,9 @@ int main(int argc, char** argv) {
       points = c.points_m.size();
     }
     std::printf("sample at %.0f mm: %zu points, median %.2f ms over %d\n", spacing * 1e3, points, median(ms), reps);
+    char name[48];
+    std::snprintf(name, sizeof name, "sample_model_cloud at %.0f mm", spacing * 1e3);
+    table.row({name, points, median(ms)});
   }
-  return 0;
+  return report.write(json) ? 0 : 1;
 }

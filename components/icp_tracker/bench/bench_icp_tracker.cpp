@@ -1,5 +1,6 @@
 // Tracking-step, initialisation and baseline timings on simulated 640×576 depth frames of the
 // corner scene (Kinect-like noise), all in one run. Prints a table; see README "Performance".
+// Usage: bench_icp_tracker [frames=300] [baseline_runs=3] [--json FILE]
 #include <time.h>
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <mpar/bench/json_report.hpp>
 #include <mpar/icp_tracker/icp_tracker.hpp>
 #include <string>
 #include <vector>
@@ -45,6 +47,7 @@ double dms(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const std::string json = mpar::bench::take_json_flag(argc, argv);
   const int n_frames = argc > 1 ? std::atoi(argv[1]) : 300;
   const int n_baseline = argc > 2 ? std::atoi(argv[2]) : 3;
   const sim_rig::SceneDescription scene = sim_rig::load_scene(icp::test::params_file("scene_corner.yaml"));
@@ -143,9 +146,20 @@ int main(int argc, char** argv) {
   std::printf("| %-46s | %-13s | %-13s | %-13s |\n", "measurement", "median", "p99", "max");
   std::printf("|%s|%s|%s|%s|\n", std::string(48, '-').c_str(), std::string(15, '-').c_str(),
               std::string(15, '-').c_str(), std::string(15, '-').c_str());
-  const auto row = [](const char* name, Stats& s, const char* unit) {
+  mpar::bench::JsonReport report("bench_icp_tracker",
+                                 "ICP tracking step, initialisation and full-cloud PCL baseline on simulated 640x576 depth frames of "
+                                 "the corner scene (moving camera, Kinect-like noise)");
+  report.setting("frames", n_frames);
+  report.setting("baseline_runs", n_baseline);
+  report.setting("model_points", model.points.size());
+  report.setting("set_target_ms", target_ms);
+  report.setting("tracking_source_points", points.median());
+  report.setting("min_valid_points", valid_points_min);
+  auto& table = report.table("ICP tracker", {"measurement", "unit", "median", "p99", "max", "n"});
+  const auto row = [&table](const char* name, Stats& s, const char* unit) {
     std::printf("| %-46s | %9.2f %-3s | %9.2f %-3s | %9.2f %-3s |\n", name, s.median(), unit, s.q(0.99), unit, s.max(),
                 unit);
+    table.row({name, unit, s.median(), s.q(0.99), s.max(), s.v.size()});
   };
   row("tracking step (update, n = tracked frames)", step, "ms");
   row("  same, thread CPU time", step_cpu, "ms");
@@ -166,5 +180,12 @@ int main(int argc, char** argv) {
               lost, init.v.size(), base.v.size());
   std::printf("ratio baseline / tracking step (medians): %.0f x wall, %.0f x CPU\n", base_median / track_median,
               base_cpu.median() / step_cpu.median());
-  return 0;
+  report.setting("tracked_frames", step.v.size());
+  report.setting("lost_frames", lost);
+  report.setting("ratio_baseline_over_step_wall", base_median / track_median);
+  report.setting("ratio_baseline_over_step_cpu", base_cpu.median() / step_cpu.median());
+  report.target("tracking step median (wall)", track_median, "<=", 20.0, "ms");
+  report.target("tracking step p99 (wall)", step.q(0.99), "<=", 40.0, "ms");
+  report.target("initialisation from a tag pose, max (wall)", init.max(), "<=", 150.0, "ms");
+  return report.write(json) ? 0 : 1;
 }

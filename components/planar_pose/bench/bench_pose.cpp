@@ -1,11 +1,14 @@
 // Pose solve time for the wall poster (14 tags, 56 corners, 0.3 px noise) at 1.2 m, and the
 // accuracy the two methods reach for a few corner-noise levels and cameras.
+// Usage: bench_planar_pose [--json FILE]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
+
+#include <mpar/bench/json_report.hpp>
 
 #include "mpar/planar_pose/pose_estimator.hpp"
 #include "synthetic_view.hpp"
@@ -19,8 +22,17 @@ double percentile(std::vector<double> v, double q) {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
   using namespace mpar::planar_pose;
+  const std::string json = mpar::bench::take_json_flag(argc, argv);
+  if (argc > 1) {
+    std::fprintf(stderr, "usage: %s [--json FILE]\n", argv[0]);
+    return 2;
+  }
+  mpar::bench::JsonReport report("bench_planar_pose",
+                                 "planar pose solve time (wall poster, 56 corners, 0.3 px noise, 1.2 m) and accuracy of both methods");
+  auto& timing = report.table("solve_pose, 56 corners, 0.3 px noise (1000 solves per method)",
+                              {"method", "median ms", "p95 ms", "max ms"});
   const std::string params = MPAR_PARAMS_DIR;
   const TagMap map = load_tag_map(params + "/tag_map_wall.yaml");
   const CameraInfo camera = testing::test_camera();
@@ -41,6 +53,7 @@ int main() {
     }
     std::printf("%-36s %10.3f %10.3f %10.3f\n", (std::string("solve_pose ") + to_string(method)).c_str(),
                 percentile(ms, 0.5), percentile(ms, 0.95), percentile(ms, 1.0));
+    timing.row({to_string(method), percentile(ms, 0.5), percentile(ms, 0.95), percentile(ms, 1.0)});
   }
 
   // Accuracy: 300 frames per row over distances 0.9-1.4 m and angles -40..40 deg. "wall" is the
@@ -48,6 +61,8 @@ int main() {
   std::printf("\n%-44s %-10s %9s %9s %9s %9s\n", "accuracy (300 frames, 0.9-1.4 m, -40..40 deg)", "method",
               "cam med", "cam p95", "wall med", "wall p95");
   const CameraInfo shipped = load_camera_info(params + "/calibration/camera.yaml");
+  auto& accuracy = report.table("accuracy, 300 frames per row, 0.9-1.4 m, -40..40 deg (wall: worst wall-plane error per frame)",
+                                {"camera, corner noise", "method", "camera pos median mm", "p95 mm", "wall median mm", "p95 mm"});
   for (const CameraInfo* cam : {&camera, &shipped}) {
     for (double noise : {0.1, 0.3}) {
       for (PoseMethod method : {PoseMethod::homography, PoseMethod::refined}) {
@@ -66,8 +81,12 @@ int main() {
         std::snprintf(name, sizeof name, "f=%.0f px, corner noise %.1f px (mm)", cam->K(0, 0), noise);
         std::printf("%-44s %-10s %9.3f %9.3f %9.3f %9.3f\n", name, to_string(method), percentile(cam_err, 0.5),
                     percentile(cam_err, 0.95), percentile(wall_err, 0.5), percentile(wall_err, 0.95));
+        char row_name[64];
+        std::snprintf(row_name, sizeof row_name, "f = %.0f px, %.1f px", cam->K(0, 0), noise);
+        accuracy.row({row_name, to_string(method), percentile(cam_err, 0.5), percentile(cam_err, 0.95),
+                      percentile(wall_err, 0.5), percentile(wall_err, 0.95)});
       }
     }
   }
-  return 0;
+  return report.write(json) ? 0 : 1;
 }

@@ -1,6 +1,7 @@
 // Per-stage cost of the planar chain on this machine: detect (1280x720, the 14-tag poster as the
 // rig camera sees it at ~1.2 m, noise sigma 3), pose (56 corners), warp (1920x1080, the shipped
 // content and a worst-case full-frame item). Prints one table.
+// Usage: bench_planar_pipeline [--json FILE]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -11,6 +12,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <mpar/bench/json_report.hpp>
 #include <mpar/testing/synthetic_tag.hpp>
 
 #include "mpar/apriltag_detector/detector.hpp"
@@ -23,7 +25,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 const std::string kParams = MPAR_PARAMS_DIR;
 
-void row(const char* name, int runs, const std::function<void()>& fn) {
+void row(mpar::bench::Table& table, const char* name, int runs, const std::function<void()>& fn) {
   std::vector<double> ms;
   fn();  // warm-up
   for (int i = 0; i < runs; ++i) {
@@ -33,6 +35,7 @@ void row(const char* name, int runs, const std::function<void()>& fn) {
   }
   std::sort(ms.begin(), ms.end());
   std::printf("%-46s %6d %10.3f %10.3f %10.3f\n", name, runs, ms[ms.size() / 2], ms[ms.size() * 95 / 100], ms.back());
+  table.row({name, runs, ms[ms.size() / 2], ms[ms.size() * 95 / 100], ms.back()});
 }
 
 Eigen::Isometry3d frontal(double distance_m) {
@@ -44,8 +47,16 @@ Eigen::Isometry3d frontal(double distance_m) {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
   using namespace mpar;
+  const std::string json = bench::take_json_flag(argc, argv);
+  if (argc > 1) {
+    std::fprintf(stderr, "usage: %s [--json FILE]\n", argv[0]);
+    return 2;
+  }
+  bench::JsonReport report("bench_planar_pipeline",
+                           "per-stage cost of the planar chain: detect 1280x720 (14 tags at 1.2 m), pose (56 corners), warp 1920x1080");
+  auto& table = report.table("planar chain stages", {"stage", "runs", "median ms", "p95 ms", "max ms"});
   const auto map = planar_pose::load_tag_map(kParams + "/tag_map_wall.yaml");
   const auto camera = planar_pose::load_camera_info(kParams + "/calibration/camera.yaml");
   const auto projector = planar_pose::load_camera_info(kParams + "/calibration/projector.yaml");
@@ -84,11 +95,11 @@ int main() {
   cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
 
   std::printf("%-46s %6s %10s %10s %10s\n", "stage", "runs", "median ms", "p95 ms", "max ms");
-  apriltag::DetectorSettings ds;  // decimate 2, sigma 0.8, 1 thread
+  apriltag::DetectorSettings ds;  // the detector's defaults (adaptive decimation 1..2, 1 thread)
   apriltag::Detector detector(ds);
   std::size_t found = 0;
-  row("detect mono8 1280x720 decimate=2 (14 tags)", 200, [&] { found = detector.detect(image, "mono8").detections.size(); });
-  row("detect bgr8 1280x720 decimate=2 (14 tags)", 200, [&] { detector.detect(bgr, "bgr8"); });
+  row(table, "detect mono8 1280x720, defaults (14 tags)", 200, [&] { found = detector.detect(image, "mono8").detections.size(); });
+  row(table, "detect bgr8 1280x720, defaults (14 tags)", 200, [&] { detector.detect(bgr, "bgr8"); });
 
   std::mt19937 rng(3);
   std::normal_distribution<double> noise(0.0, 0.3);
@@ -97,11 +108,11 @@ int main() {
     for (auto& c : o.corners_px) c += Eigen::Vector2d(noise(rng), noise(rng));
   const planar_pose::PoseSettings ps;
   planar_pose::PoseResult pose;
-  row("pose homography (56 corners, 0.3 px noise)", 2000, [&] {
+  row(table, "pose homography (56 corners, 0.3 px noise)", 2000, [&] {
     pose = planar_pose::solve_pose(map, camera, rig.T_parent_child, noisy, planar_pose::PoseMethod::homography, ps);
   });
   const double err_h = (pose.T_world_camera.translation() - T_world_camera.translation()).norm();
-  row("pose refined (56 corners, 0.3 px noise)", 2000, [&] {
+  row(table, "pose refined (56 corners, 0.3 px noise)", 2000, [&] {
     pose = planar_pose::solve_pose(map, camera, rig.T_parent_child, noisy, planar_pose::PoseMethod::refined, ps);
   });
   const double err_r = (pose.T_world_camera.translation() - T_world_camera.translation()).norm();
@@ -110,7 +121,7 @@ int main() {
   projection_planar::PlanarWarper warper(content, projector);
   const Eigen::Isometry3d T_world_projector = T_world_camera * rig.T_parent_child;
   cv::Mat frame;
-  row("warp 1920x1080, shipped content (4 items)", 200, [&] { warper.render(T_world_projector, frame); });
+  row(table, "warp 1920x1080, shipped content (4 items)", 200, [&] { warper.render(T_world_projector, frame); });
 
   projection_planar::Content full;
   cv::Mat big(1080, 1920, CV_8UC3);
@@ -120,11 +131,11 @@ int main() {
       "full", big,
       {Eigen::Vector3d(-hw, hh, 0), Eigen::Vector3d(hw, hh, 0), Eigen::Vector3d(hw, -hh, 0), Eigen::Vector3d(-hw, -hh, 0)}));
   projection_planar::PlanarWarper full_warper(full, projector);
-  row("warp 1920x1080, one item filling the frame", 100, [&] { full_warper.render(T_world_projector, frame); });
+  row(table, "warp 1920x1080, one item filling the frame", 100, [&] { full_warper.render(T_world_projector, frame); });
 
   cv::Mat reference;
   const cv::Matx33d h_ref(1.1, 0.05, -20, -0.03, 1.05, 10, 1e-5, 2e-5, 1);
-  row("reference: cv::warpPerspective 1080p bgr", 100,
+  row(table, "reference: cv::warpPerspective 1080p bgr", 100,
       [&] { cv::warpPerspective(big, reference, h_ref, big.size(), cv::INTER_LINEAR); });
 
   planar_pose::CameraInfo lens = projector;
@@ -132,7 +143,7 @@ int main() {
   const auto t0 = Clock::now();
   projection_planar::PlanarWarper lens_warper(content, lens, projection_planar::WarpSettings{true});
   const double map_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  row("warp 1920x1080, 4 items + lens pre-compensation", 100, [&] { lens_warper.render(T_world_projector, frame); });
+  row(table, "warp 1920x1080, 4 items + lens pre-compensation", 100, [&] { lens_warper.render(T_world_projector, frame); });
 
   projection_planar::PlanarProjectionGenerator gen(content, projector, {}, {});
   projection_planar::PoseInput stale;
@@ -140,11 +151,16 @@ int main() {
   stale.stamp_s = 0.0;
   stale.status = planar_pose::TrackingStatus::ok;
   stale.T_world_projector = T_world_projector;
-  row("fail-safe dark frame 1920x1080", 200, [&] { gen.generate(stale, 10.0, frame); });
+  row(table, "fail-safe dark frame 1920x1080", 200, [&] { gen.generate(stale, 10.0, frame); });
 
   std::printf("\ndetections found: %zu of 14; pose error vs truth: homography %.3f mm, refined %.3f mm\n", found,
               1e3 * err_h, 1e3 * err_r);
   std::printf("lens pre-compensation map build (once, at construction): %.0f ms\n", map_ms);
   std::printf("threads: OpenCV %d\n", cv::getNumThreads());
-  return 0;
+  report.setting("detections_found_of_14", found);
+  report.setting("pose_error_homography_mm", 1e3 * err_h);
+  report.setting("pose_error_refined_mm", 1e3 * err_r);
+  report.setting("lens_map_build_ms", map_ms);
+  report.setting("opencv_threads", cv::getNumThreads());
+  return report.write(json) ? 0 : 1;
 }

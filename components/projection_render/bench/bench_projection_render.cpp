@@ -1,4 +1,4 @@
-// bench_projection_render [frames] [max_anisotropy]: 1920x1080 projector frames of the corner
+// bench_projection_render [frames] [max_anisotropy] [--json FILE]: 1920x1080 projector frames of the corner
 // scene (params/scene_corner.yaml) from a moving projector, textured and line-pattern modes.
 #include <algorithm>
 #include <chrono>
@@ -8,6 +8,8 @@
 #include <ctime>
 #include <string>
 #include <vector>
+
+#include <mpar/bench/json_report.hpp>
 
 #include "mpar/projection_render/generator.hpp"
 #include "mpar/sim_rig/scene_geometry.hpp"
@@ -95,6 +97,7 @@ Row run(const std::string& name, projection_render::RenderGeneratorSettings sett
 }  // namespace
 
 int main(int argc, char** argv) {
+  const std::string json = bench::take_json_flag(argc, argv);
   const int frames = argc > 1 ? std::max(10, std::atoi(argv[1])) : 200;
   const int aniso = argc > 2 ? std::atoi(argv[2]) : 4;
   const auto scene = sim_rig::load_scene(std::string(MPAR_PARAMS_DIR) + "/scene_corner.yaml");
@@ -137,9 +140,19 @@ int main(int argc, char** argv) {
 
   std::printf("bench_projection_render: 1920x1080, %d frames per case, moving pose, max_anisotropy %d\n", frames, aniso);
   std::printf("| case | median ms | p99 ms | render median ms | CPU median ms (all threads) |\n|---|---|---|---|---|\n");
+  bench::JsonReport report("bench_projection_render",
+                           "1920x1080 projector frames of the corner scene from a moving projector, textured and line-pattern modes");
+  report.setting("frames_per_case", frames);
+  report.setting("max_anisotropy", aniso);
+  auto& table = report.table("projector frame generation",
+                             {"case", "median ms", "p99 ms", "render median ms", "CPU median ms (all threads)"});
   for (const Row& r : rows) {
     std::printf("| %s | %.2f | %.2f | %.2f | %.2f |\n", r.name.c_str(), percentile(r.total_ms, 0.5),
                 percentile(r.total_ms, 0.99), percentile(r.render_ms, 0.5), percentile(r.cpu_ms, 0.5));
+    table.row({r.name, percentile(r.total_ms, 0.5), percentile(r.total_ms, 0.99), percentile(r.render_ms, 0.5),
+               percentile(r.cpu_ms, 0.5)});
   }
-  return 0;
+  // The shipped corner scene (second row) is the case the 25 ms target is about.
+  report.target("textured corner scene, median", percentile(rows[1].total_ms, 0.5), "<=", 25.0, "ms");
+  return report.write(json) ? 0 : 1;
 }

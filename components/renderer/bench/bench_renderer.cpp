@@ -1,12 +1,14 @@
 // Prints render times of the renderer alone (no noise, no point cloud) for typical sizes.
+#include <mpar/bench/json_report.hpp>
 #include <mpar/renderer/renderer.hpp>
 
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 
-// Usage: bench_renderer [max_anisotropy] [projector_mipmaps 0|1]
+// Usage: bench_renderer [max_anisotropy] [projector_mipmaps 0|1] [--json FILE]
 int main(int argc, char** argv) {
+  const std::string json = mpar::bench::take_json_flag(argc, argv);
   using namespace mpar::render;
   RendererSettings settings;
   if (argc > 1) settings.max_anisotropy = std::atoi(argv[1]);
@@ -23,6 +25,12 @@ int main(int argc, char** argv) {
   cv::Mat frame(1080, 1920, CV_8UC3, cv::Scalar(40, 200, 90));
   Lighting light;
   std::printf("backend: %s\n", r.backend_description().c_str());
+  mpar::bench::JsonReport report("bench_renderer",
+                                 "renderer alone (no noise, no cloud): 1024^2-textured wall + 20 cylinders, 60 frames per case");
+  report.setting("max_anisotropy", settings.max_anisotropy);
+  report.setting("projector_mipmaps", settings.projector_mipmaps);
+  report.setting("backend", r.backend_description());
+  auto& table = report.table("render time per frame", {"case", "ms/frame", "fps"});
   std::printf("%-44s %10s %10s\n", "case", "ms/frame", "fps");
   auto time = [&](const char* name, auto&& fn) {
     fn(0);
@@ -31,6 +39,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < n; ++i) fn(i + 1);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / n;
     std::printf("%-44s %10.2f %10.1f\n", name, ms, 1000.0 / ms);
+    table.row({name, ms, 1000.0 / ms});
   };
   const auto pose = [](int i) { return look_at({0.001 * i, 0.1, 1.2}, {0, 0, 0}, {0, 1, 0}).inverse(); };
   r.set_projector_enabled(false);
@@ -48,5 +57,5 @@ int main(int argc, char** argv) {
     r.set_projector_pose(proj, pose(i));
     r.render(rgb, pose(i), light, true, false);
   });
-  return 0;
+  return report.write(json) ? 0 : 1;
 }

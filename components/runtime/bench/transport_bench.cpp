@@ -1,7 +1,7 @@
 // Transport benchmark: latency and loss of bgr8 images at a fixed rate, intra-process, between
 // processes over shared memory, and between processes over UDP loopback. Prints a table.
 //
-//   mpar_transport_bench [--frames N] [--rate HZ]
+//   mpar_transport_bench [--frames N] [--rate HZ] [--json FILE]
 //
 // The publisher stamps each image with CLOCK_MONOTONIC (shared by all processes of the machine)
 // just before publish(); the subscriber takes the difference in its callback.
@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include <mpar/bench/json_report.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
 #include <mpar/msgs/std_msgs/Header.hpp>
 #include <mpar/runtime/component.hpp>
@@ -176,6 +177,7 @@ Stats inter_process(const char* self, const char* transport, int w, int h, std::
 int main(int argc, char** argv) {
   // Loopback benchmarks: unless told otherwise, discovery stays on loopback and shared memory.
   setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST", 0);
+  const std::string json = mpar::bench::take_json_flag(argc, argv);
   std::size_t frames = 300;
   double rate = 30.0;
   for (int i = 1; i < argc; ++i) {
@@ -196,7 +198,7 @@ int main(int argc, char** argv) {
     if (a == "--frames" && i + 1 < argc) frames = std::stoul(argv[++i]);
     else if (a == "--rate" && i + 1 < argc) rate = std::stod(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: %s [--frames N] [--rate HZ]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--frames N] [--rate HZ] [--json FILE]\n", argv[0]);
       return 2;
     }
   }
@@ -206,16 +208,28 @@ int main(int argc, char** argv) {
   } sizes[] = {{640, 480}, {1920, 1080}};
   std::printf("transport benchmark: bgr8 images, %zu frames at %.0f Hz, reliable, keep last 5\n", frames, rate);
   std::printf("%-26s %-10s %8s %8s %10s %10s %10s\n", "path", "image", "sent", "lost", "median_ms", "p99_ms", "max_ms");
+  mpar::bench::JsonReport report("mpar_transport_bench",
+                                 "bgr8 image latency and loss, reliable keep-last 5: intra-process, shared memory, UDP loopback");
+  report.setting("frames", frames);
+  report.setting("rate_hz", rate);
+  auto& table = report.table("transport", {"path", "image", "sent", "lost", "median ms", "p99 ms", "max ms"});
   for (const auto& sz : sizes) {
     const std::string label = std::to_string(sz.w) + "x" + std::to_string(sz.h);
+    const bool full_hd = sz.w == 1920;
     auto row = [&](const char* path, const Stats& s) {
       std::printf("%-26s %-10s %8zu %8zu %10.3f %10.3f %10.3f\n", path, label.c_str(), frames, frames - s.received,
                   s.median_ms, s.p99_ms, s.max_ms);
       std::fflush(stdout);
+      table.row({path, label, frames, frames - s.received, s.median_ms, s.p99_ms, s.max_ms});
+      if (!full_hd) return;
+      const std::string name = std::string(path) + " " + label;
+      const bool intra = std::strncmp(path, "intra", 5) == 0;
+      report.target(name + " median", s.received > 0 ? s.median_ms : std::nan(""), "<=", intra ? 0.05 : 5.0, "ms");
+      if (!intra) report.target(name + " frames lost", static_cast<double>(frames - s.received), "==", 0.0, "frames");
     };
     row("intra-process (zero-copy)", intra_process(sz.w, sz.h, frames, rate));
     row("inter-process shm", inter_process(self.c_str(), "default", sz.w, sz.h, frames, rate));
     row("inter-process udp lo", inter_process(self.c_str(), "udp", sz.w, sz.h, frames, rate));
   }
-  return 0;
+  return report.write(json) ? 0 : 1;
 }

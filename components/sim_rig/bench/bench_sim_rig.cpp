@@ -1,8 +1,9 @@
 // Frames per second of SimRig::step (1280x720 RGB + 640x576 depth, projective texturing on, a new
 // projector frame every step, moving rig, noise on) with the shipped scene and rig files.
 // Usage: bench_sim_rig [frames] [scene file] [moving|static] [linear|nearest] [shadow_map_scale]
-//                      [max_anisotropy]
+//                      [max_anisotropy] [--json FILE]
 //   static: fixed rig pose (shadow map reused); nearest: RendererSettings::projector_nearest.
+#include <mpar/bench/json_report.hpp>
 #include <mpar/sim_rig/sim_rig.hpp>
 
 #include <opencv2/imgproc.hpp>
@@ -29,6 +30,7 @@ double process_cpu_ms() {
 int main(int argc, char** argv) {
   using namespace mpar::sim_rig;
   using clock = std::chrono::steady_clock;
+  const std::string json = mpar::bench::take_json_flag(argc, argv);
   const int frames = argc > 1 ? std::atoi(argv[1]) : 120;
   const std::string scene_file = argc > 2 ? argv[2] : std::string(MPAR_PARAMS_DIR) + "/scene_planar_wall.yaml";
   const std::string rig_file = std::string(MPAR_PARAMS_DIR) + "/sim_rig.yaml";
@@ -95,5 +97,28 @@ int main(int argc, char** argv) {
   std::printf("%-46s %10.2f %8s\n", "process CPU time per closed-loop frame", cpu_ms, "-");
   double load[3] = {0, 0, 0};
   if (getloadavg(load, 3) == 3) std::printf("machine load average (1 min): %.2f on %ld cores\n", load[0], sysconf(_SC_NPROCESSORS_ONLN));
-  return 0;
+  mpar::bench::JsonReport report("bench_sim_rig",
+                                 "SimRig::step: 1280x720 RGB + 640x576 depth with noise, projective texturing, new 1920x1080 "
+                                 "projector frame every step");
+  report.setting("scene", scene_file.substr(scene_file.find_last_of('/') + 1));
+  report.setting("frames", frames);
+  report.setting("rig", static_pose ? "static" : "moving");
+  report.setting("projector_sampling", options.renderer.projector_nearest ? "nearest" : "bilinear");
+  report.setting("shadow_map_scale", options.renderer.shadow_map_scale);
+  report.setting("max_anisotropy", options.renderer.max_anisotropy);
+  report.setting("backend", sim.renderer_description());
+  auto& table = report.table("simulated rig, per frame", {"stage", "ms/frame", "fps"});
+  table.row({"setup (scene meshes, noise table, shaders), once", setup_ms, std::nan("")});
+  table.row({"first step (shader variants JIT), once", first_ms, std::nan("")});
+  table.row({"set_projector_image 1920x1080", set_ms / frames, std::nan("")});
+  table.row({"  rgb render (shadow map, colour, read-back)", sum.rgb_render_ms / frames, std::nan("")});
+  table.row({"  rgb blur + noise", sum.rgb_noise_ms / frames, std::nan("")});
+  table.row({"  depth render + read-back", sum.depth_render_ms / frames, std::nan("")});
+  table.row({"  depth noise", sum.depth_noise_ms / frames, std::nan("")});
+  table.row({"  point cloud", sum.points_ms / frames, std::nan("")});
+  table.row({"step: rgb 1280x720 + depth 640x576 + noise", step_ms / frames, 1000.0 * frames / step_ms});
+  table.row({"closed loop (set image + step)", (set_ms + step_ms) / frames, 1000.0 * frames / (set_ms + step_ms)});
+  table.row({"process CPU time per closed-loop frame", cpu_ms, std::nan("")});
+  report.target("closed loop rate", 1000.0 * frames / (set_ms + step_ms), ">=", 30.0, "fps");
+  return report.write(json) ? 0 : 1;
 }
