@@ -1,10 +1,11 @@
 # Planar MPAR on the simulated rig, every component composed in one process (zero-copy).
-# mpar_launch bringup/sim_planar.launch.yaml [frames:=324] [output_dir:=mpar_demo_output]
+# mpar_launch bringup/sim_planar.launch.yaml [frames:=324] [output_dir:=mpar_demo_output] [rig_file:=params/sim_rig.yaml]
 launch:
   - arg: {name: ns, default: /mpar}
   - arg: {name: params, default: $(find-pkg-share mpar)/params/sim_planar.yaml}
   - arg: {name: frames, default: "324"}
   - arg: {name: output_dir, default: mpar_demo_output}
+  - arg: {name: rig_file, default: params/sim_rig_experiment3.yaml, description: "the simulated rig (sim_rig.yaml: with calibration error and focal drift)"}
   - arg: {name: occlusion_intervals_s, default: "[]", description: "sim-time [start, end] pairs in which the tags are covered"}
   - node_container:
       pkg: mpar
@@ -16,7 +17,7 @@ launch:
         - pkg: mpar
           plugin: mpar::sim_rig::SimRigComponent
           name: sim_rig
-          param: [{from: $(var params)}, {name: occlusion_intervals_s, value: $(var occlusion_intervals_s)}]
+          param: [{from: $(var params)}, {name: rig_file, value: $(var rig_file)}, {name: occlusion_intervals_s, value: $(var occlusion_intervals_s)}]
         - {pkg: mpar, plugin: mpar::apriltag::AprilTagDetectorComponent, name: apriltag_detector, param: [{from: $(var params)}]}
         - {pkg: mpar, plugin: mpar::planar_pose::PlanarPoseComponent, name: planar_pose, param: [{from: $(var params)}]}
         - pkg: mpar

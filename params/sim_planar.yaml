@@ -1,5 +1,5 @@
 # Parameters of the simulated planar demo (bringup/sim_planar*.launch.yaml): the paper's
-# experiment 3 layout, the rig sweeping 90-140 cm and -30..+30 deg in front of the tag poster.
+# experiment 3 layout, the rig sweeping 90-140 cm and -40..+40 deg in front of the tag poster.
 # Relative paths are resolved against the package share directory.
 /**:
   ros__parameters:
@@ -8,7 +8,7 @@
 sim_rig:
   ros__parameters:
     scene_file: params/scene_planar_wall.yaml
-    rig_file: params/sim_rig_experiment3.yaml
+    rig_file: params/sim_rig_experiment3.yaml  # sim_planar.launch.yaml's rig_file:= argument sets it
     mode: lockstep
     rate_hz: 30.0
     lockstep_timeout_s: 1.0
