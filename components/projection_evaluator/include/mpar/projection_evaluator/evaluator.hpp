@@ -20,6 +20,7 @@
 
 namespace mpar::projection_evaluator {
 
+/// What the evaluator compares and how it groups (the node fills it from its parameters).
 struct EvaluatorSettings {
   /// Tracking methods (topics) compared side by side; every sample names one of them.
   std::vector<std::string> methods{"pose/tracking"};
@@ -49,6 +50,8 @@ struct FrameResult {
   double p95_m = 0.0;
 };
 
+/// Matches results to truth, measures each frame and accumulates the table; not thread-safe
+/// (the node calls it under its mutex).
 class Evaluator {
  public:
   /// Throws std::invalid_argument for bad bucket settings (see ViewBucketing) or no method.
