@@ -4,16 +4,38 @@
 # fails and reports exactly these, each naming the file and line and the forbidden include, link
 # or path (and nothing else: the near misses in the fixture must stay unreported).
 cmake_minimum_required(VERSION 3.22)
-set(expected
-  "core_purity: components/bad_core/include/mpar/bad_core/bad_core.hpp:6: core mpar_bad_core includes <mpar/runtime/node.hpp> (the runtime)"
-  "core_purity: components/bad_core/src/bad_core.cpp:3: core mpar_bad_core includes <fastdds/dds/domain/DomainParticipant.hpp> (Fast DDS)"
-  "core_purity: components/bad_core/src/detail.hpp:4: core mpar_bad_core includes <sensor_msgs/msg/CameraInfoPubSubTypes.h> (generated messages)"
-  "core_purity: components/bad_core/src/detail.hpp:5: core mpar_bad_core includes <tf2_msgs/msg/TFMessage.h> (generated messages)"
+# Each expected line names the fixture file and the line of `needle` in it (found here, so that a
+# licence header or reformatting of the fixture does not break the test).
+set(expected "")
+function(expect_at file needle text)
+  file(READ "${FIXTURE}/${file}" content)
+  string(FIND "${content}" "${needle}" pos)
+  if(pos LESS 0)
+    message(FATAL_ERROR "fixture ${file} lacks '${needle}'")
+  endif()
+  string(SUBSTRING "${content}" 0 ${pos} before)
+  string(REGEX MATCHALL "\n" newlines "${before}")
+  list(LENGTH newlines n)
+  math(EXPR line "${n} + 1")
+  set(expected "${expected};core_purity: ${file}:${line}: ${text}" PARENT_SCOPE)
+endfunction()
+set(header components/bad_core/include/mpar/bad_core/bad_core.hpp)
+expect_at(${header} "#include <mpar/runtime/node.hpp>" "core mpar_bad_core includes <mpar/runtime/node.hpp> (the runtime)")
+expect_at(components/bad_core/src/bad_core.cpp "#include <fastdds/"
+  "core mpar_bad_core includes <fastdds/dds/domain/DomainParticipant.hpp> (Fast DDS)")
+expect_at(components/bad_core/src/detail.hpp "#include <sensor_msgs/"
+  "core mpar_bad_core includes <sensor_msgs/msg/CameraInfoPubSubTypes.h> (generated messages)")
+expect_at(components/bad_core/src/detail.hpp "#include <tf2_msgs/"
+  "core mpar_bad_core includes <tf2_msgs/msg/TFMessage.h> (generated messages)")
+expect_at(components/bad_core/CMakeLists.txt "add_executable(bad_core_bench"
+  "reaches into other/test/ (shared test helpers belong in components/testing)")
+expect_at(components/bad_core/CMakeLists.txt "target_include_directories(bad_core_bench"
+  "reaches into other/test/ (shared test helpers belong in components/testing)")
+list(APPEND expected
   "core_purity: core mpar_bad_core links mpar::runtime (mpar_bad_core -> mpar::node_common -> mpar::runtime)"
   "core_purity: core mpar_bad_core links /usr/lib/x86_64-linux-gnu/libfastcdr.so.1 (mpar_bad_core -> /usr/lib/x86_64-linux-gnu/libfastcdr.so.1)"
-  "core_purity: components/bad_core/CMakeLists.txt:6: reaches into other/test/ (shared test helpers belong in components/testing)"
-  "core_purity: components/bad_core/CMakeLists.txt:8: reaches into other/test/ (shared test helpers belong in components/testing)"
   "core_purity: 8 violation(s) in 1 cores (rule: components/node_common/README.md)")
+list(FILTER expected EXCLUDE REGEX "^$")
 
 execute_process(COMMAND ${CMAKE_COMMAND} -DMANIFEST=${FIXTURE}/manifest.cmake -P ${CHECK}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
