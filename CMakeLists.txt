@@ -16,6 +16,13 @@ endforeach()
 
 add_subdirectory(idl)
 add_subdirectory(components)
-add_subdirectory(tests)
+# Integration tests (and the pipeline benchmarks that drive the same bringups).
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
 install(DIRECTORY params bringup DESTINATION share/mpar)
 install(FILES package.xml DESTINATION share/mpar)
+# Headers, message headers and the exported CMake config (find_package(mpar)).
+include(cmake/mpar_install.cmake)
+# Library types and mpar::defaults linkage, checked over every target.
+include(cmake/mpar_library_rules.cmake)

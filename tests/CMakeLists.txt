@@ -119,3 +119,12 @@ mpar_add_gtest(test_best_effort_camera SOURCES qos/test_best_effort_camera.cpp
 target_compile_definitions(test_best_effort_camera PRIVATE MPAR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}" MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
 add_dependencies(test_best_effort_camera mpar_apriltag_detector mpar_planar_pose)
+
+# A downstream colcon package (tests/downstream) built against MPAR's install with
+# find_package(mpar) and run against MPAR's rt_test_talker from that install. `colcon build`
+# installs before `colcon test` runs, so the install prefix is in place when this test runs.
+mpar_test_environment(downstream_env)
+add_test(NAME downstream_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run_test.sh ${CMAKE_INSTALL_PREFIX}
+                 ${CMAKE_CURRENT_BINARY_DIR}/downstream)
+set_tests_properties(downstream_package PROPERTIES TIMEOUT 300 ENVIRONMENT "${downstream_env}")

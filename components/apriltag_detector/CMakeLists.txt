@@ -17,12 +17,14 @@ target_link_libraries(mpar_apriltag_detector_core
   PUBLIC opencv_core
   PRIVATE opencv_imgproc apriltag::apriltag mpar::defaults)
 
+if(BUILD_TESTING)
 mpar_add_gtest(test_apriltag_detector
   SOURCES test/test_detector.cpp test/test_tag_image.cpp
           test/test_real_photos.cpp test/photo_reference.cpp test/test_adaptive_decimation.cpp
   LIBS mpar::apriltag_detector_core mpar::testing opencv_imgproc opencv_imgcodecs)
 # Real photographs with reference corners (test/data/README.md: origin and licence).
 target_compile_definitions(test_apriltag_detector PRIVATE MPAR_APRILTAG_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+endif()
 
 if(MPAR_BUILD_BENCHMARKS)
   add_executable(bench_apriltag_detector bench/bench_detector.cpp)

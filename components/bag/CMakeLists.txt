@@ -3,7 +3,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MPAR_BAG_ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(MPAR_BAG_LZ4 REQUIRED IMPORTED_TARGET liblz4)
 
-add_library(mpar_bag
+add_library(mpar_bag SHARED
   src/chunk_io.cpp
   src/compression.cpp
   src/crc32.cpp
@@ -40,6 +40,7 @@ target_link_libraries(mpar_bag_testing PUBLIC mpar::bag PRIVATE mpar::defaults)
 add_executable(mpar_bag_interop_tool test/interop_tool.cpp)
 target_link_libraries(mpar_bag_interop_tool PRIVATE mpar_bag_testing mpar::defaults)
 
+if(BUILD_TESTING)
 mpar_add_gtest(bag_test
   SOURCES
     test/crc32_test.cpp
@@ -70,6 +71,7 @@ if(NOT MPAR_SANITIZE)
   target_link_libraries(mpar_bag_asan PRIVATE PkgConfig::MPAR_BAG_ZSTD PkgConfig::MPAR_BAG_LZ4 yaml-cpp mpar::defaults)
   mpar_add_gtest(bag_corrupt_asan_test SOURCES test/corrupt_test.cpp LIBS mpar_bag_asan)
 endif()
+endif()  # BUILD_TESTING
 
 # libFuzzer target for the reader, clang only: mpar_bag_fuzz_reader <corpus dir>.
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")

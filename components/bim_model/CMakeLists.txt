@@ -6,7 +6,7 @@ find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(assimp REQUIRED)
 
-add_library(mpar_bim_model
+add_library(mpar_bim_model SHARED
   src/bim_model.cpp
   src/bim_model_file.cpp
   src/mesh_loader.cpp
@@ -17,8 +17,8 @@ add_library(mpar::bim_model ALIAS mpar_bim_model)
 target_include_directories(mpar_bim_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(mpar_bim_model
-  PUBLIC mpar::renderer Eigen3::Eigen opencv_core mpar::defaults
-  PRIVATE opencv_imgproc opencv_imgcodecs yaml-cpp assimp::assimp)
+  PUBLIC mpar::renderer Eigen3::Eigen opencv_core
+  PRIVATE opencv_imgproc opencv_imgcodecs yaml-cpp assimp::assimp mpar::defaults)
 
 # Generator of the shipped as-planned model of the corner scene (params/bim/, params/bim_corner.yaml)
 # from params/scene_corner.yaml; the library part is shared with the test that keeps them in sync.
@@ -26,13 +26,13 @@ add_library(mpar_bim_corner_generator STATIC tools/corner_generator.cpp)
 target_include_directories(mpar_bim_corner_generator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools
                                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(mpar_bim_corner_generator
-  PUBLIC mpar::bim_model opencv_core mpar::defaults
-  PRIVATE opencv_imgproc opencv_imgcodecs yaml-cpp)
+  PUBLIC mpar::bim_model opencv_core
+  PRIVATE opencv_imgproc opencv_imgcodecs yaml-cpp mpar::defaults)
 add_executable(make_corner_bim tools/make_corner_bim.cpp)
 target_link_libraries(make_corner_bim PRIVATE mpar_bim_corner_generator mpar::defaults)
 target_compile_definitions(make_corner_bim PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
 
-if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
+if(BUILD_TESTING)
   mpar_add_gtest(test_bim_model
     SOURCES test/test_mesh_loader.cpp test/test_model_cloud.cpp test/test_bim_model_file.cpp
     LIBS mpar::bim_model opencv_imgcodecs opencv_imgproc)

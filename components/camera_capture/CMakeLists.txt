@@ -21,7 +21,7 @@ mpar_add_component(mpar_camera_capture_component CLASS mpar::camera_capture::Cam
   SOURCES src/camera_capture_component.cpp
   LIBS mpar::camera_capture_core mpar::planar_pose_core mpar::conversions)
 
-if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
+if(BUILD_TESTING)
   # Core: sources and settings, no middleware.
   mpar_add_gtest(test_camera_capture
     SOURCES test/test_frame_sources.cpp test/test_capture_settings.cpp test/test_support.cpp

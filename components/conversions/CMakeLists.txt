@@ -7,4 +7,6 @@ target_include_directories(mpar_conversions PUBLIC $<BUILD_INTERFACE:${CMAKE_CUR
 target_link_libraries(mpar_conversions PUBLIC mpar::interfaces opencv_core opencv_imgproc Eigen3::Eigen PRIVATE mpar::defaults)
 install(TARGETS mpar_conversions LIBRARY DESTINATION lib)
 
-mpar_add_gtest(test_conversions SOURCES test/test_conversions.cpp LIBS mpar::conversions)
+if(BUILD_TESTING)
+  mpar_add_gtest(test_conversions SOURCES test/test_conversions.cpp LIBS mpar::conversions)
+endif()

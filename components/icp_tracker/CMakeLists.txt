@@ -21,7 +21,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(mpar_icp_tracker_pcl PRIVATE -Wno-array-bounds)
 endif()
 
-add_library(mpar_icp_tracker_core
+add_library(mpar_icp_tracker_core SHARED
   src/icp_settings.cpp
   src/icp_registration.cpp
   src/icp_tracker.cpp
@@ -31,9 +31,9 @@ add_library(mpar_icp_tracker_core
 add_library(mpar::icp_tracker_core ALIAS mpar_icp_tracker_core)
 target_include_directories(mpar_icp_tracker_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-# PCL's and nanoflann's imported targets exist only in this directory, while a static library's
-# private link dependencies reach every consumer: link PCL by file (its shared libraries carry
-# their own dependencies) and take nanoflann's (header-only) include directory.
+# Link PCL by file, not by target, so that PCL's usage requirements (include directories,
+# definitions, options) stay on the object library above (its shared libraries carry their own
+# dependencies); take nanoflann's (header-only) include directory.
 set(mpar_icp_pcl_files "")
 foreach(t IN LISTS mpar_icp_pcl_targets)
   get_target_property(f ${t} LOCATION)
@@ -42,10 +42,10 @@ endforeach()
 get_target_property(mpar_icp_nanoflann_include nanoflann::nanoflann INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(mpar_icp_tracker_core SYSTEM PRIVATE ${mpar_icp_nanoflann_include})
 target_link_libraries(mpar_icp_tracker_core
-  PUBLIC Eigen3::Eigen mpar::defaults
-  PRIVATE ${mpar_icp_pcl_files})
+  PUBLIC Eigen3::Eigen
+  PRIVATE ${mpar_icp_pcl_files} mpar::defaults)
 
-if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
+if(BUILD_TESTING)
   # Test data come from the simulator (depth frames of the corner scene at known poses).
   mpar_add_gtest(test_icp_tracker
     SOURCES test/test_icp_settings.cpp test/test_icp_registration.cpp test/test_icp_tracker.cpp
@@ -62,7 +62,7 @@ endif()
 # The DDS node: camera/depth/points + the tag pose -> pose/tracking, pose/camera, tf.
 mpar_add_component(mpar_icp_tracker CLASS mpar::icp::IcpTrackerComponent EXECUTABLE icp_tracker
   SOURCES src/nodes/icp_tracker_component.cpp LIBS mpar::icp_tracker_core mpar::bim_model mpar::planar_pose_core mpar::node_common opencv_core)
-if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
+if(BUILD_TESTING)
   # The node composed in-process: synchronisation of depth clouds with the tag pose.
   mpar_add_gtest(test_icp_tracker_node SOURCES test/test_icp_tracker_node.cpp
     LIBS mpar_icp_tracker mpar::planar_pose_core mpar::node_common mpar::runtime opencv_core)

@@ -22,6 +22,7 @@ target_link_libraries(mpar_planar_pose_core
   PUBLIC Eigen3::Eigen yaml-cpp
   PRIVATE opencv_core opencv_calib3d mpar::defaults)
 
+if(BUILD_TESTING)
 mpar_add_gtest(test_planar_pose
   SOURCES test/test_camera_info.cpp test/test_tag_map.cpp test/test_homography.cpp
           test/test_pose_estimator.cpp test/test_robust_pose.cpp test/test_camera_info_matcher.cpp
@@ -34,6 +35,7 @@ mpar_add_gtest(test_planar_pose_border
   SOURCES test/test_border_tags.cpp test/tag_board_image.cpp test/synthetic_view.cpp
   LIBS mpar::planar_pose_core mpar::apriltag_detector_core opencv_imgproc)
 target_compile_definitions(test_planar_pose_border PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
+endif()
 
 if(MPAR_BUILD_BENCHMARKS)
   add_executable(bench_planar_pose bench/bench_pose.cpp test/synthetic_view.cpp)
@@ -45,7 +47,7 @@ endif()
 # The DDS node: tags/detections -> pose/tracking, pose/camera, tf.
 mpar_add_component(mpar_planar_pose CLASS mpar::planar_pose::PlanarPoseComponent EXECUTABLE planar_pose
   SOURCES src/planar_pose_component.cpp LIBS mpar::planar_pose_core mpar::node_common)
-if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
+if(BUILD_TESTING)
   # The node composed in-process (projection_planar loaded by class name from the component
   # index, no link dependency): camera pose without the extrinsic, held detections, deadlines.
   mpar_add_gtest(test_planar_pose_node SOURCES test/test_planar_pose_node.cpp test/synthetic_view.cpp

@@ -10,8 +10,10 @@ mpar_add_component(mpar_projection_evaluator CLASS mpar::projection_evaluator::P
   EXECUTABLE projection_evaluator SOURCES src/projection_evaluator_component.cpp
   LIBS mpar_projection_evaluator_core mpar::projection_planar_core mpar::bim_model mpar::conversions opencv_imgcodecs)
 
-mpar_add_gtest(test_projection_evaluator
-  SOURCES test/test_evaluation.cpp test/test_statistics.cpp test/test_buckets.cpp test/test_frame_matcher.cpp
-          test/test_evaluator.cpp
-  LIBS mpar_projection_evaluator_core)
-target_compile_definitions(test_projection_evaluator PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
+if(BUILD_TESTING)
+  mpar_add_gtest(test_projection_evaluator
+    SOURCES test/test_evaluation.cpp test/test_statistics.cpp test/test_buckets.cpp test/test_frame_matcher.cpp
+            test/test_evaluator.cpp
+    LIBS mpar_projection_evaluator_core)
+  target_compile_definitions(test_projection_evaluator PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
+endif()

@@ -18,10 +18,12 @@ target_link_libraries(mpar_projection_planar_core
   PUBLIC mpar::planar_pose_core Eigen3::Eigen opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs mpar::defaults)
 
-mpar_add_gtest(test_projection_planar
-  SOURCES test/test_content.cpp test/test_warp.cpp test/test_fail_safe.cpp
-  LIBS mpar::projection_planar_core opencv_imgproc opencv_imgcodecs)
-target_compile_definitions(test_projection_planar PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
+if(BUILD_TESTING)
+  mpar_add_gtest(test_projection_planar
+    SOURCES test/test_content.cpp test/test_warp.cpp test/test_fail_safe.cpp
+    LIBS mpar::projection_planar_core opencv_imgproc opencv_imgcodecs)
+  target_compile_definitions(test_projection_planar PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
+endif()
 
 if(MPAR_BUILD_BENCHMARKS AND TARGET mpar_apriltag_detector_core)
   # One table for the whole planar chain: detect (1280x720), pose (56 corners), warp (1920x1080).

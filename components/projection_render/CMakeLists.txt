@@ -5,7 +5,7 @@
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 
-add_library(mpar_projection_render_core
+add_library(mpar_projection_render_core SHARED
   src/frustum.cpp
   src/generator.cpp
   src/line_pattern.cpp
@@ -14,10 +14,10 @@ add_library(mpar::projection_render_core ALIAS mpar_projection_render_core)
 target_include_directories(mpar_projection_render_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(mpar_projection_render_core
-  PUBLIC mpar::renderer mpar::projection_planar_core Eigen3::Eigen opencv_core mpar::defaults
-  PRIVATE opencv_imgproc)
+  PUBLIC mpar::renderer mpar::projection_planar_core Eigen3::Eigen opencv_core
+  PRIVATE opencv_imgproc mpar::defaults)
 
-if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
+if(BUILD_TESTING)
   mpar_add_gtest(test_projection_render
     SOURCES test/test_line_pattern.cpp test/test_textured.cpp test/test_sim_ground_truth.cpp
             test/test_fail_safe_and_input.cpp

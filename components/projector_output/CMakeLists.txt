@@ -9,9 +9,11 @@ mpar_add_component(mpar_projector_output CLASS mpar::projector_output::Projector
   EXECUTABLE projector_output SOURCES src/projector_output_component.cpp
   LIBS mpar_projector_output_core mpar::conversions)
 
-mpar_add_gtest(test_projector_output SOURCES test/test_frame_sink.cpp LIBS mpar_projector_output_core opencv_imgcodecs)
+if(BUILD_TESTING)
+  mpar_add_gtest(test_projector_output SOURCES test/test_frame_sink.cpp LIBS mpar_projector_output_core opencv_imgcodecs)
 
-# The window sink on a virtual screen (Xvfb + openbox), next to the renderer in one process.
-find_package(X11 REQUIRED)
-mpar_add_gtest(test_window_sink_xvfb SOURCES test/test_window_sink_xvfb.cpp
-  LIBS mpar_projector_output_core mpar::renderer opencv_imgproc X11::X11 TIMEOUT 120)
+  # The window sink on a virtual screen (Xvfb + openbox), next to the renderer in one process.
+  find_package(X11 REQUIRED)
+  mpar_add_gtest(test_window_sink_xvfb SOURCES test/test_window_sink_xvfb.cpp
+    LIBS mpar_projector_output_core mpar::renderer opencv_imgproc X11::X11 TIMEOUT 120)
+endif()

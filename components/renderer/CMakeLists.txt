@@ -4,7 +4,7 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(Eigen3 REQUIRED)
 
-add_library(mpar_renderer
+add_library(mpar_renderer SHARED
   src/camera_model.cpp
   src/gl_api.cpp
   src/mesh.cpp
@@ -14,10 +14,10 @@ add_library(mpar::renderer ALIAS mpar_renderer)
 target_include_directories(mpar_renderer PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(mpar_renderer
-  PUBLIC Eigen3::Eigen opencv_core mpar::defaults
-  PRIVATE PkgConfig::OSMESA)
+  PUBLIC Eigen3::Eigen opencv_core
+  PRIVATE PkgConfig::OSMESA mpar::defaults)
 
-if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
+if(BUILD_TESTING)
   mpar_add_gtest(test_renderer
     SOURCES test/test_camera_model.cpp test/test_render_geometry.cpp test/test_projective_texture.cpp
     LIBS mpar::renderer opencv_imgproc)

@@ -33,12 +33,11 @@ target_include_directories(mpar_launch PRIVATE src)
 target_link_libraries(mpar_launch PRIVATE mpar::runtime yaml-cpp mpar::defaults)
 install(TARGETS mpar_container mpar_launch RUNTIME DESTINATION bin)
 
-# main() of every test executable (mpar_add_gtest): loopback-only DDS even when run by hand.
-add_library(mpar_gtest_main STATIC test/support/gtest_main.cpp)
-target_link_libraries(mpar_gtest_main PUBLIC GTest::gtest PRIVATE mpar::defaults)
-target_include_directories(mpar_gtest_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/test/support)
-
-if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
+if(BUILD_TESTING)
+  # main() of every test executable (mpar_add_gtest): loopback-only DDS even when run by hand.
+  add_library(mpar_gtest_main STATIC test/support/gtest_main.cpp)
+  target_link_libraries(mpar_gtest_main PUBLIC GTest::gtest PRIVATE mpar::defaults)
+  target_include_directories(mpar_gtest_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/test/support)
   add_subdirectory(test)
 endif()
 if(MPAR_BUILD_BENCHMARKS)

@@ -6,7 +6,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(apriltag REQUIRED)
 find_package(assimp REQUIRED)
 
-add_library(mpar_sim_rig
+add_library(mpar_sim_rig SHARED
   src/noise.cpp
   src/ray_caster.cpp
   src/rig.cpp
@@ -22,10 +22,10 @@ add_library(mpar::sim_rig ALIAS mpar_sim_rig)
 target_include_directories(mpar_sim_rig PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(mpar_sim_rig
-  PUBLIC mpar::renderer Eigen3::Eigen opencv_core mpar::defaults
-  PRIVATE opencv_imgproc yaml-cpp apriltag::apriltag assimp::assimp)
+  PUBLIC mpar::renderer Eigen3::Eigen opencv_core
+  PRIVATE opencv_imgproc yaml-cpp apriltag::apriltag assimp::assimp mpar::defaults)
 
-if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
+if(BUILD_TESTING)
   mpar_add_gtest(test_sim_rig
     SOURCES test/test_scene_files.cpp test/test_rig_files.cpp test/test_ray_caster.cpp test/test_trajectory.cpp
             test/test_apriltag_view.cpp test/test_sim_rig.cpp

@@ -29,8 +29,17 @@ if(MPAR_SANITIZE)
   target_link_options(mpar_defaults INTERFACE -fsanitize=${MPAR_SANITIZE})
 endif()
 
-find_package(GTest REQUIRED)
-include(GoogleTest)
+# Tests, one rule everywhere: every test target and test helper is inside `if(BUILD_TESTING)`
+# (CTest's variable, so -DBUILD_TESTING=OFF from colcon or by hand builds the product alone).
+option(BUILD_TESTING "Build the unit and integration tests" ON)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+endif()
+# Library types, one rule everywhere: every library that a component, node or another library
+# links (runtime, messages, cores, node libraries) is SHARED, so one copy of its code and state
+# exists per process however many component libraries use it; helpers that only tests or tools
+# link are STATIC; OBJECT libraries only split a library's sources. mpar::defaults is always
+# linked PRIVATE: warning flags are no part of a library's interface (or of its export).
 
 # Every test process gets loopback-only discovery and a domain of its own, so tests never
 # talk to each other or leave the machine.
