@@ -1,14 +1,14 @@
 #!/usr/bin/env python3
 """Runs every MPAR benchmark with modest defaults, collects their JSON and writes BENCHMARK.md.
 
-    tests/benchmarks/run_all.py [--build-dir build/mpar] [--out BENCHMARK.md] [--only ID ...] [--list]
+    tests/benchmarks/run_all.py [--build-dir build/mpar] [--out BENCHMARK.md] [--only ID ...] [--list] [--render]
 
 Each bench writes its figures with `--json FILE` (the AprilTag sweep with `--out FILE`) into
 <build-dir>/benchmarks/<id>.json, its console output into <id>.log next to it. BENCHMARK.md records
 the commit (and whether the tree had uncommitted changes), the machine, the load average before and
 after, the date, and one section per bench with its tables and targets. DDS benches talk over
 loopback only: ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST is exported for every bench.
-A whole run takes about 10 minutes on the 2-core development machine.
+A whole run took 7.5 minutes on the 2-core development machine (load average 2.3-4.3).
 
 Standard library only (python3 >= 3.8).
 """
@@ -22,6 +22,7 @@ import subprocess
 import sys
 import time
 
+MAX_NOTES = 8  # per bench in BENCHMARK.md; the JSON keeps them all
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 # id, executable, arguments (JSON_FILE is replaced by the output path), timeout s, source file.
@@ -237,8 +238,12 @@ def write_markdown(path, header, results):
                               [[t["name"], "%s %s" % (fmt(t["measured"]), t["unit"]),
                                 "%s %s %s" % (t["op"], fmt(t["limit"]), t["unit"]), "yes" if t["met"] else "**no**"]
                                for t in rep["targets"]])
-        for note in rep.get("notes", []):
-            lines += ["", "- " + note]
+        notes = rep.get("notes", [])
+        if notes:
+            lines.append("")
+            lines += ["- " + n for n in notes[:MAX_NOTES]]
+            if len(notes) > MAX_NOTES:
+                lines.append("- … %d more in `%s.json`" % (len(notes) - MAX_NOTES, r["id"]))
     tmp = path + ".tmp"
     with open(tmp, "w", encoding="utf-8") as f:
         f.write("\n".join(lines) + "\n")
@@ -251,6 +256,8 @@ def main():
     p.add_argument("--out", default=os.path.join(REPO, "BENCHMARK.md"))
     p.add_argument("--only", nargs="+", metavar="ID", help="run only these benches (ids from --list)")
     p.add_argument("--list", action="store_true", help="print the bench ids and commands, run nothing")
+    p.add_argument("--render", action="store_true",
+                   help="rewrite --out from the last run's <build-dir>/benchmarks/run.json, run nothing")
     a = p.parse_args()
     ids = [b[0] for b in BENCHES]
     if a.list:
@@ -268,6 +275,13 @@ def main():
         return 2
     json_dir = os.path.join(build_dir, "benchmarks")
     os.makedirs(json_dir, exist_ok=True)
+    run_file = os.path.join(json_dir, "run.json")
+    if a.render:
+        with open(run_file, encoding="utf-8") as f:
+            run = json.load(f)
+        write_markdown(a.out, run["header"], run["results"])
+        print("wrote %s from %s" % (a.out, run_file))
+        return 0
     env = dict(os.environ)
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"  # loopback only, always
     env.setdefault("ROS_DOMAIN_ID", "77")  # away from the default domain 0 and the tests' 100+
@@ -275,12 +289,14 @@ def main():
     selected = [b for b in BENCHES if not a.only or b[0] in a.only]
     started = datetime.datetime.utcnow()
     load_before = load_avg()
+    commit = git("rev-parse", "HEAD") or "unknown"  # at the start: the tree the run measures
+    subject = git("log", "-1", "--format=%s")[:80]
     status = git("status", "--porcelain", "--untracked-files=no")
     results = [run_bench(build_dir, json_dir, b, env) for b in selected]
     finished = datetime.datetime.utcnow()
     m = machine()
     header = [
-        ("commit", "`%s` (%s)" % (git("rev-parse", "HEAD") or "unknown", git("log", "-1", "--format=%s") or "")),
+        ("commit", "`%s` (%s)" % (commit, subject)),
         ("uncommitted changes", "yes: %d tracked files modified when the run started" % len(status.splitlines())
          if status else "no"),
         ("date (UTC)", "%s to %s (%.1f min)" % (started.strftime("%Y-%m-%d %H:%M:%S"), finished.strftime("%H:%M:%S"),
@@ -294,6 +310,8 @@ def main():
     ]
     if a.only:
         header.append(("selection", "only " + ", ".join(a.only) + " (`--only`)"))
+    with open(run_file, "w", encoding="utf-8") as f:
+        json.dump({"header": header, "results": results}, f, indent=1)
     write_markdown(a.out, header, results)
     print("wrote %s (JSON and logs in %s)" % (a.out, json_dir))
     return 0 if all("report" in r for r in results) else 1
