@@ -10,6 +10,7 @@ add_library(mpar_runtime SHARED
   src/component_runner.cpp
   src/context.cpp
   src/dds_qos.cpp
+  src/deferred_work.cpp
   src/executor.cpp
   src/intra_process.cpp
   src/logger.cpp

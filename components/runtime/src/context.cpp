@@ -1,5 +1,7 @@
 #include "mpar/runtime/context.hpp"
 
+#include "deferred_work.hpp"
+
 #include <condition_variable>
 #include <cstdlib>
 #include <stdexcept>
@@ -185,8 +187,15 @@ Context::Context(const ContextConfig& config) : config_(config), notifier_(std::
 }
 
 Context::~Context() {
+  deferred_.reset();  // no deferred task runs once the participants go
   destroy_side(serialized_);
   destroy_side(typed_);
+}
+
+void Context::defer(std::function<void()> task) {
+  std::lock_guard<std::mutex> lock(deferred_mutex_);
+  if (!deferred_) deferred_ = std::make_unique<DeferredWork>();
+  deferred_->post(std::move(task));
 }
 
 Context::Side& Context::side(Endpoints e) {

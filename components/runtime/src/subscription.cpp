@@ -33,18 +33,33 @@ void SubscriptionBase::start() {
     std::lock_guard<std::mutex> lock(listener_mutex_);
     listening_ = true;
   }
-  reader_ = context_->dds_subscriber(endpoints_)->create_datareader(
-      t, to_reader_qos(qos_), this, dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
+  topic_entity_ = t;
+  dds::StatusMask mask = dds::StatusMask::data_available() << dds::StatusMask::subscription_matched();
+  // The companion is made when the first writer this request cannot match is discovered.
+  if (qos_.needs_companion()) mask << dds::StatusMask::requested_incompatible_qos();
+  reader_ = context_->dds_subscriber(endpoints_)->create_datareader(t, to_reader_qos(qos_), this, mask);
   if (!reader_) {
     std::lock_guard<std::mutex> lock(listener_mutex_);
     listening_ = false;
     throw std::runtime_error("DDS: cannot create a reader for '" + topic_ + "' (" + qos_.to_string() + ")");
   }
-  if (qos_.needs_companion()) create_companion(t);
   if (endpoints_ == Endpoints::kTyped) context_->intra_process().add_sink(topic_, shared_from_this());
 }
 
-void SubscriptionBase::create_companion(dds::Topic* topic) {
+void SubscriptionBase::on_requested_incompatible_qos(dds::DataReader*, const dds::RequestedIncompatibleQosStatus&) {
+  if (!qos_.needs_companion() || companion_requested_.exchange(true)) return;
+  // Not from this DDS callback: creating a reader here can deadlock Fast DDS.
+  context_->defer([weak = weak_from_this()] {
+    if (auto self = weak.lock()) self->create_companion();
+  });
+}
+
+void SubscriptionBase::create_companion() {
+  std::lock_guard<std::mutex> lock(companion_mutex_);
+  {
+    std::lock_guard<std::mutex> gate(listener_mutex_);
+    if (!listening_ || companion_.load() || !reader_) return;
+  }
   const auto entity_id = companion_entity_id(reader_->guid());
   if (!entity_id) {
     logger_.warn("'%s': no entity id left for a best-effort companion reader; only writers offering %s are taken",
@@ -56,12 +71,14 @@ void SubscriptionBase::create_companion(dds::Topic* topic) {
   companion_qos.durability = QoS::Durability::kVolatile;
   dds::DataReaderQos q = to_reader_qos(companion_qos);
   q.endpoint().entity_id = *entity_id;
-  companion_ = context_->dds_subscriber(endpoints_)->create_datareader(
-      topic, q, &companion_listener_, dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
-  if (!companion_) {
-    stop();
-    throw std::runtime_error("DDS: cannot create the best-effort companion reader for '" + topic_ + "'");
+  dds::DataReader* companion = context_->dds_subscriber(endpoints_)->create_datareader(
+      topic_entity_, q, &companion_listener_, dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
+  if (!companion) {
+    logger_.error("'%s': cannot create the best-effort companion reader; best-effort writers are not taken",
+                  topic_.c_str());
+    return;
   }
+  companion_.store(companion);
 }
 
 void SubscriptionBase::stop() {
@@ -70,12 +87,18 @@ void SubscriptionBase::stop() {
     std::lock_guard<std::mutex> lock(listener_mutex_);
     listening_ = false;
   }
-  for (dds::DataReader** r : {&companion_, &reader_}) {
-    if (!*r) continue;
-    (*r)->set_listener(nullptr);
-    context_->forget_endpoint((*r)->guid());
-    context_->dds_subscriber(endpoints_)->delete_datareader(*r);
-    *r = nullptr;
+  auto remove = [this](dds::DataReader* r) {
+    r->set_listener(nullptr);
+    context_->forget_endpoint(r->guid());
+    context_->dds_subscriber(endpoints_)->delete_datareader(r);
+  };
+  {
+    std::lock_guard<std::mutex> lock(companion_mutex_);
+    if (dds::DataReader* companion = companion_.exchange(nullptr)) remove(companion);
+  }
+  if (reader_) {
+    remove(reader_);
+    reader_ = nullptr;
   }
 }
 
@@ -242,7 +265,7 @@ bool SubscriptionBase::wait_for_publishers(std::size_t n, std::chrono::milliseco
         std::lock_guard<std::mutex> lock(mutex_);
         by_requested = requested_writers_.count(w) > 0;
       }
-      const dds::DataReader* taker = by_requested ? reader_ : companion_;
+      const dds::DataReader* taker = by_requested ? reader_ : companion_.load();
       if (!taker || !context_->endpoint_has_matched(w, taker->guid())) return false;
     }
     return true;

@@ -65,9 +65,29 @@ TEST(AcceptBestEffort, BestEffortWriterReachesReliableRequest) {
   EXPECT_EQ(pub->remote_subscription_count(), 1u) << "the companion alone is the subscription";
   ASSERT_TRUE(sub->wait_for_publishers(1, 20s));
   EXPECT_EQ(sub->publisher_count(), 1u);
+  EXPECT_TRUE(sub->has_companion());
   publish_until(*pub, inbox, 5);
   executor.stop();
   EXPECT_GE(inbox.size(), 5u);
+}
+
+TEST(AcceptBestEffort, NoCompanionWhileEveryWriterSatisfiesTheRequest) {
+  auto local = node_in(nullptr, "reliable_only_reader");
+  Inbox inbox;
+  auto sub = local->create_subscription<std_msgs::msg::Header>("reliable_only", QoS().keep_last(100),
+                                                               [&](const auto& m) { inbox.push(m); });
+  Executor executor(1);
+  executor.add_node(local);
+  executor.start();
+  Peer peer;
+  auto pub = peer.node->create_publisher<std_msgs::msg::Header>("reliable_only", QoS().keep_last(100));
+  ASSERT_TRUE(pub->wait_for_subscriptions(1, 20s));
+  ASSERT_TRUE(sub->wait_for_publishers(1, 20s));
+  publish_until(*pub, inbox, 3);
+  executor.stop();
+  // Reliable writers cost one reader per subscription, as before the companion existed.
+  EXPECT_FALSE(sub->has_companion());
+  EXPECT_EQ(pub->remote_subscription_count(), 1u);
 }
 
 TEST(AcceptBestEffort, ReliableWriterIsDeliveredOnceAndInOrder) {
@@ -79,17 +99,20 @@ TEST(AcceptBestEffort, ReliableWriterIsDeliveredOnceAndInOrder) {
   executor.add_node(local);
   executor.start();
   Peer peer;
+  // A best-effort writer on the topic makes the companion, which then also matches the
+  // reliable writer: its samples must still arrive once, and the writer counts one subscription.
+  auto quiet = peer.node->create_publisher<std_msgs::msg::Header>("reliable_once", QoS::sensor_data());
   auto pub = peer.node->create_publisher<std_msgs::msg::Header>("reliable_once", QoS().keep_last(1000));
-  // Both of the subscription's readers match a reliable writer; the writer counts one.
+  ASSERT_TRUE(sub->wait_for_publishers(2, 20s));
+  ASSERT_TRUE(sub->has_companion());
   ASSERT_TRUE(pub->wait_for_subscriptions(1, 20s));
-  ASSERT_TRUE(sub->wait_for_publishers(1, 20s));
   const int first = publish_until(*pub, inbox, 1);
   constexpr int kMore = 300;
   for (int i = first; i < first + kMore; ++i) pub->publish(header(i));
   // The marker is the last sample: once it is in, every earlier reliable sample is too.
   ASSERT_TRUE(inbox.wait_for(static_cast<std::size_t>(kMore) + 1, 20s)) << inbox.size();
   EXPECT_EQ(pub->remote_subscription_count(), 1u);
-  EXPECT_EQ(sub->publisher_count(), 1u);
+  EXPECT_EQ(sub->publisher_count(), 2u);
   executor.stop();
   const auto got = inbox.snapshot();
   std::set<std::string> unique;

@@ -23,6 +23,8 @@
 
 namespace mpar::rt {
 
+class DeferredWork;
+
 /// How this process talks DDS. Read from the environment by `from_environment()`.
 struct ContextConfig {
   enum class Transport { kShmAndUdp, kUdpOnly };
@@ -89,6 +91,10 @@ class Context {
   /// reader can match a writer that does not write to it yet.
   bool endpoint_has_matched(const eprosima::fastrtps::rtps::GUID_t& endpoint, const eprosima::fastrtps::rtps::GUID_t& peer);
 
+  /// Runs `task` on this context's worker thread (started on first use): DDS entities must not
+  /// be created inside a DDS listener callback. Tasks still queued at destruction are dropped.
+  void defer(std::function<void()> task);
+
   /// Every ROS topic with at least one writer anywhere on the domain (this process included),
   /// as discovery has reported so far; sorted by topic. Discovery starts on the first call.
   std::vector<DiscoveredTopic> discovered_topics();
@@ -106,6 +112,8 @@ class Context {
     std::map<std::string, eprosima::fastdds::dds::Topic*> topics;
   };
   class DiscoveryListener;
+  std::unique_ptr<DeferredWork> deferred_;
+  std::mutex deferred_mutex_;
 
   Side& side(Endpoints e);
   Side create_side(const std::string& name, eprosima::fastdds::dds::DomainParticipantListener* listener);

@@ -26,8 +26,8 @@ namespace mpar::rt {
 /// local publishers and by a DDS reader (which ignores writers of this same process, so no
 /// message arrives twice), drained by an executor. With QoS::accept_best_effort (the default) a
 /// reliable or transient-local request gets a best-effort volatile companion reader for the
-/// writers the requested reader cannot match (see companion_reader.hpp); each sample is still
-/// delivered once.
+/// writers the requested reader cannot match, made when the first such writer is discovered (see
+/// companion_reader.hpp); each sample is still delivered once.
 class SubscriptionBase : public Executable,
                          public IntraProcessSink,
                          public std::enable_shared_from_this<SubscriptionBase>,
@@ -60,6 +60,9 @@ class SubscriptionBase : public Executable,
   std::uint64_t dropped_count() const { return dropped_.load(); }
   /// Callbacks that threw; the exception was logged and the message dropped.
   std::uint64_t failed_count() const { return failed_.load(); }
+  /// Whether the best-effort companion reader exists (made once a writer that this request
+  /// cannot match was discovered).
+  bool has_companion() const { return companion_.load() != nullptr; }
 
   void deliver(const std::shared_ptr<const void>& msg) override;
   bool ready(std::int64_t now_ns, std::int64_t& next_deadline_ns) override;
@@ -97,7 +100,10 @@ class SubscriptionBase : public Executable,
                bool companion);
   /// Whether a sample taken by one of the two readers is delivered (the other one has or will).
   bool first_delivery(const eprosima::fastrtps::rtps::SampleIdentity& id, bool companion);
-  void create_companion(eprosima::fastdds::dds::Topic* topic);
+  void on_requested_incompatible_qos(eprosima::fastdds::dds::DataReader* reader,
+                                     const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& status) override;
+  /// Runs on the context's worker thread after a writer this request cannot match was found.
+  void create_companion();
   /// A sample a typed publisher of this process wrote (already delivered intra-process).
   bool own_sample(const eprosima::fastdds::dds::SampleInfo& info) const;
   /// Whether the companion delivers this writer's samples (the requested reader has not matched it).
@@ -113,7 +119,10 @@ class SubscriptionBase : public Executable,
   eprosima::fastdds::dds::TypeSupport type_;
   Endpoints endpoints_;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
-  eprosima::fastdds::dds::DataReader* companion_ = nullptr;
+  eprosima::fastdds::dds::Topic* topic_entity_ = nullptr;
+  std::atomic<eprosima::fastdds::dds::DataReader*> companion_{nullptr};
+  std::atomic<bool> companion_requested_{false};
+  std::mutex companion_mutex_;  // creation vs stop()
   CompanionListener companion_listener_{*this};
   std::mutex listener_mutex_;  // held by DDS callbacks; stop() closes the gate under it
   bool listening_ = false;
