@@ -37,7 +37,12 @@ void SubscriptionBase::start() {
   dds::StatusMask mask = dds::StatusMask::data_available() << dds::StatusMask::subscription_matched();
   // The companion is made when the first writer this request cannot match is discovered.
   if (qos_.needs_companion()) mask << dds::StatusMask::requested_incompatible_qos();
-  reader_ = context_->dds_subscriber(endpoints_)->create_datareader(t, to_reader_qos(qos_), this, mask);
+  {
+    // A companion creation deferred by a callback during create_datareader waits for reader_.
+    std::lock_guard<std::mutex> slot(companion_slot_->mutex);
+    reader_ = context_->dds_subscriber(endpoints_)->create_datareader(t, to_reader_qos(qos_), this, mask);
+    if (reader_) companion_slot_->owner = this;
+  }
   if (!reader_) {
     std::lock_guard<std::mutex> lock(listener_mutex_);
     listening_ = false;
@@ -49,8 +54,9 @@ void SubscriptionBase::start() {
 void SubscriptionBase::on_requested_incompatible_qos(dds::DataReader*, const dds::RequestedIncompatibleQosStatus&) {
   if (!qos_.needs_companion() || companion_requested_.exchange(true)) return;
   // Not from this DDS callback: creating a reader here can deadlock Fast DDS.
-  context_->defer([weak = weak_from_this()] {
-    if (auto self = weak.lock()) self->create_companion();
+  context_->defer([slot = companion_slot_] {
+    std::lock_guard<std::mutex> lock(slot->mutex);
+    if (slot->owner) slot->owner->create_companion();
   });
 }
 
@@ -86,6 +92,11 @@ void SubscriptionBase::stop() {
   {
     std::lock_guard<std::mutex> lock(listener_mutex_);
     listening_ = false;
+  }
+  {
+    // Waits for a deferred companion creation in progress; none starts after this.
+    std::lock_guard<std::mutex> lock(companion_slot_->mutex);
+    companion_slot_->owner = nullptr;
   }
   auto remove = [this](dds::DataReader* r) {
     r->set_listener(nullptr);

@@ -123,6 +123,15 @@ class SubscriptionBase : public Executable,
   std::atomic<eprosima::fastdds::dds::DataReader*> companion_{nullptr};
   std::atomic<bool> companion_requested_{false};
   std::mutex companion_mutex_;  // creation vs stop()
+  // What a deferred companion creation reaches the subscription through. It holds no ownership:
+  // the worker thread must never be the one that destroys a subscription (or, through it, the
+  // context) — at process exit it would race the DDS factory's teardown. stop() clears `owner`
+  // under `mutex`, so it waits for a creation in progress.
+  struct CompanionSlot {
+    std::mutex mutex;
+    SubscriptionBase* owner = nullptr;
+  };
+  std::shared_ptr<CompanionSlot> companion_slot_ = std::make_shared<CompanionSlot>();
   CompanionListener companion_listener_{*this};
   std::mutex listener_mutex_;  // held by DDS callbacks; stop() closes the gate under it
   bool listening_ = false;
