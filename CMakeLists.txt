@@ -23,6 +23,6 @@ endif()
 install(DIRECTORY params bringup DESTINATION share/mpar)
 install(FILES package.xml DESTINATION share/mpar)
 # Headers, message headers and the exported CMake config (find_package(mpar)).
-include(cmake/mpar_install.cmake)
+include(components/runtime/cmake/mpar_install.cmake)
 # Library types and mpar::defaults linkage, checked over every target.
-include(cmake/mpar_library_rules.cmake)
+include(components/runtime/cmake/mpar_library_rules.cmake)
