@@ -7,10 +7,9 @@
 //     reader (mpar_bag_interop_tool check-foreign).
 "use strict";
 
-const { test, after } = require("node:test");
+const { test } = require("node:test");
 const assert = require("node:assert/strict");
 const fs = require("node:fs");
-const os = require("node:os");
 const path = require("node:path");
 const { execFileSync } = require("node:child_process");
 const { McapIndexedReader, McapStreamReader, McapWriter } = require("@mcap/core");
@@ -19,12 +18,7 @@ const { parse } = require("@foxglove/rosmsg");
 const { MessageReader, MessageWriter } = require("@foxglove/rosmsg2-serialization");
 const sample = require("./sample.js");
 
-const TOOL = process.env.MPAR_BAG_INTEROP_TOOL;
-if (!TOOL || !fs.existsSync(TOOL)) {
-  throw new Error("set MPAR_BAG_INTEROP_TOOL to the mpar_bag_interop_tool executable");
-}
-const WORK = fs.mkdtempSync(path.join(os.tmpdir(), "mpar_mcap_interop_"));
-after(() => fs.rmSync(WORK, { recursive: true, force: true }));
+const { TOOL, WORK } = require("./test_env.js").interopEnv("mpar_mcap_interop_");
 
 // CRC-32 (zlib polynomial), written here so the check does not trust either implementation.
 const CRC_TABLE = (() => {

@@ -6,10 +6,9 @@
 //   MPAR_BAG_INTEROP_TOOL=<build>/bin/mpar_bag_interop_tool node --test tests/mcap_interop/
 "use strict";
 
-const { test, after } = require("node:test");
+const { test } = require("node:test");
 const assert = require("node:assert/strict");
 const fs = require("node:fs");
-const os = require("node:os");
 const path = require("node:path");
 const { execFileSync } = require("node:child_process");
 const { McapIndexedReader, McapStreamReader } = require("@mcap/core");
@@ -17,12 +16,7 @@ const { loadDecompressHandlers } = require("@mcap/support");
 const YAML = require("yaml");
 const sample = require("./sample.js");
 
-const TOOL = process.env.MPAR_BAG_INTEROP_TOOL;
-if (!TOOL || !fs.existsSync(TOOL)) {
-  throw new Error("set MPAR_BAG_INTEROP_TOOL to the mpar_bag_interop_tool executable");
-}
-const WORK = fs.mkdtempSync(path.join(os.tmpdir(), "mpar_rosbag2_metadata_"));
-after(() => fs.rmSync(WORK, { recursive: true, force: true }));
+const { TOOL, WORK } = require("./test_env.js").interopEnv("mpar_rosbag2_metadata_");
 
 // RIHS01 hashes published by ROS 2 for these types (sources: components/bag/test/type_hash_test.cpp).
 const PUBLISHED_HASH = {
