@@ -71,6 +71,10 @@ add_dependencies(test_shipped_params mpar_sim_rig_component mpar_apriltag_detect
                  mpar_projection_planar mpar_projector_output mpar_projection_evaluator mpar_camera_capture_component
                  mpar_bag_recorder mpar_icp_tracker mpar_projection_render)
 
+# Run-time parameter changes: live ones apply, the others are refused as read-only.
+mpar_add_gtest(test_parameter_changes SOURCES params/test_parameter_changes.cpp LIBS mpar::runtime)
+add_dependencies(test_parameter_changes mpar_apriltag_detector)
+
 # Bad input to the running planar pipeline: clear errors, the pipeline keeps running.
 mpar_add_gtest(test_pipeline_bad_input SOURCES planar_bad_input/test_pipeline_bad_input.cpp
   LIBS mpar::runtime mpar::node_common_sim opencv_imgproc)

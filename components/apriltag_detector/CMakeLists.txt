@@ -14,14 +14,16 @@ add_library(mpar::apriltag_detector_core ALIAS mpar_apriltag_detector_core)
 target_include_directories(mpar_apriltag_detector_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(mpar_apriltag_detector_core
-  PUBLIC opencv_core
+  PUBLIC opencv_core mpar::params_core
   PRIVATE opencv_imgproc apriltag::apriltag mpar::defaults)
 
 if(BUILD_TESTING)
 mpar_add_gtest(test_apriltag_detector
   SOURCES test/test_detector.cpp test/test_tag_image.cpp
           test/test_real_photos.cpp test/photo_reference.cpp test/test_adaptive_decimation.cpp
-  LIBS mpar::apriltag_detector_core mpar::testing opencv_imgproc opencv_imgcodecs)
+          test/test_detector_parameters.cpp
+  LIBS mpar::apriltag_detector_core mpar::testing mpar::testing_readme opencv_imgproc opencv_imgcodecs)
+target_compile_definitions(test_apriltag_detector PRIVATE MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")
 # Real photographs with reference corners (test/data/README.md: origin and licence).
 target_compile_definitions(test_apriltag_detector PRIVATE MPAR_APRILTAG_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
 endif()
@@ -40,4 +42,4 @@ endif()
 
 # The DDS node: camera/image_raw -> tags/detections (+ tags/overlay while subscribed).
 mpar_add_component(mpar_apriltag_detector CLASS mpar::apriltag::AprilTagDetectorComponent EXECUTABLE apriltag_detector
-  SOURCES src/apriltag_detector_component.cpp LIBS mpar::apriltag_detector_core mpar::conversions)
+  SOURCES src/apriltag_detector_component.cpp LIBS mpar::apriltag_detector_core mpar::conversions mpar::node_common)

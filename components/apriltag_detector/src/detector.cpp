@@ -32,12 +32,9 @@ Detector::Detector(DetectorSettings settings) : settings_(std::move(settings)), 
   if (impl_->detector == nullptr) throw std::runtime_error("apriltag_detector_create failed");
   apriltag_detector_add_family_bits(impl_->detector, impl_->family.get(), settings_.max_hamming);
   impl_->detector->quad_decimate = static_cast<float>(settings_.quad_decimate);
-  impl_->detector->quad_sigma = static_cast<float>(settings_.quad_sigma_px);
   impl_->detector->nthreads = settings_.nthreads;
-  impl_->detector->refine_edges = settings_.refine_edges;
-  impl_->detector->decode_sharpening = settings_.decode_sharpening;
-  impl_->detector->qtp.min_white_black_diff = settings_.min_white_black_diff;
   impl_->detector->debug = false;
+  apply_live_settings();
   if (settings_.adaptive_decimation) {
     AdaptiveDecimationSettings a;
     a.min_decimate = settings_.quad_decimate;
@@ -50,6 +47,26 @@ Detector::Detector(DetectorSettings settings) : settings_(std::move(settings)), 
 }
 
 Detector::~Detector() = default;
+
+void Detector::apply_live_settings() {
+  // libapriltag reads these on every detect call.
+  impl_->detector->quad_sigma = static_cast<float>(settings_.quad_sigma_px);
+  impl_->detector->refine_edges = settings_.refine_edges;
+  impl_->detector->decode_sharpening = settings_.decode_sharpening;
+  impl_->detector->qtp.min_white_black_diff = settings_.min_white_black_diff;
+}
+
+void Detector::update_live_settings(const DetectorSettings& settings) {
+  settings.validate("apriltag detector settings");
+  std::string fixed;
+  for (const auto& f : detector_parameters()) {
+    if (f.change == params::Change::live) continue;
+    if (f.get(settings) != f.get(settings_)) fixed += (fixed.empty() ? "" : ", ") + f.name;
+  }
+  if (!fixed.empty()) throw std::invalid_argument("apriltag detector: " + fixed + " can only be set at construction");
+  settings_ = settings;
+  apply_live_settings();
+}
 
 namespace {
 

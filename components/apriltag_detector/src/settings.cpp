@@ -1,5 +1,5 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -8,51 +8,64 @@
 
 namespace mpar::apriltag {
 
+const params::Table<DetectorSettings>& detector_parameters() {
+  using S = DetectorSettings;
+  static const params::Table<S> table = {
+      params::field("family", &S::family, "", "tag family to decode").one_of(supported_families()),
+      params::field("quad_decimate", &S::quad_decimate, "",
+                    "quad search on an image decimated by this factor (1.5 or whole): faster, but tags below "
+                    "~10 px x factor are lost; lower bound when adaptive")
+          .at_least(1.0),
+      params::field("nthreads", &S::nthreads, "", "detector threads; a second one does not pay on 2 shared cores")
+          .range(1, 64),
+      params::field("quad_sigma_px", &S::quad_sigma_px, "px",
+                    "blur of the quad-search image (< 0.5 = off): less noise, fewer small tags")
+          .at_least(0.0)
+          .live(),
+      params::field("refine_edges", &S::refine_edges, "", "re-fit quad edges on the full image: accurate corners when decimating")
+          .live(),
+      params::field("min_white_black_diff", &S::min_white_black_diff, "",
+                    "grey-level contrast below which the quad search ignores a region: faster on noise, loses faint tags")
+          .range(0, 255)
+          .live(),
+      params::field("max_hamming", &S::max_hamming, "", "bits corrected: range on blurry tags against false ids")
+          .range(0, 3),
+      params::field("decode_sharpening", &S::decode_sharpening, "", "sharpening of the bit samples: helps small, blurred tags")
+          .at_least(0.0)
+          .live(),
+      params::field("min_decision_margin", &S::min_decision_margin, "", "detections with a lower decision margin are dropped")
+          .at_least(0.0)
+          .live(),
+      params::field("adaptive_decimation", &S::adaptive_decimation, "",
+                    "choose the decimation per frame in [quad_decimate, quad_decimate_max] from recent tag sizes"),
+      params::field("quad_decimate_max", &S::quad_decimate_max, "",
+                    "adaptive: upper bound of the decimation (1.5 or whole, >= quad_decimate)"),
+      params::field("adaptive_min_tag_edge_px", &S::adaptive_min_tag_edge_px, "px",
+                    "adaptive: smallest recent tag's edge kept on the decimated image")
+          .above(0.0),
+      params::field("adaptive_window_frames", &S::adaptive_window_frames, "", "adaptive: frames whose smallest tag counts")
+          .range(1, 1000),
+      params::field("adaptive_full_search_every", &S::adaptive_full_search_every, "",
+                    "adaptive: every n-th frame searched at quad_decimate to find new far tags (0 = never)")
+          .range(0, 1000),
+  };
+  return table;
+}
+
 void DetectorSettings::validate(const std::string& source) const {
-  std::vector<std::string> errors;
-  if (!is_supported_family(family)) {
-    std::string list;
-    for (const auto& name : supported_families()) list += (list.empty() ? "" : ", ") + name;
-    errors.push_back("family: '" + family + "' is not one of " + list);
-  }
+  std::vector<std::string> errors = params::violations(detector_parameters(), *this);
   // libapriltag decimates by exactly 1.5 or by the integer part of the factor.
   const auto effective = [](double d) { return d == 1.5 || d == std::floor(d); };
-  if (!std::isfinite(quad_decimate) || quad_decimate < 1.0 || !effective(quad_decimate)) {
-    errors.push_back("quad_decimate: must be 1.5 or a whole number >= 1 (libapriltag truncates other factors)");
+  if (std::isfinite(quad_decimate) && !effective(quad_decimate)) {
+    errors.push_back("quad_decimate = " + params::to_string(quad_decimate) +
+                     ": must be 1.5 or a whole number (libapriltag truncates other factors)");
   }
-  if (adaptive_decimation) {
-    if (!std::isfinite(quad_decimate_max) || quad_decimate_max < quad_decimate || !effective(quad_decimate_max)) {
-      errors.push_back("quad_decimate_max: must be 1.5 or a whole number >= quad_decimate");
-    }
-    if (!std::isfinite(adaptive_min_tag_edge_px) || adaptive_min_tag_edge_px <= 0.0) {
-      errors.push_back("adaptive_min_tag_edge_px: must be finite and > 0");
-    }
-    if (adaptive_window_frames < 1 || adaptive_window_frames > 1000) {
-      errors.push_back("adaptive_window_frames: must be in [1, 1000]");
-    }
-    if (adaptive_full_search_every < 0 || adaptive_full_search_every > 1000) {
-      errors.push_back("adaptive_full_search_every: must be in [0, 1000]");
-    }
+  if (adaptive_decimation && std::isfinite(quad_decimate_max) &&
+      (quad_decimate_max < quad_decimate || !effective(quad_decimate_max))) {
+    errors.push_back("quad_decimate_max = " + params::to_string(quad_decimate_max) +
+                     ": must be 1.5 or a whole number >= quad_decimate");
   }
-  if (nthreads < 1 || nthreads > 64) errors.push_back("nthreads: must be in [1, 64]");
-  if (!std::isfinite(quad_sigma_px) || quad_sigma_px < 0.0) {
-    errors.push_back("quad_sigma_px: must be finite and >= 0");
-  }
-  if (min_white_black_diff < 0 || min_white_black_diff > 255) {
-    errors.push_back("min_white_black_diff: must be in [0, 255]");
-  }
-  if (max_hamming < 0 || max_hamming > 3) errors.push_back("max_hamming: must be in [0, 3]");
-  if (!std::isfinite(decode_sharpening) || decode_sharpening < 0.0) {
-    errors.push_back("decode_sharpening: must be finite and >= 0");
-  }
-  if (!std::isfinite(min_decision_margin) || min_decision_margin < 0.0) {
-    errors.push_back("min_decision_margin: must be finite and >= 0");
-  }
-  if (errors.empty()) return;
-  std::ostringstream out;
-  out << (source.empty() ? std::string("apriltag detector settings") : source) << ": ";
-  for (std::size_t i = 0; i < errors.size(); ++i) out << (i ? "; " : "") << errors[i];
-  throw std::invalid_argument(out.str());
+  params::throw_if_any(source.empty() ? "apriltag detector settings" : source, errors);
 }
 
 }  // namespace mpar::apriltag

@@ -65,7 +65,7 @@ TEST(AdaptiveDecimation, SettingsAreValidated) {
     FAIL() << "expected invalid_argument";
   } catch (const std::invalid_argument& e) {
     const std::string msg = e.what();
-    for (const char* key : {"node '/apriltag_detector'", "quad_decimate: must be 1.5 or a whole number",
+    for (const char* key : {"node '/apriltag_detector'", "quad_decimate = 2.5: must be 1.5 or a whole number",
                             "quad_decimate_max", "adaptive_min_tag_edge_px", "adaptive_window_frames",
                             "adaptive_full_search_every", "min_white_black_diff"}) {
       EXPECT_NE(msg.find(key), std::string::npos) << key << " missing in: " << msg;

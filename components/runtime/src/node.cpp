@@ -248,20 +248,52 @@ bool Node::has_parameter(const std::string& name) const {
   return parameters_.count(name) > 0;
 }
 
-void Node::set_parameter(const std::string& name, const ParameterValue& value) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  auto it = parameters_.find(name);
-  if (it == parameters_.end()) throw ParameterError("set: node '" + fqn_ + "': parameter '" + name + "' is not declared");
-  if (it->second.descriptor.read_only) {
-    throw ParameterError("set: node '" + fqn_ + "': parameter '" + name + "' is read-only");
-  }
+void Node::add_parameter_change_callback(ParameterChangeCallback callback) {
+  std::lock_guard<std::mutex> set_lock(set_mutex_);
+  change_callbacks_.push_back(std::move(callback));
+}
+
+Node::SetParameterResult Node::try_set_parameter(const std::string& name, const ParameterValue& value) {
+  std::lock_guard<std::mutex> set_lock(set_mutex_);
+  const std::string where = "set: node '" + fqn_ + "': parameter '" + name + "'";
   ParameterValue converted;
-  if (!convert(value, it->second.value, converted)) {
-    throw ParameterError("set: node '" + fqn_ + "': parameter '" + name + "': expected " +
-                         parameter_type_name(it->second.value) + ", got " + parameter_type_name(value));
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = parameters_.find(name);
+    if (it == parameters_.end()) return {false, where + " is not declared"};
+    if (it->second.descriptor.read_only) {
+      return {false, where + " is read-only: it is applied at start-up only (set it in the parameter file and "
+                             "restart the node)"};
+    }
+    if (!convert(value, it->second.value, converted)) {
+      return {false, where + ": expected " + parameter_type_name(it->second.value) + ", got " +
+                         parameter_type_name(value)};
+    }
+    try {
+      check_rule(name, converted, it->second.descriptor, "set");
+    } catch (const ParameterError& e) {
+      return {false, e.what()};
+    }
   }
-  check_rule(name, converted, it->second.descriptor, "set");
-  it->second.value = converted;
+  // The component sees the change before it is stored, without mutex_ held, so a callback may
+  // read other parameters.
+  for (const auto& callback : change_callbacks_) {
+    SetParameterResult r;
+    try {
+      r = callback(name, converted);
+    } catch (const std::exception& e) {
+      r = {false, e.what()};
+    }
+    if (!r.successful) return {false, where + ": refused: " + r.reason};
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  parameters_[name].value = converted;
+  return {true, ""};
+}
+
+void Node::set_parameter(const std::string& name, const ParameterValue& value) {
+  const SetParameterResult r = try_set_parameter(name, value);
+  if (!r.successful) throw ParameterError(r.reason);
 }
 
 void Node::finalize_parameters() const {

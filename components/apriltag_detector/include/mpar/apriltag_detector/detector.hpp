@@ -7,6 +7,8 @@
 
 #include <opencv2/core.hpp>
 
+#include <mpar/params/param_table.hpp>
+
 namespace mpar::apriltag {
 
 /// Tuning of libapriltag. Defaults chosen on real photographs and the simulator's views
@@ -46,6 +48,10 @@ struct DetectorSettings {
   /// Throws std::invalid_argument listing every violation, prefixed by `source` (file or node).
   void validate(const std::string& source = "") const;
 };
+
+/// The parameter table of DetectorSettings (names, rules, docs, which may change while running):
+/// the node's parameters, validate() and the README table come from it.
+const params::Table<DetectorSettings>& detector_parameters();
 
 /// True for the families this wrapper can create.
 bool is_supported_family(const std::string& family);
@@ -90,8 +96,14 @@ class Detector {
   DetectResult detect(const cv::Mat& image, const std::string& encoding);
 
   const DetectorSettings& settings() const { return settings_; }
+  /// Applies the settings marked live() in detector_parameters() from the next frame on. Throws
+  /// std::invalid_argument if `settings` is invalid or differs in a setting that needs a new
+  /// detector (and leaves this one unchanged).
+  void update_live_settings(const DetectorSettings& settings);
 
  private:
+  void apply_live_settings();
+
   struct Impl;
   DetectorSettings settings_;
   std::unique_ptr<Impl> impl_;

@@ -91,11 +91,32 @@ class Node {
   T declare_parameter(const std::string& name, const T& default_value, const ParameterDescriptor& descriptor = {}) {
     return std::get<Stored<T>>(declare_erased(name, ParameterValue(Stored<T>(default_value)), descriptor));
   }
+  /// declare_parameter for a value whose type is known only at run time (parameter tables).
+  ParameterValue declare_parameter_value(const std::string& name, const ParameterValue& default_value,
+                                         const ParameterDescriptor& descriptor = {}) {
+    return declare_erased(name, default_value, descriptor);
+  }
+  /// The current value of a declared parameter, whatever its type.
+  ParameterValue get_parameter_value(const std::string& name) const { return get_erased(name); }
   template <class T>
   T get_parameter(const std::string& name) const {
     return std::get<Stored<T>>(get_erased(name));
   }
-  /// Changes a declared, writable parameter at run time (same checks as at declaration).
+  /// Outcome of a run-time parameter change (as rcl_interfaces/SetParametersResult).
+  struct SetParameterResult {
+    bool successful = false;
+    std::string reason;  ///< why it was refused: names the node, the parameter and the rule
+  };
+  /// Asked before a run-time change of a writable parameter is stored: return successful = false
+  /// with a reason to refuse it (the value stays), true to accept (the component has applied it).
+  using ParameterChangeCallback = std::function<SetParameterResult(const std::string& name, const ParameterValue& value)>;
+  /// Adds a callback for run-time changes; every callback must accept for a change to be stored.
+  void add_parameter_change_callback(ParameterChangeCallback callback);
+  /// Changes a declared parameter at run time: refused (with the reason) when it is not
+  /// declared, read-only, of another type, outside its rule, or refused by a change callback.
+  /// Changes are serialised; callbacks run on the caller's thread.
+  SetParameterResult try_set_parameter(const std::string& name, const ParameterValue& value);
+  /// As try_set_parameter, but throws ParameterError with the reason on refusal.
   void set_parameter(const std::string& name, const ParameterValue& value);
   bool has_parameter(const std::string& name) const;
 
@@ -137,6 +158,8 @@ class Node {
   };
   mutable std::mutex mutex_;
   std::map<std::string, Declared> parameters_;
+  std::mutex set_mutex_;  // one run-time change at a time, callbacks included (held before mutex_)
+  std::vector<ParameterChangeCallback> change_callbacks_;
   std::vector<std::shared_ptr<Executable>> executables_;
   std::shared_ptr<Subscription<rosgraph_msgs::msg::Clock>> clock_subscription_;
 };

@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: Apache-2.0
+// Run-time parameter changes on the shipped components: a parameter marked live in its settings'
+// table takes the new value (and the component applies it), any other is refused as read-only
+// with the reason, and a value outside the rule is refused and leaves the old one.
+#include <gtest/gtest.h>
+
+#include <mpar/runtime/component.hpp>
+
+using namespace mpar;
+
+namespace {
+
+struct ChangeCase {
+  const char* component;                                  ///< class name
+  std::vector<std::pair<std::string, std::string>> overrides;  ///< to build it without hardware
+  const char* read_only_name;
+  rt::ParameterValue read_only_value;
+  const char* live_name;
+  rt::ParameterValue live_value;
+  rt::ParameterValue out_of_rule_value;
+};
+
+std::string print(const ChangeCase& c) { return c.component; }
+
+class ParameterChanges : public ::testing::TestWithParam<ChangeCase> {};
+
+TEST_P(ParameterChanges, LiveTakesEffectReadOnlyAndOutOfRuleAreRefused) {
+  const ChangeCase& c = GetParam();
+  rt::load_component_library(c.component);
+  rt::NodeOptions o;
+  o.name = "changes";
+  o.namespace_ = "/parameter_changes_test";
+  o.parameter_overrides = c.overrides;
+  auto node = rt::make_component(c.component, o);
+
+  const rt::ParameterValue before = node->get_parameter_value(c.read_only_name);
+  auto r = node->try_set_parameter(c.read_only_name, c.read_only_value);
+  EXPECT_FALSE(r.successful);
+  EXPECT_NE(r.reason.find(std::string("parameter '") + c.read_only_name + "' is read-only"), std::string::npos)
+      << r.reason;
+  EXPECT_EQ(node->get_parameter_value(c.read_only_name), before);
+
+  r = node->try_set_parameter(c.live_name, c.live_value);
+  EXPECT_TRUE(r.successful) << r.reason;
+  EXPECT_EQ(node->get_parameter_value(c.live_name), c.live_value);
+
+  r = node->try_set_parameter(c.live_name, c.out_of_rule_value);
+  EXPECT_FALSE(r.successful);
+  EXPECT_NE(r.reason.find(c.live_name), std::string::npos) << r.reason;
+  EXPECT_EQ(node->get_parameter_value(c.live_name), c.live_value);
+
+  r = node->try_set_parameter("no_such_parameter", 1.0);
+  EXPECT_FALSE(r.successful);
+  EXPECT_NE(r.reason.find("is not declared"), std::string::npos) << r.reason;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Components, ParameterChanges,
+    ::testing::Values(ChangeCase{"mpar::apriltag::AprilTagDetectorComponent", {}, "family", std::string("tag25h9"),
+                                 "min_decision_margin", 12.5, -1.0}),
+    [](const auto& info) {
+      std::string n = print(info.param);
+      std::string out;
+      for (char ch : n) out += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+      return out;
+    });
+
+}  // namespace
