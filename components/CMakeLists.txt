@@ -7,6 +7,8 @@ find_package(apriltag REQUIRED)
 add_subdirectory(runtime)
 # Parameter tables of the settings structs (a core every component's core uses).
 add_subdirectory(params)
+# The per-frame outcome type of the cores.
+add_subdirectory(outcome)
 add_subdirectory(conversions)
 add_subdirectory(projector_output)
 add_subdirectory(camera_capture)

@@ -55,9 +55,10 @@ const std::map<std::string, std::string>& table() {
        "std_msgs/Header header\nAprilTagDetection[] detections\n"},
       // MPAR's own messages (idl/mpar_msgs), in .msg form.
       {"mpar_msgs/msg/TrackingStatus",
+       "uint8 STATE_OK=0\nuint8 STATE_DEGRADED=1\nuint8 STATE_LOST=2\n"
        "std_msgs/Header header\nuint8 state\nstring reason\nstring method\nuint32 features_used\n"
        "float64 reprojection_rms_px\nfloat64 processing_time_ms\ngeometry_msgs/Pose world_camera\n"
-       "geometry_msgs/Pose world_projector\nfloat64[36] covariance\n"},
+       "geometry_msgs/Pose world_projector\nfloat64[36] covariance\nfloat64 registration_rmse_m\n"},
       {"mpar_msgs/msg/ProjectionStatus",
        "std_msgs/Header header\nbool projecting\nstring reason\nfloat64 pose_age_s\nfloat64 render_time_ms\n"},
       {"mpar_msgs/msg/ProjectionError",
