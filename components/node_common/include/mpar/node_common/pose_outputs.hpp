@@ -12,6 +12,7 @@
 #include <mpar/msgs/geometry_msgs/PoseWithCovarianceStamped.hpp>
 #include <mpar/msgs/mpar_msgs/TrackingStatus.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
+#include <mpar/outcome/outcome.hpp>
 #include <mpar/runtime/node.hpp>
 
 namespace mpar::node_common {
@@ -38,6 +39,14 @@ inline bool has_projector_pose(const geometry_msgs::msg::Pose& p) {
   const auto& q = p.orientation();
   return std::isfinite(p.position().x()) && std::isfinite(p.position().y()) && std::isfinite(p.position().z()) &&
          std::isfinite(q.x()) && std::isfinite(q.y()) && std::isfinite(q.z()) && std::isfinite(q.w());
+}
+
+/// TrackingStatus.state for a core's per-frame outcome: ok -> STATE_OK, degraded ->
+/// STATE_DEGRADED, any other code -> STATE_LOST (the poses are not to be used).
+inline std::uint8_t tracking_state(const Outcome& outcome) {
+  using C = mpar_msgs::msg::TrackingStatus_Constants;
+  if (outcome.ok()) return C::STATE_OK;
+  return outcome.usable() ? C::STATE_DEGRADED : C::STATE_LOST;
 }
 
 class PoseOutputs {
