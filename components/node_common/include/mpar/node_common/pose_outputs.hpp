@@ -44,7 +44,7 @@ inline bool has_projector_pose(const geometry_msgs::msg::Pose& p) {
 /// TrackingStatus.state for a core's per-frame outcome: ok -> STATE_OK, degraded ->
 /// STATE_DEGRADED, any other code -> STATE_LOST (the poses are not to be used).
 inline std::uint8_t tracking_state(const Outcome& outcome) {
-  using C = mpar_msgs::msg::TrackingStatus_Constants;
+  namespace C = mpar_msgs::msg::TrackingStatus_Constants;
   if (outcome.ok()) return C::STATE_OK;
   return outcome.usable() ? C::STATE_DEGRADED : C::STATE_LOST;
 }
