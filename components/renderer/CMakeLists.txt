@@ -14,13 +14,15 @@ add_library(mpar::renderer ALIAS mpar_renderer)
 target_include_directories(mpar_renderer PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(mpar_renderer
-  PUBLIC Eigen3::Eigen opencv_core
+  PUBLIC Eigen3::Eigen opencv_core mpar::params_core
   PRIVATE PkgConfig::OSMESA mpar::defaults)
 
 if(BUILD_TESTING)
   mpar_add_gtest(test_renderer
     SOURCES test/test_camera_model.cpp test/test_render_geometry.cpp test/test_projective_texture.cpp
-    LIBS mpar::renderer opencv_imgproc)
+            test/test_renderer_parameters.cpp
+    LIBS mpar::renderer mpar::testing_readme opencv_imgproc)
+  target_compile_definitions(test_renderer PRIVATE MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")
 endif()
 
 if(MPAR_BUILD_BENCHMARKS)

@@ -14,17 +14,36 @@
 
 namespace mpar::render {
 
-std::vector<std::string> RendererSettings::violations(const std::string& p) const {
-  std::vector<std::string> out;
-  auto rule = [&](bool ok, const std::string& text) {
-    if (!ok) out.push_back(p + text);
+const params::Table<RendererSettings>& renderer_parameters() {
+  using S = RendererSettings;
+  static const params::Table<S> table = {
+      params::field("llvmpipe_threads", &S::llvmpipe_threads, "",
+                    "LP_NUM_THREADS set before the process's first GL context (0 = leave the environment)")
+          .range(0, 64),
+      params::field("max_anisotropy", &S::max_anisotropy, "",
+                    "anisotropic filtering of mesh textures (1 = off): sharper oblique prints, ~2x on textured pixels")
+          .range(1, 16),
+      params::field("projector_mipmaps", &S::projector_mipmaps, "",
+                    "mipmap the projector frame: less aliasing, ~5 ms per 1080p frame"),
+      params::field("projector_nearest", &S::projector_nearest, "",
+                    "sample the projector frame nearest-neighbour (~25 % cheaper colour pass); ignored with mipmaps"),
+      params::field("shadow_map_scale", &S::shadow_map_scale, "",
+                    "shadow map size relative to the projector resolution: sharper shadow edges against time")
+          .range(0.1, 4.0),
+      params::field("shadow_bias", &S::shadow_bias, "",
+                    "shadow depth offset in projector NDC depth, on top of a slope offset: acne against peter-panning")
+          .range(0.0, 0.01),
   };
-  rule(llvmpipe_threads >= 0 && llvmpipe_threads <= 64, "llvmpipe_threads: must be in [0, 64]");
-  rule(max_anisotropy >= 1 && max_anisotropy <= 16, "max_anisotropy: must be in [1, 16]");
-  rule(std::isfinite(shadow_map_scale) && shadow_map_scale >= 0.1 && shadow_map_scale <= 4.0,
-       "shadow_map_scale: must be in [0.1, 4]");
-  rule(std::isfinite(shadow_bias) && shadow_bias >= 0.0 && shadow_bias < 0.01, "shadow_bias: must be in [0, 0.01)");
-  return out;
+  return table;
+}
+
+std::vector<std::string> RendererSettings::violations(const std::string& p) const {
+  // Every rule is one field's: no cross-field rules.
+  return params::violations(renderer_parameters(), *this, p);
+}
+
+void RendererSettings::validate(const std::string& source) const {
+  params::throw_if_any(source.empty() ? "renderer settings" : source, violations(""));
 }
 
 namespace {
@@ -286,12 +305,7 @@ struct Renderer::Impl {
 
 Renderer::Renderer(const RendererSettings& settings, std::unique_ptr<GlContext> context)
     : impl_(std::make_unique<Impl>()) {
-  const auto bad = settings.violations("renderer.");
-  if (!bad.empty()) {
-    std::string text = "renderer settings invalid:";
-    for (const auto& b : bad) text += "\n  " + b;
-    throw std::invalid_argument(text);
-  }
+  settings.validate();
   Impl& d = *impl_;
   d.settings = settings;
   d.context = context ? std::move(context) : create_osmesa_context(settings.llvmpipe_threads);

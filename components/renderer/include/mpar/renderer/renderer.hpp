@@ -4,6 +4,8 @@
 #include <mpar/renderer/gl_context.hpp>
 #include <mpar/renderer/mesh.hpp>
 
+#include <mpar/params/param_table.hpp>
+
 #include <Eigen/Geometry>
 #include <memory>
 #include <opencv2/core/mat.hpp>
@@ -12,6 +14,7 @@
 
 namespace mpar::render {
 
+/// How the renderer is set up (all read at construction; renderer_parameters() has the rules).
 struct RendererSettings {
   int llvmpipe_threads = 2;       ///< LP_NUM_THREADS for the first context; 0 = leave environment
   /// Anisotropic filtering of mesh textures (1 = off). 4 makes llvmpipe filter printed targets
@@ -24,8 +27,16 @@ struct RendererSettings {
   double shadow_map_scale = 1.0;  ///< shadow map size relative to the projector resolution
   double shadow_bias = 2e-5;      ///< in projector NDC depth [0, 1], on top of a slope offset
 
+  /// Every rule of renderer_parameters() the settings break, each prefixed with `key_prefix`
+  /// (e.g. "renderer."), for callers that collect the violations of a larger struct.
   std::vector<std::string> violations(const std::string& key_prefix) const;
+  /// Throws std::invalid_argument listing every violation, prefixed by `source` (file or node).
+  void validate(const std::string& source = "") const;
 };
+
+/// The parameter table of RendererSettings (names, rules, docs; none may change while a renderer
+/// runs): validate(), a node's renderer.* parameters and the README table come from it.
+const params::Table<RendererSettings>& renderer_parameters();
 
 /// Lighting of one render: pixel = clamp(exposure * albedo * (ambient + brightness * lit *
 /// projector_rgb), 0, 1) where lit is 0 in the projector's shadow, projector_rgb is the projector
