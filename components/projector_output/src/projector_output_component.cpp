@@ -1,7 +1,11 @@
 // projector_output component: shows projector/image on the projector (a display), writes it to
 // files, or drops it; reports frame timing.
+#include <atomic>
+#include <mutex>
+
 #include <mpar/conversions/image.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
+#include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/projector_output/frame_sink.hpp>
 #include <mpar/runtime/component.hpp>
 
@@ -9,27 +13,19 @@ namespace mpar::projector_output {
 
 class ProjectorOutputComponent : public rt::Node {
  public:
-  explicit ProjectorOutputComponent(const rt::NodeOptions& options) : rt::Node(options) {
-    SinkSettings s;
-    rt::ParameterDescriptor sink;
-    sink.choices = {"null", "file", "window"};
-    s.sink = declare_parameter<std::string>("sink", s.sink, sink);
-    s.output_dir = declare_parameter<std::string>("output_dir", s.output_dir);
-    rt::ParameterDescriptor positive;
-    positive.min = 1;
-    s.file_every_n = static_cast<int>(declare_parameter<int>("file_every_n", s.file_every_n, positive));
-    rt::ParameterDescriptor non_negative;
-    non_negative.min = 0;
-    s.max_files = static_cast<int>(declare_parameter<int>("max_files", s.max_files, non_negative));
-    s.window_name = declare_parameter<std::string>("window_name", s.window_name);
-    s.screen_x = static_cast<int>(declare_parameter<int>("screen_x", s.screen_x));
-    s.screen_y = static_cast<int>(declare_parameter<int>("screen_y", s.screen_y));
-    s.fullscreen = declare_parameter<bool>("fullscreen", s.fullscreen);
-    rt::ParameterDescriptor report;
-    report.min = 0.0;
-    report_period_s_ = declare_parameter<double>("report_period_s", 5.0, report);
-    s.validate("node '" + fully_qualified_name() + "'");
-    sink_ = make_sink(s);
+  explicit ProjectorOutputComponent(const rt::NodeOptions& options)
+      : rt::Node(options),
+        sink_settings_(*this, sink_parameters()),
+        node_settings_(*this, output_node_parameters()),
+        sink_(make_sink(sink_settings_.current())),
+        report_period_s_(node_settings_.current().report_period_s) {
+    // The file sink's every-n and limit change between frames (live() in the table); the rest
+    // needs a new sink, i.e. a restart.
+    sink_settings_.on_change([this](const SinkSettings& s) {
+      std::lock_guard<std::mutex> lock(sink_mutex_);
+      sink_->update_live_settings(s);
+    });
+    node_settings_.on_change([this](const OutputNodeSettings& s) { report_period_s_.store(s.report_period_s); });
     sub_ = create_subscription<sensor_msgs::msg::Image>(
         "projector/image", rt::QoS().keep_last(2),
         [this](const std::shared_ptr<const sensor_msgs::msg::Image>& m) { on_frame(*m); });
@@ -39,8 +35,12 @@ class ProjectorOutputComponent : public rt::Node {
   void on_frame(const sensor_msgs::msg::Image& m) {
     const cv::Mat frame = conv::view(m);  // throws ImageError: logged and dropped by the runtime
     if (m.encoding() != "bgr8") throw conv::ImageError("projector/image must be bgr8, got '" + m.encoding() + "'");
-    std::string error;
-    if (!sink_->show(frame, frames_, error)) logger().error("%s", error.c_str());
+    Outcome shown;
+    {
+      std::lock_guard<std::mutex> lock(sink_mutex_);
+      shown = sink_->show(frame, frames_);
+    }
+    if (!shown.ok()) logger().error("frame %llu: %s", static_cast<unsigned long long>(frames_), shown.to_string().c_str());
     const std::int64_t t = rt::steady_now_ns();
     if (last_ns_ > 0) {
       const double dt = static_cast<double>(t - last_ns_) * 1e-6;
@@ -50,7 +50,8 @@ class ProjectorOutputComponent : public rt::Node {
     }
     last_ns_ = t;
     ++frames_;
-    if (report_period_s_ > 0 && static_cast<double>(t - report_ns_) * 1e-9 >= report_period_s_ && intervals_ > 0) {
+    const double report_period_s = report_period_s_.load();
+    if (report_period_s > 0 && static_cast<double>(t - report_ns_) * 1e-9 >= report_period_s && intervals_ > 0) {
       logger().info("%llu frames, %.1f fps, interval mean %.1f ms max %.1f ms", static_cast<unsigned long long>(frames_),
                     1000.0 * static_cast<double>(intervals_) / sum_ms_, sum_ms_ / static_cast<double>(intervals_), max_ms_);
       report_ns_ = t;
@@ -59,8 +60,11 @@ class ProjectorOutputComponent : public rt::Node {
     }
   }
 
+  node_common::SettingsParameters<SinkSettings> sink_settings_;
+  node_common::SettingsParameters<OutputNodeSettings> node_settings_;
+  std::mutex sink_mutex_;  // the subscription's thread shows, a parameter change updates
   std::unique_ptr<FrameSink> sink_;
-  double report_period_s_ = 5.0;
+  std::atomic<double> report_period_s_;
   std::uint64_t frames_ = 0, intervals_ = 0;
   std::int64_t last_ns_ = 0, report_ns_ = 0;
   double sum_ms_ = 0.0, max_ms_ = 0.0;

@@ -120,24 +120,22 @@ class GuiThread {
 
 class WindowSink : public FrameSink {
  public:
-  explicit WindowSink(const SinkSettings& s) : s_(s) {
+  explicit WindowSink(const SinkSettings& s) : FrameSink(s) {
     if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {
       throw std::runtime_error("projector_output: sink 'window' needs a display (DISPLAY is not set)");
     }
     try {
-      GuiThread::instance().open(s_);
+      GuiThread::instance().open(settings_);
     } catch (const cv::Exception& e) {
-      throw std::runtime_error("projector_output: cannot open window '" + s_.window_name + "': " + e.what());
+      throw std::runtime_error("projector_output: cannot open window '" + settings_.window_name + "': " + e.what());
     }
   }
-  ~WindowSink() override { GuiThread::instance().close(s_.window_name); }
-  bool show(const cv::Mat& bgr, std::uint64_t, std::string&) override {
-    GuiThread::instance().post(s_.window_name, bgr);
-    return true;
+  ~WindowSink() override { GuiThread::instance().close(settings_.window_name); }
+  // Posting cannot fail: the GUI thread shows the newest frame of each window.
+  Outcome show(const cv::Mat& bgr, std::uint64_t) override {
+    GuiThread::instance().post(settings_.window_name, bgr);
+    return Outcome::success();
   }
-
- private:
-  SinkSettings s_;
 };
 
 }  // namespace

@@ -17,8 +17,7 @@ TEST(FrameSink, FileSinkWritesEveryNthFrameUpToTheLimit) {
   s.max_files = 2;
   auto sink = make_sink(s);
   cv::Mat frame(4, 6, CV_8UC3, cv::Scalar(10, 20, 30));
-  std::string error;
-  for (std::uint64_t i = 0; i < 10; ++i) ASSERT_TRUE(sink->show(frame, i, error)) << error;
+  for (std::uint64_t i = 0; i < 10; ++i) ASSERT_EQ(sink->show(frame, i).code, mpar::Code::ok);
   const cv::Mat back = cv::imread(s.output_dir + "/frame_000002.png");
   ASSERT_FALSE(back.empty());
   EXPECT_EQ(cv::norm(back, frame, cv::NORM_INF), 0.0);
@@ -34,8 +33,8 @@ TEST(FrameSink, BadSettingsAndUnopenableSinksAreClearErrors) {
     make_sink(s);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("sink 'hdmi'"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("file_every_n"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("sink = \"hdmi\""), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("file_every_n = 0"), std::string::npos) << e.what();
   }
   SinkSettings f;
   f.sink = "file";

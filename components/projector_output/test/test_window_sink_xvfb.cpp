@@ -164,8 +164,7 @@ TEST_F(VirtualScreen, FullScreenWindowShowsTheFramePixelForPixel) {
   s.sink = "window";
   auto sink = projector_output::make_sink(s);
   const cv::Mat card = test_card();
-  std::string error;
-  ASSERT_TRUE(sink->show(card, 0, error)) << error;
+  ASSERT_EQ(sink->show(card, 0).code, mpar::Code::ok);
   double diff = 1e9;
   const bool shown = wait_x(display_, 15s, [&] {
     diff = cv::norm(grab(display_, 1920, 1080), card, cv::NORM_L1) / (1920.0 * 1080.0 * 3.0);
@@ -176,7 +175,7 @@ TEST_F(VirtualScreen, FullScreenWindowShowsTheFramePixelForPixel) {
 
   // A new frame replaces the old one.
   const cv::Mat white(1080, 1920, CV_8UC3, cv::Scalar(255, 255, 255));
-  ASSERT_TRUE(sink->show(white, 1, error)) << error;
+  ASSERT_EQ(sink->show(white, 1).code, mpar::Code::ok);
   EXPECT_TRUE(wait_x(display_, 15s, [&] { return cv::norm(grab(display_, 1920, 1080), white, cv::NORM_INF) == 0.0; }));
 }
 
@@ -201,8 +200,7 @@ TEST_F(VirtualScreen, RendererWorksInTheSameProcessAsTheWindow) {
   EXPECT_NEAR(out.depth_m.at<float>(540, 960), 1.5F, 1e-3F);
   EXPECT_GT(out.colour_bgr.at<cv::Vec3b>(540, 960)[0], 100);
   EXPECT_TRUE(std::isnan(out.depth_m.at<float>(5, 5)));
-  std::string error;
-  ASSERT_TRUE(sink->show(out.colour_bgr, 0, error)) << error;
+  ASSERT_EQ(sink->show(out.colour_bgr, 0).code, mpar::Code::ok);
   EXPECT_TRUE(wait_x(display_, 15s, [&] {
     return cv::norm(grab(display_, 1920, 1080), out.colour_bgr, cv::NORM_L1) / (1920.0 * 1080.0 * 3.0) < 0.5;
   }));
