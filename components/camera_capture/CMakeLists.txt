@@ -12,20 +12,21 @@ add_library(mpar::camera_capture_core ALIAS mpar_camera_capture_core)
 target_include_directories(mpar_camera_capture_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(mpar_camera_capture_core
-  PUBLIC opencv_core
+  PUBLIC opencv_core mpar::params_core mpar::outcome_core
   PRIVATE opencv_imgproc opencv_imgcodecs opencv_videoio mpar::defaults)
 
 # The DDS node: frames from the core -> camera/image_raw, camera/camera_info.
 mpar_add_component(mpar_camera_capture_component CLASS mpar::camera_capture::CameraCaptureComponent
   EXECUTABLE camera_capture
   SOURCES src/camera_capture_component.cpp
-  LIBS mpar::camera_capture_core mpar::planar_pose_core mpar::conversions)
+  LIBS mpar::camera_capture_core mpar::planar_pose_core mpar::conversions mpar::node_common)
 
 if(BUILD_TESTING)
   # Core: sources and settings, no middleware.
   mpar_add_gtest(test_camera_capture
     SOURCES test/test_frame_sources.cpp test/test_capture_settings.cpp test/test_support.cpp
-    LIBS mpar::camera_capture_core opencv_imgcodecs opencv_videoio)
+    LIBS mpar::camera_capture_core mpar::testing_readme opencv_imgcodecs opencv_videoio)
+  target_compile_definitions(test_camera_capture PRIVATE MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")
   # Node: the component composed in-process next to a subscriber; params/robot_planar.yaml.
   mpar_add_gtest(test_camera_capture_node
     SOURCES test/test_camera_capture_node.cpp test/test_support.cpp

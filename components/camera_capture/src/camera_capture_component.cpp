@@ -6,6 +6,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <mpar/camera_capture/frame_source.hpp>
@@ -13,6 +14,7 @@
 #include <mpar/conversions/image.hpp>
 #include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
+#include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/planar_pose/camera_info.hpp>
 #include <mpar/runtime/component.hpp>
 
@@ -42,24 +44,10 @@ sensor_msgs::msg::CameraInfo to_msg(const planar_pose::CameraInfo& c, const std:
 
 class CameraCaptureComponent : public rt::Node {
  public:
-  explicit CameraCaptureComponent(const rt::NodeOptions& options) : rt::Node(options) {
-    CaptureSettings s;
-    s.source = declare_parameter<std::string>("source", s.source,
-                                              rt::ParameterDescriptor::one_of({"v4l2", "video", "images"}, "where frames come from"));
-    s.device = declare_parameter<std::string>("device", s.device);
-    s.path = declare_parameter<std::string>("path", s.path);
-    s.width_px = static_cast<int>(declare_parameter<int>("width_px", s.width_px, rt::ParameterDescriptor::in_range(0, 16384, "V4L2 width, px; 0: camera_info's")));
-    s.height_px = static_cast<int>(declare_parameter<int>("height_px", s.height_px, rt::ParameterDescriptor::in_range(0, 16384, "V4L2 height, px; 0: camera_info's")));
-    s.fps = declare_parameter<double>("fps", s.fps, rt::ParameterDescriptor::in_range(0.0, 1000.0, "V4L2 frame rate, Hz; 0: device default"));
-    s.fourcc = declare_parameter<std::string>("fourcc", s.fourcc);
-    s.rate_hz = declare_parameter<double>("rate_hz", s.rate_hz, rt::ParameterDescriptor::in_range(0.0, 10000.0, "file playback rate, Hz; 0: unpaced"));
-    s.loop = declare_parameter<bool>("loop", s.loop);
-    s.encoding = declare_parameter<std::string>("encoding", s.encoding, rt::ParameterDescriptor::one_of({"bgr8", "mono8"}, "published encoding"));
-    s.camera_info_file = declare_parameter<std::string>("camera_info_file", s.camera_info_file);
-    s.frame_id = declare_parameter<std::string>("frame_id", s.frame_id);
-    report_period_s_ = declare_parameter<double>("report_period_s", 5.0, rt::ParameterDescriptor::in_range(0.0, 3600.0, "statistics log period, s; 0: off"));
+  explicit CameraCaptureComponent(const rt::NodeOptions& options)
+      : rt::Node(options), settings_(*this, capture_parameters()), node_settings_(*this, capture_node_parameters()) {
+    CaptureSettings s = settings_.current();
     const std::string where = "node '" + fully_qualified_name() + "'";
-    s.validate(where);
     if (s.source == "images" || s.source == "video") s.path = rt::resolve_share_path(s.path);
 
     const std::string info_file = rt::resolve_share_path(s.camera_info_file);
@@ -78,6 +66,19 @@ class CameraCaptureComponent : public rt::Node {
     }
     camera_info_ = to_msg(calibration, s.frame_id);
     frame_id_ = s.frame_id;
+    // A device paces itself; file sources are paced here at rate_hz, which may change live.
+    paced_ = s.source != "v4l2";
+    rate_hz_ = s.rate_hz;
+    report_period_s_.store(node_settings_.current().report_period_s);
+    settings_.on_change([this](const CaptureSettings& c) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        rate_hz_ = c.rate_hz;
+        rate_changed_ = true;
+      }
+      wake_.notify_all();  // a capture thread waiting for the old period re-plans at once
+    });
+    node_settings_.on_change([this](const CaptureNodeSettings& n) { report_period_s_.store(n.report_period_s); });
 
     // Reliable writers reach both reliable and best-effort (sensor data) readers.
     image_pub_ = create_publisher<sensor_msgs::msg::Image>("camera/image_raw", rt::QoS().keep_last(5));
@@ -98,31 +99,43 @@ class CameraCaptureComponent : public rt::Node {
   }
 
  private:
-  // Waits until `due` or stop; false on stop.
-  bool wait_until(std::chrono::steady_clock::time_point due) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    return !wake_.wait_until(lock, due, [this] { return stop_; });
+  using Clock = std::chrono::steady_clock;
+
+  static Clock::duration period_of(double rate_hz) {
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
   }
 
-  bool stopping() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return stop_;
+  // Waits until the next frame is due (a file source at rate_hz; at once if unpaced or for a
+  // device) and returns the rate it was paced at (0: unpaced); nullopt on stop. `due` is the
+  // schedule, `last` when the previous frame was read: a new rate counts from that frame.
+  std::optional<double> wait_for_next(Clock::time_point& due, Clock::time_point last) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      if (stop_) return std::nullopt;
+      if (rate_changed_) {
+        rate_changed_ = false;
+        due = rate_hz_ > 0.0 ? last + period_of(rate_hz_) : Clock::now();
+      }
+      const double rate = paced_ ? rate_hz_ : 0.0;
+      if (rate <= 0.0 || Clock::now() >= due) return rate;
+      wake_.wait_until(lock, due, [this] { return stop_ || rate_changed_; });
+    }
   }
 
   void run() {
-    using clock = std::chrono::steady_clock;
-    const double rate = source_->playback_rate_hz();
-    const auto period = rate > 0.0 ? std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(1.0 / rate))
-                                   : clock::duration::zero();
-    auto due = clock::now();
+    auto due = Clock::now();
+    auto last = due;
     report_ns_ = rt::steady_now_ns();
-    while (!stopping()) {
-      if (rate > 0.0) {
-        if (!wait_until(due)) break;
+    for (;;) {
+      const std::optional<double> rate = wait_for_next(due, last);
+      if (!rate) break;
+      last = Clock::now();
+      if (*rate > 0.0) {
+        const auto period = period_of(*rate);
         due += period;
         // Behind by more than a period (a slow read or publish): restart the schedule rather
         // than publish a burst to catch up.
-        if (clock::now() > due + period) due = clock::now() + period;
+        if (Clock::now() > due + period) due = Clock::now() + period;
       }
       try {
         if (!capture_one()) break;
@@ -143,16 +156,17 @@ class CameraCaptureComponent : public rt::Node {
     const rt::Time stamp = now();
     const std::int64_t t1 = rt::steady_now_ns();
     read_ms_sum_ += static_cast<double>(t1 - t0) * 1e-6;
-    if (frame.status == FrameStatus::kEnd) {
+    if (frame.end) {
       logger().info("end of %s after %llu frames (%llu errors)", source_->description().c_str(),
                     static_cast<unsigned long long>(frames_), static_cast<unsigned long long>(errors_));
       return false;
     }
-    if (frame.status == FrameStatus::kError) {
+    if (!frame.outcome.ok()) {
       ++errors_;
       // Throttled: a camera that stopped would otherwise flood the log at frame rate.
       if (errors_ <= 10 || errors_ % 100 == 0) {
-        logger().warn("frame skipped (%llu errors so far): %s", static_cast<unsigned long long>(errors_), frame.error.c_str());
+        logger().warn("frame skipped (%llu errors so far): %s", static_cast<unsigned long long>(errors_),
+                      frame.outcome.to_string().c_str());
       }
       return true;
     }
@@ -172,10 +186,11 @@ class CameraCaptureComponent : public rt::Node {
   }
 
   void report() {
-    if (report_period_s_ <= 0.0) return;
+    const double report_period_s = report_period_s_.load();
+    if (report_period_s <= 0.0) return;
     const std::int64_t t = rt::steady_now_ns();
     const double dt = static_cast<double>(t - report_ns_) * 1e-9;
-    if (dt < report_period_s_) return;
+    if (dt < report_period_s) return;
     const double n = static_cast<double>(std::max<std::uint64_t>(interval_frames_, 1));
     logger().info("%llu frames, %.1f fps, read %.2f ms, convert+publish %.2f ms (mean), %llu errors",
                   static_cast<unsigned long long>(frames_), static_cast<double>(interval_frames_) / dt, read_ms_sum_ / n,
@@ -185,10 +200,13 @@ class CameraCaptureComponent : public rt::Node {
     read_ms_sum_ = publish_ms_sum_ = 0.0;
   }
 
+  node_common::SettingsParameters<CaptureSettings> settings_;
+  node_common::SettingsParameters<CaptureNodeSettings> node_settings_;
   std::unique_ptr<FrameSource> source_;
   sensor_msgs::msg::CameraInfo camera_info_;
   std::string frame_id_;
-  double report_period_s_ = 5.0;
+  bool paced_ = false;
+  std::atomic<double> report_period_s_{5.0};
 
   std::shared_ptr<rt::Publisher<sensor_msgs::msg::Image>> image_pub_;
   std::shared_ptr<rt::Publisher<sensor_msgs::msg::CameraInfo>> info_pub_;
@@ -201,9 +219,11 @@ class CameraCaptureComponent : public rt::Node {
   double publish_ms_sum_ = 0.0;
   std::int64_t report_ns_ = 0;
 
-  std::mutex mutex_;
+  std::mutex mutex_;  // guards the three below: the capture thread waits on them, a change sets them
   std::condition_variable wake_;
   bool stop_ = false;
+  double rate_hz_ = 0.0;       // live: playback rate of a file source, Hz (0: unpaced)
+  bool rate_changed_ = false;  // the capture thread re-plans its next frame
   std::thread thread_;  // last member: started last in the constructor, joined first
 };
 

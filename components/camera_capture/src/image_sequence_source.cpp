@@ -45,7 +45,8 @@ Frame ImageSequenceSource::read() {
   Frame frame;
   if (next_ >= files_.size()) {
     if (!loop_) {
-      frame.status = FrameStatus::kEnd;
+      frame.end = true;
+      frame.outcome = Outcome::failure(Code::insufficient_data, "end of image sequence " + path_);
       return frame;
     }
     next_ = 0;
@@ -57,19 +58,19 @@ Frame ImageSequenceSource::read() {
     image = cv::imread(file, imread_flags(encoding_));
   } catch (const cv::Exception& e) {
     // imread throws for some corrupt files instead of returning an empty Mat.
-    frame.error = "cannot decode " + file + ": " + e.what();
+    frame.outcome = Outcome::failure(Code::invalid_input, "cannot decode " + file + ": " + e.what());
     return frame;
   }
   if (image.empty()) {
-    frame.error = "cannot read or decode " + file;
+    frame.outcome = Outcome::failure(Code::invalid_input, "cannot read or decode " + file);
     return frame;
   }
   if (image.size() != size_) {
-    frame.error = file + " is " + size_text(image.size()) + ", the sequence is " + size_text(size_);
+    frame.outcome = Outcome::failure(Code::invalid_input,
+                                     file + " is " + size_text(image.size()) + ", the sequence is " + size_text(size_));
     return frame;
   }
   frame.image = std::move(image);
-  frame.status = FrameStatus::kOk;
   return frame;
 }
 

@@ -126,33 +126,35 @@ Frame VideoCaptureSource::read() {
     got = impl_->cap.read(raw) && !raw.empty();
     if (!got && is_file_) {
       if (!loop_) {
-        frame.status = FrameStatus::kEnd;
+        frame.end = true;
+        frame.outcome = Outcome::failure(Code::insufficient_data, "end of " + impl_->name);
         return frame;
       }
       impl_->cap.set(cv::CAP_PROP_POS_FRAMES, 0);
       got = impl_->cap.read(raw) && !raw.empty();
     }
   } catch (const cv::Exception& e) {
-    frame.error = impl_->name + ": " + e.what();
+    frame.outcome = Outcome::failure(Code::internal_error, impl_->name + ": " + e.what());
     return frame;
   }
   ++frame_index_;
   if (!got) {
-    frame.error = is_file_ ? impl_->name + ": no frame after rewinding (file unreadable?)"
-                           : impl_->name + ": no frame from the device (timeout, or unplugged?)";
+    frame.outcome = Outcome::failure(Code::internal_error,
+                                     is_file_ ? impl_->name + ": no frame after rewinding (file unreadable?)"
+                                              : impl_->name + ": no frame from the device (timeout, or unplugged?)");
     return frame;
   }
   if (raw.size() != size_) {
-    frame.error = frame.origin + " is " + size_text(raw.size()) + ", expected " + size_text(size_);
+    frame.outcome = Outcome::failure(Code::invalid_input,
+                                     frame.origin + " is " + size_text(raw.size()) + ", expected " + size_text(size_));
     return frame;
   }
   try {
     frame.image = convert_to_encoding(raw, encoding_);
   } catch (const std::exception& e) {
-    frame.error = frame.origin + ": " + e.what();
+    frame.outcome = Outcome::failure(Code::invalid_input, frame.origin + ": " + e.what());
     return frame;
   }
-  frame.status = FrameStatus::kOk;
   return frame;
 }
 

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 
 #include <condition_variable>
+#include <cstdio>
 #include <filesystem>
 #include <mutex>
 #include <set>
@@ -175,6 +176,62 @@ TEST(CameraCaptureNode, LoopsAndPublishesMono8WithItsFrameId) {
     EXPECT_EQ(m->data().size(), static_cast<std::size_t>(kW * kH));
     EXPECT_EQ(m->header().frame_id(), "cam0_optical");
   }
+}
+
+namespace {
+
+// Mean period in ms between the stamps of images [first, last] (stamps are taken right after
+// each read, on the node's schedule).
+double mean_period_ms(const std::vector<std::shared_ptr<const sensor_msgs::msg::Image>>& images, std::size_t first,
+                      std::size_t last) {
+  const auto ns = [](const sensor_msgs::msg::Image& m) {
+    return static_cast<double>(m.header().stamp().sec()) * 1e9 + static_cast<double>(m.header().stamp().nanosec());
+  };
+  return (ns(*images[last]) - ns(*images[first])) * 1e-6 / static_cast<double>(last - first);
+}
+
+}  // namespace
+
+TEST(CameraCaptureNode, LivePlaybackRateChangesThePeriodAndRestartOnlySettingsAreRefused) {
+  Recording rec(3, 32, 24);
+  rt::NodeOptions lo;
+  lo.name = "listener";
+  lo.namespace_ = "/cc_live_rate";
+  auto listener = std::make_shared<rt::Node>(lo);
+  Inbox<sensor_msgs::msg::Image> images;
+  auto sub = listener->create_subscription<sensor_msgs::msg::Image>("camera/image_raw", rt::QoS().keep_last(100),
+                                                                    [&](const auto& m) { images.push(m); });
+  rt::Executor executor(2);
+  executor.add_node(listener);
+  executor.start();
+  auto capture = make_capture(capture_options("/cc_live_rate", {{"source", "images"},
+                                                                {"path", rec.images},
+                                                                {"camera_info_file", rec.camera_yaml},
+                                                                {"rate_hz", "20.0"},
+                                                                {"loop", "true"}}));
+  constexpr std::size_t kBefore = 10;
+  ASSERT_TRUE(images.wait_for(kBefore, 20s)) << images.size() << " images";
+  // Restart-only settings are refused while it runs and stay as they were.
+  const auto refused = capture->try_set_parameter("encoding", std::string("mono8"));
+  EXPECT_FALSE(refused.successful);
+  EXPECT_EQ(capture->get_parameter<std::string>("encoding"), "bgr8");
+  const auto r = capture->try_set_parameter("rate_hz", 50.0);
+  ASSERT_TRUE(r.successful) << r.reason;
+  const std::size_t changed_at = images.size();
+  constexpr std::size_t kAfter = 16;
+  ASSERT_TRUE(images.wait_for(changed_at + kAfter, 20s)) << images.size() << " images";
+  executor.stop();
+  capture.reset();
+  const auto got = images.snapshot();
+  // The first frame may come on the old schedule; the next ones skip the one in flight.
+  const double before_ms = mean_period_ms(got, 1, kBefore - 1);
+  const double after_ms = mean_period_ms(got, changed_at + 2, changed_at + kAfter - 1);
+  std::printf("capture period at 20 Hz: %.2f ms, after a live change to 50 Hz: %.2f ms\n", before_ms, after_ms);
+  // Measured 49.88..49.99 / 20.00..20.01 ms over 3 runs (the schedule is absolute, so only the
+  // end frames' lateness moves the mean); 1 ms allows one end frame ~8 ms late on a loaded machine.
+  EXPECT_NEAR(before_ms, 50.0, 1.0);
+  EXPECT_NEAR(after_ms, 20.0, 1.0);
+  for (const auto& m : got) EXPECT_EQ(m->encoding(), "bgr8");
 }
 
 TEST(CameraCaptureNode, ConstructionErrorsNameTheCause) {

@@ -1,10 +1,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include <mpar/camera_capture/capture_settings.hpp>
+#include <mpar/testing/readme_parameters.hpp>
 
+using mpar::camera_capture::CaptureNodeSettings;
 using mpar::camera_capture::CaptureSettings;
+using mpar::camera_capture::capture_node_parameters;
+using mpar::camera_capture::capture_parameters;
 
 namespace {
 
@@ -59,7 +64,7 @@ TEST(CaptureSettings, ReportsEveryViolationAtOnce) {
 TEST(CaptureSettings, SourceSpecificRules) {
   CaptureSettings s = valid();
   s.source = "usb";
-  EXPECT_TRUE(mentions(s.violations(), "source 'usb'"));
+  EXPECT_TRUE(mentions(s.violations(), "source = \"usb\""));
   s = valid();
   s.device = "";
   EXPECT_TRUE(mentions(s.violations(), "device"));
@@ -68,7 +73,7 @@ TEST(CaptureSettings, SourceSpecificRules) {
   EXPECT_TRUE(s.violations().empty());
   s.width_px = -2;
   s.height_px = 10;
-  EXPECT_TRUE(mentions(s.violations(), ">= 0"));
+  EXPECT_TRUE(mentions(s.violations(), "width_px = -2: must be [0, 16384]"));
   s = valid();
   s.rate_hz = 0.0;  // unpaced
   s.fps = 0.0;      // device default
@@ -78,4 +83,28 @@ TEST(CaptureSettings, SourceSpecificRules) {
   EXPECT_TRUE(s.violations().empty());
   s.rate_hz = 20000.0;
   EXPECT_TRUE(mentions(s.violations(), "rate_hz"));
+}
+
+TEST(CaptureSettings, ReadmeTablesAreTheTables) {
+  EXPECT_TRUE(mpar::testing::readme_has_parameter_table(MPAR_COMPONENT_README, "camera_capture",
+                                                        mpar::params::markdown_table(capture_parameters())));
+  EXPECT_TRUE(mpar::testing::readme_has_parameter_table(MPAR_COMPONENT_README, "camera_capture_node",
+                                                        mpar::params::markdown_table(capture_node_parameters())));
+}
+
+TEST(CaptureSettings, NamesAreUniqueAndOnlyThePlaybackRateAndReportPeriodAreLive) {
+  std::set<std::string> names, live;
+  for (const auto& f : capture_parameters()) {
+    EXPECT_TRUE(names.insert(f.name).second) << f.name;
+    if (f.change == mpar::params::Change::live) live.insert(f.name);
+  }
+  for (const auto& f : capture_node_parameters()) {
+    EXPECT_TRUE(names.insert(f.name).second) << f.name;
+    if (f.change == mpar::params::Change::live) live.insert(f.name);
+  }
+  EXPECT_EQ(live, (std::set<std::string>{"rate_hz", "report_period_s"}));
+  EXPECT_NO_THROW(CaptureNodeSettings{}.validate());
+  CaptureNodeSettings n;
+  n.report_period_s = -1.0;
+  EXPECT_THROW(n.validate(), std::invalid_argument);
 }

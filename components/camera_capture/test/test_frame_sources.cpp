@@ -8,6 +8,7 @@
 #include "test_support.hpp"
 
 using namespace mpar::camera_capture;
+using mpar::Code;
 using mpar::camera_capture::test::frame_index;
 using mpar::camera_capture::test::TempDir;
 using mpar::camera_capture::test::write_numbered_png;
@@ -17,6 +18,9 @@ namespace {
 
 constexpr int kW = 32;
 constexpr int kH = 24;
+
+// A non-looping file source past its last frame.
+bool at_end(const Frame& f) { return f.end && f.outcome.code == Code::insufficient_data && f.image.empty(); }
 
 // Expects a runtime_error whose message contains every one of `parts`.
 template <class F>
@@ -46,13 +50,13 @@ TEST(ImageSequence, ReadsFilesInSortedNameOrderAndEnds) {
   EXPECT_EQ(source.encoding(), "bgr8");
   for (int expected : {0, 1, 2, 10}) {
     const Frame f = source.read();
-    ASSERT_EQ(f.status, FrameStatus::kOk) << f.error;
+    ASSERT_EQ(f.outcome.code, Code::ok) << f.outcome.detail;
     EXPECT_EQ(f.image.type(), CV_8UC3);
     EXPECT_EQ(f.image.size(), cv::Size(kW, kH));
     EXPECT_EQ(frame_index(f.image), expected) << f.origin;
   }
-  EXPECT_EQ(source.read().status, FrameStatus::kEnd);
-  EXPECT_EQ(source.read().status, FrameStatus::kEnd);
+  EXPECT_TRUE(at_end(source.read()));
+  EXPECT_TRUE(at_end(source.read()));
 }
 
 TEST(ImageSequence, LoopStartsOver) {
@@ -62,7 +66,7 @@ TEST(ImageSequence, LoopStartsOver) {
   EXPECT_DOUBLE_EQ(source.playback_rate_hz(), 30.0);
   for (int expected : {0, 1, 2, 0, 1, 2, 0}) {
     const Frame f = source.read();
-    ASSERT_EQ(f.status, FrameStatus::kOk) << f.error;
+    ASSERT_EQ(f.outcome.code, Code::ok) << f.outcome.detail;
     EXPECT_EQ(frame_index(f.image), expected);
   }
 }
@@ -76,7 +80,7 @@ TEST(ImageSequence, GlobSelectsMatchingFilesSorted) {
   ASSERT_EQ(source.files().size(), 2u);
   EXPECT_EQ(frame_index(source.read().image), 0);
   EXPECT_EQ(frame_index(source.read().image), 1);
-  EXPECT_EQ(source.read().status, FrameStatus::kEnd);
+  EXPECT_TRUE(at_end(source.read()));
 }
 
 TEST(ImageSequence, Mono8DecodesToOneChannel) {
@@ -84,7 +88,7 @@ TEST(ImageSequence, Mono8DecodesToOneChannel) {
   write_numbered_png(dir.file("0.png"), 40, kW, kH);
   ImageSequenceSource source(dir.path(), "mono8", 0.0, false);
   const Frame f = source.read();
-  ASSERT_EQ(f.status, FrameStatus::kOk);
+  ASSERT_EQ(f.outcome.code, Code::ok);
   EXPECT_EQ(f.image.type(), CV_8UC1);
   EXPECT_EQ(f.image.size(), cv::Size(kW, kH));
 }
@@ -94,7 +98,7 @@ TEST(ImageSequence, JpgFilesCount) {
   ASSERT_TRUE(cv::imwrite(dir.file("x.JPG"), mpar::camera_capture::test::numbered_frame(3, kW, kH)));
   ImageSequenceSource source(dir.path(), "bgr8", 0.0, false);
   EXPECT_EQ(source.files().size(), 1u);
-  EXPECT_EQ(source.read().status, FrameStatus::kOk);
+  EXPECT_EQ(source.read().outcome.code, Code::ok);
 }
 
 TEST(ImageSequence, UnreadableFileMidSequenceIsAnErrorAndTheNextFrameContinues) {
@@ -106,23 +110,22 @@ TEST(ImageSequence, UnreadableFileMidSequenceIsAnErrorAndTheNextFrameContinues) 
   write_numbered_png(dir.file("f4.png"), 4, kW, kH);
   ImageSequenceSource source(dir.path(), "bgr8", 0.0, false);
   Frame f = source.read();
-  ASSERT_EQ(f.status, FrameStatus::kOk);
+  ASSERT_EQ(f.outcome.code, Code::ok);
   EXPECT_EQ(frame_index(f.image), 0);
   f = source.read();
-  EXPECT_EQ(f.status, FrameStatus::kError);
-  EXPECT_NE(f.error.find("f1.png"), std::string::npos) << f.error;
+  EXPECT_EQ(f.outcome.code, Code::invalid_input);  // does not decode
+  EXPECT_FALSE(f.end);
   EXPECT_TRUE(f.image.empty());
   f = source.read();
-  ASSERT_EQ(f.status, FrameStatus::kOk) << f.error;
+  ASSERT_EQ(f.outcome.code, Code::ok) << f.outcome.detail;
   EXPECT_EQ(frame_index(f.image), 2);
   f = source.read();
-  EXPECT_EQ(f.status, FrameStatus::kError);
-  EXPECT_NE(f.error.find("34x24"), std::string::npos) << f.error;
-  EXPECT_NE(f.error.find("32x24"), std::string::npos) << f.error;
+  EXPECT_EQ(f.outcome.code, Code::invalid_input);  // another size
+  EXPECT_TRUE(f.image.empty());
   f = source.read();
-  ASSERT_EQ(f.status, FrameStatus::kOk) << f.error;
+  ASSERT_EQ(f.outcome.code, Code::ok) << f.outcome.detail;
   EXPECT_EQ(frame_index(f.image), 4);
-  EXPECT_EQ(source.read().status, FrameStatus::kEnd);
+  EXPECT_TRUE(at_end(source.read()));
 }
 
 TEST(ImageSequence, SizeComesFromTheFirstReadableFile) {
@@ -131,8 +134,8 @@ TEST(ImageSequence, SizeComesFromTheFirstReadableFile) {
   write_numbered_png(dir.file("1.png"), 1, kW, kH);
   ImageSequenceSource source(dir.path(), "bgr8", 0.0, false);
   EXPECT_EQ(source.frame_size(), cv::Size(kW, kH));
-  EXPECT_EQ(source.read().status, FrameStatus::kError);
-  EXPECT_EQ(source.read().status, FrameStatus::kOk);
+  EXPECT_EQ(source.read().outcome.code, Code::invalid_input);
+  EXPECT_EQ(source.read().outcome.code, Code::ok);
 }
 
 TEST(ImageSequence, BadInputsThrowNamingThePath) {
@@ -181,16 +184,16 @@ TEST(VideoCapture, PlaysAVideoFileAndLoops) {
   EXPECT_EQ(once->frame_size(), cv::Size(64, 48));
   for (int i = 0; i < 3; ++i) {
     const Frame f = once->read();
-    ASSERT_EQ(f.status, FrameStatus::kOk) << f.error;
+    ASSERT_EQ(f.outcome.code, Code::ok) << f.outcome.detail;
     EXPECT_NEAR(frame_index(f.image), 60 * i, 6);  // MJPG is lossy
   }
-  EXPECT_EQ(once->read().status, FrameStatus::kEnd);
+  EXPECT_TRUE(at_end(once->read()));
 
   auto looped = VideoCaptureSource::open_file(file, "mono8", 25.0, true);
   EXPECT_DOUBLE_EQ(looped->playback_rate_hz(), 25.0);
   for (int i = 0; i < 7; ++i) {
     const Frame f = looped->read();
-    ASSERT_EQ(f.status, FrameStatus::kOk) << "read " << i << ": " << f.error;
+    ASSERT_EQ(f.outcome.code, Code::ok) << "read " << i << ": " << f.outcome.detail;
     EXPECT_EQ(f.image.type(), CV_8UC1);
   }
 }

@@ -3,9 +3,12 @@
 #include <string>
 #include <vector>
 
+#include <mpar/params/param_table.hpp>
+
 namespace mpar::camera_capture {
 
-/// What the capture reads and how it publishes it. Defaults are those of the node parameters.
+/// What the capture reads and how it publishes it: the node's parameters (capture_parameters()
+/// has their rules; rate_hz may change while the capture runs).
 struct CaptureSettings {
   /// "v4l2" (a camera through OpenCV's V4L2 backend), "video" (a video file) or "images" (an
   /// image sequence: a directory of PNG/JPG files, or a glob pattern, in sorted file-name order).
@@ -32,11 +35,25 @@ struct CaptureSettings {
   /// header.frame_id of both topics.
   std::string frame_id = "camera_optical_frame";
 
-  /// Every rule the settings break, one message each (empty when valid).
+  /// Every rule the settings break (the table's and the cross-field ones), one message each,
+  /// each starting with the parameter's name; empty when valid.
   std::vector<std::string> violations() const;
   /// Throws std::invalid_argument listing every violation, prefixed by `source_name` (the node or
   /// file the settings came from).
   void validate(const std::string& source_name = "camera_capture") const;
 };
+
+/// The parameter table of CaptureSettings: the node's parameters, violations() and the README.
+const params::Table<CaptureSettings>& capture_parameters();
+
+/// The node's own settings besides what it captures (capture_node_parameters() has the rules).
+struct CaptureNodeSettings {
+  double report_period_s = 5.0;  ///< statistics log period, s; 0 = off
+  /// Throws std::invalid_argument listing every violation, prefixed by `source_name`.
+  void validate(const std::string& source_name = "camera_capture") const;
+};
+
+/// The parameter table of CaptureNodeSettings.
+const params::Table<CaptureNodeSettings>& capture_node_parameters();
 
 }  // namespace mpar::camera_capture

@@ -7,23 +7,23 @@
 
 #include <opencv2/core.hpp>
 
+#include <mpar/outcome/outcome.hpp>
+
 #include "mpar/camera_capture/capture_settings.hpp"
 
 namespace mpar::camera_capture {
 
-/// Outcome of one read.
-enum class FrameStatus {
-  kOk,     ///< `image` holds the next frame
-  kError,  ///< this frame failed (`error` says why); the next read may succeed
-  kEnd,    ///< a video file or image sequence without `loop` has no more frames
-};
-
 /// One read from a FrameSource.
 struct Frame {
-  FrameStatus status = FrameStatus::kError;
+  /// ok: `image` holds the next frame. Otherwise this frame failed and the next read may succeed:
+  /// invalid_input (a file that does not decode, a frame of another size or a layout that cannot
+  /// be converted), internal_error (the device or decoder failed or timed out).
+  Outcome outcome;
+  /// A video file or image sequence without `loop` has no more frames (`outcome` is then
+  /// insufficient_data); the source stays at its end.
+  bool end = false;
   /// 8-bit BGR (CV_8UC3) or 8-bit grey (CV_8UC1), as the source's encoding says.
   cv::Mat image;
-  std::string error;
   /// Where the frame came from (file name, or "frame N" of a device or video), for messages.
   std::string origin;
 };
