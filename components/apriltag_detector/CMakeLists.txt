@@ -14,7 +14,7 @@ add_library(mpar::apriltag_detector_core ALIAS mpar_apriltag_detector_core)
 target_include_directories(mpar_apriltag_detector_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(mpar_apriltag_detector_core
-  PUBLIC opencv_core mpar::params_core
+  PUBLIC opencv_core mpar::params_core mpar::outcome_core
   PRIVATE opencv_imgproc apriltag::apriltag mpar::defaults)
 
 if(BUILD_TESTING)

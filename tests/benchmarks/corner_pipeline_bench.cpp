@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
         std::lock_guard<std::mutex> l(m);
         if (auto it = times.find(stamp_ns(t->header().stamp())); it != times.end()) {
           it->second.tracked = rt::steady_now_ns();
-          it->second.tracked_ok = t->state() == 0;
+          it->second.tracked_ok = t->state() == mpar_msgs::msg::TrackingStatus_Constants::STATE_OK;
         }
       });
   auto proj_sub = camera->create_subscription<sensor_msgs::msg::Image>("projector/image", rt::QoS().keep_last(10), [&](const auto& p) {

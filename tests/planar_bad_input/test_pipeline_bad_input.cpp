@@ -124,7 +124,7 @@ TEST(PipelineBadInput, ClearErrorsAndThePipelineKeepsRunning) {
   info_pub->publish(bad_info);
   const auto s1 = publish_frame("bgr8");
   ASSERT_TRUE(seen.wait([&] { return seen.tracking.count(s1) > 0; }));
-  EXPECT_EQ(seen.tracking[s1], 2) << "a pose from a camera with zero focal length";
+  EXPECT_EQ(seen.tracking[s1], mpar_msgs::msg::TrackingStatus_Constants::STATE_LOST) << "a pose from a camera with zero focal length";
   EXPECT_EQ(seen.detections[s1], 14u);
 
   // 2. A frame of an encoding the detector does not take is dropped; the next frame is fine.
@@ -133,7 +133,7 @@ TEST(PipelineBadInput, ClearErrorsAndThePipelineKeepsRunning) {
   const auto s3 = publish_frame("bgr8");
   ASSERT_TRUE(seen.wait([&] { return seen.projected.count(s3) > 0; }));
   EXPECT_EQ(seen.detections.count(s2), 0u) << "the yuv422 frame produced detections";
-  EXPECT_EQ(seen.tracking[s3], 0) << "tracking did not recover with a valid camera_info";
+  EXPECT_EQ(seen.tracking[s3], mpar_msgs::msg::TrackingStatus_Constants::STATE_OK) << "tracking did not recover with a valid camera_info";
   EXPECT_TRUE(seen.projected[s3]) << "no content projected for a good frame";
 
   // 3. Components given broken files fail at construction with the file and the rule named.
@@ -174,7 +174,7 @@ TEST(PipelineBadInput, ClearErrorsAndThePipelineKeepsRunning) {
   // 4. ... and the pipeline that was running still runs.
   const auto s4 = publish_frame("bgr8");
   ASSERT_TRUE(seen.wait([&] { return seen.projected.count(s4) > 0; }));
-  EXPECT_EQ(seen.tracking[s4], 0);
+  EXPECT_EQ(seen.tracking[s4], mpar_msgs::msg::TrackingStatus_Constants::STATE_OK);
   EXPECT_TRUE(seen.projected[s4]);
   executor.stop();
 }

@@ -62,7 +62,7 @@ TEST(BestEffortCamera, EveryFrameGetsAPose) {
   mpar_test::Inbox<mpar_msgs::msg::TrackingStatus> statuses;
   auto track_sub = probe->create_subscription<mpar_msgs::msg::TrackingStatus>(
       "pose/tracking", rt::QoS().keep_last(100), [&](const auto& t) {
-        if (t->state() == 0) {
+        if (t->state() == mpar_msgs::msg::TrackingStatus_Constants::STATE_OK) {
           std::lock_guard<std::mutex> l(m);
           poses[rt::Time::from_msg(t->header().stamp()).ns] = conv::from_pose_msg(t->world_camera());
         }

@@ -132,7 +132,7 @@ inline ReplayRun replay(const ReplaySetup& s) {
         std::lock_guard<std::mutex> l(m);
         const std::int64_t stamp = rt::Time::from_msg(t->header().stamp()).ns;
         run.states[stamp] = t->state();
-        if (t->state() == 0) {
+        if (t->state() == mpar_msgs::msg::TrackingStatus_Constants::STATE_OK) {
           run.poses[stamp] = mpar::conv::from_pose_msg(t->world_camera());
           run.projector_poses[stamp] = mpar::conv::from_pose_msg(t->world_projector());
         }

@@ -45,9 +45,9 @@ class AprilTagDetectorComponent : public rt::Node {
       std::lock_guard<std::mutex> lock(detector_mutex_);
       result = detector_.detect(image, msg.encoding());
     }
-    if (!result.ok) {
+    if (!result.outcome.ok()) {
       ++bad_frames_;
-      logger().error("camera/image_raw frame dropped: %s", result.error.c_str());
+      logger().error("camera/image_raw frame dropped: %s", result.outcome.to_string().c_str());
       return;
     }
     auto out = std::make_unique<apriltag_msgs::msg::AprilTagDetectionArray>();

@@ -88,8 +88,10 @@ std::string check_input(const cv::Mat& image, const std::string& encoding) {
 
 DetectResult Detector::detect(const cv::Mat& image, const std::string& encoding) {
   DetectResult result;
-  result.error = check_input(image, encoding);
-  if (!result.error.empty()) return result;
+  if (std::string bad = check_input(image, encoding); !bad.empty()) {
+    result.outcome = Outcome::failure(Code::invalid_input, std::move(bad));
+    return result;
+  }
 
   const cv::Mat* gray = &image;
   if (encoding == "bgr8") {
@@ -113,7 +115,7 @@ DetectResult Detector::detect(const cv::Mat& image, const std::string& encoding)
   impl_->detector->quad_decimate = static_cast<float>(result.quad_decimate);
   zarray_t* found = apriltag_detector_detect(impl_->detector, &view);
   if (found == nullptr) {
-    result.error = "apriltag_detector_detect failed";
+    result.outcome = Outcome::failure(Code::internal_error, "apriltag_detector_detect failed");
     return result;
   }
   const double off = kApriltagToOpenCvOffsetPx;
@@ -148,7 +150,6 @@ DetectResult Detector::detect(const cv::Mat& image, const std::string& encoding)
     }
     impl_->chooser->observe(edges);
   }
-  result.ok = true;
   return result;
 }
 

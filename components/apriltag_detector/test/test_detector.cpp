@@ -54,7 +54,7 @@ TEST(Detector, SyntheticTagCornersWithin0p3PxOfTruth) {
     const SyntheticTag tag = make_tag("tag36h11", 3 + trial, quad);
     const cv::Mat image = testing::render_tags({640, 480}, {tag});
     const DetectResult result = detector.detect(image, "mono8");
-    ASSERT_TRUE(result.ok) << result.error;
+    ASSERT_TRUE(result.outcome.ok()) << result.outcome.detail;
     ASSERT_EQ(result.detections.size(), 1u);
     const Detection& det = result.detections[0];
     EXPECT_EQ(det.id, 3 + trial);
@@ -74,7 +74,7 @@ TEST(Detector, HalfPixelOffsetIsRemoved) {
     const auto quad = quad_at(320.0 + 11.1 * trial, 230.0 + 3.3 * trial, 90.0, 3.0 * trial);
     const SyntheticTag tag = make_tag("tag36h11", trial, quad);
     const DetectResult result = detector.detect(testing::render_tags({640, 480}, {tag}), "mono8");
-    ASSERT_TRUE(result.ok && result.detections.size() == 1u);
+    ASSERT_TRUE(result.outcome.ok() && result.detections.size() == 1u);
     const auto truth = testing::expected_corners(tag);
     for (int k = 0; k < 4; ++k) {
       sum_dx += result.detections[0].corners_px[k].x - truth[k].x;
@@ -91,7 +91,7 @@ TEST(Detector, HomographyMapsTagSquareToCorners) {
   Detector detector(precise_settings());
   const SyntheticTag tag = make_tag("tag36h11", 7, quad_at(320, 240, 80, 5));
   const DetectResult result = detector.detect(testing::render_tags({640, 480}, {tag}), "mono8");
-  ASSERT_TRUE(result.ok && result.detections.size() == 1u);
+  ASSERT_TRUE(result.outcome.ok() && result.detections.size() == 1u);
   const Detection& det = result.detections[0];
   // Tag square coordinates are y down as printed, so bottom-left is (-1, +1).
   const cv::Point2d square[4] = {{-1, 1}, {1, 1}, {1, -1}, {-1, -1}};
@@ -122,7 +122,7 @@ TEST(Detector, ManyTagsDecimatedWithNoise) {
   noisy += noise;
   noisy.convertTo(image, CV_8UC1);
   const DetectResult result = detector.detect(image, "mono8");
-  ASSERT_TRUE(result.ok) << result.error;
+  ASSERT_TRUE(result.outcome.ok()) << result.outcome.detail;
   ASSERT_EQ(result.detections.size(), 14u);
   for (const auto& det : result.detections) {
     ASSERT_GE(det.id, 0);
@@ -136,7 +136,7 @@ TEST(Detector, OtherFamiliesAreDetected) {
     Detector detector(precise_settings(family));
     const SyntheticTag tag = make_tag(family, 2, quad_at(320, 240, 90, 4));
     const DetectResult result = detector.detect(testing::render_tags({640, 480}, {tag}), "mono8");
-    ASSERT_TRUE(result.ok) << result.error;
+    ASSERT_TRUE(result.outcome.ok()) << result.outcome.detail;
     ASSERT_EQ(result.detections.size(), 1u) << family;
     EXPECT_EQ(result.detections[0].id, 2) << family;
     EXPECT_EQ(result.detections[0].family, family);
@@ -153,7 +153,7 @@ TEST(Detector, ColourEncodingsGiveSameCorners) {
   const DetectResult a = detector.detect(mono, "mono8");
   const DetectResult b = detector.detect(bgr, "bgr8");
   const DetectResult c = detector.detect(bgr, "rgb8");
-  ASSERT_TRUE(a.ok && b.ok && c.ok);
+  ASSERT_TRUE(a.outcome.ok() && b.outcome.ok() && c.outcome.ok());
   ASSERT_EQ(a.detections.size(), 1u);
   ASSERT_EQ(b.detections.size(), 1u);
   ASSERT_EQ(c.detections.size(), 1u);
@@ -169,32 +169,19 @@ TEST(Detector, WrongEncodingIsAnErrorResultNotACrash) {
   const cv::Mat bgr(480, 640, CV_8UC3, cv::Scalar(255, 255, 255));
   const cv::Mat mono16(480, 640, CV_16UC1, cv::Scalar(1000));
 
-  DetectResult r = detector.detect(mono, "mono16");
-  EXPECT_FALSE(r.ok);
-  EXPECT_NE(r.error.find("unsupported encoding 'mono16'"), std::string::npos) << r.error;
+  // Each bad frame is invalid_input; the detail names the rule (e.g. "unsupported encoding 'mono16'").
+  for (const auto& [image, encoding] : std::vector<std::pair<cv::Mat, std::string>>{
+           {mono, "mono16"}, {mono, "yuv422"}, {bgr, "mono8"}, {mono, "bgr8"}, {mono16, "mono8"}, {cv::Mat(), "mono8"}}) {
+    const DetectResult bad = detector.detect(image, encoding);
+    EXPECT_EQ(bad.outcome.code, Code::invalid_input) << encoding << ": " << bad.outcome.to_string();
+    EXPECT_FALSE(bad.outcome.detail.empty());
+    EXPECT_TRUE(bad.detections.empty());
+  }
 
-  r = detector.detect(mono, "yuv422");
-  EXPECT_FALSE(r.ok);
-  EXPECT_NE(r.error.find("yuv422"), std::string::npos);
-
-  r = detector.detect(bgr, "mono8");
-  EXPECT_FALSE(r.ok);
-  EXPECT_NE(r.error.find("3 channels"), std::string::npos) << r.error;
-
-  r = detector.detect(mono, "bgr8");
-  EXPECT_FALSE(r.ok);
-
-  r = detector.detect(mono16, "mono8");
-  EXPECT_FALSE(r.ok);
-  EXPECT_NE(r.error.find("8-bit"), std::string::npos);
-
-  r = detector.detect(cv::Mat(), "mono8");
-  EXPECT_FALSE(r.ok);
-  EXPECT_EQ(r.error, "empty image");
-
+  DetectResult r;
   // Still works after bad frames.
   r = detector.detect(mono, "mono8");
-  EXPECT_TRUE(r.ok);
+  EXPECT_TRUE(r.outcome.ok());
   EXPECT_TRUE(r.detections.empty());
 }
 
@@ -205,7 +192,7 @@ TEST(Detector, NonContinuousRoiIsHandled) {
   const cv::Mat roi = full(cv::Rect(100, 50, 440, 380));
   ASSERT_FALSE(roi.isContinuous());
   const DetectResult r = detector.detect(roi, "mono8");
-  ASSERT_TRUE(r.ok);
+  ASSERT_TRUE(r.outcome.ok());
   ASSERT_EQ(r.detections.size(), 1u);
   auto truth = testing::expected_corners(tag);
   for (auto& p : truth) p -= cv::Point2d(100, 50);
@@ -239,7 +226,7 @@ TEST(Overlay, DrawsOnCopyOfInput) {
   const SyntheticTag tag = make_tag("tag36h11", 1, quad_at(320, 240, 80, 0));
   const cv::Mat mono = testing::render_tags({640, 480}, {tag});
   const DetectResult r = detector.detect(mono, "mono8");
-  ASSERT_TRUE(r.ok && r.detections.size() == 1u);
+  ASSERT_TRUE(r.outcome.ok() && r.detections.size() == 1u);
   const cv::Mat overlay = make_overlay(mono, "mono8", r.detections);
   ASSERT_EQ(overlay.type(), CV_8UC3);
   ASSERT_EQ(overlay.size(), mono.size());

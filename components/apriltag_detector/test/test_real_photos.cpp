@@ -93,7 +93,7 @@ PhotoFigures measure(const DetectorSettings& settings, const std::vector<Referen
   for (const auto& p : all) {
     Detector detector(settings);
     const DetectResult r = detector.detect(p.grey, "mono8");
-    EXPECT_TRUE(r.ok) << r.error;
+    EXPECT_TRUE(r.outcome.ok()) << r.outcome.detail;
     const auto m = testing::match_to_reference(r.detections, p.tags);
     f.found += m.matched;
     f.reference += m.reference_tags;
@@ -169,7 +169,7 @@ TEST(RealPhotos, DetectDoesNotModifyTheInput) {
   s.adaptive_decimation = false;
   Detector detector(s);
   const cv::Mat before = all[0].grey.clone();
-  ASSERT_TRUE(detector.detect(all[0].grey, "mono8").ok);
+  ASSERT_TRUE(detector.detect(all[0].grey, "mono8").outcome.ok());
   EXPECT_EQ(cv::norm(before, all[0].grey, cv::NORM_INF), 0.0);
 }
 
@@ -187,7 +187,7 @@ TEST(RealPhotos, AdaptiveDecimationRisesOnLargeTagsAndFallsBackOnSmallOnes) {
   std::vector<double> used;
   for (int i = 0; i < 4; ++i) {
     const DetectResult r = detector.detect(large, "mono8");
-    ASSERT_TRUE(r.ok);
+    ASSERT_TRUE(r.outcome.ok());
     used.push_back(r.quad_decimate);
     EXPECT_EQ(r.detections.size(), 2u) << "frame " << i << " at decimate " << r.quad_decimate;
   }

@@ -96,7 +96,7 @@ struct BorderTags : ::testing::Test {
             const Eigen::Isometry3d truth = view_cut_by(map, camera, border, distance, yaw, beyond);
             const cv::Mat image = testing::draw_tag_board(map, camera, truth, 2.0, seed++);
             const auto detected = detector.detect(image, "mono8");
-            ASSERT_TRUE(detected.ok) << detected.error;
+            ASSERT_TRUE(detected.outcome.ok()) << detected.outcome.detail;
             std::vector<TagObservation> obs;
             for (const auto& d : detected.detections) {
               TagObservation o;

@@ -7,6 +7,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <mpar/outcome/outcome.hpp>
 #include <mpar/params/param_table.hpp>
 
 namespace mpar::apriltag {
@@ -73,10 +74,10 @@ struct Detection {
   cv::Matx33d homography;
 };
 
-/// Per-frame outcome: a bad frame gives ok = false and a reason instead of throwing.
+/// One frame's detections. A bad frame gives outcome invalid_input (wrong encoding, depth,
+/// channels, empty) or internal_error (libapriltag failed) instead of throwing.
 struct DetectResult {
-  bool ok = false;
-  std::string error;
+  Outcome outcome;
   std::vector<Detection> detections;
   double quad_decimate = 0.0;  ///< decimation this frame was searched with
 };
