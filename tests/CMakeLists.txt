@@ -41,6 +41,16 @@ elseif(TARGET mpar_bag_interop_tool)
   message(WARNING "node/npm not found: the MCAP interop test is not registered")
 endif()
 
+# mpar_msgs/TrackingStatus on the wire against the reference ROS 2 CDR stack (npm), both directions.
+add_executable(tracking_status_cdr wire_interop/tracking_status_cdr.cpp)
+target_link_libraries(tracking_status_cdr PRIVATE mpar::runtime mpar::defaults)
+if(MPAR_NODE AND MPAR_NPM)
+  add_test(NAME wire_interop_tracking_status
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/wire_interop/run.sh $<TARGET_FILE:tracking_status_cdr>)
+  # Shares tests/mcap_interop/node_modules: never two npm installs at once.
+  set_tests_properties(wire_interop_tracking_status PROPERTIES TIMEOUT 300 RESOURCE_LOCK mcap_interop_npm)
+endif()
+
 # Closed-loop planar MPAR on the simulated rig (composed bringup), accuracy against ground truth.
 mpar_add_gtest(test_planar_closed_loop SOURCES planar_closed_loop/test_planar_closed_loop.cpp LIBS mpar::runtime TIMEOUT 900)
 target_compile_definitions(test_planar_closed_loop PRIVATE MPAR_BRINGUP_DIR="${MPAR_SOURCE_DIR}/bringup")
