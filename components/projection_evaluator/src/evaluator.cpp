@@ -2,19 +2,73 @@
 
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
 
 namespace mpar::projection_evaluator {
 
+const params::Table<EvaluatorSettings>& evaluator_parameters() {
+  using S = EvaluatorSettings;
+  static const params::Table<S> table = {
+      params::field("tracking_topics", &S::methods, "",
+                    "tracking topics (mpar_msgs/TrackingStatus) compared side by side; `frames` counts the first"),
+      params::field("world_frame", &S::truth_frames, &TruthFrames::world_frame, "",
+                    "parent frame of the ground-truth transforms"),
+      params::field("ground_truth_projector_frame", &S::truth_frames, &TruthFrames::projector_frame, "",
+                    "child frame of the true projector pose"),
+      params::field("ground_truth_camera_frame", &S::truth_frames, &TruthFrames::camera_frame, "",
+                    "child frame of the true camera pose"),
+      // A computed field: the params core cannot store a 64-bit unsigned member.
+      params::computed<S, std::int64_t>(
+          "max_buffered_frames", "",
+          "stamps of truth and results waiting for truth kept (oldest dropped): memory against late truth",
+          [](const S& s) { return static_cast<std::int64_t>(s.max_buffered_frames); },
+          [](S& s, const std::int64_t& v) {
+            if (v < 0) throw std::invalid_argument("must not be negative, got " + std::to_string(v));
+            s.max_buffered_frames = static_cast<std::size_t>(v);
+          })
+          .range(1, 100000),
+  };
+  return table;
+}
+
+void EvaluatorSettings::validate(const std::string& source) const {
+  std::vector<std::string> errors = params::violations(evaluator_parameters(), *this);
+  if (methods.empty()) errors.push_back("tracking_topics = []: at least one tracking topic is needed");
+  std::set<std::string> seen;
+  for (const auto& m : methods) {
+    if (m.empty() || !seen.insert(m).second) {
+      errors.push_back("tracking_topics = " + params::to_string(methods) + ": each topic once, none empty");
+      break;
+    }
+  }
+  for (const auto* f : {&truth_frames.world_frame, &truth_frames.projector_frame, &truth_frames.camera_frame}) {
+    if (f->empty()) {
+      errors.push_back("world_frame, ground_truth_projector_frame, ground_truth_camera_frame: must not be empty");
+      break;
+    }
+  }
+  for (auto& v : buckets.violations("bucket_")) errors.push_back(std::move(v));
+  params::throw_if_any(source.empty() ? "evaluator settings" : source, errors);
+}
+
+namespace {
+
+const EvaluatorSettings& validated(const EvaluatorSettings& s) {
+  s.validate();
+  return s;
+}
+
+}  // namespace
+
 Evaluator::Evaluator(EvaluatorSettings settings, sim_rig::RayCaster scene, std::vector<PlannedPoint> planned)
-    : settings_(std::move(settings)),
+    : settings_(validated(settings)),
       scene_(std::move(scene)),
       planned_(std::move(planned)),
       bucketing_(settings_.buckets),
       matcher_(settings_.truth_frames, settings_.max_buffered_frames) {
-  if (settings_.methods.empty()) throw std::invalid_argument("tracking_topics: at least one tracking topic is needed");
   for (const auto& m : settings_.methods) counts_[m];
   for (const auto& p : planned_) planned_world_m_.push_back(p.position_world_m);
 }
@@ -57,12 +111,12 @@ FrameResult Evaluator::evaluate(const MatchedFrame& frame) {
   r.method = s.method;
   r.stamp_ns = s.stamp_ns;
   r.frame_id = s.frame_id;
-  r.lost = s.lost;
   r.bucket = bucketing_.bucket_of(*truth.T_world_projector_true);
   r.median_m = r.p95_m = NAN;
   ++counts.frames;
   if (s.lost) {
     ++counts.lost;
+    r.outcome = Outcome::failure(Code::not_initialised, "the tracker reported LOST: no estimate to measure");
     return r;
   }
   const auto points = evaluate_points(scene_, *K_given_, s.T_world_projector_estimated, *truth.K_projector_true,
@@ -80,10 +134,15 @@ FrameResult Evaluator::evaluate(const MatchedFrame& frame) {
     errors_m.push_back(e.error_m);
     r.points.push_back(e);
   }
-  r.median_m = percentile(errors_m, 0.5);
+  r.median_m = percentile(errors_m, 0.5);  // NaN when no point counts
   r.p95_m = percentile(errors_m, 0.95);
   counts.last_median_mm = 1e3 * r.median_m;
   last_distance_label_ = r.bucket.distance_label;
+  if (r.points.empty()) {
+    r.outcome = Outcome::failure(Code::insufficient_data,
+                                 "none of the " + std::to_string(points.size()) +
+                                     " planned points is in the projector image, on the scene and visible");
+  }
   return r;
 }
 

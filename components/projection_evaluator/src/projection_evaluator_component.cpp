@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstring>
 #include <cstdio>
+#include <atomic>
 #include <fstream>
 #include <mutex>
 
@@ -21,7 +22,9 @@
 #include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
+#include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/projection_evaluator/evaluator.hpp>
+#include <mpar/projection_evaluator/run_settings.hpp>
 #include <mpar/projection_planar/content.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
@@ -50,49 +53,33 @@ geometry_msgs::msg::Point point_msg(const Eigen::Vector3d& p) {
   return m;
 }
 
-Eigen::Vector3d vector3(const std::vector<double>& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
-
 }  // namespace
 
 class ProjectionEvaluatorComponent : public rt::Node {
  public:
-  explicit ProjectionEvaluatorComponent(const rt::NodeOptions& options) : rt::Node(options) {
-    const std::string scene_file = rt::resolve_share_path(declare_parameter<std::string>("scene_file", "params/scene_planar_wall.yaml"));
-    const std::string content_file = rt::resolve_share_path(declare_parameter<std::string>("content_file", "params/content_planar.yaml"));
-    EvaluatorSettings settings;
-    settings.methods = declare_parameter<std::vector<std::string>>("tracking_topics", {"pose/tracking"});
-    settings.truth_frames.world_frame = declare_parameter<std::string>("world_frame", "world");
-    settings.truth_frames.projector_frame =
-        declare_parameter<std::string>("ground_truth_projector_frame", "projector_optical_frame_gt");
-    settings.truth_frames.camera_frame = declare_parameter<std::string>("ground_truth_camera_frame", "camera_optical_frame_gt");
-    rt::ParameterDescriptor non_negative;
-    non_negative.min = 0;
-    frames_ = declare_parameter<int>("frames", 0, non_negative);
-    csv_file_ = declare_parameter<std::string>("csv_file", "");
-    output_dir_ = declare_parameter<std::string>("output_dir", "");
-    png_every_n_ = declare_parameter<int>("png_every_n", 60, non_negative);
-    status_period_s_ = declare_parameter<double>("status_period_s", 1.0);
-    shutdown_when_done_ = declare_parameter<bool>("shutdown_when_done", true);
-
-    // Planned points: the BIM model's (drill points on each plane of a non-planar scene) when a
-    // bim_file is given, else the planar content's corners.
-    const std::string bim_file = declare_parameter<std::string>("bim_file", "");
-    // The sweep's geometry, for the distance and angle tables (see BucketSettings).
-    const auto target = declare_parameter<std::vector<double>>("bucket_target_m", {0.0, 0.0, 0.0});
-    const auto normal = declare_parameter<std::vector<double>>("bucket_normal", {0.0, 0.0, 1.0});
-    const auto up = declare_parameter<std::vector<double>>("bucket_up", {0.0, 1.0, 0.0});
-    if (target.size() != 3 || normal.size() != 3 || up.size() != 3) {
-      throw std::invalid_argument("node '" + fully_qualified_name() + "': bucket_target_m, bucket_normal and bucket_up take 3 numbers");
-    }
-    settings.buckets.target_world_m = vector3(target);
-    settings.buckets.normal_world = vector3(normal);
-    settings.buckets.up_world = vector3(up);
+  explicit ProjectionEvaluatorComponent(const rt::NodeOptions& options)
+      : rt::Node(options),
+        run_settings_(*this, run_parameters()),
+        evaluator_settings_(*this, evaluator_parameters()),
+        bucket_settings_(*this, bucket_parameters(), "bucket_"),
+        schedule_(run_settings_.current()) {
+    // The status period and the snapshot interval change while running (live() in the table);
+    // the evaluator's and the buckets' settings are all restart-only.
+    run_settings_.on_change([this](const RunSettings& s) {
+      std::lock_guard<std::mutex> l(mutex_);
+      schedule_.update_live_settings(s);
+    });
+    const RunSettings run = run_settings_.current();
+    const std::string scene_file = rt::resolve_share_path(run.scene_file);
+    const std::string content_file = rt::resolve_share_path(run.content_file);
+    EvaluatorSettings settings = evaluator_settings_.current();
+    settings.buckets = bucket_settings_.current();
     methods_ = settings.methods;
 
     std::vector<PlannedPoint> planned;
     std::string source = content_file;
-    if (!bim_file.empty()) {
-      source = rt::resolve_share_path(bim_file);
+    if (!run.bim_file.empty()) {
+      source = rt::resolve_share_path(run.bim_file);
       for (const auto& p : bim::load_bim_model_file(source).planned.points) planned.push_back({p.position_m, p.surface});
     } else {
       for (const auto& item : projection_planar::load_content(content_file).items) {
@@ -143,15 +130,15 @@ class ProjectionEvaluatorComponent : public rt::Node {
             s.method = method;
             s.stamp_ns = rt::Time::from_msg(m->header().stamp()).ns;
             s.frame_id = m->header().frame_id();
-            s.lost = m->state() == 2;  // TrackingStatus LOST
+            s.lost = m->state() == mpar_msgs::msg::TrackingStatus_Constants::STATE_LOST;
             if (!s.lost) s.T_world_projector_estimated = conv::from_pose_msg(m->world_projector());
             evaluator_->add_tracking(std::move(s));
             drain();
           }));
     }
-    if (!output_dir_.empty()) {
-      if (mkdir(output_dir_.c_str(), 0755) != 0 && errno != EEXIST) {
-        throw std::runtime_error("output_dir '" + output_dir_ + "': " + std::strerror(errno));
+    if (!run.output_dir.empty()) {
+      if (mkdir(run.output_dir.c_str(), 0755) != 0 && errno != EEXIST) {
+        throw std::runtime_error("output_dir '" + run.output_dir + "': " + std::strerror(errno));
       }
       image_sub_ = create_subscription<sensor_msgs::msg::Image>("camera/image_raw", rt::QoS::sensor_data(),
                                                                 [this](const std::shared_ptr<const sensor_msgs::msg::Image>& m) {
@@ -171,18 +158,18 @@ class ProjectionEvaluatorComponent : public rt::Node {
   }
 
  private:
-  // Publishes every result the core could evaluate now, and ends the run after `frames`.
+  // Publishes every result the core could measure now, and ends the run after `frames`.
+  // Called under mutex_.
   void drain() {
     for (const auto& r : evaluator_->evaluate_ready()) {
-      if (!r.lost) publish(r);
+      if (r.outcome.ok()) publish(r);
       const std::int64_t now_ns = rt::steady_now_ns();
-      if (status_period_s_ > 0 && static_cast<double>(now_ns - last_status_ns_) * 1e-9 >= status_period_s_) {
-        last_status_ns_ = now_ns;
+      if (schedule_.status_due(now_ns)) {
         std::fprintf(stderr, "\r%s", evaluator_->status_line(static_cast<double>(now_ns - started_ns_) * 1e-9).c_str());
       }
-      if (frames_ > 0 && !reported_ && evaluator_->frames_evaluated(methods_.front()) >= static_cast<std::uint64_t>(frames_)) {
+      if (!reported_ && schedule_.done(evaluator_->frames_evaluated(methods_.front()))) {
         report();
-        if (shutdown_when_done_) rt::request_shutdown();
+        if (schedule_.settings().shutdown_when_done) rt::request_shutdown();
       }
     }
   }
@@ -206,9 +193,10 @@ class ProjectionEvaluatorComponent : public rt::Node {
     std::fprintf(stderr, "\n");
     std::printf("%s", evaluator_->report().c_str());
     std::fflush(stdout);
-    if (!csv_file_.empty() && mkdir_parent(csv_file_)) {
-      std::ofstream(csv_file_) << evaluator_->csv();
-      std::printf("CSV written to %s\n", csv_file_.c_str());
+    const std::string& csv_file = schedule_.settings().csv_file;
+    if (!csv_file.empty() && mkdir_parent(csv_file)) {
+      std::ofstream(csv_file) << evaluator_->csv();
+      std::printf("CSV written to %s\n", csv_file.c_str());
     }
   }
 
@@ -220,22 +208,27 @@ class ProjectionEvaluatorComponent : public rt::Node {
   }
 
   void save_png(const sensor_msgs::msg::Image& m, const char* what, std::uint64_t index) {
-    if (png_every_n_ <= 0 || index % static_cast<std::uint64_t>(png_every_n_) != 0) return;
+    std::string dir;
+    {
+      std::lock_guard<std::mutex> l(mutex_);
+      if (!schedule_.snapshot_due(index)) return;
+      dir = schedule_.settings().output_dir;
+    }
     char name[128];
     std::snprintf(name, sizeof name, "/%s_%06llu.png", what, static_cast<unsigned long long>(index));
-    cv::imwrite(output_dir_ + name, conv::view(m));
+    cv::imwrite(dir + name, conv::view(m));
   }
 
+  node_common::SettingsParameters<RunSettings> run_settings_;
+  node_common::SettingsParameters<EvaluatorSettings> evaluator_settings_;
+  node_common::SettingsParameters<BucketSettings> bucket_settings_;
   std::vector<std::string> methods_;
-  std::string csv_file_, output_dir_;
-  std::int64_t frames_ = 0, png_every_n_ = 60;
-  double status_period_s_ = 1.0;
-  bool shutdown_when_done_ = true;
 
-  std::mutex mutex_;
+  std::mutex mutex_;  // the subscriptions' threads, the parameter change and the destructor
+  RunSchedule schedule_;
   std::unique_ptr<Evaluator> evaluator_;
   bool reported_ = false;
-  std::int64_t started_ns_ = 0, last_status_ns_ = 0;
+  std::int64_t started_ns_ = 0;
   std::atomic<std::uint64_t> camera_count_{0}, projector_count_{0};
 
   std::shared_ptr<rt::Publisher<mpar_msgs::msg::ProjectionError>> error_pub_;

@@ -91,20 +91,27 @@ TEST(Buckets, BadGeometryIsRefusedWithTheRule) {
     }
     return std::string("accepted");
   };
+  const std::string head = "bucket settings: invalid settings:\n  ";
   BucketSettings parallel;
   parallel.normal_world = Eigen::Vector3d(0.0, 3.0, 0.0);  // along up
-  EXPECT_EQ(refused(parallel), "bucket_normal and bucket_up must be non-zero and not parallel");
+  EXPECT_EQ(refused(parallel), head + "normal = [0.0, 3.0, 0.0], up = [0.0, 1.0, 0.0]: must be non-zero, finite and not parallel");
   BucketSettings zero_normal;
   zero_normal.normal_world = Eigen::Vector3d::Zero();
-  EXPECT_EQ(refused(zero_normal), "bucket_normal and bucket_up must be non-zero and not parallel");
+  EXPECT_EQ(refused(zero_normal), head + "normal = [0.0, 0.0, 0.0], up = [0.0, 1.0, 0.0]: must be non-zero, finite and not parallel");
   BucketSettings zero_up;
   zero_up.up_world = Eigen::Vector3d::Zero();
-  EXPECT_EQ(refused(zero_up), "bucket_normal and bucket_up must be non-zero and not parallel");
+  EXPECT_EQ(refused(zero_up), head + "normal = [0.0, 0.0, 1.0], up = [0.0, 0.0, 0.0]: must be non-zero, finite and not parallel");
+  BucketSettings inf_up;
+  inf_up.up_world = Eigen::Vector3d(INFINITY, 1.0, 0.0);
+  EXPECT_EQ(refused(inf_up), head + "normal = [0.0, 0.0, 1.0], up = [inf, 1.0, 0.0]: must be non-zero, finite and not parallel");
   BucketSettings nan_up;
   nan_up.up_world = Eigen::Vector3d(NAN, 1.0, 0.0);
-  EXPECT_EQ(refused(nan_up), "bucket_normal and bucket_up must be non-zero and not parallel");
+  EXPECT_EQ(refused(nan_up), head + "up = [nan, 1.0, 0.0]: must be a number, not NaN");
   BucketSettings no_width;
   no_width.angle_width_deg = 0.0;
-  EXPECT_EQ(refused(no_width), "bucket widths (distance_width_cm, angle_width_deg) must be finite and > 0");
+  EXPECT_EQ(refused(no_width), head + "angle_width_deg = 0.0: must be > 0 deg");
+  BucketSettings inf_width;
+  inf_width.distance_width_cm = INFINITY;
+  EXPECT_EQ(refused(inf_width), head + "distance_width_cm = inf: must be finite");
   EXPECT_EQ(refused(BucketSettings{}), "accepted");
 }

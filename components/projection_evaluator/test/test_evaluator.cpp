@@ -69,7 +69,7 @@ TEST(Evaluator, KnownShiftGivesItsErrorAtTheCountedPoints) {
   EXPECT_EQ(r.method, "pose/tracking");
   EXPECT_EQ(r.stamp_ns, 100);
   EXPECT_EQ(r.frame_id, "world");
-  EXPECT_FALSE(r.lost);
+  EXPECT_EQ(r.outcome.code, Code::ok);
   EXPECT_EQ(r.bucket.distance_label, "120cm");
   EXPECT_EQ(r.bucket.angle_label, "+0deg");
   // The four corners count; the point outside the image and the hidden one do not.
@@ -97,7 +97,8 @@ TEST(Evaluator, LostFramesAreCountedNotMeasured) {
   e.add_tracking(lost);
   const auto results = e.evaluate_ready();
   ASSERT_EQ(results.size(), 2u);
-  EXPECT_TRUE(results[1].lost);
+  EXPECT_EQ(results[0].outcome.code, Code::ok);
+  EXPECT_EQ(results[1].outcome.code, Code::not_initialised);
   EXPECT_TRUE(results[1].points.empty());
   EXPECT_TRUE(std::isnan(results[1].median_m));
   EXPECT_EQ(e.frames_evaluated("pose/tracking"), 2u);

@@ -2,8 +2,11 @@
 // Distance and viewing-angle buckets of the true projector pose, for the tables per sweep step.
 
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
+
+#include <mpar/params/param_table.hpp>
 
 namespace mpar::projection_evaluator {
 
@@ -16,7 +19,16 @@ struct BucketSettings {
   Eigen::Vector3d up_world = Eigen::Vector3d::UnitY();      ///< any length
   double distance_width_cm = 10.0;
   double angle_width_deg = 5.0;
+
+  /// Every rule `bucket_parameters()` states that these settings break, then the cross-field
+  /// rule (normal and up non-zero, finite and not parallel), each prefixed with `prefix`.
+  std::vector<std::string> violations(const std::string& prefix = "") const;
+  /// Throws std::invalid_argument listing every violation, after `source` (a node or a file).
+  void validate(const std::string& source = "") const;
 };
+
+/// The parameter table of BucketSettings (the node declares it with the prefix "bucket_").
+const params::Table<BucketSettings>& bucket_parameters();
 
 /// The bucket one true projector pose falls into.
 struct ViewBucket {
@@ -34,8 +46,8 @@ double bucket_centre(double value, double width);
 /// Maps a true projector pose to its distance and angle bucket.
 class ViewBucketing {
  public:
-  /// Throws std::invalid_argument when normal_world or up_world is zero, not finite or when
-  /// they are parallel (no angle about up_world), or a bucket width is not > 0.
+  /// Throws std::invalid_argument when settings.validate() does (normal_world or up_world zero,
+  /// not finite or parallel: no angle about up_world; a bucket width not > 0).
   explicit ViewBucketing(const BucketSettings& settings);
 
   /// Distance: |t_world_projector - target|. Angle: atan2 of the projector's viewing direction

@@ -11,6 +11,8 @@
 
 #include <Eigen/Geometry>
 
+#include <mpar/outcome/outcome.hpp>
+#include <mpar/params/param_table.hpp>
 #include <mpar/projection_evaluator/buckets.hpp>
 #include <mpar/projection_evaluator/evaluation.hpp>
 #include <mpar/projection_evaluator/frame_matcher.hpp>
@@ -20,14 +22,23 @@
 
 namespace mpar::projection_evaluator {
 
-/// What the evaluator compares and how it groups (the node fills it from its parameters).
+/// What the evaluator compares and how it groups (the node fills it from its parameters:
+/// evaluator_parameters(), and bucket_parameters() with the prefix "bucket_").
 struct EvaluatorSettings {
   /// Tracking methods (topics) compared side by side; every sample names one of them.
   std::vector<std::string> methods{"pose/tracking"};
   TruthFrames truth_frames;
   BucketSettings buckets;
   std::size_t max_buffered_frames = 400;  ///< see FrameMatcher
+
+  /// Throws std::invalid_argument listing every rule of evaluator_parameters() and of
+  /// bucket_parameters() (as "bucket_<name>") broken, and the cross-field rules (at least one
+  /// method, no method twice or empty, frame names not empty), after `source`.
+  void validate(const std::string& source = "") const;
 };
+
+/// The parameter table of EvaluatorSettings without its buckets (see bucket_parameters()).
+const params::Table<EvaluatorSettings>& evaluator_parameters();
 
 /// A point the content plans in `world`, and the model surface it lies on ("" = none, no
 /// per-plane row).
@@ -41,7 +52,10 @@ struct FrameResult {
   std::string method;
   std::int64_t stamp_ns = 0;
   std::string frame_id;
-  bool lost = false;  ///< tracking was lost: counted, nothing measured (points empty, figures NaN)
+  /// ok: measured (points not empty). not_initialised: the tracker reported LOST, so there is no
+  /// estimate to measure (counted as lost). insufficient_data: no planned point counts (none in
+  /// the projector image, on the scene and visible). Otherwise points is empty, figures NaN.
+  Outcome outcome;
   ViewBucket bucket;  ///< of the true projector
   /// The planned points that count: in the projector image, landed on the scene and visible
   /// from the true projector.
@@ -54,7 +68,7 @@ struct FrameResult {
 /// (the node calls it under its mutex).
 class Evaluator {
  public:
-  /// Throws std::invalid_argument for bad bucket settings (see ViewBucketing) or no method.
+  /// Throws std::invalid_argument when settings.validate() does.
   Evaluator(EvaluatorSettings settings, sim_rig::RayCaster scene, std::vector<PlannedPoint> planned);
 
   /// The projector calibration the pipeline uses (K_given): results wait until it is known.

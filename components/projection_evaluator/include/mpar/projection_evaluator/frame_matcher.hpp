@@ -36,7 +36,7 @@ struct TrackingSample {
   std::string method;      ///< the tracking topic it came on, e.g. "pose/tracking"
   std::int64_t stamp_ns = 0;  ///< the camera frame's stamp: the key to the ground truth
   std::string frame_id;    ///< the result's header frame, passed through to the evaluation
-  bool lost = false;       ///< tracking state LOST: counted, not measured
+  bool lost = false;       ///< the tracker's state was LOST: counted, not measured
   Eigen::Isometry3d T_world_projector_estimated = Eigen::Isometry3d::Identity();
 };
 
