@@ -17,7 +17,7 @@ add_library(mpar::bim_model ALIAS mpar_bim_model)
 target_include_directories(mpar_bim_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(mpar_bim_model
-  PUBLIC mpar::renderer Eigen3::Eigen opencv_core
+  PUBLIC mpar::renderer mpar::params_core Eigen3::Eigen opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs yaml-cpp assimp::assimp mpar::defaults)
 
 # Generator of the shipped as-planned model of the corner scene (params/bim/, params/bim_corner.yaml)
@@ -35,8 +35,10 @@ target_compile_definitions(make_corner_bim PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAM
 if(BUILD_TESTING)
   mpar_add_gtest(test_bim_model
     SOURCES test/test_mesh_loader.cpp test/test_model_cloud.cpp test/test_bim_model_file.cpp
-    LIBS mpar::bim_model opencv_imgcodecs opencv_imgproc)
-  target_compile_definitions(test_bim_model PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
+            test/test_bim_model_parameters.cpp
+    LIBS mpar::bim_model mpar::testing_readme opencv_imgcodecs opencv_imgproc)
+  target_compile_definitions(test_bim_model PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}"
+                             MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")
   # The shipped corner model against the simulated scene it describes (sim_rig reads the scene).
   mpar_add_gtest(test_bim_corner
     SOURCES test/test_bim_corner.cpp

@@ -131,7 +131,8 @@ TEST_F(BimModelFileTest, RuleViolationsAndMissingModel) {
   const std::string yaml = dir_.write("bad.yaml", text);
   expect_throw_with<std::invalid_argument>(
       [&] { load_bim_model_file(yaml); },
-      {yaml, "model.scale: absurd scale 0", "model.sample_spacing_m: must be in", "model.file: model file does not exist"});
+      {yaml, "model.scale = 0.0: must be [0.0001, 10000]", "model.sample_spacing_m = 2.0: must be (0.0005, 0.5] m",
+       "model.file: model file does not exist"});
 }
 
 TEST_F(BimModelFileTest, MissingFileAndMalformedYaml) {

@@ -355,16 +355,20 @@ TEST(MeshLoaderErrors, AbsurdScaleAndPose) {
   cv::imwrite(dir.path("tex.png"), coded_texture(4, 2));
   dir.write("quad.mtl", "newmtl coded\nmap_Kd tex.png\n");
   BimModelSettings s = placed(dir.write("quad.obj", quad_obj("quad.mtl", "coded")));
-  for (double bad : {0.0, -1.0, 1e9, std::numeric_limits<double>::quiet_NaN()}) {
+  for (double bad : {0.0, -1.0, 1e9}) {
     BimModelSettings b = s;
     b.scale = bad;
-    expect_throw_with<std::invalid_argument>([&] { load_bim_model(b); }, {"quad.obj", "scale: absurd scale"});
+    expect_throw_with<std::invalid_argument>([&] { load_bim_model(b); }, {"quad.obj", "scale = ", "must be [0.0001, 10000]"});
   }
+  BimModelSettings nan_scale = s;
+  nan_scale.scale = std::numeric_limits<double>::quiet_NaN();
+  expect_throw_with<std::invalid_argument>([&] { load_bim_model(nan_scale); }, {"quad.obj", "scale = nan: must be a number"});
   BimModelSettings nan_pose = s;
   nan_pose.translation_m.y() = std::numeric_limits<double>::quiet_NaN();
   nan_pose.rotation_rpy_deg.z() = std::numeric_limits<double>::infinity();
   expect_throw_with<std::invalid_argument>([&] { load_bim_model(nan_pose); },
-                                           {"translation_m: must be finite", "rotation_rpy_deg: must be finite"});
+                                           {"translation_m = [1.0, nan, 3.0]: must be a number, not NaN",
+                                            "rotation_rpy_deg = [10.0, 20.0, inf]: must be finite"});
   // Within the scale range but the placed model is 20 km or 0.2 mm long: a unit mistake.
   BimModelSettings huge = s;
   huge.scale = 1e4;

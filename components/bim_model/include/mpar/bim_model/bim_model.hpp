@@ -1,5 +1,6 @@
 #pragma once
 
+#include <mpar/params/param_table.hpp>
 #include <mpar/renderer/mesh.hpp>
 
 #include <Eigen/Geometry>
@@ -29,11 +30,18 @@ struct BimModelSettings {
   static constexpr double kMinExtent_m = 1e-3;
   static constexpr double kMaxExtent_m = 1e3;
 
-  /// Every violated rule as "<key_prefix>.<key>: rule" (key_prefix may be empty).
+  /// Every rule of bim_model_parameters() broken, then the cross-field rules (a file named,
+  /// translation and rotation finite), each as "<key_prefix>.<key> ..." (key_prefix may be empty).
   std::vector<std::string> violations(const std::string& key_prefix = "") const;
+  /// Throws std::invalid_argument listing every violation, after `source` (a file or a node).
+  void validate(const std::string& source = "") const;
   /// T_world_model from translation_m and rotation_rpy_deg (scale is not part of it).
   Eigen::Isometry3d T_world_model() const;
 };
+
+/// The parameter table of BimModelSettings: the `model:` keys of a BIM parameter file (where each
+/// is required; the defaults are for code that builds the settings itself) and the README table.
+const params::Table<BimModelSettings>& bim_model_parameters();
 
 /// A BIM model placed in `world`: textured triangle meshes for rendering, bounds for checks.
 struct BimModel {
