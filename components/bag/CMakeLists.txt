@@ -11,6 +11,7 @@ add_library(mpar_bag SHARED
   src/info.cpp
   src/lockstep.cpp
   src/msg_definitions.cpp
+  src/node_settings.cpp
   src/qos.cpp
   src/reader.cpp
   src/reader_read.cpp
@@ -29,7 +30,8 @@ target_include_directories(mpar_bag PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 find_package(yaml-cpp REQUIRED)
-target_link_libraries(mpar_bag PRIVATE PkgConfig::MPAR_BAG_ZSTD PkgConfig::MPAR_BAG_LZ4 yaml-cpp mpar::defaults)
+target_link_libraries(mpar_bag PUBLIC mpar::params_core
+  PRIVATE PkgConfig::MPAR_BAG_ZSTD PkgConfig::MPAR_BAG_LZ4 yaml-cpp mpar::defaults)
 
 # Test helpers: hand-written CDR for the sample/interop tool and the tests.
 add_library(mpar_bag_testing STATIC test/cdr.cpp test/sample_bag.cpp)
@@ -50,14 +52,16 @@ mpar_add_gtest(bag_test
     test/corrupt_test.cpp
     test/crash_test.cpp
     test/msg_definitions_test.cpp
+    test/node_settings_test.cpp
     test/qos_test.cpp
     test/reader_layout_test.cpp
     test/recording_test.cpp
     test/rosbag2_metadata_test.cpp
     test/sample_bag_test.cpp
     test/type_hash_test.cpp
-  LIBS mpar_bag_testing mpar::bag yaml-cpp)
-target_compile_definitions(bag_test PRIVATE MPAR_IDL_DIR="${MPAR_SOURCE_DIR}/idl")
+  LIBS mpar_bag_testing mpar::bag mpar::testing_readme yaml-cpp)
+target_compile_definitions(bag_test PRIVATE MPAR_IDL_DIR="${MPAR_SOURCE_DIR}/idl"
+                           MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")
 
 # The corrupt-input tests once more under ASan+UBSan (skipped when the project already is).
 if(NOT MPAR_SANITIZE)
@@ -68,7 +72,8 @@ if(NOT MPAR_SANITIZE)
   target_compile_options(mpar_bag_asan PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
   target_link_options(mpar_bag_asan PUBLIC -fsanitize=address,undefined)
-  target_link_libraries(mpar_bag_asan PRIVATE PkgConfig::MPAR_BAG_ZSTD PkgConfig::MPAR_BAG_LZ4 yaml-cpp mpar::defaults)
+  target_link_libraries(mpar_bag_asan PUBLIC mpar::params_core
+    PRIVATE PkgConfig::MPAR_BAG_ZSTD PkgConfig::MPAR_BAG_LZ4 yaml-cpp mpar::defaults)
   mpar_add_gtest(bag_corrupt_asan_test SOURCES test/corrupt_test.cpp LIBS mpar_bag_asan)
 endif()
 endif()  # BUILD_TESTING
@@ -81,7 +86,8 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   target_include_directories(mpar_bag_fuzz_reader PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_compile_options(mpar_bag_fuzz_reader PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(mpar_bag_fuzz_reader PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(mpar_bag_fuzz_reader PRIVATE PkgConfig::MPAR_BAG_ZSTD PkgConfig::MPAR_BAG_LZ4 yaml-cpp mpar::defaults)
+  target_link_libraries(mpar_bag_fuzz_reader PRIVATE PkgConfig::MPAR_BAG_ZSTD PkgConfig::MPAR_BAG_LZ4 yaml-cpp
+    mpar::params_core mpar::defaults)
 endif()
 
 if(MPAR_BUILD_BENCHMARKS)
@@ -91,9 +97,9 @@ endif()
 
 # The DDS nodes over the core, and the command line that runs them.
 mpar_add_component(mpar_bag_recorder CLASS mpar::bag::RecorderComponent EXECUTABLE recorder
-  SOURCES src/nodes/recorder_component.cpp LIBS mpar::bag)
+  SOURCES src/nodes/recorder_component.cpp LIBS mpar::bag mpar::node_common)
 mpar_add_component(mpar_bag_player CLASS mpar::bag::PlayerComponent EXECUTABLE player
-  SOURCES src/nodes/player_component.cpp LIBS mpar::bag)
+  SOURCES src/nodes/player_component.cpp LIBS mpar::bag mpar::node_common)
 add_executable(mpar_bag_cli tools/mpar_bag_main.cpp)
 set_target_properties(mpar_bag_cli PROPERTIES OUTPUT_NAME mpar_bag)
 target_link_libraries(mpar_bag_cli PRIVATE mpar::bag mpar::runtime mpar::defaults)

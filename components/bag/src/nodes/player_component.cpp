@@ -16,9 +16,11 @@
 
 #include <mpar/bag/lockstep.hpp>
 #include <mpar/bag/msg_definitions.hpp>
+#include <mpar/bag/node_settings.hpp>
 #include <mpar/bag/qos.hpp>
 #include <mpar/bag/reader.hpp>
 #include <mpar/msgs/diagnostic_msgs/DiagnosticArray.hpp>
+#include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/msgs/rosgraph_msgs/Clock.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
@@ -68,27 +70,29 @@ class RateLimit {
 
 class PlayerComponent : public rt::Node {
  public:
-  explicit PlayerComponent(const rt::NodeOptions& options) : rt::Node(options) {
-    path_ = declare_parameter<std::string>("bag", "");
-    rate_ = declare_parameter<double>("rate", 1.0, rt::ParameterDescriptor::in_range(1e-3, 1e3));
-    loop_ = declare_parameter<bool>("loop", false);
-    start_offset_s_ = declare_parameter<double>("start_offset_s", 0.0, rt::ParameterDescriptor::in_range(0.0, 1e9));
-    const auto topics = declare_parameter<std::vector<std::string>>("topics", {});
-    publish_clock_ = declare_parameter<bool>("publish_clock", false);
-    const auto wait_topics = declare_parameter<std::vector<std::string>>("wait_for_subscribers", {});
-    const double wait_s = declare_parameter<double>("wait_for_subscribers_timeout_s", 10.0, rt::ParameterDescriptor::in_range(0.0, 3600.0));
-    trigger_topic_ = declare_parameter<std::string>("lockstep_trigger_topic", "");
-    const std::string ack_topic = declare_parameter<std::string>("lockstep_ack_topic", "");
-    const std::string ack_type = declare_parameter<std::string>("lockstep_ack_type", "sensor_msgs/msg/Image");
-    lockstep_timeout_s_ = declare_parameter<double>("lockstep_timeout_s", 5.0, rt::ParameterDescriptor::in_range(0.01, 600.0));
-    const std::string status_topic = declare_parameter<std::string>("lockstep_status_topic", "");
-    shutdown_when_done_ = declare_parameter<bool>("shutdown_when_done", true);
-    progress_s_ = declare_parameter<double>("progress_interval_s", 1.0, rt::ParameterDescriptor::in_range(0.05, 3600.0));
-    if (path_.empty()) throw std::invalid_argument("node '" + fully_qualified_name() + "': parameter 'bag' is required");
-    if (trigger_topic_.empty() != ack_topic.empty()) {
-      throw std::invalid_argument("node '" + fully_qualified_name() +
-                                  "': lockstep_trigger_topic and lockstep_ack_topic go together");
-    }
+  explicit PlayerComponent(const rt::NodeOptions& options)
+      : rt::Node(options), settings_(*this, player_parameters()) {
+    const PlayerSettings settings = settings_.current();
+    path_ = settings.bag;
+    trigger_topic_ = settings.lockstep_trigger_topic;
+    const std::string& ack_topic = settings.lockstep_ack_topic;
+    const std::string& status_topic = settings.lockstep_status_topic;
+    shutdown_when_done_ = settings.shutdown_when_done;
+    progress_s_ = settings.progress_interval_s;
+    clock_ = PlaybackClock(settings.rate);
+    loop_ = settings.loop;
+    lockstep_timeout_s_ = settings.lockstep_timeout_s;
+    // rate, loop and lockstep_timeout_s change while playing (live() in the table): the player
+    // thread reads them under mutex_, and a waiting message is rescheduled at the new rate.
+    settings_.on_change([this](const PlayerSettings& s) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        clock_.set_rate(s.rate, rt::steady_now_ns());
+        loop_ = s.loop;
+        lockstep_timeout_s_ = s.lockstep_timeout_s;
+      }
+      cv_.notify_all();
+    });
     const Status s = reader_.open(path_);
     if (!s.ok()) throw std::runtime_error("player: cannot play '" + path_ + "': " + s.to_string());
     if (!reader_.indexed()) {
@@ -96,7 +100,7 @@ class PlayerComponent : public rt::Node {
     }
 
     std::set<std::string> wanted;
-    for (const auto& t : topics) wanted.insert(rt::resolve_topic_name(t, "/", name(), {}));
+    for (const auto& t : settings.topics) wanted.insert(rt::resolve_topic_name(t, "/", name(), {}));
     for (const auto& [id, c] : reader_.channels()) {
       if (!wanted.empty() && !wanted.count(c.topic)) continue;
       const auto schema = reader_.schemas().find(c.schema_id);
@@ -114,28 +118,28 @@ class PlayerComponent : public rt::Node {
     if (filter_.topics.empty()) filter_.topics.push_back("");  // an empty list would mean every topic
     if (publishers_.empty()) throw std::runtime_error("player: '" + path_ + "' has no playable topic" +
                                                       (wanted.empty() ? std::string() : " among those asked for"));
-    if (publish_clock_) clock_pub_ = create_publisher<rosgraph_msgs::msg::Clock>("/clock", rt::QoS().keep_last(10));
+    if (settings.publish_clock) clock_pub_ = create_publisher<rosgraph_msgs::msg::Clock>("/clock", rt::QoS().keep_last(10));
     if (!ack_topic.empty()) {
-      check_lockstep_types(ack_type);
+      check_lockstep_types(settings.lockstep_ack_type);
       if (!status_topic.empty()) {
         status_pub_ = create_publisher<diagnostic_msgs::msg::DiagnosticArray>(status_topic, rt::QoS().keep_last(100));
       }
-      ack_sub_ = create_serialized_subscription(ack_topic, ack_type, rt::QoS().keep_last(100),
+      ack_sub_ = create_serialized_subscription(ack_topic, settings.lockstep_ack_type, rt::QoS().keep_last(100),
                                                 [this](const std::shared_ptr<const rt::SerializedMessage>& msg) {
                                                   on_ack(*msg);
                                                 });
     }
     const auto& st = reader_.statistics();
     first_ns_ = st.message_start_time;
-    filter_.start_time_ns = first_ns_ + static_cast<uint64_t>(start_offset_s_ * 1e9);
+    filter_.start_time_ns = first_ns_ + static_cast<uint64_t>(settings.start_offset_s * 1e9);
     duration_s_ = (st.message_end_time - st.message_start_time) * 1e-9;
-    for (const auto& t : wait_topics) {
+    for (const auto& t : settings.wait_for_subscribers) {
       auto it = publishers_.find(rt::resolve_topic_name(t, "/", name(), {}));
       if (it == publishers_.end()) throw std::invalid_argument("player: wait_for_subscribers topic '" + t + "' is not played");
       wait_for_.push_back(it->second);
     }
-    wait_s_ = wait_s;
-    logger().info("playing %s: %zu topics, %.1f s at rate %.2f%s", path_.c_str(), publishers_.size(), duration_s_, rate_,
+    wait_s_ = settings.wait_for_subscribers_timeout_s;
+    logger().info("playing %s: %zu topics, %.1f s at rate %.2f%s", path_.c_str(), publishers_.size(), duration_s_, settings.rate,
                   trigger_topic_.empty() ? "" : " (lock-step)");
     thread_ = std::thread([this] { play(); });
   }
@@ -177,14 +181,21 @@ class PlayerComponent : public rt::Node {
     do {
       const std::int64_t wall_start = rt::steady_now_ns();
       std::int64_t next_progress = wall_start;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        clock_.start(wall_start, filter_.start_time_ns);
+      }
       const Status s = reader_.read_messages(filter_, [&](const MessageView& m) {
         const std::string& topic = m.channel->topic;
         if (trigger_topic_.empty()) {
-          // Real time scaled by the rate, from the first message played.
-          const auto due = wall_start + static_cast<std::int64_t>((m.log_time_ns - filter_.start_time_ns) / rate_);
+          // Real time scaled by the rate, from the first message played; a rate change wakes
+          // the wait and the due time is computed again.
           std::unique_lock<std::mutex> lock(mutex_);
-          cv_.wait_for(lock, std::chrono::nanoseconds(std::max<std::int64_t>(0, due - rt::steady_now_ns())),
-                       [&] { return stop_; });
+          while (!stop_) {
+            const std::int64_t wait_ns = clock_.due_wall_ns(m.log_time_ns) - rt::steady_now_ns();
+            if (wait_ns <= 0) break;
+            cv_.wait_for(lock, std::chrono::nanoseconds(wait_ns));
+          }
         }
         if (stopped()) return false;
         if (frame_open && m.log_time_ns != frame_time) {
@@ -233,7 +244,7 @@ class PlayerComponent : public rt::Node {
         logger().error("reading %s failed: %s", path_.c_str(), s.to_string().c_str());
         break;
       }
-    } while (loop_ && !stopped());
+    } while (looping() && !stopped());
     // Reliable samples still in flight (or a latched one a late reader is still fetching) would
     // be lost with this process: wait for every reader's acknowledgment first (bounded).
     for (const auto& [topic, pub] : publishers_) {
@@ -324,7 +335,8 @@ class PlayerComponent : public rt::Node {
 
   void wait_for_ack() {
     std::unique_lock<std::mutex> lock(mutex_);
-    if (cv_.wait_for(lock, std::chrono::milliseconds(static_cast<std::int64_t>(lockstep_timeout_s_ * 1e3)),
+    const double timeout_s = lockstep_timeout_s_;  // a live change applies from the next frame
+    if (cv_.wait_for(lock, std::chrono::milliseconds(static_cast<std::int64_t>(timeout_s * 1e3)),
                      [&] { return stop_ || book_.done_waiting(); })) {
       return;
     }
@@ -334,7 +346,7 @@ class PlayerComponent : public rt::Node {
     lock.unlock();
     logger().warn("lock-step: no answer on the ack topic for the frame stamped %lld ns within %.2f s; going on "
                   "(%llu of %llu frames timed out)",
-                  static_cast<long long>(stamp), lockstep_timeout_s_, static_cast<unsigned long long>(counts.timed_out),
+                  static_cast<long long>(stamp), timeout_s, static_cast<unsigned long long>(counts.timed_out),
                   static_cast<unsigned long long>(counts.frames));
     publish_status("timed_out", stamp, counts);
   }
@@ -377,13 +389,14 @@ class PlayerComponent : public rt::Node {
     return stop_;
   }
 
+  bool looping() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return loop_;
+  }
+
+  node_common::SettingsParameters<PlayerSettings> settings_;
   std::string path_;
-  double rate_ = 1.0;
-  bool loop_ = false;
-  double start_offset_s_ = 0;
-  bool publish_clock_ = false;
   std::string trigger_topic_, resolved_trigger_;
-  double lockstep_timeout_s_ = 5.0;
   bool shutdown_when_done_ = true;
   double progress_s_ = 1.0;
   double wait_s_ = 10.0;
@@ -399,6 +412,9 @@ class PlayerComponent : public rt::Node {
   std::shared_ptr<rt::Publisher<diagnostic_msgs::msg::DiagnosticArray>> status_pub_;
   std::mutex mutex_;
   std::condition_variable cv_;
+  PlaybackClock clock_;         // guarded by mutex_
+  bool loop_ = false;           // guarded by mutex_
+  double lockstep_timeout_s_ = 5.0;  // guarded by mutex_
   LockstepBook book_;           // guarded by mutex_
   RateLimit ack_log_[4];        // per AckKind (kAnswer unused); guarded by mutex_
   RateLimit unstamped_log_;     // guarded by mutex_

@@ -8,7 +8,9 @@
 #include <stdexcept>
 
 #include <mpar/bag/msg_definitions.hpp>
+#include <mpar/bag/node_settings.hpp>
 #include <mpar/bag/recording.hpp>
+#include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
 #include <mpar/runtime/names.hpp>
@@ -22,12 +24,6 @@ std::string default_output() {
   char buf[64];
   std::strftime(buf, sizeof(buf), "mpar_bag_%Y%m%d_%H%M%S.mcap", std::localtime(&t));
   return buf;
-}
-
-Compression compression_of(const std::string& name) {
-  if (name == "zstd") return Compression::kZstd;
-  if (name == "lz4") return Compression::kLz4;
-  return Compression::kNone;
 }
 
 QosProfile profile_of(const rt::QoS& q) {
@@ -44,45 +40,28 @@ QosProfile profile_of(const rt::QoS& q) {
 
 class RecorderComponent : public rt::Node {
  public:
-  explicit RecorderComponent(const rt::NodeOptions& options) : rt::Node(options) {
-    output_ = declare_parameter<std::string>("output", "");
-    if (output_.empty()) output_ = default_output();
-    for (const auto& t : declare_parameter<std::vector<std::string>>("topics", {})) {
-      wanted_.insert(rt::resolve_topic_name(t, get_namespace(), name(), {}));
-    }
-    all_ = declare_parameter<bool>("all", false);
-    WriterOptions w;
-    w.compression = compression_of(declare_parameter<std::string>(
-        "compression", "zstd", rt::ParameterDescriptor::one_of({"none", "zstd", "lz4"})));
-    // zstd -3: 1280x720 bgr8 + 640x576 clouds at 30 Hz keep up on 2 cores with room to spare
-    // (level 1 packs 12 % tighter but runs at the limit; see mpar_record_bench in the README).
-    w.compression_level = declare_parameter<int>("compression_level", -3, rt::ParameterDescriptor::in_range(-7, 19));
-    w.chunk_size_bytes = static_cast<uint64_t>(
-        declare_parameter<int>("chunk_size_bytes", 4 << 20, rt::ParameterDescriptor::in_range(1024, 1 << 30)));
-    // 0: the writer's thread compresses; more: zstd's own workers (zstd only).
-    w.compression_threads = declare_parameter<int>("compression_threads", 0, rt::ParameterDescriptor::in_range(0, 16));
-    w.background_thread = true;
-    w.max_queued_chunks = 4;
-    max_duration_s_ = declare_parameter<double>("max_duration_s", 0.0, rt::ParameterDescriptor::in_range(0.0, 1e7));
-    max_messages_ = declare_parameter<int>("max_messages", 0, rt::ParameterDescriptor::in_range(0, 2147483647));
-    const std::string stop_topic = declare_parameter<std::string>("stop_topic", "");
-    if (!stop_topic.empty()) stop_topic_ = rt::resolve_topic_name(stop_topic, get_namespace(), name(), {});
-    stop_count_ = declare_parameter<int>("stop_count", 0, rt::ParameterDescriptor::in_range(0, 2147483647));
-    shutdown_when_done_ = declare_parameter<bool>("shutdown_when_done", true);
-    const double progress_s = declare_parameter<double>("progress_interval_s", 1.0, rt::ParameterDescriptor::in_range(0.05, 3600.0));
-    if (stop_topic_.empty() != (stop_count_ == 0)) {
-      throw std::invalid_argument("node '" + fully_qualified_name() + "': stop_topic and stop_count go together");
-    }
-    if (wanted_.empty() && !all_) {
-      throw std::invalid_argument("node '" + fully_qualified_name() + "': give 'topics' or set 'all: true'");
-    }
+  explicit RecorderComponent(const rt::NodeOptions& options)
+      : rt::Node(options), settings_(*this, recorder_parameters()), limits_(settings_.current()) {
+    // The limits change while recording (live() in the table), under the mutex that write()
+    // and the progress timer check them under; everything else needs a new recording.
+    settings_.on_change([this](const RecorderSettings& s) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      limits_ = s;
+    });
+    const RecorderSettings settings = settings_.current();
+    output_ = settings.output.empty() ? default_output() : settings.output;
+    for (const auto& t : settings.topics) wanted_.insert(rt::resolve_topic_name(t, get_namespace(), name(), {}));
+    all_ = settings.all;
+    if (!settings.stop_topic.empty()) stop_topic_ = rt::resolve_topic_name(settings.stop_topic, get_namespace(), name(), {});
+    const WriterOptions w = settings.writer_options();
     const Status s = recording_.open(output_, w);
     if (!s.ok()) throw std::runtime_error("recorder: cannot open '" + output_ + "': " + s.to_string());
     logger().info("recording to %s (%s)", output_.c_str(), all_ ? "all topics of known types" : "named topics");
     started_ns_ = rt::steady_now_ns();
     // rosbag2 polls the graph every 100 ms for new topics; so do we.
     discovery_timer_ = create_wall_timer(std::chrono::milliseconds(100), [this] { follow_discovery(); });
-    progress_timer_ = create_wall_timer(std::chrono::nanoseconds(static_cast<std::int64_t>(progress_s * 1e9)), [this] {
+    progress_timer_ = create_wall_timer(
+        std::chrono::nanoseconds(static_cast<std::int64_t>(settings.progress_interval_s * 1e9)), [this] {
       report();
       check_limits();
     });
@@ -90,7 +69,10 @@ class RecorderComponent : public rt::Node {
   }
 
   // Callbacks still running on other executor threads find the recording closed and return.
-  ~RecorderComponent() override { finish(); }
+  ~RecorderComponent() override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    finish_locked(false);
+  }
 
  private:
   void follow_discovery() {
@@ -138,9 +120,11 @@ class RecorderComponent : public rt::Node {
     }
     ++messages_;
     bytes_ += m.data.size();
-    if (max_messages_ > 0 && messages_ >= static_cast<std::uint64_t>(max_messages_)) finish_locked();
-    if (!stop_topic_.empty() && topic == stop_topic_ && ++stop_seen_ >= static_cast<std::uint64_t>(stop_count_)) finish_locked();
+    if (!stop_topic_.empty() && topic == stop_topic_) ++stop_seen_;
+    if (recording_limit_reached(limits_, elapsed_s(), messages_, stop_seen_)) finish_locked(true);
   }
+
+  double elapsed_s() const { return static_cast<double>(rt::steady_now_ns() - started_ns_) * 1e-9; }
 
   void report() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -154,15 +138,12 @@ class RecorderComponent : public rt::Node {
 
   void check_limits() {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (max_duration_s_ > 0 && (rt::steady_now_ns() - started_ns_) * 1e-9 >= max_duration_s_) finish_locked();
+    if (recording_limit_reached(limits_, elapsed_s(), messages_, stop_seen_)) finish_locked(true);
   }
 
-  void finish() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    finish_locked();
-  }
-
-  void finish_locked() {
+  // `by_limit`: a limit closed the bag (then the process may be asked to exit), not the
+  // destructor.
+  void finish_locked(bool by_limit) {
     if (done_) return;
     done_ = true;
     const Status s = recording_.close();
@@ -173,20 +154,18 @@ class RecorderComponent : public rt::Node {
       logger().error("closing %s failed: %s (run `mpar_bag recover` on it)", output_.c_str(), s.to_string().c_str());
     }
     if (failed_ > 0) logger().error("%llu messages could not be written", static_cast<unsigned long long>(failed_));
-    if (shutdown_when_done_ && (max_messages_ > 0 || max_duration_s_ > 0 || stop_count_ > 0)) rt::request_shutdown();
+    if (by_limit && limits_.shutdown_when_done && recording_limited(limits_)) rt::request_shutdown();
   }
 
+  node_common::SettingsParameters<RecorderSettings> settings_;
   std::string output_;
   std::set<std::string> wanted_;
   bool all_ = false;
-  double max_duration_s_ = 0;
-  int max_messages_ = 0;
-  std::string stop_topic_;
-  int stop_count_ = 0;
+  std::string stop_topic_;  // resolved
   std::uint64_t stop_seen_ = 0;
-  bool shutdown_when_done_ = true;
   std::int64_t started_ns_ = 0;
   std::mutex mutex_;
+  RecorderSettings limits_;  // the settings now (live limits applied); guarded by mutex_
   Recording recording_;
   bool done_ = false;
   std::uint64_t messages_ = 0, failed_ = 0, bytes_ = 0;
