@@ -102,7 +102,12 @@ TEST(ShippedParams, EveryFileLoads) {
           o.parameter_overrides = {{"source", "images"}, {"path", dir}};
         }
         try {
-          rt::make_component(plugin->second, o);
+          auto component = rt::make_component(plugin->second, o);
+          // A default lives in its settings struct only; a shipped file sets what differs.
+          for (const auto& restated : component->overrides_equal_to_defaults()) {
+            ADD_FAILURE() << "node '" << node << "': " << restated
+                          << " restates the default: remove it from the file (the default is in the settings struct)";
+          }
         } catch (const std::exception& e) {
           ADD_FAILURE() << name << ": node '" << node << "': " << e.what();
         }

@@ -232,6 +232,9 @@ const ParameterValue& Node::declare_erased(const std::string& name, ParameterVal
                            parameter_value_to_string(it->second.value));
     }
     check_rule(name, value, descriptor, it->second.source);
+    if (value == default_value && it->second.source != "command line") {
+      restated_defaults_.push_back(it->second.source + ": " + name);
+    }
   }
   return parameters_.emplace(name, Declared{value, descriptor}).first->second.value;
 }
@@ -294,6 +297,11 @@ Node::SetParameterResult Node::try_set_parameter(const std::string& name, const 
 void Node::set_parameter(const std::string& name, const ParameterValue& value) {
   const SetParameterResult r = try_set_parameter(name, value);
   if (!r.successful) throw ParameterError(r.reason);
+}
+
+std::vector<std::string> Node::overrides_equal_to_defaults() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return restated_defaults_;
 }
 
 void Node::finalize_parameters() const {

@@ -151,6 +151,39 @@ TEST(Parameters, ReadOnlyAndRangeAtRunTime) {
   EXPECT_THROW(c.get_parameter<double>("nope"), ParameterError);
 }
 
+TEST(Parameters, ChangeCallbacksSeeRunTimeSetsAndCanRefuse) {
+  const auto f = write_file("cb.yaml", "");
+  Configured c(options(f));
+  std::vector<std::string> seen;
+  c.add_parameter_change_callback([&](const std::string& name, const ParameterValue& v) -> Node::SetParameterResult {
+    seen.push_back(name + "=" + parameter_value_to_string(v));
+    if (name == "nthreads" && std::get<std::int64_t>(v) == 3) return {false, "three threads are not allowed"};
+    return {true, ""};
+  });
+  auto r = c.try_set_parameter("nthreads", std::int64_t{5});
+  EXPECT_TRUE(r.successful) << r.reason;
+  EXPECT_EQ(c.get_parameter<int>("nthreads"), 5);
+  r = c.try_set_parameter("nthreads", std::int64_t{3});
+  EXPECT_FALSE(r.successful);
+  EXPECT_EQ(r.reason, "set: node '/detector': parameter 'nthreads': refused: three threads are not allowed");
+  EXPECT_EQ(c.get_parameter<int>("nthreads"), 5) << "a refused change leaves the value";
+  // Read-only, out of range and wrong type are refused before any callback runs.
+  r = c.try_set_parameter("frame_id", std::string("x"));
+  EXPECT_FALSE(r.successful);
+  EXPECT_NE(r.reason.find("parameter 'frame_id' is read-only"), std::string::npos) << r.reason;
+  EXPECT_FALSE(c.try_set_parameter("nthreads", std::int64_t{99}).successful);
+  EXPECT_FALSE(c.try_set_parameter("nthreads", std::string("2")).successful);
+  EXPECT_EQ(seen, (std::vector<std::string>{"nthreads=5", "nthreads=3"}));
+}
+
+TEST(Parameters, FileValuesEqualToTheDefaultAreListed) {
+  const auto f = write_file("restated.yaml", "detector:\n  ros__parameters:\n    nthreads: 2\n    tag_size_m: 0.2\n");
+  NodeOptions o = options(f);
+  o.parameter_overrides = {{"family", "tag36h11"}};  // the command line is not a shipped file
+  Configured c(o);
+  EXPECT_EQ(c.overrides_equal_to_defaults(), std::vector<std::string>{f + ": nthreads"});
+}
+
 TEST(Parameters, UseSimTimeIsDeclaredEverywhere) {
   const auto f = write_file("sim.yaml", "/**:\n  ros__parameters:\n    use_sim_time: true\n");
   Configured c(options(f));

@@ -120,6 +120,11 @@ class Node {
   void set_parameter(const std::string& name, const ParameterValue& value);
   bool has_parameter(const std::string& name) const;
 
+  /// Parameters whose value from a parameter file equals the declared default, as
+  /// "<file>: <name>": a shipped file should set only what differs from the defaults (which
+  /// live in the settings structs), so that a default is written in one place.
+  std::vector<std::string> overrides_equal_to_defaults() const;
+
   /// Throws ParameterError if a parameter file or the command line set a key this node never
   /// declared. Containers and standalone executables call it right after construction.
   void finalize_parameters() const;
@@ -158,6 +163,7 @@ class Node {
   };
   mutable std::mutex mutex_;
   std::map<std::string, Declared> parameters_;
+  std::vector<std::string> restated_defaults_;
   std::mutex set_mutex_;  // one run-time change at a time, callbacks included (held before mutex_)
   std::vector<ParameterChangeCallback> change_callbacks_;
   std::vector<std::shared_ptr<Executable>> executables_;
