@@ -7,6 +7,7 @@ find_package(apriltag REQUIRED)
 find_package(assimp REQUIRED)
 
 add_library(mpar_sim_rig SHARED
+  src/node_settings.cpp
   src/noise.cpp
   src/ray_caster.cpp
   src/rig.cpp
@@ -22,15 +23,16 @@ add_library(mpar::sim_rig ALIAS mpar_sim_rig)
 target_include_directories(mpar_sim_rig PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(mpar_sim_rig
-  PUBLIC mpar::renderer Eigen3::Eigen opencv_core
+  PUBLIC mpar::renderer mpar::params_core Eigen3::Eigen opencv_core
   PRIVATE opencv_imgproc yaml-cpp apriltag::apriltag assimp::assimp mpar::defaults)
 
 if(BUILD_TESTING)
   mpar_add_gtest(test_sim_rig
     SOURCES test/test_scene_files.cpp test/test_rig_files.cpp test/test_ray_caster.cpp test/test_trajectory.cpp
-            test/test_apriltag_view.cpp test/test_sim_rig.cpp
-    LIBS mpar::sim_rig apriltag::apriltag opencv_imgproc opencv_calib3d yaml-cpp)
-  target_compile_definitions(test_sim_rig PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
+            test/test_apriltag_view.cpp test/test_sim_rig.cpp test/test_sim_rig_parameters.cpp
+    LIBS mpar::sim_rig mpar::testing_readme apriltag::apriltag opencv_imgproc opencv_calib3d yaml-cpp)
+  target_compile_definitions(test_sim_rig PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}"
+                                                  MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")
 endif()
 
 if(MPAR_BUILD_BENCHMARKS)
@@ -41,4 +43,14 @@ endif()
 
 # The DDS node over the core: same topics as a hardware rig.
 mpar_add_component(mpar_sim_rig_component CLASS mpar::sim_rig::SimRigComponent EXECUTABLE sim_rig
-  SOURCES src/sim_rig_component.cpp LIBS mpar::sim_rig mpar::node_common_sim opencv_imgproc)
+  SOURCES src/sim_rig_component.cpp LIBS mpar::sim_rig mpar::node_common mpar::node_common_sim opencv_imgproc)
+
+if(BUILD_TESTING)
+  # The node in-process with a listener: live rate changes, refused restart-only changes.
+  mpar_add_gtest(test_sim_rig_node SOURCES test/test_sim_rig_node.cpp
+    LIBS mpar_sim_rig_component mpar::runtime)
+  target_compile_definitions(test_sim_rig_node PRIVATE MPAR_SOURCE_DIR="${MPAR_SOURCE_DIR}")
+  # The component registers itself when its library loads; keep it linked although the test
+  # names none of its symbols.
+  target_link_options(test_sim_rig_node PRIVATE -Wl,--no-as-needed)
+endif()

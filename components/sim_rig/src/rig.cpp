@@ -1,6 +1,9 @@
 #include <mpar/sim_rig/rig.hpp>
+#include <mpar/sim_rig/scene.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace mpar::sim_rig {
 namespace {
@@ -10,7 +13,145 @@ bool is_rigid(const Eigen::Isometry3d& T) {
   return T.matrix().allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 && R.determinant() > 0.0;
 }
 
+// [x, y, z, roll, pitch, yaw] (m, deg; R = Rz Ry Rx) of a pose, as the table lists poses.
+std::vector<double> pose_numbers(const Eigen::Isometry3d& T) {
+  const Eigen::Matrix3d R = T.linear();
+  const double deg = 180.0 / M_PI;
+  const Eigen::Vector3d t = T.translation();
+  std::vector<double> out{t.x(), t.y(), t.z(), std::atan2(R(2, 1), R(2, 2)) * deg,
+                          std::asin(std::clamp(-R(2, 0), -1.0, 1.0)) * deg, std::atan2(R(1, 0), R(0, 0)) * deg};
+  for (double& x : out) x += 0.0;  // -0.0 (asin(-0)) reads as 0.0
+  return out;
+}
+
+Eigen::Isometry3d pose_from_numbers(const double* v) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = rotation_from_rpy_deg(Eigen::Vector3d(v[3], v[4], v[5]));
+  T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+  return T;
+}
+
+void expect_size(const std::vector<double>& v, std::size_t n, const char* what) {
+  if (v.size() != n) {
+    throw std::invalid_argument(std::string(what) + " needs " + std::to_string(n) + " numbers, got " + std::to_string(v.size()));
+  }
+}
+
+// A 3-vector member of a trajectory block as a list of 3 numbers.
+template <class Block>
+params::Field<TrajectorySettings> vector3(std::string name, Block TrajectorySettings::*block, Eigen::Vector3d Block::*member,
+                                          std::string unit, std::string doc) {
+  return params::computed<TrajectorySettings, std::vector<double>>(
+      std::move(name), std::move(unit), std::move(doc),
+      [block, member](const TrajectorySettings& s) {
+        const Eigen::Vector3d& v = s.*block.*member;
+        return std::vector<double>{v.x(), v.y(), v.z()};
+      },
+      [block, member](TrajectorySettings& s, const std::vector<double>& v) {
+        expect_size(v, 3, "a vector");
+        s.*block.*member = Eigen::Vector3d(v[0], v[1], v[2]);
+      });
+}
+
 }  // namespace
+
+const params::Table<TrajectorySettings>& trajectory_parameters() {
+  using S = TrajectorySettings;
+  static const params::Table<S> table = {
+      params::choice("type", &S::type,
+                     {{"fixed", TrajectoryType::fixed}, {"sweep", TrajectoryType::sweep}, {"random", TrajectoryType::random}},
+                     "fixed: a list of poses; sweep: distances x angles in front of a target; random: smooth seeded motion"),
+      params::choice("anchor", &S::anchor, {{"camera", TrajectoryAnchor::camera}, {"projector", TrajectoryAnchor::projector}},
+                     "the rig frame the trajectory moves; the others follow through the true extrinsics"),
+      params::field("loop", &S::loop, "", "fixed / sweep: start again after the last pose (else hold it)"),
+      params::computed<S, std::vector<double>>(
+          "fixed.poses", "m, deg",
+          "fixed: T_world_anchor visited in order, [x, y, z, roll, pitch, yaw] per pose (the file also takes "
+          "{eye_m, target_m, up})",
+          [](const S& s) {
+            std::vector<double> out;
+            for (const auto& T : s.fixed.T_world_anchor) {
+              const auto p = pose_numbers(T);
+              out.insert(out.end(), p.begin(), p.end());
+            }
+            return out;
+          },
+          [](S& s, const std::vector<double>& v) {
+            if (v.size() % 6 != 0) throw std::invalid_argument("poses need 6 numbers each, got " + std::to_string(v.size()));
+            s.fixed.T_world_anchor.clear();
+            for (std::size_t i = 0; i < v.size(); i += 6) s.fixed.T_world_anchor.push_back(pose_from_numbers(&v[i]));
+          }),
+      params::field("fixed.dwell_s", &S::fixed, &FixedTrajectory::dwell_s, "s", "fixed: time spent at each pose").above(0.0),
+      vector3("sweep.target_m", &S::sweep, &SweepTrajectory::target_m, "m", "sweep: the world point every pose looks at"),
+      vector3("sweep.surface_normal", &S::sweep, &SweepTrajectory::surface_normal, "",
+              "sweep: unit direction from the target to the 0-degree poses"),
+      vector3("sweep.up", &S::sweep, &SweepTrajectory::up, "",
+              "sweep: unit axis the viewing direction turns about, not parallel to surface_normal"),
+      params::field("sweep.distances_m", &S::sweep, &SweepTrajectory::distances_m, "m",
+                    "sweep: optical centre to target, outer loop (at least one)")
+          .above(0.0),
+      params::field("sweep.angles_deg", &S::sweep, &SweepTrajectory::angles_deg, "deg",
+                    "sweep: rotations of the viewing direction about up, inner loop (at least one)")
+          .range(-89.0, 89.0),
+      params::field("sweep.dwell_s", &S::sweep, &SweepTrajectory::dwell_s, "s", "sweep: time spent at each pose").above(0.0),
+      params::computed<S, std::vector<double>>(
+          "random.centre", "m, deg",
+          "random: T_world_anchor the motion starts at and stays around, [x, y, z, roll, pitch, yaw] (the file also "
+          "takes {eye_m, target_m, up})",
+          [](const S& s) { return pose_numbers(s.random.T_world_centre); },
+          [](S& s, const std::vector<double>& v) {
+            expect_size(v, 6, "a pose");
+            s.random.T_world_centre = pose_from_numbers(v.data());
+          }),
+      vector3("random.amplitude_m", &S::random, &RandomTrajectory::amplitude_m, "m",
+              "random: bound of the offset along each world axis")
+          .at_least(0.0),
+      vector3("random.amplitude_deg", &S::random, &RandomTrajectory::amplitude_deg, "deg",
+              "random: bound of roll, pitch, yaw about the anchor's own axes")
+          .range(0.0, 90.0),
+      params::field("random.period_min_s", &S::random, &RandomTrajectory::period_min_s, "s",
+                    "random: shortest period of the sinusoids: faster motion when lower")
+          .above(0.0),
+      params::field("random.period_max_s", &S::random, &RandomTrajectory::period_max_s, "s",
+                    "random: longest period of the sinusoids (>= period_min_s)")
+          .above(0.0),
+      params::field("random.components", &S::random, &RandomTrajectory::components, "",
+                    "random: sinusoids summed per degree of freedom: less periodic when higher")
+          .range(1, 16),
+  };
+  return table;
+}
+
+std::vector<std::string> TrajectorySettings::violations(const std::string& p) const {
+  std::vector<std::string> out = params::violations(trajectory_parameters(), *this, p);
+  auto rule = [&](bool ok, const std::string& text) {
+    if (!ok) out.push_back(p + text);
+  };
+  switch (type) {
+    case TrajectoryType::fixed:
+      rule(!fixed.T_world_anchor.empty(), "fixed.poses: needs at least one pose");
+      for (std::size_t i = 0; i < fixed.T_world_anchor.size(); ++i) {
+        rule(is_rigid(fixed.T_world_anchor[i]), "fixed.poses[" + std::to_string(i) + "]: must be rigid");
+      }
+      break;
+    case TrajectoryType::sweep:
+      rule(std::abs(sweep.surface_normal.norm() - 1.0) < 1e-6, "sweep.surface_normal: must be a unit vector");
+      rule(std::abs(sweep.up.norm() - 1.0) < 1e-6, "sweep.up: must be a unit vector");
+      rule(std::abs(sweep.up.dot(sweep.surface_normal)) < 0.99, "sweep.up: must not be parallel to surface_normal");
+      rule(!sweep.distances_m.empty(), "sweep.distances_m: needs at least one distance");
+      rule(!sweep.angles_deg.empty(), "sweep.angles_deg: needs at least one angle");
+      break;
+    case TrajectoryType::random:
+      rule(is_rigid(random.T_world_centre), "random.centre: must be rigid");
+      rule(!(random.period_max_s < random.period_min_s), "random.period_max_s: must be >= period_min_s");
+      break;
+  }
+  return out;
+}
+
+void TrajectorySettings::validate(const std::string& source) const {
+  params::throw_if_any(source.empty() ? "trajectory settings" : source, violations(""));
+}
 
 std::vector<std::string> RigCalibration::violations(const std::string& p) const {
   std::vector<std::string> out;
@@ -46,35 +187,8 @@ std::vector<std::string> RigDescription::violations() const {
     rule(std::abs(projector_focal_change.relative_change_per_m) < 0.5,
          "projector_focal_change.relative_change_per_m: must be in (-0.5, 0.5)");
   }
-  const TrajectorySettings& t = trajectory;
-  switch (t.type) {
-    case TrajectoryType::fixed:
-      rule(!t.fixed.T_world_anchor.empty(), "trajectory.fixed.poses: needs at least one pose");
-      rule(t.fixed.dwell_s > 0.0, "trajectory.fixed.dwell_s: must be > 0");
-      for (std::size_t i = 0; i < t.fixed.T_world_anchor.size(); ++i) {
-        rule(is_rigid(t.fixed.T_world_anchor[i]), "trajectory.fixed.poses[" + std::to_string(i) + "]: must be rigid");
-      }
-      break;
-    case TrajectoryType::sweep:
-      rule(std::abs(t.sweep.surface_normal.norm() - 1.0) < 1e-6, "trajectory.sweep.surface_normal: must be a unit vector");
-      rule(std::abs(t.sweep.up.norm() - 1.0) < 1e-6, "trajectory.sweep.up: must be a unit vector");
-      rule(std::abs(t.sweep.up.dot(t.sweep.surface_normal)) < 0.99, "trajectory.sweep.up: must not be parallel to surface_normal");
-      rule(!t.sweep.distances_m.empty(), "trajectory.sweep.distances_m: needs at least one distance");
-      for (double d : t.sweep.distances_m) rule(d > 0.0, "trajectory.sweep.distances_m: every distance must be > 0");
-      rule(!t.sweep.angles_deg.empty(), "trajectory.sweep.angles_deg: needs at least one angle");
-      for (double a : t.sweep.angles_deg) rule(std::abs(a) < 89.0, "trajectory.sweep.angles_deg: every angle must be in (-89, 89)");
-      rule(t.sweep.dwell_s > 0.0, "trajectory.sweep.dwell_s: must be > 0");
-      break;
-    case TrajectoryType::random:
-      rule(is_rigid(t.random.T_world_centre), "trajectory.random.centre: must be rigid");
-      rule((t.random.amplitude_m.array() >= 0.0).all(), "trajectory.random.amplitude_m: must be >= 0");
-      rule((t.random.amplitude_deg.array() >= 0.0).all() && (t.random.amplitude_deg.array() < 90.0).all(),
-           "trajectory.random.amplitude_deg: must be in [0, 90)");
-      rule(t.random.period_min_s > 0.0, "trajectory.random.period_min_s: must be > 0");
-      rule(t.random.period_max_s >= t.random.period_min_s, "trajectory.random.period_max_s: must be >= period_min_s");
-      rule(t.random.components >= 1 && t.random.components <= 16, "trajectory.random.components: must be in [1, 16]");
-      break;
-  }
+  const auto trajectory_v = trajectory.violations("trajectory.");
+  out.insert(out.end(), trajectory_v.begin(), trajectory_v.end());
   return out;
 }
 

@@ -3,6 +3,7 @@
 
 #include "yaml_params.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace mpar::sim_rig {
@@ -112,26 +113,22 @@ RigDescription load_rig(const std::string& file) {
   }
   if (auto t = root.map("trajectory", true)) {
     TrajectorySettings& ts = rig.trajectory;
-    std::string type = "fixed", anchor = "camera";
-    t->read("type", type, true);
-    t->read("anchor", anchor, false);
+    // type and anchor by the table's names; the struct's value is the default.
+    std::string type;  // as written: an unknown type requires no block
+    for (const char* key : {"type", "anchor"}) {
+      const params::Field<TrajectorySettings>& f = *params::find(trajectory_parameters(), key);
+      std::string name = std::get<std::string>(f.get(ts));
+      t->read(key, name, f.name == "type");
+      if (f.name == "type") type = name;
+      std::string known;
+      for (const auto& c : f.choices) known += (known.empty() ? "" : ", ") + c;
+      if (std::find(f.choices.begin(), f.choices.end(), name) == f.choices.end()) {
+        errors.add(t->path_of(key), "must be one of " + known + " (got '" + name + "')");
+      } else {
+        f.set(ts, name);
+      }
+    }
     t->read("loop", ts.loop, false);
-    if (type == "fixed") {
-      ts.type = TrajectoryType::fixed;
-    } else if (type == "sweep") {
-      ts.type = TrajectoryType::sweep;
-    } else if (type == "random") {
-      ts.type = TrajectoryType::random;
-    } else {
-      errors.add(t->path_of("type"), "must be one of fixed, sweep, random (got '" + type + "')");
-    }
-    if (anchor == "camera") {
-      ts.anchor = TrajectoryAnchor::camera;
-    } else if (anchor == "projector") {
-      ts.anchor = TrajectoryAnchor::projector;
-    } else {
-      errors.add(t->path_of("anchor"), "must be camera or projector (got '" + anchor + "')");
-    }
     // Only the selected block is required, but every block present is checked.
     if (auto f = t->map("fixed", ts.type == TrajectoryType::fixed && type == "fixed")) {
       f->read("dwell_s", ts.fixed.dwell_s, false);

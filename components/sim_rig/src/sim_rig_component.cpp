@@ -14,8 +14,10 @@
 #include <mpar/msgs/sensor_msgs/Image.hpp>
 #include <mpar/msgs/sensor_msgs/PointCloud2.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
+#include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/node_common/sim_calibration_msgs.hpp>
 #include <mpar/runtime/component.hpp>
+#include <mpar/sim_rig/node_settings.hpp>
 #include <mpar/sim_rig/sim_rig.hpp>
 
 namespace mpar::sim_rig {
@@ -36,55 +38,29 @@ geometry_msgs::msg::TransformStamped stamped(const Eigen::Isometry3d& T, const s
 
 class SimRigComponent : public rt::Node {
  public:
-  explicit SimRigComponent(const rt::NodeOptions& options) : rt::Node(options) {
-    const std::string scene_file = rt::resolve_share_path(declare_parameter<std::string>("scene_file", "params/scene_planar_wall.yaml"));
-    const std::string rig_file = rt::resolve_share_path(declare_parameter<std::string>("rig_file", "params/sim_rig.yaml"));
-    rt::ParameterDescriptor mode;
-    mode.choices = {"realtime", "lockstep"};
-    mode.description = "realtime: step at rate_hz; lockstep: step when the pipeline answered the last frame";
-    lockstep_ = declare_parameter<std::string>("mode", "realtime", mode) == "lockstep";
-    rt::ParameterDescriptor rate;
-    rate.min = 0.1;
-    rate.max = 1000.0;
-    rate_hz_ = declare_parameter<double>("rate_hz", 30.0, rate);
-    rt::ParameterDescriptor timeout;
-    timeout.min = 0.001;
-    timeout.max = 60.0;
-    lockstep_timeout_s_ = declare_parameter<double>("lockstep_timeout_s", 0.5, timeout);
-    publish_depth_ = declare_parameter<bool>("publish_depth", true);
-    rt::ParameterDescriptor steps;
-    steps.min = 0;
-    max_steps_ = declare_parameter<int>("max_steps", 0, steps);
-    // A recorder in another process (or any listener) can ask the sim to hold the first step
-    // until that many subscriptions on camera/image_raw have matched.
-    wait_for_subscribers_ = declare_parameter<int>("wait_for_subscribers", 0, steps);
-    world_frame_ = declare_parameter<std::string>("world_frame", "world");
-    camera_frame_ = declare_parameter<std::string>("camera_frame", "camera_optical_frame");
-    depth_frame_ = declare_parameter<std::string>("depth_frame", "depth_optical_frame");
-    projector_frame_ = declare_parameter<std::string>("projector_frame", "projector_optical_frame");
-    gt_suffix_ = declare_parameter<std::string>("ground_truth_suffix", "_gt");
-    rt::ParameterDescriptor occlusion;
-    occlusion.min = 0.0;
-    occlusion.description = "[start, end, start, end, ...] sim-time intervals (s) in which the tags are covered";
-    occlusion_s_ = declare_parameter<std::vector<double>>("occlusion_intervals_s", {}, occlusion);
-    if (occlusion_s_.size() % 2 != 0) {
-      throw rt::ParameterError("node '" + fully_qualified_name() +
-                               "': parameter 'occlusion_intervals_s' must hold [start, end] pairs (got " +
-                               std::to_string(occlusion_s_.size()) + " values)");
-    }
-    for (std::size_t i = 0; i + 1 < occlusion_s_.size(); i += 2) {
-      if (occlusion_s_[i] >= occlusion_s_[i + 1]) {
-        throw rt::ParameterError("node '" + fully_qualified_name() + "': parameter 'occlusion_intervals_s': interval " +
-                                 std::to_string(i / 2) + " must have start < end");
-      }
-    }
+  explicit SimRigComponent(const rt::NodeOptions& options)
+      : rt::Node(options),
+        settings_(*this, sim_rig_node_parameters()),
+        renderer_settings_(*this, render::renderer_parameters(), "renderer.") {
+    const SimRigNodeSettings s = settings_.current();
+    live_ = s;
+    const std::string scene_file = rt::resolve_share_path(s.scene_file);
+    const std::string rig_file = rt::resolve_share_path(s.rig_file);
+    lockstep_ = s.mode == StepMode::lockstep;
+    publish_depth_ = s.publish_depth;
+    wait_for_subscribers_ = s.wait_for_subscribers;
+    world_frame_ = s.world_frame;
+    camera_frame_ = s.camera_frame;
+    depth_frame_ = s.depth_frame;
+    projector_frame_ = s.projector_frame;
+    gt_suffix_ = s.ground_truth_suffix;
 
     SimRigOptions sim_options;
+    sim_options.renderer = renderer_settings_.current();
     sim_options.render_depth = publish_depth_;
     sim_ = SimRig::from_files(scene_file, rig_file, sim_options);
     logger().info("scene %s, rig %s, renderer %s, %s at %.1f Hz", scene_file.c_str(), rig_file.c_str(),
-                  sim_->renderer_description().c_str(), lockstep_ ? "lock-step" : "real time", rate_hz_);
-
+                  sim_->renderer_description().c_str(), lockstep_ ? "lock-step" : "real time", s.rate_hz);
     const auto& given = sim_->rig().given;
     camera_info_ = node_common::camera_info_msg(given.rgb_camera, camera_frame_);
     projector_info_ = node_common::camera_info_msg(given.projector, projector_frame_);
@@ -107,13 +83,41 @@ class SimRigComponent : public rt::Node {
     projector_sub_ = create_subscription<sensor_msgs::msg::Image>(
         "projector/image", rt::QoS().keep_last(2),
         [this](const std::shared_ptr<const sensor_msgs::msg::Image>& msg) { on_projector_image(msg); });
-    const double period = lockstep_ ? lockstep_timeout_s_ : 1.0 / rate_hz_;
-    timer_ = create_wall_timer(std::chrono::nanoseconds(static_cast<std::int64_t>(period * 1e9)), [this] { on_timer(); });
+    timer_ = make_timer(s);
+    // rate_hz, lockstep_timeout_s, max_steps and occlusion_intervals_s apply from the next step;
+    // a new period re-arms the timer (a new one replaces the cancelled old one).
+    settings_.on_change([this](const SimRigNodeSettings& next) {
+      bool new_period = false;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        new_period = timer_period_s(next) != timer_period_s(live_);
+        if (next.rate_hz != live_.rate_hz && steps_.load() > 0) {
+          // The next step comes one new period after the last one: sim time stays monotonic.
+          base_step_ = steps_.load() - 1;
+          base_time_s_ = last_t_s_;
+        }
+        live_ = next;
+      }
+      // Outside mutex_: the executor may hold the node's timer list while on_timer waits for it.
+      if (new_period) {
+        std::shared_ptr<rt::Timer> old = timer_;
+        timer_ = make_timer(next);
+        old->cancel();
+      }
+    });
   }
 
   std::uint64_t steps() const { return steps_.load(); }
 
  private:
+  // Real time steps at rate_hz; lock-step wakes every lockstep_timeout_s to step past a missing answer.
+  double timer_period_s(const SimRigNodeSettings& s) const { return lockstep_ ? s.lockstep_timeout_s : 1.0 / s.rate_hz; }
+
+  std::shared_ptr<rt::Timer> make_timer(const SimRigNodeSettings& s) {
+    return create_wall_timer(std::chrono::nanoseconds(static_cast<std::int64_t>(timer_period_s(s) * 1e9)),
+                             [this] { on_timer(); });
+  }
+
   void on_projector_image(const std::shared_ptr<const sensor_msgs::msg::Image>& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
     cv::Mat bgr = conv::view(*msg);
@@ -131,19 +135,19 @@ class SimRigComponent : public rt::Node {
     std::lock_guard<std::mutex> lock(mutex_);
     if (lockstep_ && waiting_) {
       const double waited = static_cast<double>(rt::steady_now_ns() - last_step_ns_) * 1e-9;
-      if (waited < lockstep_timeout_s_) return;
+      if (waited < live_.lockstep_timeout_s) return;
       ++timeouts_;
       logger().warn("lock-step: no answer to frame %llu within %.3f s; stepping on (%llu timeouts)",
-                    static_cast<unsigned long long>(steps_.load()), lockstep_timeout_s_,
+                    static_cast<unsigned long long>(steps_.load()), live_.lockstep_timeout_s,
                     static_cast<unsigned long long>(timeouts_));
     }
     step_locked();
   }
 
   void step_locked() {
-    if (max_steps_ > 0 && steps_.load() >= static_cast<std::uint64_t>(max_steps_)) return;
+    if (live_.max_steps > 0 && steps_.load() >= static_cast<std::uint64_t>(live_.max_steps)) return;
     if (steps_.load() == 0 && image_pub_->subscription_count() < static_cast<std::size_t>(wait_for_subscribers_)) return;
-    const double t_s = static_cast<double>(steps_.load()) / rate_hz_;
+    const double t_s = step_time_s(steps_.load(), base_step_, base_time_s_, live_.rate_hz);
     const SimFrame frame = sim_->step(t_s);
     const rt::Time sim_stamp{static_cast<std::int64_t>(std::llround(t_s * 1e9))};
     const rt::Time stamp = lockstep_ ? sim_stamp : now();
@@ -175,22 +179,16 @@ class SimRigComponent : public rt::Node {
       points_pub_->publish(std::move(cloud));
     }
     cv::Mat shown = frame.image_bgr;
-    if (occluded(t_s)) shown = cover_tags(frame);
+    if (live_.occluded(t_s)) shown = cover_tags(frame);
     auto image = conv::to_image_msg(shown, "bgr8");
     image->header().stamp(s);
     image->header().frame_id(camera_frame_);
     last_stamp_ = stamp;
+    last_t_s_ = t_s;
     last_step_ns_ = rt::steady_now_ns();
     waiting_ = true;
     image_pub_->publish(std::move(image));
     steps_.fetch_add(1);
-  }
-
-  bool occluded(double t_s) const {
-    for (std::size_t i = 0; i + 1 < occlusion_s_.size(); i += 2) {
-      if (t_s >= occlusion_s_[i] && t_s < occlusion_s_[i + 1]) return true;
-    }
-    return false;
   }
 
   // Covers every tag (with a margin for its white border) in a copy of the camera image with a
@@ -211,18 +209,20 @@ class SimRigComponent : public rt::Node {
     return out;
   }
 
-  std::vector<double> occlusion_s_;
+  node_common::SettingsParameters<SimRigNodeSettings> settings_;
+  node_common::SettingsParameters<render::RendererSettings> renderer_settings_;
   std::unique_ptr<SimRig> sim_;
   bool lockstep_ = false;
-  double rate_hz_ = 30.0;
-  double lockstep_timeout_s_ = 0.5;
   bool publish_depth_ = true;
-  std::int64_t max_steps_ = 0;
   std::int64_t wait_for_subscribers_ = 0;
   std::string world_frame_, camera_frame_, depth_frame_, projector_frame_, gt_suffix_;
   sensor_msgs::msg::CameraInfo camera_info_, projector_info_;
 
-  std::mutex mutex_;  // the sim and its GL context are used from one callback at a time
+  std::mutex mutex_;  // the sim and its GL context are used from one callback at a time; guards live_
+  SimRigNodeSettings live_;  // the live fields are read per step
+  std::uint64_t base_step_ = 0;  // steps from base_step_ on are 1 / rate_hz apart from base_time_s_
+  double base_time_s_ = 0.0;
+  double last_t_s_ = 0.0;
   std::atomic<std::uint64_t> steps_{0};
   std::uint64_t timeouts_ = 0;
   bool waiting_ = false;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <mpar/params/param_table.hpp>
 #include <mpar/renderer/camera_model.hpp>
 
 #include <Eigen/Geometry>
@@ -82,6 +83,7 @@ struct RandomTrajectory {
   int components = 3;
 };
 
+/// The `trajectory` block of a rig file (trajectory_parameters() has every key's rule and doc).
 struct TrajectorySettings {
   TrajectoryType type = TrajectoryType::fixed;
   TrajectoryAnchor anchor = TrajectoryAnchor::camera;
@@ -89,7 +91,20 @@ struct TrajectorySettings {
   FixedTrajectory fixed;
   SweepTrajectory sweep;
   RandomTrajectory random;
+
+  /// Every rule the settings break, each as "<key_prefix><key> ...: <rule>": the table's rules on
+  /// every block, and the cross-field rules (unit axes, rigid poses, period order) on the block
+  /// `type` selects.
+  std::vector<std::string> violations(const std::string& key_prefix) const;
+  /// Throws std::invalid_argument listing every violation, prefixed by `source`.
+  void validate(const std::string& source = "") const;
 };
+
+/// The parameter table of TrajectorySettings, keys as in the rig file's `trajectory` block
+/// ("sweep.distances_m", ...). Poses are [x, y, z (m), roll, pitch, yaw (deg)] per pose
+/// (R = Rz Ry Rx); vectors are [x, y, z]. The rig loader takes the type and anchor names from it,
+/// validate() and the README table come from it. A trajectory is fixed for a run.
+const params::Table<TrajectorySettings>& trajectory_parameters();
 
 /// The simulated rig: true and given calibration, lighting, noise, trajectory and seed.
 struct RigDescription {
