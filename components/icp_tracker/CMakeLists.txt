@@ -13,7 +13,8 @@ unset(CMAKE_DISABLE_FIND_PACKAGE_VTK)
 set(mpar_icp_pcl_targets pcl_common pcl_kdtree pcl_search pcl_registration)
 add_library(mpar_icp_tracker_pcl OBJECT src/pcl_backends.cpp)
 target_include_directories(mpar_icp_tracker_pcl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mpar_icp_tracker_pcl PRIVATE ${mpar_icp_pcl_targets} Eigen3::Eigen mpar::defaults)
+target_link_libraries(mpar_icp_tracker_pcl PRIVATE ${mpar_icp_pcl_targets} Eigen3::Eigen mpar::params_core mpar::outcome_core
+  mpar::defaults)
 # GCC 12 reports a false -Warray-bounds inside Eigen::umeyama (SSE loads of a Vector3f) as
 # instantiated by PCL's SVD transformation estimation; system-header status does not hide
 # middle-end warnings. Only this object library is affected.
@@ -42,15 +43,17 @@ endforeach()
 get_target_property(mpar_icp_nanoflann_include nanoflann::nanoflann INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(mpar_icp_tracker_core SYSTEM PRIVATE ${mpar_icp_nanoflann_include})
 target_link_libraries(mpar_icp_tracker_core
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen mpar::params_core mpar::outcome_core
   PRIVATE ${mpar_icp_pcl_files} mpar::defaults)
 
 if(BUILD_TESTING)
   # Test data come from the simulator (depth frames of the corner scene at known poses).
   mpar_add_gtest(test_icp_tracker
     SOURCES test/test_icp_settings.cpp test/test_icp_registration.cpp test/test_icp_tracker.cpp
-    LIBS mpar::icp_tracker_core mpar::sim_rig)
-  target_compile_definitions(test_icp_tracker PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
+            test/test_icp_parameters.cpp
+    LIBS mpar::icp_tracker_core mpar::sim_rig mpar::testing_readme)
+  target_compile_definitions(test_icp_tracker PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}"
+                             MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")
 endif()
 
 if(MPAR_BUILD_BENCHMARKS)
@@ -61,13 +64,16 @@ endif()
 
 # The DDS node: camera/depth/points + the tag pose -> pose/tracking, pose/camera, tf.
 mpar_add_component(mpar_icp_tracker CLASS mpar::icp::IcpTrackerComponent EXECUTABLE icp_tracker
-  SOURCES src/nodes/icp_tracker_component.cpp LIBS mpar::icp_tracker_core mpar::bim_model mpar::planar_pose_core mpar::node_common opencv_core)
+  SOURCES src/nodes/icp_tracker_component.cpp src/nodes/icp_tracker_node_settings.cpp LIBS mpar::icp_tracker_core mpar::bim_model mpar::planar_pose_core mpar::node_common opencv_core)
 if(BUILD_TESTING)
   # The node composed in-process: synchronisation of depth clouds with the tag pose.
   mpar_add_gtest(test_icp_tracker_node SOURCES test/test_icp_tracker_node.cpp
-    LIBS mpar_icp_tracker mpar::planar_pose_core mpar::node_common mpar::runtime opencv_core)
+    LIBS mpar_icp_tracker mpar::planar_pose_core mpar::node_common mpar::runtime mpar::testing_readme opencv_core)
   target_compile_definitions(test_icp_tracker_node PRIVATE MPAR_SOURCE_DIR="${MPAR_SOURCE_DIR}"
-                             MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
+                             MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar"
+                             MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")
+  # The node's own settings table (src/nodes/icp_tracker_node_settings.hpp) for the README check.
+  target_include_directories(test_icp_tracker_node PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/nodes)
   # The component registers itself when its library loads; keep it linked.
   target_link_options(test_icp_tracker_node PRIVATE -Wl,--no-as-needed)
 endif()

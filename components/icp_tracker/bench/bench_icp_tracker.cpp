@@ -104,9 +104,9 @@ int main(int argc, char** argv) {
     const double c0 = cpu_ms();
     const icp::TrackResult r = tracker.update(i * dt, pts, give_tag ? std::optional(tag) : std::nullopt);
     const double c_step = cpu_ms() - c0;
-    if (!r.pose_valid) {
+    if (!r.outcome.ok()) {
       ++lost;
-      std::printf("frame %d: %s\n", i, r.reason.c_str());
+      std::printf("frame %d: %s\n", i, r.outcome.to_string().c_str());
     }
     if (r.action == icp::TrackAction::tracked) {
       step.add(r.time_ms);
@@ -115,7 +115,7 @@ int main(int argc, char** argv) {
       solve.add(r.icp.timings.solve_ms);
       iters.add(r.icp.iterations);
       points.add(r.icp.source_points_used);
-      if (r.pose_valid) {
+      if (r.outcome.ok()) {
         err_t.add(icp::translation_distance_m(r.T_world_depth, f.T_world_depth) * 1e3);
         err_r.add(icp::rotation_angle_deg(r.T_world_depth, f.T_world_depth));
       }

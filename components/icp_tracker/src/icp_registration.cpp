@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -94,10 +95,25 @@ void transform_into(const std::vector<Eigen::Vector3f>& src, const Eigen::Isomet
   for (std::size_t i = 0; i < src.size(); ++i) out[i] = R * src[i] + t;
 }
 
-void append_reason(std::string& reason, const std::string& text) {
-  if (!reason.empty()) reason += "; ";
-  reason += text;
-}
+/// The gates a registration failed: the outcome's code is the first failed gate's in the order
+/// insufficient_data, diverged, degenerate, quality_gate (the most basic cause first); the detail
+/// lists every failed gate.
+struct FailedGates {
+  std::string detail;
+  Code code = Code::ok;
+  int rank = 0;
+
+  void add(Code c, const std::string& text) {
+    if (!detail.empty()) detail += "; ";
+    detail += text;
+    const int r = c == Code::insufficient_data ? 4 : c == Code::diverged ? 3 : c == Code::degenerate ? 2 : 1;
+    if (r > rank) {
+      rank = r;
+      code = c;
+    }
+  }
+  Outcome outcome() const { return detail.empty() ? Outcome::success() : Outcome::failure(code, detail); }
+};
 
 std::string fmt(double v) {
   std::ostringstream s;
@@ -119,12 +135,7 @@ double translation_distance_m(const Eigen::Isometry3d& a, const Eigen::Isometry3
 }
 
 IcpRegistration::IcpRegistration(const RegistrationSettings& settings) : settings_(settings) {
-  const auto v = settings_.violations("");
-  if (!v.empty()) {
-    std::string msg = "IcpRegistration: " + std::to_string(v.size()) + " invalid setting(s):";
-    for (const auto& line : v) msg += "\n  " + line;
-    throw std::invalid_argument(msg);
-  }
+  params::throw_if_any("IcpRegistration", settings_.violations(""));
 }
 
 IcpRegistration::~IcpRegistration() = default;
@@ -206,20 +217,21 @@ IcpResult IcpRegistration::align(const std::vector<Eigen::Vector3f>& points_dept
   };
   try {
     if (const auto v = s.violations(""); !v.empty()) {
-      res.failure_reason = "invalid settings:";
-      for (const auto& line : v) res.failure_reason += " " + line + ";";
+      std::string detail = "invalid settings:";
+      for (const auto& line : v) detail += " " + line + ";";
+      res.outcome = Outcome::failure(Code::invalid_input, detail);
       return finish(res);
     }
     if (!has_target()) {
-      res.failure_reason = "no target (set_target not called)";
+      res.outcome = Outcome::failure(Code::not_initialised, "no target (set_target not called)");
       return finish(res);
     }
     if (!T_world_depth_guess.matrix().allFinite()) {
-      res.failure_reason = "guess T_world_depth is not finite";
+      res.outcome = Outcome::failure(Code::invalid_input, "guess T_world_depth is not finite");
       return finish(res);
     }
     if (points_depth.empty()) {
-      res.failure_reason = "empty cloud";
+      res.outcome = Outcome::failure(Code::invalid_input, "empty cloud");
       return finish(res);
     }
 
@@ -228,8 +240,8 @@ IcpResult IcpRegistration::align(const std::vector<Eigen::Vector3f>& points_dept
     res.timings.prepare_ms = ms_since(t0);
     if (source.size() < static_cast<std::size_t>(s.min_source_points)) {
       res.source_points_used = static_cast<int>(source.size());
-      res.failure_reason =
-          "too few valid points: " + std::to_string(source.size()) + " < " + std::to_string(s.min_source_points);
+      res.outcome = Outcome::failure(Code::insufficient_data, "too few valid points: " + std::to_string(source.size()) +
+                                                                  " < " + std::to_string(s.min_source_points));
       return finish(res);
     }
 
@@ -319,26 +331,24 @@ IcpResult IcpRegistration::align(const std::vector<Eigen::Vector3f>& points_dept
       }
     }
 
-    std::string reason;
-    if (lin.inliers < 6) append_reason(reason, "no correspondences within " + fmt(fine_d) + " m");
+    FailedGates failed;
+    if (lin.inliers < 6) failed.add(Code::insufficient_data, "no correspondences within " + fmt(fine_d) + " m");
     if (res.inlier_ratio < s.min_inlier_ratio)
-      append_reason(reason, "inlier ratio " + fmt(res.inlier_ratio) + " < " + fmt(s.min_inlier_ratio));
+      failed.add(Code::quality_gate, "inlier ratio " + fmt(res.inlier_ratio) + " < " + fmt(s.min_inlier_ratio));
     if (lin.inliers >= 6 && res.rmse_m > s.max_rmse_m)
-      append_reason(reason, "rmse " + fmt(res.rmse_m) + " m > " + fmt(s.max_rmse_m) + " m");
+      failed.add(Code::quality_gate, "rmse " + fmt(res.rmse_m) + " m > " + fmt(s.max_rmse_m) + " m");
     if (res.degenerate)
-      append_reason(reason, "degenerate geometry: eigenvalue ratio " + fmt(res.eigenvalue_ratio) + " < " +
-                                fmt(s.min_eigenvalue_ratio));
+      failed.add(Code::degenerate, "degenerate geometry: eigenvalue ratio " + fmt(res.eigenvalue_ratio) + " < " +
+                                       fmt(s.min_eigenvalue_ratio));
     if (res.step_translation_m > s.max_step_translation_m)
-      append_reason(reason, "diverged: moved " + fmt(res.step_translation_m) + " m from the guess (max " +
-                                fmt(s.max_step_translation_m) + " m)");
+      failed.add(Code::diverged, "diverged: moved " + fmt(res.step_translation_m) + " m from the guess (max " +
+                                     fmt(s.max_step_translation_m) + " m)");
     if (res.step_rotation_deg > s.max_step_rotation_deg)
-      append_reason(reason, "diverged: turned " + fmt(res.step_rotation_deg) + " deg from the guess (max " +
-                                fmt(s.max_step_rotation_deg) + " deg)");
-    res.failure_reason = reason;
-    res.ok = reason.empty();
+      failed.add(Code::diverged, "diverged: turned " + fmt(res.step_rotation_deg) + " deg from the guess (max " +
+                                     fmt(s.max_step_rotation_deg) + " deg)");
+    res.outcome = failed.outcome();
   } catch (const std::exception& e) {
-    res.ok = false;
-    res.failure_reason = std::string("internal error: ") + e.what();
+    res.outcome = Outcome::failure(Code::internal_error, e.what());
   }
   return finish(res);
 }

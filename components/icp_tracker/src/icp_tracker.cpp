@@ -1,6 +1,8 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <chrono>
 #include <cmath>
 #include <mpar/icp_tracker/icp_tracker.hpp>
+#include <stdexcept>
 
 namespace mpar::icp {
 namespace {
@@ -39,6 +41,19 @@ const char* to_string(TrackState state) {
 
 IcpTracker::IcpTracker(const IcpSettings& settings)
     : settings_(validated(settings)), registration_(settings.tracking) {}
+
+void IcpTracker::update_live_settings(const IcpSettings& settings) {
+  settings.validate("IcpTracker settings");
+  std::string fixed;
+  for (const auto& f : icp_parameters()) {
+    if (f.change == params::Change::live) continue;
+    if (f.get(settings) != f.get(settings_)) fixed += (fixed.empty() ? "" : ", ") + f.name;
+  }
+  if (!fixed.empty()) throw std::invalid_argument("IcpTracker: " + fixed + " can only be set at construction");
+  // Every registration setting is passed to align() per update; the target (built with the
+  // construction's settings) is untouched.
+  settings_ = settings;
+}
 
 void IcpTracker::set_target(const std::vector<Eigen::Vector3f>& points_world,
                             const std::vector<Eigen::Vector3f>& normals_world) {
@@ -86,17 +101,16 @@ TrackResult IcpTracker::initialise(double stamp_s, const std::vector<Eigen::Vect
   r.action = TrackAction::initialised;
   r.T_world_depth_guess = T_world_depth_tag;
   r.icp = registration_.align(points_depth, T_world_depth_tag, settings_.initialisation);
-  if (r.icp.ok) {
+  r.T_world_depth = r.icp.T_world_depth;
+  if (r.icp.outcome.ok()) {
     has_pose_ = false;  // no velocity across a re-initialisation
     has_previous_ = false;
     accept(stamp_s, r.icp.T_world_depth);
     state_ = TrackState::tracking;
-    r.pose_valid = true;
-    r.T_world_depth = r.icp.T_world_depth;
+    r.outcome = Outcome::success();
   } else {
     if (state_ == TrackState::tracking) state_ = TrackState::lost;
-    r.reason = "initialisation from tag pose failed: " + r.icp.failure_reason;
-    r.T_world_depth = r.icp.T_world_depth;
+    r.outcome = Outcome::failure(r.icp.outcome.code, "initialisation from tag pose failed: " + r.icp.outcome.detail);
   }
   r.state = state_;
   return r;
@@ -109,31 +123,34 @@ TrackResult IcpTracker::update(double stamp_s, const std::vector<Eigen::Vector3f
   const bool tag_ok = T_world_depth_from_tags && T_world_depth_from_tags->matrix().allFinite();
 
   if (!std::isfinite(stamp_s)) {
-    r.reason = "stamp is not finite";
+    r.outcome = Outcome::failure(Code::invalid_input, "stamp is not finite");
   } else if (state_ != TrackState::tracking) {
     if (tag_ok) {
       r = initialise(stamp_s, points_depth, *T_world_depth_from_tags);
+    } else if (T_world_depth_from_tags) {
+      r.outcome = Outcome::failure(Code::invalid_input,
+                                   std::string(to_string(state_)) + ": waiting for a tag pose (the given tag pose is not finite)");
     } else {
-      r.reason = std::string(to_string(state_)) + ": waiting for a tag pose" +
-                 (T_world_depth_from_tags ? " (the given tag pose is not finite)" : "");
+      r.outcome = Outcome::failure(Code::not_initialised, std::string(to_string(state_)) + ": waiting for a tag pose");
     }
   } else {
     r.action = TrackAction::tracked;
     r.T_world_depth_guess = predict(stamp_s);
     r.icp = registration_.align(points_depth, r.T_world_depth_guess, settings_.tracking);
     r.T_world_depth = r.icp.T_world_depth;
-    if (r.icp.ok) {
+    if (r.icp.outcome.ok()) {
       accept(stamp_s, r.icp.T_world_depth);
-      r.pose_valid = true;
+      r.outcome = Outcome::success();
     } else {
       state_ = TrackState::lost;
       has_pose_ = false;
       has_previous_ = false;
-      r.reason = "tracking lost: " + r.icp.failure_reason;
+      r.outcome = Outcome::failure(r.icp.outcome.code, "tracking lost: " + r.icp.outcome.detail);
       if (settings_.reinitialise_in_same_frame && tag_ok) {
-        const std::string lost_reason = r.reason;
+        const std::string lost_detail = r.outcome.detail;
         r = initialise(stamp_s, points_depth, *T_world_depth_from_tags);
-        if (!r.pose_valid) r.reason = lost_reason + "; " + r.reason;
+        // The code is the re-initialisation's (the last attempt); the detail tells both.
+        if (!r.outcome.ok()) r.outcome.detail = lost_detail + "; " + r.outcome.detail;
       }
     }
   }

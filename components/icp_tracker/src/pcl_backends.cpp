@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The only translation unit that includes PCL (its headers cost ~45 s and ~2 GB per TU).
 
 #include <pcl/kdtree/kdtree_flann.h>
@@ -116,7 +117,8 @@ IcpResult full_cloud_icp_baseline(const std::vector<Eigen::Vector3f>& points_dep
     res.source_points_used = static_cast<int>(source->size());
     if (source->empty() || target_points_world.empty() || !T_world_depth_guess.matrix().allFinite() ||
         max_iterations < 1 || !(max_correspondence_distance_m > 0.0)) {
-      res.failure_reason = "baseline: empty cloud or target, non-finite guess or bad limits";
+      res.outcome =
+          Outcome::failure(Code::invalid_input, "baseline: empty cloud or target, non-finite guess or bad limits");
     } else {
       Counted<pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>> icp;
       icp.setInputSource(source);
@@ -133,11 +135,11 @@ IcpResult full_cloud_icp_baseline(const std::vector<Eigen::Vector3f>& points_dep
       res.iterations = icp.iterations();
       res.converged = icp.hasConverged();
       res.rmse_m = std::sqrt(icp.getFitnessScore(max_correspondence_distance_m * max_correspondence_distance_m));
-      res.ok = res.converged;
-      if (!res.ok) res.failure_reason = "baseline: PCL ICP did not converge";
+      res.outcome = res.converged ? Outcome::success()
+                                  : Outcome::failure(Code::not_converged, "baseline: PCL ICP did not converge");
     }
   } catch (const std::exception& e) {
-    res.failure_reason = std::string("baseline: internal error: ") + e.what();
+    res.outcome = Outcome::failure(Code::internal_error, std::string("baseline: ") + e.what());
   }
   // total includes the cloud conversion and the fitness pass; solve_ms is align() alone.
   res.timings.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -51,7 +52,7 @@ Errors align_perturbed(const IcpRegistration& reg, const std::vector<test::Frame
       const Eigen::Isometry3d guess =
           test::perturbed(frames[f].T_world_depth, dt_m, dr_deg, static_cast<unsigned>(100 * f + k));
       const IcpResult r = reg.align(frames[f].points_depth, guess);
-      EXPECT_TRUE(r.ok) << label << " frame " << f << " trial " << k << ": " << r.failure_reason;
+      EXPECT_TRUE(r.outcome.ok()) << label << " frame " << f << " trial " << k << ": " << r.outcome.to_string();
       const double et = translation_distance_m(r.T_world_depth, frames[f].T_world_depth);
       const double er = rotation_angle_deg(r.T_world_depth, frames[f].T_world_depth);
       std::printf(
@@ -86,7 +87,7 @@ TEST_F(CornerRegistration, CornerIsWellConditionedAndHasACovariance) {
   IcpRegistration reg(init_settings());
   reg.set_target(model_->points, model_->normals);
   const IcpResult r = reg.align(noisy_->front().points_depth, noisy_->front().T_world_depth);
-  ASSERT_TRUE(r.ok) << r.failure_reason;
+  ASSERT_TRUE(r.outcome.ok()) << r.outcome.to_string();
   EXPECT_FALSE(r.degenerate);
   EXPECT_GT(r.eigenvalue_ratio, 10.0 * init_settings().min_eigenvalue_ratio);
   // Translation standard deviations from the covariance: positive and sub-millimetre.
@@ -107,7 +108,7 @@ TEST_F(CornerRegistration, PclKdTreeFlannGivesTheSameResult) {
   const Eigen::Isometry3d guess = test::perturbed(f.T_world_depth, 0.02, 2.0, 3);
   const IcpResult a = nano.align(f.points_depth, guess);
   const IcpResult b = flann.align(f.points_depth, guess);
-  ASSERT_TRUE(a.ok && b.ok) << a.failure_reason << " / " << b.failure_reason;
+  ASSERT_TRUE(a.outcome.ok() && b.outcome.ok()) << a.outcome.to_string() << " / " << b.outcome.to_string();
   EXPECT_LT(translation_distance_m(a.T_world_depth, b.T_world_depth), 1e-4);
   EXPECT_LT(rotation_angle_deg(a.T_world_depth, b.T_world_depth), 0.01);
   std::printf("solve: nanoflann %.1f ms, pcl KdTreeFLANN %.1f ms\n", a.timings.solve_ms, b.timings.solve_ms);
@@ -129,12 +130,12 @@ TEST_F(CornerRegistration, FullCloudBaselineConverges) {
   std::vector<Eigen::Vector3f> quarter;
   for (std::size_t i = 0; i < f.points_depth.size(); i += 8) quarter.push_back(f.points_depth[i]);
   const IcpResult r = full_cloud_icp_baseline(quarter, model_->points, test::perturbed(f.T_world_depth, 0.01, 0.5, 4));
-  EXPECT_TRUE(r.ok) << r.failure_reason;
+  EXPECT_TRUE(r.outcome.ok()) << r.outcome.to_string();
   EXPECT_LT(translation_distance_m(r.T_world_depth, f.T_world_depth), 5e-3);
   EXPECT_LT(rotation_angle_deg(r.T_world_depth, f.T_world_depth), 0.3);
   std::printf("baseline on %d points: %d iterations, %.0f ms\n", r.source_points_used, r.iterations,
               r.timings.solve_ms);
-  EXPECT_FALSE(full_cloud_icp_baseline({}, model_->points, f.T_world_depth).ok);
+  EXPECT_EQ(full_cloud_icp_baseline({}, model_->points, f.T_world_depth).outcome.code, Code::invalid_input);
 }
 
 TEST_F(CornerRegistration, BadInputComesBackAsFailureNotThrow) {
@@ -142,22 +143,19 @@ TEST_F(CornerRegistration, BadInputComesBackAsFailureNotThrow) {
   reg.set_target(model_->points, model_->normals);
   const auto& f = clean_->front();
   const IcpResult empty = reg.align({}, f.T_world_depth);
-  EXPECT_FALSE(empty.ok);
-  EXPECT_EQ(empty.failure_reason, "empty cloud");
+  EXPECT_EQ(empty.outcome.code, Code::invalid_input) << empty.outcome.to_string();
   const std::vector<Eigen::Vector3f> all_nan(5000, Eigen::Vector3f::Constant(std::nanf("")));
   const IcpResult nan_cloud = reg.align(all_nan, f.T_world_depth);
-  EXPECT_FALSE(nan_cloud.ok);
-  EXPECT_NE(nan_cloud.failure_reason.find("too few valid points: 0"), std::string::npos) << nan_cloud.failure_reason;
+  EXPECT_EQ(nan_cloud.outcome.code, Code::insufficient_data) << nan_cloud.outcome.to_string();
+  EXPECT_EQ(nan_cloud.source_points_used, 0);
   Eigen::Isometry3d nan_guess = f.T_world_depth;
   nan_guess.translation().x() = std::nan("");
   const IcpResult g = reg.align(f.points_depth, nan_guess);
-  EXPECT_FALSE(g.ok);
-  EXPECT_NE(g.failure_reason.find("not finite"), std::string::npos) << g.failure_reason;
+  EXPECT_EQ(g.outcome.code, Code::invalid_input) << g.outcome.to_string();
   RegistrationSettings bad = init_settings();
   bad.stages[0].max_iterations = 0;
   const IcpResult b = reg.align(f.points_depth, f.T_world_depth, bad);
-  EXPECT_FALSE(b.ok);
-  EXPECT_NE(b.failure_reason.find("stages[0].max_iterations"), std::string::npos) << b.failure_reason;
+  EXPECT_EQ(b.outcome.code, Code::invalid_input) << b.outcome.to_string();
 }
 
 TEST_F(CornerRegistration, GuessFarOffIsReportedNotAccepted) {
@@ -167,8 +165,8 @@ TEST_F(CornerRegistration, GuessFarOffIsReportedNotAccepted) {
   const auto& f = noisy_->front();
   const IcpResult r = reg.align(f.points_depth, test::perturbed(f.T_world_depth, 0.4, 25.0, 9));
   const bool close = translation_distance_m(r.T_world_depth, f.T_world_depth) < 5e-3;
-  EXPECT_TRUE(!r.ok || close) << "accepted a wrong pose";
-  if (!r.ok) std::printf("far guess: %s\n", r.failure_reason.c_str());
+  EXPECT_TRUE(!r.outcome.ok() || close) << "accepted a wrong pose";
+  if (!r.outcome.ok()) std::printf("far guess: %s\n", r.outcome.to_string().c_str());
 }
 
 // One wall alone leaves in-plane translation and rotation about its normal unconstrained.
@@ -184,13 +182,12 @@ TEST(SinglePlane, IsDetectedAsDegenerate) {
   IcpRegistration reg(IcpSettings{}.tracking);
   reg.set_target(model.points, model.normals);
   const IcpResult r = reg.align(frames[0].points_depth, test::perturbed(frames[0].T_world_depth, 0.01, 0.5, 1));
-  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.outcome.code, Code::degenerate) << r.outcome.to_string();
   EXPECT_TRUE(r.degenerate);
   EXPECT_LT(r.eigenvalue_ratio, 1e-4);
-  EXPECT_NE(r.failure_reason.find("degenerate"), std::string::npos) << r.failure_reason;
   // The weakest motion lies in the wall plane (no component along the normal z).
   EXPECT_LT(std::abs(r.weakest_direction(5)), 0.2) << r.weakest_direction.transpose();
-  std::printf("single plane: eigenvalue ratio %.2e, reason: %s\n", r.eigenvalue_ratio, r.failure_reason.c_str());
+  std::printf("single plane: eigenvalue ratio %.2e, outcome: %s\n", r.eigenvalue_ratio, r.outcome.to_string().c_str());
 }
 
 }  // namespace

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar_test/error_message.hpp>
 #include <gtest/gtest.h>
 
@@ -32,11 +33,12 @@ TEST(IcpSettings, EveryViolationIsListedWithItsKey) {
   const auto v = s.violations();
   EXPECT_EQ(v.size(), 10u);
   const std::string msg = invalid_argument_message([&] { s.validate("params/icp.yaml"); });
+  // Each names the parameter as the node declares it.
   for (const char* key :
-       {"params/icp.yaml", "tracking.voxel_leaf_m", "tracking.stages[0].max_iterations",
-        "tracking.stages[1].max_correspondence_distance_m: must not exceed the previous stage",
-        "tracking.stages[1].source_points: must be 0 (all) or >= min_source_points", "tracking.min_inlier_ratio",
-        "tracking.huber_delta_m", "initialisation.stages: must have at least one stage",
+       {"params/icp.yaml", "tracking.voxel_leaf_m = -0.01", "tracking.stages.max_iterations = [0, 1]",
+        "tracking.stages.max_correspondence_distance_m = [0.05, 0.1]: must not increase",
+        "tracking.stages.source_points = [1000, 100]: each must be 0 (all) or >= min_source_points",
+        "tracking.min_inlier_ratio", "tracking.huber_delta_m", "initialisation.stages.max_correspondence_distance_m = []",
         "initialisation.max_step_rotation_deg", "initialisation.min_source_points", "max_prediction_gap_s"})
     EXPECT_NE(msg.find(key), std::string::npos) << key << " missing in:\n" << msg;
 }
@@ -46,7 +48,7 @@ TEST(IcpSettings, ConstructorsRejectInvalidSettings) {
   r.stages[0].source_points = 10;  // below min_source_points
   r.max_rmse_m = 0.0;
   const std::string msg = invalid_argument_message([&] { IcpRegistration reg(r); });
-  EXPECT_NE(msg.find("stages[0].source_points"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("stages.source_points"), std::string::npos) << msg;
   EXPECT_NE(msg.find("max_rmse_m"), std::string::npos) << msg;
   IcpSettings s;
   s.tracking.convergence_rotation_deg = -1.0;
@@ -74,8 +76,7 @@ TEST(IcpRegistration, SetTargetRejectsBadModels) {
 TEST(IcpRegistration, AlignWithoutTargetReportsInsteadOfThrowing) {
   IcpRegistration reg{RegistrationSettings{}};
   const IcpResult r = reg.align({{0, 0, 1}}, Eigen::Isometry3d::Identity());
-  EXPECT_FALSE(r.ok);
-  EXPECT_NE(r.failure_reason.find("no target"), std::string::npos) << r.failure_reason;
+  EXPECT_EQ(r.outcome.code, Code::not_initialised) << r.outcome.to_string();
 }
 
 TEST(SourcePreparation, VoxelGridAveragesAndSkipsInvalidPoints) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -69,15 +70,16 @@ TEST_F(CornerTracking, WaitsForATagPoseBeforeTracking) {
   IcpTracker t = make_tracker();
   const auto& f = frames_->front();
   const TrackResult r = t.update(f.stamp_s, f.points_depth, std::nullopt);
-  EXPECT_FALSE(r.pose_valid);
+  EXPECT_EQ(r.outcome.code, Code::not_initialised) << r.outcome.to_string();
   EXPECT_EQ(r.state, TrackState::uninitialised);
   EXPECT_EQ(r.action, TrackAction::none);
-  EXPECT_NE(r.reason.find("waiting for a tag pose"), std::string::npos) << r.reason;
   Eigen::Isometry3d nan_tag = f.T_world_depth;
   nan_tag(0, 0) = std::nan("");
   const TrackResult n = t.update(f.stamp_s, f.points_depth, nan_tag);
   EXPECT_EQ(n.state, TrackState::uninitialised);
-  EXPECT_NE(n.reason.find("not finite"), std::string::npos) << n.reason;
+  EXPECT_EQ(n.action, TrackAction::none);
+  EXPECT_EQ(n.outcome.code, Code::invalid_input) << n.outcome.to_string();
+  EXPECT_EQ(t.update(std::nan(""), f.points_depth, f.T_world_depth).outcome.code, Code::invalid_input);
 }
 
 TEST_F(CornerTracking, InitialisesFromTagThenTracksWithWarmStarts) {
@@ -88,7 +90,7 @@ TEST_F(CornerTracking, InitialisesFromTagThenTracksWithWarmStarts) {
     // The tag pose is only given on the first frame: the rest must be warm-started.
     const auto tag = i == 0 ? std::optional<Eigen::Isometry3d>(tag_pose(f, 1)) : std::nullopt;
     const TrackResult r = t.update(f.stamp_s, f.points_depth, tag);
-    ASSERT_TRUE(r.pose_valid) << "frame " << i << ": " << r.reason;
+    ASSERT_TRUE(r.outcome.ok()) << "frame " << i << ": " << r.outcome.to_string();
     EXPECT_EQ(r.state, TrackState::tracking);
     EXPECT_EQ(r.action, i == 0 ? TrackAction::initialised : TrackAction::tracked);
     const double et = translation_distance_m(r.T_world_depth, f.T_world_depth);
@@ -117,7 +119,7 @@ TEST_F(CornerTracking, ConstantVelocityPredictionStartsCloserThanThePreviousPose
     const auto tag = i == 0 ? std::optional<Eigen::Isometry3d>(tag_pose(f, 2)) : std::nullopt;
     const TrackResult ra = a.update(f.stamp_s, f.points_depth, tag);
     const TrackResult rb = b.update(f.stamp_s, f.points_depth, tag);
-    ASSERT_TRUE(ra.pose_valid && rb.pose_valid) << ra.reason << rb.reason;
+    ASSERT_TRUE(ra.outcome.ok() && rb.outcome.ok()) << ra.outcome.to_string() << rb.outcome.to_string();
     if (i >= 2) {
       sum_a += translation_distance_m(ra.T_world_depth_guess, f.T_world_depth);
       sum_b += translation_distance_m(rb.T_world_depth_guess, f.T_world_depth);
@@ -133,22 +135,23 @@ TEST_F(CornerTracking, CloudOfAnotherPlaceLosesTrackingAndTheTagReinitialises) {
   const auto& f0 = (*frames_)[0];
   const auto& f1 = (*frames_)[1];
   const auto& f2 = (*frames_)[2];
-  ASSERT_TRUE(t.update(f0.stamp_s, f0.points_depth, tag_pose(f0, 3)).pose_valid);
+  ASSERT_TRUE(t.update(f0.stamp_s, f0.points_depth, tag_pose(f0, 3)).outcome.ok());
   const TrackResult lost = t.update(f1.stamp_s, clutter(5), std::nullopt);
-  EXPECT_FALSE(lost.pose_valid);
+  EXPECT_EQ(lost.action, TrackAction::tracked);
   EXPECT_EQ(lost.state, TrackState::lost);
-  EXPECT_NE(lost.reason.find("tracking lost"), std::string::npos) << lost.reason;
-  EXPECT_NE(lost.reason.find("inlier ratio"), std::string::npos) << lost.reason;
-  std::printf("clutter: %s\n", lost.reason.c_str());
+  // Few clutter points lie near the model: the inlier-ratio gate.
+  EXPECT_EQ(lost.outcome.code, Code::quality_gate) << lost.outcome.to_string();
+  EXPECT_LT(lost.icp.inlier_ratio, IcpSettings{}.tracking.min_inlier_ratio);
+  std::printf("clutter: %s\n", lost.outcome.to_string().c_str());
   // Lost without a tag: stays lost, does not register.
   const TrackResult wait = t.update(f2.stamp_s, f2.points_depth, std::nullopt);
   EXPECT_EQ(wait.state, TrackState::lost);
   EXPECT_EQ(wait.action, TrackAction::none);
-  EXPECT_NE(wait.reason.find("lost: waiting for a tag pose"), std::string::npos) << wait.reason;
+  EXPECT_EQ(wait.outcome.code, Code::not_initialised) << wait.outcome.to_string();
   EXPECT_FALSE(t.last_pose().has_value());
   // A tag pose re-initialises.
   const TrackResult re = t.update(f2.stamp_s, f2.points_depth, tag_pose(f2, 4));
-  ASSERT_TRUE(re.pose_valid) << re.reason;
+  ASSERT_TRUE(re.outcome.ok()) << re.outcome.to_string();
   EXPECT_EQ(re.action, TrackAction::initialised);
   EXPECT_EQ(re.state, TrackState::tracking);
   EXPECT_LT(translation_distance_m(re.T_world_depth, f2.T_world_depth), 1.5e-3);
@@ -157,14 +160,15 @@ TEST_F(CornerTracking, CloudOfAnotherPlaceLosesTrackingAndTheTagReinitialises) {
 TEST_F(CornerTracking, PointingAwayGivesTooFewPointsAndIsLost) {
   IcpTracker t = make_tracker();
   const auto& f0 = (*frames_)[0];
-  ASSERT_TRUE(t.update(f0.stamp_s, f0.points_depth, tag_pose(f0, 6)).pose_valid);
+  ASSERT_TRUE(t.update(f0.stamp_s, f0.points_depth, tag_pose(f0, 6)).outcome.ok());
   // The depth camera turned away from the corner sees nothing (all pixels NaN).
   const auto away = test::render_frames(*scene_, {render::look_at({1.0, 1.0, 0.8}, {3.0, 3.0, 0.8}, {0, 0, 1})}, true);
   const TrackResult r = t.update(f0.stamp_s + 0.033, away[0].points_depth, std::nullopt);
   EXPECT_EQ(r.state, TrackState::lost);
-  EXPECT_NE(r.reason.find("too few valid points"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.outcome.code, Code::insufficient_data) << r.outcome.to_string();
   const TrackResult e = t.update(f0.stamp_s + 0.066, {}, std::nullopt);
   EXPECT_EQ(e.state, TrackState::lost);
+  EXPECT_EQ(e.outcome.code, Code::not_initialised) << e.outcome.to_string();
 }
 
 TEST_F(CornerTracking, ShiftedCloudIsDetectedAsDivergenceOrBadFit) {
@@ -172,14 +176,15 @@ TEST_F(CornerTracking, ShiftedCloudIsDetectedAsDivergenceOrBadFit) {
   // it within the step bounds; whatever ICP finds must not be accepted as tracking.
   IcpTracker t = make_tracker();
   const auto& f0 = (*frames_)[0];
-  ASSERT_TRUE(t.update(f0.stamp_s, f0.points_depth, tag_pose(f0, 7)).pose_valid);
+  ASSERT_TRUE(t.update(f0.stamp_s, f0.points_depth, tag_pose(f0, 7)).outcome.ok());
   const auto jumped = test::render_frames(*scene_, {test::corner_view(0.3, -0.25, 0.1)}, true);
   const TrackResult r = t.update(f0.stamp_s + 0.033, jumped[0].points_depth, std::nullopt);
-  const bool correct = r.pose_valid && translation_distance_m(r.T_world_depth, jumped[0].T_world_depth) < 2e-3;
-  EXPECT_TRUE(!r.pose_valid || correct);
-  if (!r.pose_valid) {
+  const bool correct = r.outcome.ok() && translation_distance_m(r.T_world_depth, jumped[0].T_world_depth) < 2e-3;
+  EXPECT_TRUE(!r.outcome.ok() || correct);
+  if (!r.outcome.ok()) {
     EXPECT_EQ(r.state, TrackState::lost);
-    std::printf("jump: %s\n", r.reason.c_str());
+    EXPECT_TRUE(r.outcome.code == Code::diverged || r.outcome.code == Code::quality_gate) << r.outcome.to_string();
+    std::printf("jump: %s\n", r.outcome.to_string().c_str());
   }
 }
 
@@ -188,20 +193,51 @@ TEST_F(CornerTracking, SameFrameReinitialisationWhenConfigured) {
   s.reinitialise_in_same_frame = true;
   IcpTracker t = make_tracker(s);
   const auto& f0 = (*frames_)[0];
-  ASSERT_TRUE(t.update(f0.stamp_s, f0.points_depth, tag_pose(f0, 8)).pose_valid);
+  ASSERT_TRUE(t.update(f0.stamp_s, f0.points_depth, tag_pose(f0, 8)).outcome.ok());
   // A 40 cm jump fails tracking (step bound); the same frame's tag pose re-initialises at once.
   const auto jumped = test::render_frames(*scene_, {test::corner_view(0.3, -0.25, 0.1)}, true);
   const TrackResult r = t.update(f0.stamp_s + 0.033, jumped[0].points_depth, tag_pose(jumped[0], 9));
-  ASSERT_TRUE(r.pose_valid) << r.reason;
+  ASSERT_TRUE(r.outcome.ok()) << r.outcome.to_string();
   EXPECT_EQ(r.action, TrackAction::initialised);
   EXPECT_EQ(r.state, TrackState::tracking);
   EXPECT_LT(translation_distance_m(r.T_world_depth, jumped[0].T_world_depth), 1.5e-3);
-  // Clutter with a tag pose: tracking and re-initialisation both fail, both reasons reported.
+  // Clutter with a tag pose: tracking fails, the re-initialisation runs in the same frame (its
+  // action) and fails too, with the inlier-ratio gate.
   const TrackResult both = t.update(f0.stamp_s + 0.066, clutter(9), tag_pose(jumped[0], 10));
-  EXPECT_FALSE(both.pose_valid);
   EXPECT_EQ(both.state, TrackState::lost);
-  EXPECT_NE(both.reason.find("tracking lost"), std::string::npos) << both.reason;
-  EXPECT_NE(both.reason.find("initialisation from tag pose failed"), std::string::npos) << both.reason;
+  EXPECT_EQ(both.action, TrackAction::initialised);
+  EXPECT_EQ(both.outcome.code, Code::quality_gate) << both.outcome.to_string();
+}
+
+TEST_F(CornerTracking, LiveSettingsTakeEffectOnTheNextUpdate) {
+  IcpSettings s;
+  IcpTracker t = make_tracker(s);
+  const auto& f = *frames_;
+  ASSERT_TRUE(t.update(f[0].stamp_s, f[0].points_depth, tag_pose(f[0], 11)).outcome.ok());
+  const TrackResult before = t.update(f[1].stamp_s, f[1].points_depth, std::nullopt);
+  ASSERT_TRUE(before.outcome.ok()) << before.outcome.to_string();
+  EXPECT_EQ(before.icp.source_points_used, 6000);
+  // More refinement points: the next registration uses them.
+  s.tracking.stages[1].source_points = 3000;
+  t.update_live_settings(s);
+  const TrackResult fewer = t.update(f[2].stamp_s, f[2].points_depth, std::nullopt);
+  ASSERT_TRUE(fewer.outcome.ok()) << fewer.outcome.to_string();
+  EXPECT_EQ(fewer.icp.source_points_used, 3000);
+  // An RMSE bound below the depth noise (measured rmse 5.1 mm: Kinect-like noise at ~2 m): rejected.
+  s.tracking.max_rmse_m = 1e-4;
+  t.update_live_settings(s);
+  const TrackResult gated = t.update(f[3].stamp_s, f[3].points_depth, std::nullopt);
+  EXPECT_EQ(gated.outcome.code, Code::quality_gate) << gated.outcome.to_string();
+  EXPECT_GT(gated.icp.rmse_m, 1e-4);
+  EXPECT_EQ(gated.state, TrackState::lost);
+  std::printf("live gate: rmse %.2f mm rejected by max_rmse_m 0.1 mm\n", gated.icp.rmse_m * 1e3);
+  // The default bound again: the next tag pose re-initialises and tracking goes on.
+  s.tracking.max_rmse_m = IcpSettings{}.tracking.max_rmse_m;
+  t.update_live_settings(s);
+  ASSERT_TRUE(t.update(f[4].stamp_s, f[4].points_depth, tag_pose(f[4], 12)).outcome.ok());
+  const TrackResult again = t.update(f[5].stamp_s, f[5].points_depth, std::nullopt);
+  EXPECT_TRUE(again.outcome.ok()) << again.outcome.to_string();
+  EXPECT_EQ(again.action, TrackAction::tracked);
 }
 
 TEST(Frames, ProjectorPoseFollowsThePaperComposition) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The icp_tracker node composed in-process: while not tracking, a depth cloud waits for the tag
 // status of its own frame (so initialisation does not depend on whether the cloud or the
 // detector's answer arrives first); a cloud whose tag status never comes is answered when the
@@ -23,6 +24,9 @@
 #include <mpar/node_common/pose_outputs.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
+#include <mpar/testing/readme_parameters.hpp>
+
+#include "icp_tracker_node_settings.hpp"
 
 using namespace mpar;
 using namespace std::chrono_literals;
@@ -33,6 +37,7 @@ namespace {
 const bool kShareDirSet = [] { return setenv("MPAR_SHARE_DIR", MPAR_SHARE_DIR, 1) == 0; }();
 
 constexpr std::int64_t kSecond = 1000000000;
+namespace State = mpar_msgs::msg::TrackingStatus_Constants;
 const std::string kWaiting = "waiting for a tag pose";
 
 geometry_msgs::msg::TransformStamped stamped(const std::string& parent, const std::string& child,
@@ -125,7 +130,7 @@ class IcpTrackerNode : public ::testing::Test {
   void publish_tag(std::int64_t stamp_ns, bool ok, const Eigen::Isometry3d& T_world_camera = Eigen::Isometry3d::Identity()) {
     mpar_msgs::msg::TrackingStatus s;
     s.header().stamp(rt::Time{stamp_ns}.to_msg());
-    s.state(ok ? 0 : 2);
+    s.state(ok ? State::STATE_OK : State::STATE_LOST);
     s.world_camera(conv::to_pose_msg(T_world_camera));
     tag_->publish(s);
   }
@@ -210,7 +215,7 @@ TEST_F(IcpTrackerNode, ACloudWhoseTagStatusNeverComesIsAnsweredByTheNextCloud) {
   ASSERT_TRUE(statuses_.wait_for(before + 1, 10s));
   const auto s = last();
   EXPECT_EQ(rt::Time::from_msg(s->header().stamp()).ns, 3 * kSecond);
-  EXPECT_EQ(s->state(), 2);
+  EXPECT_EQ(s->state(), State::STATE_LOST);
   EXPECT_NE(s->reason().find(kWaiting), std::string::npos) << s->reason();
   EXPECT_NE(s->reason().find("the next cloud came first"), std::string::npos) << s->reason();
   // The second cloud waits in turn; a "lost" tag status for its frame answers it.
@@ -229,7 +234,7 @@ TEST_F(IcpTrackerNode, TheLastCloudOfAStreamIsAnsweredAtItsDeadline) {
   const double waited_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
   const auto s = last();
   EXPECT_EQ(rt::Time::from_msg(s->header().stamp()).ns, 4 * kSecond);
-  EXPECT_EQ(s->state(), 2);
+  EXPECT_EQ(s->state(), State::STATE_LOST);
   EXPECT_NE(s->reason().find("no tag status of this frame within max_hold_s"), std::string::npos) << s->reason();
   // Held for its tag status, then answered by the timer: not before the deadline, and soon after.
   EXPECT_GE(waited_s, 0.3);
@@ -247,7 +252,12 @@ TEST_F(IcpTrackerNode, TracksTheDepthCameraWithoutTheProjectorCalibration) {
   publish_corner_cloud(t0, truth);
   ASSERT_TRUE(statuses_.wait_for(++n, 20s));
   auto s = last();
-  ASSERT_EQ(s->state(), 0) << s->reason();
+  ASSERT_EQ(s->state(), State::STATE_OK) << s->reason();
+  // The registration's point-to-plane RMSE: the clouds' 1 mm noise along z of the depth camera
+  // (measured 0.54 mm; a tag pose would carry 0).
+  std::printf("registration_rmse_m %.3f mm\n", s->registration_rmse_m() * 1e3);
+  EXPECT_GT(s->registration_rmse_m(), 0.0);
+  EXPECT_LT(s->registration_rmse_m(), 1.6e-3);
   // Measured 0.03 mm on both frames (1 mm point noise, 6000 points).
   EXPECT_LT((conv::from_pose_msg(s->world_camera()).translation() - truth.translation()).norm(), 0.1e-3);
   EXPECT_FALSE(node_common::has_projector_pose(s->world_projector()));
@@ -267,7 +277,7 @@ TEST_F(IcpTrackerNode, TracksTheDepthCameraWithoutTheProjectorCalibration) {
   publish_corner_cloud(t0 + kSecond / 30, moved);
   ASSERT_TRUE(statuses_.wait_for(++n, 20s));
   s = last();
-  ASSERT_EQ(s->state(), 0) << s->reason();
+  ASSERT_EQ(s->state(), State::STATE_OK) << s->reason();
   const double error_m = (conv::from_pose_msg(s->world_camera()).translation() - moved.translation()).norm();
   std::printf("tracked without the projector calibration: camera position error %.2f mm\n", error_m * 1e3);
   EXPECT_LT(error_m, 0.1e-3);
@@ -287,7 +297,7 @@ TEST_F(IcpTrackerNode, TracksTheDepthCameraWithoutTheProjectorCalibration) {
     if (node_common::has_projector_pose(last()->world_projector())) both = last();
   }
   ASSERT_TRUE(both) << "tf_static with the projector never taken";
-  EXPECT_EQ(both->state(), 0) << both->reason();
+  EXPECT_EQ(both->state(), State::STATE_OK) << both->reason();
   EXPECT_TRUE(both->reason().empty()) << both->reason();
   const Eigen::Isometry3d T_world_camera = conv::from_pose_msg(both->world_camera());
   EXPECT_LT((conv::from_pose_msg(both->world_projector()).matrix() - (T_world_camera * T_camera_projector_).matrix()).norm(), 1e-6);
@@ -299,6 +309,30 @@ TEST_F(IcpTrackerNode, TracksTheDepthCameraWithoutTheProjectorCalibration) {
     lit = rt::Time::from_msg(p->header().stamp()).ns == stamp && p->projecting();
   }
   EXPECT_TRUE(lit) << "the frame with both poses was not projected";
+}
+
+TEST_F(IcpTrackerNode, ALiveGateChangeAppliesFromTheNextCloud) {
+  ASSERT_NO_FATAL_FAILURE(start());
+  const Eigen::Isometry3d truth = corner_view(0.0);
+  std::size_t n = statuses_.size();
+  publish_tag(5 * kSecond, true, truth);
+  publish_corner_cloud(5 * kSecond, truth);
+  ASSERT_TRUE(statuses_.wait_for(++n, 20s));
+  ASSERT_EQ(last()->state(), State::STATE_OK) << last()->reason();
+  // Restart-only: the target was built for it.
+  EXPECT_FALSE(icp_->try_set_parameter("tracking.method", std::string("gicp")).successful);
+  // A tracking RMSE bound below the clouds' noise (RMSE measured 0.54 mm): the next frame fails it.
+  const auto r = icp_->try_set_parameter("tracking.max_rmse_m", 1e-4);
+  ASSERT_TRUE(r.successful) << r.reason;
+  publish_corner_cloud(5 * kSecond + kSecond / 30, corner_view(0.01));
+  ASSERT_TRUE(statuses_.wait_for(++n, 20s));
+  EXPECT_EQ(last()->state(), State::STATE_LOST) << last()->reason();
+  EXPECT_GT(last()->registration_rmse_m(), 1e-4);  // the failed registration's RMSE is still reported
+}
+
+TEST(IcpTrackerNodeParameters, ReadmeTableIsTheNodeTable) {
+  EXPECT_TRUE(mpar::testing::readme_has_parameter_table(MPAR_COMPONENT_README, "icp_tracker_node",
+                                                        params::markdown_table(icp::icp_node_parameters())));
 }
 
 }  // namespace

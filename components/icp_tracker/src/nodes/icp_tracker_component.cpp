@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // icp_tracker component: hybrid tag + ICP tracking (paper §3.1.4). The tag pose (planar_pose on
 // the tags in view) initialises registration of each depth frame against the BIM model cloud;
 // then every frame is tracked from the previous pose. Publishes the rig pose like planar_pose
@@ -20,30 +21,40 @@
 #include <mpar/msgs/sensor_msgs/PointCloud2.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
 #include <mpar/node_common/pose_outputs.hpp>
+#include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/runtime/component.hpp>
+
+#include "icp_tracker_node_settings.hpp"
 
 namespace mpar::icp {
 
 class IcpTrackerComponent : public rt::Node {
  public:
-  explicit IcpTrackerComponent(const rt::NodeOptions& options) : rt::Node(options) {
-    const auto file = bim::load_bim_model_file(rt::resolve_share_path(declare_parameter<std::string>("bim_file", "params/bim_corner.yaml")));
-    const double spacing = declare_parameter<double>("model_sample_spacing_m", file.model.sample_spacing_m,
-                                                     rt::ParameterDescriptor::in_range(0.001, 0.5));
-    world_frame_ = declare_parameter<std::string>("world_frame", "world");
-    camera_frame_ = declare_parameter<std::string>("camera_frame", "camera_optical_frame");
-    depth_frame_ = declare_parameter<std::string>("depth_frame", "depth_optical_frame");
-    projector_frame_ = declare_parameter<std::string>("projector_frame", "projector_optical_frame");
-    max_tag_age_s_ = declare_parameter<double>("max_tag_pose_age_s", 0.1, rt::ParameterDescriptor::in_range(0.0, 10.0));
-    tag_sync_tolerance_s_ =
-        declare_parameter<double>("tag_sync_tolerance_s", 0.005, rt::ParameterDescriptor::in_range(0.0, 1.0));
-    const double max_hold_s = declare_parameter<double>("max_hold_s", 0.5, rt::ParameterDescriptor::in_range(0.0, 10.0));
+  explicit IcpTrackerComponent(const rt::NodeOptions& options)
+      : rt::Node(options), node_settings_(*this, icp_node_parameters()), icp_settings_(*this, icp_parameters()) {
+    const IcpNodeSettings n = node_settings_.current();
+    const auto file = bim::load_bim_model_file(rt::resolve_share_path(n.bim_file));
+    const double spacing = n.model_sample_spacing_m > 0.0 ? n.model_sample_spacing_m : file.model.sample_spacing_m;
+    world_frame_ = n.world_frame;
+    camera_frame_ = n.camera_frame;
+    depth_frame_ = n.depth_frame;
+    projector_frame_ = n.projector_frame;
+    max_tag_age_s_ = n.max_tag_pose_age_s;
+    tag_sync_tolerance_s_ = n.tag_sync_tolerance_s;
+    const double max_hold_s = n.max_hold_s;
     max_hold_ns_ = static_cast<std::int64_t>(max_hold_s * 1e9);
-    IcpSettings s;
-    s.constant_velocity_prediction = declare_parameter<bool>("constant_velocity_prediction", s.constant_velocity_prediction);
-    s.max_prediction_gap_s = declare_parameter<double>("max_prediction_gap_s", s.max_prediction_gap_s, rt::ParameterDescriptor::in_range(0.0, 10.0));
-    s.reinitialise_in_same_frame = declare_parameter<bool>("reinitialise_in_same_frame", s.reinitialise_in_same_frame);
-    tracker_.emplace(s);
+    tracker_.emplace(icp_settings_.current());
+    // Live parameters (live() in the tables) are applied under the mutex the frames are processed
+    // under: a change takes effect from the next frame, never in the middle of one.
+    node_settings_.on_change([this](const IcpNodeSettings& s) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      max_tag_age_s_ = s.max_tag_pose_age_s;
+      tag_sync_tolerance_s_ = s.tag_sync_tolerance_s;
+    });
+    icp_settings_.on_change([this](const IcpSettings& s) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      tracker_->update_live_settings(s);
+    });
     const auto model = bim::load_bim_model(file.model);
     const auto cloud = bim::sample_model_cloud(model, spacing, file.model.sample_seed);
     tracker_->set_target(cloud.points_m, cloud.normals);
@@ -67,7 +78,7 @@ class IcpTrackerComponent : public rt::Node {
           std::lock_guard<std::mutex> lock(mutex_);
           const double stamp_s = rt::Time::from_msg(m->header().stamp()).seconds();
           last_tag_status_s_ = std::max(last_tag_status_s_.value_or(stamp_s), stamp_s);
-          if (m->state() != 2) {  // lost: no pose to initialise from
+          if (m->state() != mpar_msgs::msg::TrackingStatus_Constants::STATE_LOST) {  // lost: no pose to initialise from
             tag_stamp_s_ = stamp_s;
             T_world_camera_tag_ = conv::from_pose_msg(m->world_camera());
           }
@@ -91,6 +102,9 @@ class IcpTrackerComponent : public rt::Node {
   }
 
  private:
+  node_common::SettingsParameters<IcpNodeSettings> node_settings_;
+  node_common::SettingsParameters<IcpSettings> icp_settings_;
+
   struct Cloud {
     builtin_interfaces::msg::Time stamp;
     double stamp_s = 0;
@@ -144,7 +158,7 @@ class IcpTrackerComponent : public rt::Node {
     status->method("icp");
     status->world_projector(node_common::no_projector_pose());
     if (!T_camera_depth_) {
-      status->state(2);
+      status->state(mpar_msgs::msg::TrackingStatus_Constants::STATE_LOST);
       status->reason("waiting for the rig calibration (tf_static " + camera_frame_ + " -> " + depth_frame_ + ")" +
                      (note.empty() ? "" : ": " + note));
       outputs_->publish(std::move(status), false, camera_frame_);
@@ -155,17 +169,20 @@ class IcpTrackerComponent : public rt::Node {
       tag = T_world_depth_from_camera(*T_world_camera_tag_, *T_camera_depth_);
     }
     const TrackResult r = tracker_->update(stamp_s, points, tag);
-    status->state(r.pose_valid ? 0 : 2);
-    std::string reason = r.pose_valid ? std::string() : r.reason;
-    if (!r.pose_valid && !note.empty()) reason += " (" + note + ")";
-    if (r.pose_valid && !T_camera_projector_) {
+    const bool pose_valid = r.outcome.ok();
+    status->state(node_common::tracking_state(r.outcome));
+    std::string reason = r.outcome.detail;
+    if (!pose_valid && !note.empty()) reason += " (" + note + ")";
+    if (pose_valid && !T_camera_projector_) {
       reason = "camera pose only: no camera->projector calibration yet (tf_static " + camera_frame_ + " -> " + projector_frame_ + ")";
     }
     status->reason(reason);
     status->features_used(static_cast<std::uint32_t>(r.icp.source_points_used));
-    status->reprojection_rms_px(0.0);
+    status->reprojection_rms_px(0.0);  // a tag-pose figure (TrackingStatus.idl)
+    // The RMSE of this frame's registration, also when it failed a gate (0 when none ran).
+    status->registration_rmse_m(r.action == TrackAction::none ? 0.0 : r.icp.rmse_m);
     status->processing_time_ms(static_cast<double>(rt::steady_now_ns() - t0) * 1e-6);
-    if (r.pose_valid) {
+    if (pose_valid) {
       const Eigen::Isometry3d T_world_camera = T_world_camera_from_depth(r.T_world_depth, *T_camera_depth_);
       status->world_camera(conv::to_pose_msg(T_world_camera));
       if (T_camera_projector_) {
@@ -175,15 +192,15 @@ class IcpTrackerComponent : public rt::Node {
     }
     publish_quality(c.stamp, r);
     if (r.state != last_state_) {
-      if (r.pose_valid) {
+      if (pose_valid) {
         logger().info("tracking (%s): rmse %.2f mm, inliers %.0f %%", r.action == TrackAction::initialised ? "initialised from the tag" : "tracked",
                       r.icp.rmse_m * 1e3, r.icp.inlier_ratio * 100.0);
       } else {
-        logger().warn("tracking %s: %s", to_string(r.state), r.reason.c_str());
+        logger().warn("tracking %s: %s", to_string(r.state), r.outcome.to_string().c_str());
       }
       last_state_ = r.state;
     }
-    outputs_->publish(std::move(status), r.pose_valid, camera_frame_);
+    outputs_->publish(std::move(status), pose_valid, camera_frame_);
   }
 
   // Registration quality of each frame: fitness (rmse), inlier ratio, iterations, points, and
@@ -194,8 +211,8 @@ class IcpTrackerComponent : public rt::Node {
     a.header().stamp(stamp);
     diagnostic_msgs::msg::DiagnosticStatus d;
     d.name(fully_qualified_name());
-    d.level(r.pose_valid ? 0 : 2);
-    d.message(r.pose_valid ? to_string(r.state) : r.reason);
+    d.level(r.outcome.ok() ? kDiagnosticOk : kDiagnosticError);
+    d.message(r.outcome.ok() ? to_string(r.state) : r.outcome.detail);
     auto kv = [&](const std::string& k, const std::string& v) {
       diagnostic_msgs::msg::KeyValue x;
       x.key(k);
@@ -203,6 +220,7 @@ class IcpTrackerComponent : public rt::Node {
       d.values().push_back(x);
     };
     kv("state", to_string(r.state));
+    kv("outcome", code_name(r.outcome.code));
     kv("action", r.action == TrackAction::initialised ? "initialised" : r.action == TrackAction::tracked ? "tracked" : "none");
     kv("rmse_m", std::to_string(r.icp.rmse_m));
     kv("inlier_ratio", std::to_string(r.icp.inlier_ratio));
@@ -214,6 +232,10 @@ class IcpTrackerComponent : public rt::Node {
     a.status().push_back(d);
     quality_pub_->publish(a);
   }
+
+  // diagnostic_msgs/DiagnosticStatus levels OK and ERROR (the IDL has no constants).
+  static constexpr std::uint8_t kDiagnosticOk = 0;
+  static constexpr std::uint8_t kDiagnosticError = 2;
 
   std::string world_frame_, camera_frame_, depth_frame_, projector_frame_;
   double max_tag_age_s_ = 0.1;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <Eigen/Core>
@@ -5,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <mpar/icp_tracker/icp_settings.hpp>
+#include <mpar/outcome/outcome.hpp>
 #include <string>
 #include <vector>
 
@@ -17,11 +19,15 @@ struct IcpTimings {
   double total_ms = 0.0;
 };
 
-/// Outcome of one registration. `T_world_depth` is the last estimate even when !ok (for
-/// diagnostics); use it only when ok.
+/// Outcome of one registration. `T_world_depth` is the last estimate even when !outcome.ok()
+/// (for diagnostics); use it only when ok.
 struct IcpResult {
-  bool ok = false;
-  std::string failure_reason;  ///< empty when ok
+  /// ok, or why not: invalid_input (empty cloud, non-finite guess, invalid settings),
+  /// not_initialised (no target), insufficient_data (too few valid points, no correspondences),
+  /// diverged (step from the guess beyond the bounds), degenerate (eigenvalue ratio),
+  /// quality_gate (inlier ratio, rmse), internal_error. When several gates fail the code is the
+  /// first of insufficient_data, diverged, degenerate, quality_gate and the detail lists them all.
+  Outcome outcome = Outcome::failure(Code::not_initialised, "no registration run");
   Eigen::Isometry3d T_world_depth = Eigen::Isometry3d::Identity();
   double rmse_m = 0.0;         ///< point-to-plane (gicp: point-to-point) RMS over inliers
   double inlier_ratio = 0.0;   ///< inliers / source_points_used
@@ -67,10 +73,11 @@ class IcpRegistration {
 
   /// Aligns `points_depth` (depth optical frame; NaN points are skipped) starting from
   /// `T_world_depth_guess`. Per-frame problems (no target, empty cloud, NaN guess, too few
-  /// points, quality gates, divergence, degeneracy) come back as !ok with a reason; never throws.
+  /// points, quality gates, divergence, degeneracy) come back as an outcome that is not ok (see
+  /// IcpResult::outcome); never throws.
   IcpResult align(const std::vector<Eigen::Vector3f>& points_depth, const Eigen::Isometry3d& T_world_depth_guess) const;
   /// As above with other settings against the same target (e.g. initialisation vs tracking);
-  /// invalid settings give !ok with the violations as reason.
+  /// invalid settings give invalid_input with the violations as detail.
   IcpResult align(const std::vector<Eigen::Vector3f>& points_depth, const Eigen::Isometry3d& T_world_depth_guess,
                   const RegistrationSettings& settings) const;
 
@@ -103,7 +110,8 @@ std::vector<std::uint32_t> thin_target(const std::vector<Eigen::Vector3f>& point
 
 /// "From-scratch full-cloud ICP as the paper did it", for benchmark comparison only:
 /// pcl::IterativeClosestPoint (point-to-point) on every finite point, the target KD-tree rebuilt
-/// on each call, from the given guess. Never throws for per-call problems (returns !ok).
+/// on each call, from the given guess. Never throws for per-call problems (returns an outcome
+/// that is not ok).
 IcpResult full_cloud_icp_baseline(const std::vector<Eigen::Vector3f>& points_depth,
                                   const std::vector<Eigen::Vector3f>& target_points_world,
                                   const Eigen::Isometry3d& T_world_depth_guess, int max_iterations = 50,

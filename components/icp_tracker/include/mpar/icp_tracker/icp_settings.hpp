@@ -1,8 +1,11 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include <mpar/params/param_table.hpp>
 
 namespace mpar::icp {
 
@@ -56,9 +59,17 @@ struct RegistrationSettings {
 
   /// Largest stage point count (0 if a stage takes all points).
   int max_stage_points() const;
-  /// Every violated rule as "<prefix>key: rule".
+  /// Every violated rule as "<prefix><name> = <value>: <rule>": the rules of
+  /// registration_parameters() plus the cross-field ones (at least one stage, the three stage
+  /// lists of equal length, distances non-increasing, stage points 0 or >= min_source_points).
   std::vector<std::string> violations(const std::string& prefix) const;
 };
+
+/// The parameter table of RegistrationSettings (names, rules, docs, which may change while
+/// tracking); IcpSettings uses it twice, under `initialisation.` and `tracking.`. The stages are
+/// three lists of equal length, one entry per stage: `stages.max_correspondence_distance_m`,
+/// `stages.source_points`, `stages.max_iterations`.
+const params::Table<RegistrationSettings>& registration_parameters();
 
 /// The tracker: one registration set for tag (re)initialisation, one for warm-started tracking.
 struct IcpSettings {
@@ -79,9 +90,17 @@ struct IcpSettings {
   /// the same frame; false: become lost and re-initialise on the next frame with a tag pose.
   bool reinitialise_in_same_frame = false;
 
+  /// Every violated rule of icp_parameters() and the cross-field rules (each set's, and one
+  /// target_voxel_leaf_m for both sets), each as "<prefix><name> = <value>: <rule>".
   std::vector<std::string> violations(const std::string& prefix = "") const;
   /// Throws one std::invalid_argument listing every violation (prefixed with `source`, e.g. a file).
   void validate(const std::string& source = "IcpSettings") const;
 };
+
+/// The parameter table of IcpSettings: registration_parameters() under `initialisation.` and
+/// `tracking.` but for target_voxel_leaf_m, which is one top-level `target_voxel_leaf_m` (one
+/// model cloud serves both sets: it sets both), and the tracker's own settings. The node's parameters, validate() and the README table come from it; the fields
+/// marked live() can change while tracking (IcpTracker::update_live_settings).
+const params::Table<IcpSettings>& icp_parameters();
 
 }  // namespace mpar::icp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <Eigen/Geometry>
@@ -22,11 +23,13 @@ enum class TrackAction {
 struct TrackResult {
   TrackState state = TrackState::uninitialised;  ///< after this update
   TrackAction action = TrackAction::none;
-  bool pose_valid = false;  ///< T_world_depth is this frame's registered pose
+  /// ok: T_world_depth is this frame's registered pose. Else why not: invalid_input (stamp or
+  /// tag pose not finite), not_initialised (uninitialised or lost and no tag pose), or the code
+  /// of the failed registration (IcpResult::outcome), with the detail saying which phase failed.
+  Outcome outcome = Outcome::failure(Code::not_initialised, "no update");
   Eigen::Isometry3d T_world_depth = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_world_depth_guess = Eigen::Isometry3d::Identity();  ///< where ICP started
   IcpResult icp;       ///< the last registration run in this update (tracking or initialisation)
-  std::string reason;  ///< why the pose is not valid / why tracking was lost; empty when valid
   double time_ms = 0.0;
 };
 
@@ -54,6 +57,11 @@ class IcpTracker {
   /// Last valid pose, if any since the last (re)initialisation.
   std::optional<Eigen::Isometry3d> last_pose() const;
   const IcpSettings& settings() const { return settings_; }
+  /// Applies the settings marked live() in icp_parameters() from the next update on (quality
+  /// gates, stages, source preparation, prediction). Throws std::invalid_argument if `settings`
+  /// is invalid or differs in a setting that needs a new target (method, neighbour_search,
+  /// target_voxel_leaf_m), and leaves the tracker unchanged.
+  void update_live_settings(const IcpSettings& settings);
 
  private:
   TrackResult initialise(double stamp_s, const std::vector<Eigen::Vector3f>& points_depth,
