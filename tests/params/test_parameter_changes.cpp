@@ -22,6 +22,12 @@ struct ChangeCase {
 
 std::string print(const ChangeCase& c) { return c.component; }
 
+// camera_capture/test/data: a 32x24 frame and its camera_info stand in for a camera.
+std::string camera_capture_test_data_dir() {
+  const std::string file = __FILE__;
+  return file.substr(0, file.rfind('/')) + "/../../components/camera_capture/test/data";
+}
+
 class ParameterChanges : public ::testing::TestWithParam<ChangeCase> {};
 
 TEST_P(ParameterChanges, LiveTakesEffectReadOnlyAndOutOfRuleAreRefused) {
@@ -57,7 +63,16 @@ TEST_P(ParameterChanges, LiveTakesEffectReadOnlyAndOutOfRuleAreRefused) {
 INSTANTIATE_TEST_SUITE_P(
     Components, ParameterChanges,
     ::testing::Values(ChangeCase{"mpar::apriltag::AprilTagDetectorComponent", {}, "family", std::string("tag25h9"),
-                                 "min_decision_margin", 12.5, -1.0}),
+                                 "min_decision_margin", 12.5, -1.0},
+                      ChangeCase{"mpar::sim_rig::SimRigComponent", {{"publish_depth", "false"}}, "scene_file",
+                                 std::string("params/scene_corner.yaml"), "rate_hz", 10.0, 0.0},
+                      ChangeCase{"mpar::camera_capture::CameraCaptureComponent",
+                                 {{"source", "images"},
+                                  {"path", "\"" + camera_capture_test_data_dir() + "/frames\""},
+                                  {"camera_info_file", "\"" + camera_capture_test_data_dir() + "/camera_32x24.yaml\""}},
+                                 "encoding", std::string("mono8"), "rate_hz", 50.0, -1.0},
+                      ChangeCase{"mpar::projector_output::ProjectorOutputComponent", {{"sink", "null"}}, "sink",
+                                 std::string("file"), "file_every_n", std::int64_t{3}, std::int64_t{0}}),
     [](const auto& info) {
       std::string n = print(info.param);
       std::string out;
