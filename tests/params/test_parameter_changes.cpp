@@ -72,7 +72,9 @@ INSTANTIATE_TEST_SUITE_P(
                                   {"camera_info_file", "\"" + camera_capture_test_data_dir() + "/camera_32x24.yaml\""}},
                                  "encoding", std::string("mono8"), "rate_hz", 50.0, -1.0},
                       ChangeCase{"mpar::projector_output::ProjectorOutputComponent", {{"sink", "null"}}, "sink",
-                                 std::string("file"), "file_every_n", std::int64_t{3}, std::int64_t{0}}),
+                                 std::string("file"), "file_every_n", std::int64_t{3}, std::int64_t{0}},
+                      ChangeCase{"mpar::icp::IcpTrackerComponent", {}, "tracking.method", std::string("gicp"),
+                                 "tracking.max_rmse_m", 0.02, -1.0}),
     [](const auto& info) {
       std::string n = print(info.param);
       std::string out;
