@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mpar_icp_tracker_core: middleware-free ICP tracking of the depth camera against the BIM model
 # cloud (tag-initialised, warm-started). PCL appears only in src/pcl_backends.cpp and only as a
 # PRIVATE dependency; public headers are Eigen + std. The DDS node at the end wraps it.

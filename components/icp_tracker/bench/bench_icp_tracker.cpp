@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Tracking-step, initialisation and baseline timings on simulated 640×576 depth frames of the
 // corner scene (Kinect-like noise), all in one run. Prints a table; see README "Performance".
 // Usage: bench_icp_tracker [frames=300] [baseline_runs=3] [--json FILE]
@@ -146,9 +147,10 @@ int main(int argc, char** argv) {
   std::printf("| %-46s | %-13s | %-13s | %-13s |\n", "measurement", "median", "p99", "max");
   std::printf("|%s|%s|%s|%s|\n", std::string(48, '-').c_str(), std::string(15, '-').c_str(),
               std::string(15, '-').c_str(), std::string(15, '-').c_str());
-  mpar::bench::JsonReport report("bench_icp_tracker",
-                                 "ICP tracking step, initialisation and full-cloud PCL baseline on simulated 640x576 depth frames of "
-                                 "the corner scene (moving camera, Kinect-like noise)");
+  mpar::bench::JsonReport report(
+      "bench_icp_tracker",
+      "ICP tracking step, initialisation and full-cloud PCL baseline on simulated 640x576 depth frames of "
+      "the corner scene (moving camera, Kinect-like noise)");
   report.setting("frames", n_frames);
   report.setting("baseline_runs", n_baseline);
   report.setting("model_points", model.points.size());

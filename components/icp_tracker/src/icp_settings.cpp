@@ -105,8 +105,8 @@ std::vector<std::string> cross_field_violations(const RegistrationSettings& s, c
   }
   for (std::size_t i = 1; i < s.stages.size(); ++i) {
     if (s.stages[i].max_correspondence_distance_m > s.stages[i - 1].max_correspondence_distance_m) {
-      v.push_back(stages + "max_correspondence_distance_m = " +
-                  list_text(s.stages, &IcpStage::max_correspondence_distance_m) +
+      v.push_back(stages +
+                  "max_correspondence_distance_m = " + list_text(s.stages, &IcpStage::max_correspondence_distance_m) +
                   ": must not increase from stage to stage (coarse to fine; stage " + std::to_string(i) +
                   " exceeds the previous stage's)");
       break;
@@ -147,9 +147,10 @@ const params::Table<RegistrationSettings>& registration_parameters() {
       params::choice("method", &S::method, {{"point_to_plane", IcpMethod::point_to_plane}, {"gicp", IcpMethod::gicp}},
                      "point_to_plane: own Gauss-Newton with a Huber kernel; gicp: PCL GICP (covariances built on the "
                      "first registration, ~1 s)"),
-      params::choice("neighbour_search", &S::neighbour_search,
-                     {{"nanoflann", NeighbourSearch::nanoflann}, {"pcl_kdtree_flann", NeighbourSearch::pcl_kdtree_flann}},
-                     "KD-tree of the point-to-plane queries: pcl_kdtree_flann gives the same result ~4x slower"),
+      params::choice(
+          "neighbour_search", &S::neighbour_search,
+          {{"nanoflann", NeighbourSearch::nanoflann}, {"pcl_kdtree_flann", NeighbourSearch::pcl_kdtree_flann}},
+          "KD-tree of the point-to-plane queries: pcl_kdtree_flann gives the same result ~4x slower"),
       params::field("max_input_points", &S::max_input_points, "",
                     "input cloud stride-thinned to at most this many points before the grid: bounds the cost of a "
                     "full-resolution cloud (0 = all)")
@@ -204,7 +205,8 @@ const params::Table<RegistrationSettings>& registration_parameters() {
                     "quality gate: inliers / points of the last stage below this fail the frame")
           .range(0.0, 1.0)
           .live(),
-      params::field("max_rmse_m", &S::max_rmse_m, "m", "quality gate: point-to-plane RMS over the inliers above this fails")
+      params::field("max_rmse_m", &S::max_rmse_m, "m",
+                    "quality gate: point-to-plane RMS over the inliers above this fails")
           .above(0.0)
           .at_most(1.0)
           .live(),
@@ -274,9 +276,9 @@ std::vector<std::string> IcpSettings::violations(const std::string& prefix) cons
   append(v, cross_field_violations(initialisation, prefix + "initialisation."));
   append(v, cross_field_violations(tracking, prefix + "tracking."));
   if (!(initialisation.target_voxel_leaf_m == tracking.target_voxel_leaf_m)) {
-    v.push_back(prefix + "initialisation.target_voxel_leaf_m = " + params::to_string(initialisation.target_voxel_leaf_m) +
-                ": must equal tracking.target_voxel_leaf_m (" + params::to_string(tracking.target_voxel_leaf_m) +
-                "): one model cloud serves both sets");
+    v.push_back(prefix + "initialisation.target_voxel_leaf_m = " +
+                params::to_string(initialisation.target_voxel_leaf_m) + ": must equal tracking.target_voxel_leaf_m (" +
+                params::to_string(tracking.target_voxel_leaf_m) + "): one model cloud serves both sets");
   }
   return v;
 }

@@ -29,12 +29,9 @@ Eigen::Isometry3d scaled_motion(const Eigen::Isometry3d& delta, double factor) {
 
 const char* to_string(TrackState state) {
   switch (state) {
-    case TrackState::uninitialised:
-      return "uninitialised";
-    case TrackState::tracking:
-      return "tracking";
-    case TrackState::lost:
-      return "lost";
+    case TrackState::uninitialised: return "uninitialised";
+    case TrackState::tracking: return "tracking";
+    case TrackState::lost: return "lost";
   }
   return "unknown";
 }
@@ -128,8 +125,9 @@ TrackResult IcpTracker::update(double stamp_s, const std::vector<Eigen::Vector3f
     if (tag_ok) {
       r = initialise(stamp_s, points_depth, *T_world_depth_from_tags);
     } else if (T_world_depth_from_tags) {
-      r.outcome = Outcome::failure(Code::invalid_input,
-                                   std::string(to_string(state_)) + ": waiting for a tag pose (the given tag pose is not finite)");
+      r.outcome =
+          Outcome::failure(Code::invalid_input, std::string(to_string(state_)) +
+                                                    ": waiting for a tag pose (the given tag pose is not finite)");
     } else {
       r.outcome = Outcome::failure(Code::not_initialised, std::string(to_string(state_)) + ": waiting for a tag pose");
     }

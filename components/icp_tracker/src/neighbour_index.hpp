@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Private seam between the PCL-free solver and the one translation unit that includes PCL.

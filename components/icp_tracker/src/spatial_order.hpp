@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Morton (Z-order) sorting: KD-tree queries issued in spatial order hit the same tree nodes and

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-#include <mpar_test/error_message.hpp>
 #include <gtest/gtest.h>
+#include <mpar_test/error_message.hpp>
 
 #include <cmath>
 #include <limits>
@@ -38,8 +38,9 @@ TEST(IcpSettings, EveryViolationIsListedWithItsKey) {
        {"params/icp.yaml", "tracking.voxel_leaf_m = -0.01", "tracking.stages.max_iterations = [0, 1]",
         "tracking.stages.max_correspondence_distance_m = [0.05, 0.1]: must not increase",
         "tracking.stages.source_points = [1000, 100]: each must be 0 (all) or >= min_source_points",
-        "tracking.min_inlier_ratio", "tracking.huber_delta_m", "initialisation.stages.max_correspondence_distance_m = []",
-        "initialisation.max_step_rotation_deg", "initialisation.min_source_points", "max_prediction_gap_s"})
+        "tracking.min_inlier_ratio", "tracking.huber_delta_m",
+        "initialisation.stages.max_correspondence_distance_m = []", "initialisation.max_step_rotation_deg",
+        "initialisation.min_source_points", "max_prediction_gap_s"})
     EXPECT_NE(msg.find(key), std::string::npos) << key << " missing in:\n" << msg;
 }
 

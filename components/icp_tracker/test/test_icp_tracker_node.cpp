@@ -61,7 +61,8 @@ class IcpTrackerNode : public ::testing::Test {
     o.name = "probe";
     o.namespace_ = ns;
     probe_ = std::make_shared<rt::Node>(o);
-    tf_static_ = probe_->create_publisher<tf2_msgs::msg::TFMessage>("tf_static", rt::QoS::transient_local().keep_last(10));
+    tf_static_ =
+        probe_->create_publisher<tf2_msgs::msg::TFMessage>("tf_static", rt::QoS::transient_local().keep_last(10));
     tag_ = probe_->create_publisher<mpar_msgs::msg::TrackingStatus>("tag/pose/tracking", rt::QoS().keep_last(10));
     clouds_ = probe_->create_publisher<sensor_msgs::msg::PointCloud2>("camera/depth/points", rt::QoS::sensor_data());
     status_sub_ = probe_->create_subscription<mpar_msgs::msg::TrackingStatus>(
@@ -70,7 +71,8 @@ class IcpTrackerNode : public ::testing::Test {
     T_camera_depth_.translation() = Eigen::Vector3d(-0.032, 0.0, 0.0);
     calibration.transforms().push_back(stamped("camera_optical_frame", "depth_optical_frame", T_camera_depth_));
     if (with_projector) {
-      calibration.transforms().push_back(stamped("camera_optical_frame", "projector_optical_frame", T_camera_projector_));
+      calibration.transforms().push_back(
+          stamped("camera_optical_frame", "projector_optical_frame", T_camera_projector_));
     }
     tf_static_->publish(calibration);
 
@@ -127,7 +129,8 @@ class IcpTrackerNode : public ::testing::Test {
     clouds_->publish(std::move(m));
   }
 
-  void publish_tag(std::int64_t stamp_ns, bool ok, const Eigen::Isometry3d& T_world_camera = Eigen::Isometry3d::Identity()) {
+  void publish_tag(std::int64_t stamp_ns, bool ok,
+                   const Eigen::Isometry3d& T_world_camera = Eigen::Isometry3d::Identity()) {
     mpar_msgs::msg::TrackingStatus s;
     s.header().stamp(rt::Time{stamp_ns}.to_msg());
     s.state(ok ? State::STATE_OK : State::STATE_LOST);
@@ -150,8 +153,10 @@ class IcpTrackerNode : public ::testing::Test {
       switch (k % 3) {
         case 0:
           do p = Eigen::Vector3d(along(rng), along(rng), 0.0);
-          while ((p.head<2>() - Eigen::Vector2d(0.35, 0.45)).norm() < 0.3 || (p.head<2>() - Eigen::Vector2d(0.75, 0.3)).norm() < 0.2 ||
-                 (p.head<2>() - Eigen::Vector2d(0.3, 0.85)).norm() < 0.15 || (p.head<2>() - Eigen::Vector2d(0.9, 0.7)).norm() < 0.18);
+          while ((p.head<2>() - Eigen::Vector2d(0.35, 0.45)).norm() < 0.3 ||
+                 (p.head<2>() - Eigen::Vector2d(0.75, 0.3)).norm() < 0.2 ||
+                 (p.head<2>() - Eigen::Vector2d(0.3, 0.85)).norm() < 0.15 ||
+                 (p.head<2>() - Eigen::Vector2d(0.9, 0.7)).norm() < 0.18);
           break;
         case 1: p = Eigen::Vector3d(along(rng), 0.0, up(rng)); break;
         default: p = Eigen::Vector3d(0.0, along(rng), up(rng)); break;
@@ -300,7 +305,9 @@ TEST_F(IcpTrackerNode, TracksTheDepthCameraWithoutTheProjectorCalibration) {
   EXPECT_EQ(both->state(), State::STATE_OK) << both->reason();
   EXPECT_TRUE(both->reason().empty()) << both->reason();
   const Eigen::Isometry3d T_world_camera = conv::from_pose_msg(both->world_camera());
-  EXPECT_LT((conv::from_pose_msg(both->world_projector()).matrix() - (T_world_camera * T_camera_projector_).matrix()).norm(), 1e-6);
+  EXPECT_LT(
+      (conv::from_pose_msg(both->world_projector()).matrix() - (T_world_camera * T_camera_projector_).matrix()).norm(),
+      1e-6);
   // ... and the frame with both poses is projected.
   bool lit = false;
   for (int i = 0; i < 200 && !lit; ++i) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Test-only helpers: an area-uniform model sampler (stand-in for the bim_model library) and

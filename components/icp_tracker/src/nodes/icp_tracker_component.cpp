@@ -64,7 +64,8 @@ class IcpTrackerComponent : public rt::Node {
     outputs_.emplace(*this);
     quality_pub_ = create_publisher<diagnostic_msgs::msg::DiagnosticArray>("icp/quality", rt::QoS().keep_last(10));
     tf_static_sub_ = create_subscription<tf2_msgs::msg::TFMessage>(
-        "tf_static", rt::QoS::transient_local().keep_last(10), [this](const std::shared_ptr<const tf2_msgs::msg::TFMessage>& m) {
+        "tf_static", rt::QoS::transient_local().keep_last(10),
+        [this](const std::shared_ptr<const tf2_msgs::msg::TFMessage>& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           for (const auto& t : m->transforms()) {
             if (t.header().frame_id() != camera_frame_) continue;
@@ -74,7 +75,8 @@ class IcpTrackerComponent : public rt::Node {
           if (pending_ && ready_for(pending_->stamp_s)) answer_pending("");
         });
     tag_sub_ = create_subscription<mpar_msgs::msg::TrackingStatus>(
-        "tag/pose/tracking", rt::QoS().keep_last(10), [this](const std::shared_ptr<const mpar_msgs::msg::TrackingStatus>& m) {
+        "tag/pose/tracking", rt::QoS().keep_last(10),
+        [this](const std::shared_ptr<const mpar_msgs::msg::TrackingStatus>& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           const double stamp_s = rt::Time::from_msg(m->header().stamp()).seconds();
           last_tag_status_s_ = std::max(last_tag_status_s_.value_or(stamp_s), stamp_s);
@@ -91,11 +93,13 @@ class IcpTrackerComponent : public rt::Node {
     // (the last cloud of a stream has no next message). Wall time: in a lock-step replay sim
     // time stands still until the frame is answered.
     if (max_hold_ns_ > 0) {
-      const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(std::clamp(max_hold_s / 4.0, 0.005, 0.05) * 1e9));
+      const auto period =
+          std::chrono::nanoseconds(static_cast<std::int64_t>(std::clamp(max_hold_s / 4.0, 0.005, 0.05) * 1e9));
       hold_timer_ = create_wall_timer(period, [this] {
         std::lock_guard<std::mutex> lock(mutex_);
         if (pending_ && rt::steady_now_ns() >= pending_deadline_ns_) {
-          answer_pending(T_camera_depth_ ? "no tag status of this frame within max_hold_s" : "no calibration within max_hold_s");
+          answer_pending(T_camera_depth_ ? "no tag status of this frame within max_hold_s"
+                                         : "no calibration within max_hold_s");
         }
       });
     }
@@ -115,7 +119,8 @@ class IcpTrackerComponent : public rt::Node {
     Cloud c;
     const cv::Mat xyz = conv::from_cloud_msg(m);  // throws on a malformed cloud: logged at the boundary
     c.points.reserve(xyz.total());
-    for (auto it = xyz.begin<cv::Vec3f>(); it != xyz.end<cv::Vec3f>(); ++it) c.points.emplace_back((*it)[0], (*it)[1], (*it)[2]);
+    for (auto it = xyz.begin<cv::Vec3f>(); it != xyz.end<cv::Vec3f>(); ++it)
+      c.points.emplace_back((*it)[0], (*it)[1], (*it)[2]);
     c.stamp = m.header().stamp();
     c.stamp_s = rt::Time::from_msg(c.stamp).seconds();
     std::lock_guard<std::mutex> lock(mutex_);
@@ -174,7 +179,8 @@ class IcpTrackerComponent : public rt::Node {
     std::string reason = r.outcome.detail;
     if (!pose_valid && !note.empty()) reason += " (" + note + ")";
     if (pose_valid && !T_camera_projector_) {
-      reason = "camera pose only: no camera->projector calibration yet (tf_static " + camera_frame_ + " -> " + projector_frame_ + ")";
+      reason = "camera pose only: no camera->projector calibration yet (tf_static " + camera_frame_ + " -> " +
+               projector_frame_ + ")";
     }
     status->reason(reason);
     status->features_used(static_cast<std::uint32_t>(r.icp.source_points_used));
@@ -186,15 +192,17 @@ class IcpTrackerComponent : public rt::Node {
       const Eigen::Isometry3d T_world_camera = T_world_camera_from_depth(r.T_world_depth, *T_camera_depth_);
       status->world_camera(conv::to_pose_msg(T_world_camera));
       if (T_camera_projector_) {
-        status->world_projector(conv::to_pose_msg(T_world_projector_from_depth(r.T_world_depth, *T_camera_depth_, *T_camera_projector_)));
+        status->world_projector(
+            conv::to_pose_msg(T_world_projector_from_depth(r.T_world_depth, *T_camera_depth_, *T_camera_projector_)));
       }
       for (int i = 0; i < 36; ++i) status->covariance()[static_cast<std::size_t>(i)] = r.icp.covariance(i / 6, i % 6);
     }
     publish_quality(c.stamp, r);
     if (r.state != last_state_) {
       if (pose_valid) {
-        logger().info("tracking (%s): rmse %.2f mm, inliers %.0f %%", r.action == TrackAction::initialised ? "initialised from the tag" : "tracked",
-                      r.icp.rmse_m * 1e3, r.icp.inlier_ratio * 100.0);
+        logger().info("tracking (%s): rmse %.2f mm, inliers %.0f %%",
+                      r.action == TrackAction::initialised ? "initialised from the tag" : "tracked", r.icp.rmse_m * 1e3,
+                      r.icp.inlier_ratio * 100.0);
       } else {
         logger().warn("tracking %s: %s", to_string(r.state), r.outcome.to_string().c_str());
       }
@@ -221,7 +229,9 @@ class IcpTrackerComponent : public rt::Node {
     };
     kv("state", to_string(r.state));
     kv("outcome", code_name(r.outcome.code));
-    kv("action", r.action == TrackAction::initialised ? "initialised" : r.action == TrackAction::tracked ? "tracked" : "none");
+    kv("action", r.action == TrackAction::initialised ? "initialised"
+                 : r.action == TrackAction::tracked   ? "tracked"
+                                                      : "none");
     kv("rmse_m", std::to_string(r.icp.rmse_m));
     kv("inlier_ratio", std::to_string(r.icp.inlier_ratio));
     kv("iterations", std::to_string(r.icp.iterations));
@@ -241,8 +251,8 @@ class IcpTrackerComponent : public rt::Node {
   double max_tag_age_s_ = 0.1;
   double tag_sync_tolerance_s_ = 0.005;
   std::optional<double> last_tag_status_s_;  ///< newest stamp of any tag status (ok or lost)
-  std::optional<Cloud> pending_;            ///< a cloud waiting for the calibration or its frame's tag status
-  std::int64_t pending_deadline_ns_ = 0;    ///< steady time at which pending_ is answered without
+  std::optional<Cloud> pending_;             ///< a cloud waiting for the calibration or its frame's tag status
+  std::int64_t pending_deadline_ns_ = 0;     ///< steady time at which pending_ is answered without
   std::int64_t max_hold_ns_ = 0;
   std::mutex mutex_;
   std::optional<IcpTracker> tracker_;

@@ -14,7 +14,8 @@ const params::Table<IcpNodeSettings>& icp_node_parameters() {
                     "sample_spacing_m; else >= 0.001)")
           .range(0.0, 0.5),
       params::field("world_frame", &S::world_frame, "", "frame of the published poses"),
-      params::field("camera_frame", &S::camera_frame, "", "RGB camera frame: parent of depth and projector in tf_static"),
+      params::field("camera_frame", &S::camera_frame, "",
+                    "RGB camera frame: parent of depth and projector in tf_static"),
       params::field("depth_frame", &S::depth_frame, "", "depth camera frame of camera/depth/points"),
       params::field("projector_frame", &S::projector_frame, "", "projector frame"),
       params::field("max_tag_pose_age_s", &S::max_tag_pose_age_s, "s",

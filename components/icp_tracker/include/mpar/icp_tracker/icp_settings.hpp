@@ -99,8 +99,9 @@ struct IcpSettings {
 
 /// The parameter table of IcpSettings: registration_parameters() under `initialisation.` and
 /// `tracking.` but for target_voxel_leaf_m, which is one top-level `target_voxel_leaf_m` (one
-/// model cloud serves both sets: it sets both), and the tracker's own settings. The node's parameters, validate() and the README table come from it; the fields
-/// marked live() can change while tracking (IcpTracker::update_live_settings).
+/// model cloud serves both sets: it sets both), and the tracker's own settings. The node's parameters, validate() and
+/// the README table come from it; the fields marked live() can change while tracking
+/// (IcpTracker::update_live_settings).
 const params::Table<IcpSettings>& icp_parameters();
 
 }  // namespace mpar::icp

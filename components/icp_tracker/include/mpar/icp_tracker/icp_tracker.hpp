@@ -29,7 +29,7 @@ struct TrackResult {
   Outcome outcome = Outcome::failure(Code::not_initialised, "no update");
   Eigen::Isometry3d T_world_depth = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_world_depth_guess = Eigen::Isometry3d::Identity();  ///< where ICP started
-  IcpResult icp;       ///< the last registration run in this update (tracking or initialisation)
+  IcpResult icp;  ///< the last registration run in this update (tracking or initialisation)
   double time_ms = 0.0;
 };
 
