@@ -22,6 +22,12 @@ struct ChangeCase {
 
 std::string print(const ChangeCase& c) { return c.component; }
 
+// tests/data (the recorded bags), next to this file's folder.
+std::string bag_test_data_dir() {
+  const std::string file = __FILE__;
+  return file.substr(0, file.rfind('/')) + "/../data";
+}
+
 // camera_capture/test/data: a 32x24 frame and its camera_info stand in for a camera.
 std::string camera_capture_test_data_dir() {
   const std::string file = __FILE__;
@@ -73,8 +79,26 @@ INSTANTIATE_TEST_SUITE_P(
                                  "encoding", std::string("mono8"), "rate_hz", 50.0, -1.0},
                       ChangeCase{"mpar::projector_output::ProjectorOutputComponent", {{"sink", "null"}}, "sink",
                                  std::string("file"), "file_every_n", std::int64_t{3}, std::int64_t{0}},
+                      ChangeCase{"mpar::projection_evaluator::ProjectionEvaluatorComponent", {}, "frames",
+                                 std::int64_t{5}, "status_period_s", 0.5, -1.0},
+                      ChangeCase{"mpar::bag::RecorderComponent",
+                                 {{"output", "\"" + ::testing::TempDir() + "parameter_changes.mcap\""},
+                                  {"topics", "[parameter_changes_nothing]"}},
+                                 "compression", std::string("lz4"), "max_messages", std::int64_t{1000},
+                                 std::int64_t{-1}},
+                      ChangeCase{"mpar::bag::PlayerComponent",
+                                 {{"bag", "\"" + bag_test_data_dir() + "/planar_wall.mcap\""},
+                                  {"topics", "[/mpar/tf]"},
+                                  {"shutdown_when_done", "false"}},
+                                 "start_offset_s", 1.0, "rate", 2.0, 0.0},
                       ChangeCase{"mpar::icp::IcpTrackerComponent", {}, "tracking.method", std::string("gicp"),
-                                 "tracking.max_rmse_m", 0.02, -1.0}),
+                                 "tracking.max_rmse_m", 0.02, -1.0},
+                      ChangeCase{"mpar::planar_pose::PlanarPoseComponent", {}, "method", std::string("homography"),
+                                 "warn_rms_px", 2.0, -1.0},
+                      ChangeCase{"mpar::projection_planar::ProjectionPlanarComponent", {}, "content_file",
+                                 std::string("params/content_planar.yaml"), "max_pose_age_s", 0.3, 0.0},
+                      ChangeCase{"mpar::projection_render::ProjectionRenderComponent", {}, "mode",
+                                 std::string("line_pattern"), "line_thickness_px", std::int64_t{5}, std::int64_t{0}}),
     [](const auto& info) {
       std::string n = print(info.param);
       std::string out;
