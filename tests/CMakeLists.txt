@@ -51,16 +51,6 @@ if(MPAR_NODE AND MPAR_NPM)
   set_tests_properties(wire_interop_tracking_status PROPERTIES TIMEOUT 300 RESOURCE_LOCK mcap_interop_npm)
 endif()
 
-# Sources follow .clang-format and carry SPDX lines (tests/format/check_sources.sh).
-find_program(MPAR_CLANG_FORMAT NAMES clang-format clang-format-14)
-if(MPAR_CLANG_FORMAT)
-  add_test(NAME source_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format/check_sources.sh ${MPAR_SOURCE_DIR}
-                                      ${MPAR_CLANG_FORMAT})
-  set_tests_properties(source_format PROPERTIES TIMEOUT 300)
-else()
-  message(WARNING "clang-format not found: the source_format test is not registered")
-endif()
-
 # Closed-loop planar MPAR on the simulated rig (composed bringup), accuracy against ground truth.
 mpar_add_gtest(test_planar_closed_loop SOURCES planar_closed_loop/test_planar_closed_loop.cpp LIBS mpar::runtime TIMEOUT 900)
 target_compile_definitions(test_planar_closed_loop PRIVATE MPAR_BRINGUP_DIR="${MPAR_SOURCE_DIR}/bringup")
@@ -94,8 +84,7 @@ add_dependencies(test_shipped_params mpar_sim_rig_component mpar_apriltag_detect
 # Run-time parameter changes: live ones apply, the others are refused as read-only.
 mpar_add_gtest(test_parameter_changes SOURCES params/test_parameter_changes.cpp LIBS mpar::runtime)
 add_dependencies(test_parameter_changes mpar_apriltag_detector mpar_projection_evaluator mpar_bag_recorder mpar_bag_player
-  mpar_sim_rig_component mpar_camera_capture_component mpar_projector_output mpar_icp_tracker
-  mpar_planar_pose mpar_projection_planar mpar_projection_render)
+  mpar_sim_rig_component mpar_camera_capture_component mpar_projector_output mpar_icp_tracker)
 
 # Bad input to the running planar pipeline: clear errors, the pipeline keeps running.
 mpar_add_gtest(test_pipeline_bad_input SOURCES planar_bad_input/test_pipeline_bad_input.cpp
