@@ -37,9 +37,7 @@ planar_pose:
     min_tags_ok: 1
 
 icp_tracker:
-  ros__parameters:
-    bim_file: params/bim_corner.yaml
-    max_tag_pose_age_s: 0.1
+  ros__parameters: {}  # every parameter at its default (component README, Parameters)
 
 projection_render:
   ros__parameters:
