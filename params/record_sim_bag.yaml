@@ -42,7 +42,6 @@ recorder:
     # /clock (played back as recorded, so replayed nodes see the time the rig had).
     topics: [camera/image_raw, camera/camera_info, camera/depth/points, projector/camera_info, tf_static, tf,
              ground_truth/projector/camera_info, pose/tracking, /clock]
-    compression: zstd
     compression_level: 9
     stop_topic: camera/image_raw
     stop_count: 8  # the launch file's frames argument overrides it

@@ -53,7 +53,6 @@ recorder:
     # As params/record_sim_bag.yaml, plus the depth points the ICP tracker registers.
     topics: [camera/image_raw, camera/camera_info, camera/depth/points, projector/camera_info, tf_static, tf,
              ground_truth/projector/camera_info, pose/tracking, /clock]
-    compression: zstd
     compression_level: 19
     stop_topic: camera/image_raw
     stop_count: 6  # the launch file's frames argument overrides it

@@ -50,8 +50,7 @@ projector_output:
 
 projection_evaluator:
   ros__parameters:
-    scene_file: params/scene_planar_wall.yaml
-    content_file: params/content_planar.yaml
+    # scene_file and content_file: the planar wall and its content (the defaults).
     tracking_topics: [pose/tracking, homography/pose/tracking]
     frames: 324
     png_every_n: 100
