@@ -9,6 +9,7 @@ add_library(mpar_planar_pose_core SHARED
   src/camera_info_matcher.cpp
   src/distortion.cpp
   src/homography.cpp
+  src/node_settings.cpp
   src/pose_estimator.cpp
   src/pose_settings.cpp
   src/refine_lm.cpp
@@ -19,16 +20,17 @@ add_library(mpar::planar_pose_core ALIAS mpar_planar_pose_core)
 target_include_directories(mpar_planar_pose_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(mpar_planar_pose_core
-  PUBLIC Eigen3::Eigen yaml-cpp
+  PUBLIC Eigen3::Eigen yaml-cpp mpar::params_core mpar::outcome_core
   PRIVATE opencv_core opencv_calib3d mpar::defaults)
 
 if(BUILD_TESTING)
 mpar_add_gtest(test_planar_pose
   SOURCES test/test_camera_info.cpp test/test_tag_map.cpp test/test_homography.cpp
           test/test_pose_estimator.cpp test/test_robust_pose.cpp test/test_camera_info_matcher.cpp
-          test/synthetic_view.cpp
-  LIBS mpar::planar_pose_core)
-target_compile_definitions(test_planar_pose PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
+          test/test_pose_parameters.cpp test/synthetic_view.cpp
+  LIBS mpar::planar_pose_core mpar::testing_readme)
+target_compile_definitions(test_planar_pose PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}"
+                           MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")
 
 # Tags cut by the image border: OpenCV-drawn views through the AprilTag detector core.
 mpar_add_gtest(test_planar_pose_border

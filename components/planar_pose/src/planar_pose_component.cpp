@@ -15,8 +15,10 @@
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
 #include <mpar/node_common/camera_info_msg.hpp>
 #include <mpar/node_common/pose_outputs.hpp>
+#include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/planar_pose/camera_info.hpp>
 #include <mpar/planar_pose/camera_info_matcher.hpp>
+#include <mpar/planar_pose/node_settings.hpp>
 #include <mpar/planar_pose/pose_estimator.hpp>
 #include <mpar/planar_pose/rig_extrinsics.hpp>
 #include <mpar/planar_pose/tag_map.hpp>
@@ -26,34 +28,27 @@ namespace mpar::planar_pose {
 
 class PlanarPoseComponent : public rt::Node {
  public:
-  explicit PlanarPoseComponent(const rt::NodeOptions& options) : rt::Node(options) {
-    map_ = load_tag_map(rt::resolve_share_path(declare_parameter<std::string>("tag_map_file", "params/tag_map_wall.yaml")));
-    const std::string extrinsics = declare_parameter<std::string>("extrinsics_file", "");
-    camera_frame_ = declare_parameter<std::string>("camera_frame", "camera_optical_frame");
-    projector_frame_ = declare_parameter<std::string>("projector_frame", "projector_optical_frame");
-    settings_.method = declare_parameter<std::string>("method", settings_.method, rt::ParameterDescriptor::one_of({"refined", "homography"}));
-    settings_.min_tags = declare_parameter<int>("min_tags", settings_.min_tags, rt::ParameterDescriptor::in_range(1, 1000));
-    settings_.min_tags_ok = declare_parameter<int>("min_tags_ok", settings_.min_tags_ok, rt::ParameterDescriptor::in_range(1, 1000));
-    settings_.max_rms_px = declare_parameter<double>("max_rms_px", settings_.max_rms_px, rt::ParameterDescriptor::in_range(0.0, 1000.0));
-    settings_.warn_rms_px = declare_parameter<double>("warn_rms_px", settings_.warn_rms_px, rt::ParameterDescriptor::in_range(0.0, 1000.0));
-    settings_.max_jump_m = declare_parameter<double>("max_jump_m", settings_.max_jump_m, rt::ParameterDescriptor::in_range(0.0, 100.0));
-    settings_.max_jump_rad = declare_parameter<double>("max_jump_rad", settings_.max_jump_rad, rt::ParameterDescriptor::in_range(0.0, 7.0));
-    settings_.jump_window_s = declare_parameter<double>("jump_window_s", settings_.jump_window_s, rt::ParameterDescriptor::in_range(0.0, 100.0));
-    settings_.border_margin_px =
-        declare_parameter<double>("border_margin_px", settings_.border_margin_px, rt::ParameterDescriptor::in_range(0.0, 1000.0));
-    settings_.huber_delta_px =
-        declare_parameter<double>("huber_delta_px", settings_.huber_delta_px, rt::ParameterDescriptor::in_range(0.0, 1000.0));
-    settings_.outlier_factor =
-        declare_parameter<double>("outlier_factor", settings_.outlier_factor, rt::ParameterDescriptor::in_range(0.0, 1000.0));
-    settings_.outlier_min_px =
-        declare_parameter<double>("outlier_min_px", settings_.outlier_min_px, rt::ParameterDescriptor::in_range(0.0, 1000.0));
-    const double wait_s = declare_parameter<double>("camera_info_wait_s", 0.2, rt::ParameterDescriptor::in_range(0.0, 10.0));
-    settings_.validate("node '" + fully_qualified_name() + "'");
-    if (!extrinsics.empty()) {
-      const RigExtrinsics e = load_rig_extrinsics(rt::resolve_share_path(extrinsics));
+  explicit PlanarPoseComponent(const rt::NodeOptions& options)
+      : rt::Node(options), node_settings_(*this, planar_pose_node_parameters()), pose_settings_(*this, pose_parameters()) {
+    const PlanarPoseNodeSettings n = node_settings_.current();
+    settings_ = pose_settings_.current();
+    camera_frame_ = n.camera_frame;
+    projector_frame_ = n.projector_frame;
+    map_ = load_tag_map(rt::resolve_share_path(n.tag_map_file));
+    const double wait_s = n.camera_info_wait_s;
+    if (!n.extrinsics_file.empty()) {
+      const RigExtrinsics e = load_rig_extrinsics(rt::resolve_share_path(n.extrinsics_file));
       T_camera_projector_ = e.T_parent_child;
       extrinsics_from_file_ = true;
     }
+    // Quality gates and outlier settings change between frames (live() in pose_parameters());
+    // the method needs a restart. Called under pose_settings_' lock: never call its current()
+    // while holding mutex_.
+    pose_settings_.on_change([this](const PoseSettings& s) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (estimator_) estimator_->update_live_settings(s);
+      settings_ = s;
+    });
     matcher_.emplace(static_cast<std::int64_t>(wait_s * 1e9));
 
     outputs_.emplace(*this);
@@ -129,22 +124,26 @@ class PlanarPoseComponent : public rt::Node {
     status->header().frame_id(map_.frame_id);
     status->method(settings_.method);
     status->world_projector(node_common::no_projector_pose());
+    // Tag poses have no registration residual.
+    status->registration_rmse_m(0.0);
     if (!ready.camera) {
-      status->state(2);
-      status->reason("waiting for camera/camera_info (none within camera_info_wait_s)");
+      const Outcome waiting =
+          Outcome::failure(Code::not_calibrated, "waiting for camera/camera_info (none within camera_info_wait_s)");
+      status->state(node_common::tracking_state(waiting));
+      status->reason(waiting.detail);
       outputs_->publish(std::move(status), false, camera_frame_);
       return;
     }
     use_camera(*ready.camera);
     const PoseResult r = estimator_->estimate(ready.frame.observations, static_cast<double>(ready.frame.stamp_ns) * 1e-9);
-    std::string reason = r.reason;
+    std::string reason = r.outcome.detail;
     auto note = [&](const std::string& n) { reason += (reason.empty() ? "" : "; ") + n; };
     if (ready.timed_out) note("no camera_info of this stamp within camera_info_wait_s: used the newest");
     if (r.has_pose() && !r.has_projector_pose) {
       note("camera pose only: no camera->projector calibration yet (tf_static " + camera_frame_ + " -> " + projector_frame_ +
            " or extrinsics_file)");
     }
-    status->state(r.status == TrackingStatus::ok ? 0 : r.status == TrackingStatus::degraded ? 1 : 2);
+    status->state(node_common::tracking_state(r.outcome));
     status->reason(reason);
     status->method(to_string(r.method));
     status->features_used(static_cast<std::uint32_t>(r.corners_used));
@@ -157,8 +156,10 @@ class PlanarPoseComponent : public rt::Node {
     outputs_->publish(std::move(status), r.has_pose(), camera_frame_);
   }
 
+  node_common::SettingsParameters<PlanarPoseNodeSettings> node_settings_;
+  node_common::SettingsParameters<PoseSettings> pose_settings_;
   TagMap map_;
-  PoseSettings settings_;
+  PoseSettings settings_;  // the live settings, under mutex_ (new estimators start with them)
   std::string camera_frame_, projector_frame_;
   std::mutex mutex_;
   bool extrinsics_from_file_ = false;

@@ -261,7 +261,7 @@ PoseResult solve_pose(const TagMap& map, const CameraInfo& camera, const std::op
   result.method = method;
   result.T_world_projector.matrix().setConstant(std::numeric_limits<double>::quiet_NaN());
   if (map.corners_board_m.size() != map.tags.size()) {
-    result.reason = "tag map not built by make_tag_map/load_tag_map";
+    result.outcome = Outcome::failure(Code::invalid_input, "tag map not built by make_tag_map/load_tag_map");
     return result;
   }
   Correspondences c = gather(map, camera, observations, settings);
@@ -270,22 +270,22 @@ PoseResult solve_pose(const TagMap& map, const CameraInfo& camera, const std::op
   result.tags_ignored = c.ignored;
   result.border_rejected_ids = c.border_rejected;
 
-  auto lost = [&](const std::string& why) {
-    result.status = TrackingStatus::lost;
-    result.reason = why;
-    append(result.reason, c.notes);
+  auto lost = [&](Code code, const std::string& why) {
+    result.outcome = Outcome::failure(code, why);
+    append(result.outcome.detail, c.notes);
     return result;
   };
-  if (c.tags == 0) return lost("no tags of the map visible");
+  if (c.tags == 0) return lost(Code::insufficient_data, "no tags of the map visible");
   if (c.tags < settings.min_tags) {
-    return lost("too few tags: " + std::to_string(c.tags) + " < min_tags " + std::to_string(settings.min_tags));
+    return lost(Code::insufficient_data,
+                "too few tags: " + std::to_string(c.tags) + " < min_tags " + std::to_string(settings.min_tags));
   }
 
   std::optional<Eigen::Isometry3d> T_camera_board;
   const auto h = estimate_homography_dlt(c.board_m, c.pixels);
   if (h) T_camera_board = decompose_homography(*h, camera.K, c.board_m.front());
   if (method == PoseMethod::homography) {
-    if (!h) return lost("degenerate homography (collinear or non-finite corners)");
+    if (!h) return lost(Code::degenerate, "degenerate homography (collinear or non-finite corners)");
   } else {
     T_camera_board = solve_refined(c, camera.K, T_camera_board, settings.huber_delta_px);
     if (T_camera_board && T_camera_board->matrix().allFinite()) {
@@ -301,7 +301,7 @@ PoseResult solve_pose(const TagMap& map, const CameraInfo& camera, const std::op
       }
     }
   }
-  if (!T_camera_board || !T_camera_board->matrix().allFinite()) return lost("pose solver failed (non-finite pose)");
+  if (!T_camera_board || !T_camera_board->matrix().allFinite()) return lost(Code::not_converged, "pose solver failed (non-finite pose)");
 
   result.T_world_camera = map.T_world_board * T_camera_board->inverse();
   if (T_camera_projector) {
@@ -309,21 +309,21 @@ PoseResult solve_pose(const TagMap& map, const CameraInfo& camera, const std::op
     result.has_projector_pose = true;
   }
   const Eigen::Vector3d camera_in_board = T_camera_board->inverse().translation();
-  if (!(camera_in_board.z() > 0.0)) return lost("camera behind the board");
+  if (!(camera_in_board.z() > 0.0)) return lost(Code::quality_gate, "camera behind the board");
 
   Eigen::VectorXd r;
   const bool in_front = residuals(result.T_world_camera.inverse(), camera.K, c, r);
-  if (!in_front) return lost("a tag corner lies behind the camera");
+  if (!in_front) return lost(Code::quality_gate, "a tag corner lies behind the camera");
   const double ssr = r.squaredNorm();
   result.rms_px = std::sqrt(ssr / static_cast<double>(c.pixels.size()));
   result.covariance = covariance(result.T_world_camera, camera.K, c, ssr, settings.covariance_min_sigma_px);
   if (!std::isfinite(result.rms_px) || !result.T_world_camera.matrix().allFinite() ||
       (result.has_projector_pose && !result.T_world_projector.matrix().allFinite())) {
-    return lost("non-finite pose or residual");
+    return lost(Code::not_converged, "non-finite pose or residual");
   }
   const std::string rms = number(result.rms_px);
   if (result.rms_px > settings.max_rms_px) {
-    return lost("reprojection RMS " + rms + " px > max_rms_px " + number(settings.max_rms_px));
+    return lost(Code::quality_gate, "reprojection RMS " + rms + " px > max_rms_px " + number(settings.max_rms_px));
   }
 
   std::string soft;
@@ -331,9 +331,8 @@ PoseResult solve_pose(const TagMap& map, const CameraInfo& camera, const std::op
     append(soft, "only " + std::to_string(c.tags) + " tag(s) < min_tags_ok " + std::to_string(settings.min_tags_ok));
   }
   if (result.rms_px > settings.warn_rms_px) append(soft, "reprojection RMS " + rms + " px > warn_rms_px");
-  result.status = soft.empty() ? TrackingStatus::ok : TrackingStatus::degraded;
-  result.reason = soft;
-  append(result.reason, c.notes);
+  result.outcome = soft.empty() ? Outcome::success() : Outcome::failure(Code::degraded, soft);
+  append(result.outcome.detail, c.notes);
   return result;
 }
 
@@ -350,6 +349,14 @@ PoseEstimator::PoseEstimator(TagMap map, CameraInfo camera, std::optional<Eigen:
     throw std::invalid_argument("tag map: empty or not built by make_tag_map/load_tag_map");
   }
   method_ = *parse_pose_method(settings_.method);
+}
+
+void PoseEstimator::update_live_settings(const PoseSettings& settings) {
+  settings.validate("planar_pose settings");
+  if (settings.method != settings_.method) {
+    throw std::invalid_argument("planar_pose settings: method can only be set at construction");
+  }
+  settings_ = settings;
 }
 
 void PoseEstimator::set_T_camera_projector(const Eigen::Isometry3d& T_camera_projector) {
@@ -369,8 +376,8 @@ PoseResult PoseEstimator::estimate(const std::vector<TagObservation>& observatio
       std::ostringstream why;
       why.precision(3);
       why << "pose jump " << moved << " m / " << turned << " rad in " << dt << " s";
-      result.status = TrackingStatus::degraded;
-      result.reason = why.str() + (result.reason.empty() ? "" : "; " + result.reason);
+      const std::string notes = result.outcome.detail;
+      result.outcome = Outcome::failure(Code::degraded, why.str() + (notes.empty() ? "" : "; " + notes));
     }
   }
   have_previous_ = true;

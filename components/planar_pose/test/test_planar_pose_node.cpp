@@ -37,6 +37,8 @@ namespace {
 const bool kShareDirSet = [] { return setenv("MPAR_SHARE_DIR", MPAR_SHARE_DIR, 1) == 0; }();
 constexpr double kDeg = M_PI / 180.0;
 constexpr std::int64_t kFrameNs = 33333333;
+constexpr std::uint8_t kStateOk = mpar_msgs::msg::TrackingStatus_Constants::STATE_OK;
+constexpr std::uint8_t kStateLost = mpar_msgs::msg::TrackingStatus_Constants::STATE_LOST;
 
 sensor_msgs::msg::CameraInfo camera_info_msg(const planar_pose::CameraInfo& c, std::int64_t stamp_ns) {
   Eigen::VectorXd d = Eigen::VectorXd::Zero(5);
@@ -170,10 +172,10 @@ TEST_F(PlanarPoseNode, CameraPoseWithoutTheExtrinsicAndTheProjectorPoseOnceTfSta
   publish_detections(camera_, truth_, t0);
   const auto s = answer(1, t0);
   ASSERT_TRUE(s);
-  EXPECT_EQ(s->state(), 0) << s->reason();
+  EXPECT_EQ(s->state(), kStateOk) << s->reason();
+  EXPECT_EQ(s->registration_rmse_m(), 0.0);  // a tag pose
   EXPECT_LT(position_error_m(s->world_camera(), truth_), 1e-6);
   EXPECT_FALSE(node_common::has_projector_pose(s->world_projector()));
-  EXPECT_NE(s->reason().find("camera pose only"), std::string::npos) << s->reason();
   // pose/camera and tf world -> camera for that frame.
   ASSERT_TRUE(poses_.wait_for(1, 10s));
   EXPECT_EQ(rt::Time::from_msg(poses_.snapshot()[0]->header().stamp()).ns, t0);
@@ -185,9 +187,7 @@ TEST_F(PlanarPoseNode, CameraPoseWithoutTheExtrinsicAndTheProjectorPoseOnceTfSta
   EXPECT_LT((conv::from_transform_msg(t.transform()).translation() - truth_.translation()).norm(), 1e-6);
   // The projection generator takes "no projector pose" as no pose: dark.
   ASSERT_TRUE(projections_.wait_for(1, 10s));
-  EXPECT_FALSE(projections_.snapshot()[0]->projecting());
-  EXPECT_NE(projections_.snapshot()[0]->reason().find("invalid projector pose"), std::string::npos)
-      << projections_.snapshot()[0]->reason();
+  EXPECT_FALSE(projections_.snapshot()[0]->projecting()) << projections_.snapshot()[0]->reason();
 
   // The extrinsic arrives on tf_static: from some frame on, both poses, and the projection lights.
   publish_extrinsic();
@@ -202,8 +202,7 @@ TEST_F(PlanarPoseNode, CameraPoseWithoutTheExtrinsicAndTheProjectorPoseOnceTfSta
     if (node_common::has_projector_pose(a->world_projector())) both = a;
   }
   ASSERT_TRUE(both) << "tf_static never taken";
-  EXPECT_EQ(both->state(), 0) << both->reason();
-  EXPECT_EQ(both->reason().find("camera pose only"), std::string::npos) << both->reason();
+  EXPECT_EQ(both->state(), kStateOk) << both->reason();
   EXPECT_LT((conv::from_pose_msg(both->world_projector()).matrix() - (truth_ * T_camera_projector_).matrix()).norm(), 1e-6);
   ASSERT_TRUE(projections_.wait_for(statuses_.size(), 10s));
   bool lit = false;
@@ -219,7 +218,7 @@ TEST_F(PlanarPoseNode, DetectionsBeforeTheirCameraInfoAreHeldAndAChangedCameraIn
   info_->publish(camera_info_msg(camera_, t1));
   auto s = answer(1, t1);
   ASSERT_TRUE(s);
-  EXPECT_EQ(s->state(), 0) << s->reason();
+  EXPECT_EQ(s->state(), kStateOk) << s->reason();
   EXPECT_LT(position_error_m(s->world_camera(), truth_), 1e-6);
 
   // Mid-stream the camera switches to a new calibration (another resolution and focal length):
@@ -233,7 +232,7 @@ TEST_F(PlanarPoseNode, DetectionsBeforeTheirCameraInfoAreHeldAndAChangedCameraIn
   info_->publish(camera_info_msg(wide, t2));
   s = answer(2, t2);
   ASSERT_TRUE(s);
-  EXPECT_EQ(s->state(), 0) << s->reason();
+  EXPECT_EQ(s->state(), kStateOk) << s->reason();
   EXPECT_LT(position_error_m(s->world_camera(), truth_), 1e-6) << "solved with the old calibration";
   // Solving the new corners with the old K would be far off: the check above has teeth.
   std::mt19937 rng(3);
@@ -250,8 +249,9 @@ TEST_F(PlanarPoseNode, WithoutCameraInfoAFrameIsAnsweredAtItsDeadlineByTheTimer)
   const auto s = answer(1, 5 * kFrameNs);
   const double waited_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
   ASSERT_TRUE(s) << "never answered";
-  EXPECT_EQ(s->state(), 2);
-  EXPECT_NE(s->reason().find("waiting for camera/camera_info"), std::string::npos) << s->reason();
+  // Not calibrated: lost, nothing solved.
+  EXPECT_EQ(s->state(), kStateLost) << s->reason();
+  EXPECT_EQ(s->features_used(), 0u);
   // Held for its camera_info, then answered on the deadline (not by a later message).
   EXPECT_GE(waited_s, 0.3);
   EXPECT_LT(waited_s, 5.0);

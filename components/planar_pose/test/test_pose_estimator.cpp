@@ -40,7 +40,7 @@ TEST_F(PlanarPose, NoiseFreeBothMethodsExact) {
       ASSERT_GE(obs.size(), 4u) << distance << " " << yaw_deg;
       for (PoseMethod method : {PoseMethod::homography, PoseMethod::refined}) {
         const PoseResult r = solve_pose(map, camera, T_camera_projector, obs, method, settings);
-        ASSERT_EQ(r.status, TrackingStatus::ok) << r.reason;
+        ASSERT_EQ(r.outcome.code, Code::ok) << r.outcome.to_string();
         EXPECT_EQ(r.method, method);
         EXPECT_LT((r.T_world_camera.translation() - truth.translation()).norm(), 1e-6)
             << to_string(method) << " d=" << distance << " yaw=" << yaw_deg;
@@ -60,7 +60,7 @@ TEST_F(PlanarPose, AllFourteenTagsAt1p2mGive56Corners) {
   ASSERT_EQ(obs.size(), 14u);
   const PoseResult r = solve_pose(map, camera, T_camera_projector, obs, PoseMethod::homography, settings);
   EXPECT_EQ(r.corners_used, 56);
-  EXPECT_EQ(r.status, TrackingStatus::ok);
+  EXPECT_EQ(r.outcome.code, Code::ok) << r.outcome.to_string();
 }
 
 TEST_F(PlanarPose, NoisyCornersAt1p2mWithin2mm) {
@@ -73,7 +73,7 @@ TEST_F(PlanarPose, NoisyCornersAt1p2mWithin2mm) {
       for (int trial = 0; trial < 40; ++trial) {
         const auto obs = observe(map, camera, truth, 0.3, rng);
         const PoseResult r = solve_pose(map, camera, T_camera_projector, obs, method, settings);
-        ASSERT_EQ(r.status, TrackingStatus::ok) << r.reason;
+        ASSERT_EQ(r.outcome.code, Code::ok) << r.outcome.to_string();
         position_m.push_back((r.T_world_camera.translation() - truth.translation()).norm());
         rotation_rad.push_back(rotation_error_rad(r.T_world_camera, truth));
         wall_m.push_back(testing::wall_transfer_error_m(r.T_world_camera, truth, camera));
@@ -108,7 +108,7 @@ TEST_F(PlanarPose, DistortedCornersAreUndistortedFirst) {
   const auto obs = observe(map, camera, truth, 0.0, rng);
   for (PoseMethod method : {PoseMethod::homography, PoseMethod::refined}) {
     const PoseResult r = solve_pose(map, camera, T_camera_projector, obs, method, settings);
-    ASSERT_EQ(r.status, TrackingStatus::ok) << r.reason;
+    ASSERT_EQ(r.outcome.code, Code::ok) << r.outcome.to_string();
     EXPECT_LT((r.T_world_camera.translation() - truth.translation()).norm(), 1e-6) << to_string(method);
   }
   // Ignoring the distortion would cost millimetres: the test above really exercises it.
@@ -149,32 +149,32 @@ TEST_F(PlanarPose, LostAndDegradedReasons) {
   auto obs = observe(map, camera, truth, 0.0, rng);
 
   PoseResult r = solve_pose(map, camera, T_camera_projector, {}, PoseMethod::refined, settings);
-  EXPECT_EQ(r.status, TrackingStatus::lost);
-  EXPECT_EQ(r.reason, "no tags of the map visible");
+  EXPECT_EQ(r.outcome.code, Code::insufficient_data) << r.outcome.to_string();
+  EXPECT_FALSE(r.has_pose());
 
   std::vector<TagObservation> unknown = {obs[0]};
   unknown[0].id = 99;
   r = solve_pose(map, camera, T_camera_projector, unknown, PoseMethod::refined, settings);
-  EXPECT_EQ(r.status, TrackingStatus::lost);
-  EXPECT_NE(r.reason.find("1 tag(s) not in map 'wall_poster' ignored"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.outcome.code, Code::insufficient_data) << r.outcome.to_string();
+  EXPECT_EQ(r.tags_ignored, 1);
 
   std::vector<TagObservation> other_family = {obs[0]};
   other_family[0].family = "tag25h9";
-  EXPECT_EQ(solve_pose(map, camera, T_camera_projector, other_family, PoseMethod::refined, settings).status,
-            TrackingStatus::lost);
+  EXPECT_EQ(solve_pose(map, camera, T_camera_projector, other_family, PoseMethod::refined, settings).outcome.code,
+            Code::insufficient_data);
 
   // One tag: a pose, but degraded.
   r = solve_pose(map, camera, T_camera_projector, {obs[3]}, PoseMethod::homography, settings);
-  EXPECT_EQ(r.status, TrackingStatus::degraded);
-  EXPECT_NE(r.reason.find("only 1 tag(s) < min_tags_ok 2"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.outcome.code, Code::degraded) << r.outcome.to_string();
+  EXPECT_EQ(r.tags_used, 1);
   EXPECT_LT((r.T_world_camera.translation() - truth.translation()).norm(), 1e-6);
 
   PoseSettings strict = settings;
   strict.min_tags = 3;
   strict.min_tags_ok = 3;
   r = solve_pose(map, camera, T_camera_projector, {obs[0], obs[1]}, PoseMethod::refined, strict);
-  EXPECT_EQ(r.status, TrackingStatus::lost);
-  EXPECT_EQ(r.reason, "too few tags: 2 < min_tags 3");
+  EXPECT_EQ(r.outcome.code, Code::insufficient_data) << r.outcome.to_string();
+  EXPECT_EQ(r.tags_used, 2);
 
   // A tag whose corners are 12 px off: with plain least squares (the outlier test off), RMS too
   // high, lost; the robust default drops those corners and keeps the exact pose.
@@ -185,24 +185,24 @@ TEST_F(PlanarPose, LostAndDegradedReasons) {
   for (auto& c : corrupted[5].corners_px) c += Eigen::Vector2d(12.0, -9.0);
   for (auto& c : corrupted[6].corners_px) c += Eigen::Vector2d(-12.0, 9.0);
   r = solve_pose(map, camera, T_camera_projector, corrupted, PoseMethod::refined, plain);
-  EXPECT_EQ(r.status, TrackingStatus::lost);
-  EXPECT_NE(r.reason.find("> max_rms_px 3"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.outcome.code, Code::quality_gate) << r.outcome.to_string();
+  EXPECT_GT(r.rms_px, plain.max_rms_px);
   r = solve_pose(map, camera, T_camera_projector, corrupted, PoseMethod::refined, settings);
-  EXPECT_EQ(r.status, TrackingStatus::ok) << r.reason;
+  EXPECT_EQ(r.outcome.code, Code::ok) << r.outcome.to_string();
   EXPECT_EQ(r.outlier_rejected_ids, (std::vector<int>{obs[5].id, obs[6].id}));
   EXPECT_EQ(r.corners_rejected, 8);
   EXPECT_EQ(r.corners_used, 4 * (static_cast<int>(obs.size()) - 2));
-  EXPECT_NE(r.reason.find("8 corner(s) of tag(s) 5, 6 rejected: residual > 1 px"), std::string::npos) << r.reason;
   EXPECT_LT((r.T_world_camera.translation() - truth.translation()).norm(), 1e-6);
 
   // Slightly off: degraded without the outlier test; with it, that tag's corners are dropped.
   auto shifted = obs;
   for (auto& c : shifted[5].corners_px) c += Eigen::Vector2d(7.0, 0.0);
   r = solve_pose(map, camera, T_camera_projector, shifted, PoseMethod::refined, plain);
-  EXPECT_EQ(r.status, TrackingStatus::degraded);
-  EXPECT_NE(r.reason.find("> warn_rms_px"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.outcome.code, Code::degraded) << r.outcome.to_string();
+  EXPECT_GT(r.rms_px, plain.warn_rms_px);
+  EXPECT_LE(r.rms_px, plain.max_rms_px);
   r = solve_pose(map, camera, T_camera_projector, shifted, PoseMethod::refined, settings);
-  EXPECT_EQ(r.status, TrackingStatus::ok) << r.reason;
+  EXPECT_EQ(r.outcome.code, Code::ok) << r.outcome.to_string();
   EXPECT_EQ(r.outlier_rejected_ids, std::vector<int>{obs[5].id});
   EXPECT_LT((r.T_world_camera.translation() - truth.translation()).norm(), 1e-6);
 
@@ -210,17 +210,16 @@ TEST_F(PlanarPose, LostAndDegradedReasons) {
   auto with_nan = obs;
   with_nan[2].corners_px[1].x() = std::nan("");
   r = solve_pose(map, camera, T_camera_projector, with_nan, PoseMethod::homography, settings);
-  EXPECT_EQ(r.status, TrackingStatus::ok);
+  EXPECT_EQ(r.outcome.code, Code::ok) << r.outcome.to_string();
   EXPECT_EQ(r.tags_used, static_cast<int>(obs.size()) - 1);
   EXPECT_EQ(r.tags_ignored, 1);
-  EXPECT_NE(r.reason.find("non-finite corners ignored"), std::string::npos);
 
   // The same id twice in one frame: both copies are distrusted.
   auto twice = obs;
   twice.push_back(obs[4]);
   r = solve_pose(map, camera, T_camera_projector, twice, PoseMethod::refined, settings);
   EXPECT_EQ(r.tags_used, static_cast<int>(obs.size()) - 1);
-  EXPECT_NE(r.reason.find("duplicated ids"), std::string::npos);
+  EXPECT_EQ(r.tags_ignored, 2);
 }
 
 TEST_F(PlanarPose, EstimatorFlagsPoseJumps) {
@@ -230,16 +229,16 @@ TEST_F(PlanarPose, EstimatorFlagsPoseJumps) {
   const Eigen::Isometry3d a = look_at_wall(1.2, 0.0, 0.0);
   Eigen::Isometry3d b = a;
   b.translation().x() += 0.10;
-  EXPECT_EQ(estimator.estimate(observe(map, camera, a, 0.0, rng), 10.0).status, TrackingStatus::ok);
+  EXPECT_EQ(estimator.estimate(observe(map, camera, a, 0.0, rng), 10.0).outcome.code, Code::ok);
+  // Noise-free and all tags seen: only the jump can degrade this pose.
   const PoseResult jumped = estimator.estimate(observe(map, camera, b, 0.0, rng), 10.033);
-  EXPECT_EQ(jumped.status, TrackingStatus::degraded);
-  EXPECT_NE(jumped.reason.find("pose jump 0.1 m"), std::string::npos) << jumped.reason;
+  EXPECT_EQ(jumped.outcome.code, Code::degraded) << jumped.outcome.to_string();
   // Long after the previous pose, a different pose is normal re-acquisition.
-  EXPECT_EQ(estimator.estimate(observe(map, camera, a, 0.0, rng), 12.0).status, TrackingStatus::ok);
+  EXPECT_EQ(estimator.estimate(observe(map, camera, a, 0.0, rng), 12.0).outcome.code, Code::ok);
   // Small motion in a frame period is fine.
   Eigen::Isometry3d c = a;
   c.translation().x() += 0.01;
-  EXPECT_EQ(estimator.estimate(observe(map, camera, c, 0.0, rng), 12.033).status, TrackingStatus::ok);
+  EXPECT_EQ(estimator.estimate(observe(map, camera, c, 0.0, rng), 12.033).outcome.code, Code::ok);
 }
 
 TEST_F(PlanarPose, TiltedBoardUsesBoardFrame) {
@@ -260,7 +259,7 @@ TEST_F(PlanarPose, TiltedBoardUsesBoardFrame) {
   ASSERT_GE(obs.size(), 6u);
   for (PoseMethod method : {PoseMethod::homography, PoseMethod::refined}) {
     const PoseResult r = solve_pose(side, camera, T_camera_projector, obs, method, settings);
-    ASSERT_EQ(r.status, TrackingStatus::ok) << r.reason;
+    ASSERT_EQ(r.outcome.code, Code::ok) << r.outcome.to_string();
     EXPECT_LT((r.T_world_camera.translation() - truth.translation()).norm(), 1e-6) << to_string(method);
     EXPECT_LT(rotation_error_rad(r.T_world_camera, truth), 1e-6);
   }
@@ -277,7 +276,8 @@ TEST(PoseSettings, ValidateCollectsEveryViolation) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     const std::string msg = e.what();
-    for (const char* key : {"pose.yaml", "method: 'magic'", "min_tags", "max_rms_px", "max_jump_m"}) {
+    for (const char* key :
+         {"pose.yaml", "method = \"magic\"", "min_tags = 0", "max_rms_px = -1.0", "max_jump_m = nan"}) {
       EXPECT_NE(msg.find(key), std::string::npos) << key << " in " << msg;
     }
   }

@@ -38,12 +38,9 @@ TEST_F(RobustPose, ATagWithACornerOnTheBorderIsRejectedAndReported) {
   // here 5 px away from where it would be.
   obs[0].corners_px[0] = Eigen::Vector2d(0.3, obs[0].corners_px[0].y() + 5.0);
   const PoseResult r = solve_pose(map, camera, std::nullopt, obs, PoseMethod::refined, settings);
-  ASSERT_EQ(r.status, TrackingStatus::ok) << r.reason;
+  ASSERT_EQ(r.outcome.code, Code::ok) << r.outcome.to_string();
   EXPECT_EQ(r.border_rejected_ids, std::vector<int>{obs[0].id});
   EXPECT_EQ(r.tags_used, static_cast<int>(obs.size()) - 1);
-  EXPECT_NE(r.reason.find("tag(s) " + std::to_string(obs[0].id) + " rejected: a corner within border_margin_px 4"),
-            std::string::npos)
-      << r.reason;
   // With the margin off the corner is used, and the robust solver still drops it.
   PoseSettings no_margin = settings;
   no_margin.border_margin_px = 0.0;
@@ -64,7 +61,7 @@ TEST_F(RobustPose, OneBadCornerCostsLessWithTheRobustSolver) {
     const PoseResult robust = solve_pose(map, camera, std::nullopt, obs, PoseMethod::refined, settings);
     const PoseResult least_squares = solve_pose(map, camera, std::nullopt, obs, PoseMethod::refined, plain);
     ASSERT_TRUE(robust.has_pose() && least_squares.has_pose());
-    EXPECT_EQ(robust.corners_rejected, 1) << robust.reason;
+    EXPECT_EQ(robust.corners_rejected, 1) << robust.outcome.to_string();
     worst_robust = std::max(worst_robust, testing::wall_transfer_error_m(robust.T_world_camera, truth, camera));
     worst_plain = std::max(worst_plain, testing::wall_transfer_error_m(least_squares.T_world_camera, truth, camera));
   }
@@ -82,8 +79,8 @@ TEST_F(RobustPose, CleanNoisyFramesLoseNoCorners) {
     for (int trial = 0; trial < 30; ++trial) {
       const PoseResult r = solve_pose(map, camera, std::nullopt, observe(map, camera, truth, 0.3, rng),
                                       PoseMethod::refined, settings);
-      ASSERT_TRUE(r.has_pose()) << r.reason;
-      EXPECT_EQ(r.corners_rejected, 0) << r.reason;
+      ASSERT_TRUE(r.has_pose()) << r.outcome.to_string();
+      EXPECT_EQ(r.corners_rejected, 0) << r.outcome.to_string();
     }
   }
 }
@@ -91,7 +88,7 @@ TEST_F(RobustPose, CleanNoisyFramesLoseNoCorners) {
 TEST_F(RobustPose, WithoutTheExtrinsicTheCameraPoseAloneAndTheProjectorPoseIsNaN) {
   const auto obs = observe(map, camera, truth, 0.0, rng);
   const PoseResult r = solve_pose(map, camera, std::nullopt, obs, PoseMethod::refined, settings);
-  ASSERT_EQ(r.status, TrackingStatus::ok) << r.reason;
+  ASSERT_EQ(r.outcome.code, Code::ok) << r.outcome.to_string();
   EXPECT_LT(position_error_m(r), 1e-6);
   EXPECT_FALSE(r.has_projector_pose);
   EXPECT_FALSE(r.T_world_projector.matrix().allFinite());
@@ -121,7 +118,8 @@ TEST(PoseSettingsRobust, RejectsNegativeMarginsAndFactorsBelowOne) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     const std::string msg = e.what();
-    for (const char* key : {"border_margin_px", "huber_delta_px", "outlier_factor: must be >= 1", "outlier_min_px"}) {
+    for (const char* key :
+         {"border_margin_px = -1.0", "huber_delta_px = nan", "outlier_factor = 0.5: must be >= 1", "outlier_min_px = -2.0"}) {
       EXPECT_NE(msg.find(key), std::string::npos) << key << " in " << msg;
     }
   }

@@ -7,6 +7,9 @@
 
 #include <Eigen/Geometry>
 
+#include <mpar/outcome/outcome.hpp>
+#include <mpar/params/param_table.hpp>
+
 #include "mpar/planar_pose/camera_info.hpp"
 #include "mpar/planar_pose/tag_map.hpp"
 
@@ -19,15 +22,14 @@ enum class PoseMethod {
 std::optional<PoseMethod> parse_pose_method(const std::string& name);
 const char* to_string(PoseMethod method);
 
-enum class TrackingStatus { ok, degraded, lost };
-const char* to_string(TrackingStatus status);
-
-/// Quality gates. "lost" = no usable pose; "degraded" = a pose that failed a soft check.
+/// Quality gates and solver tuning; the table pose_parameters() gives each one's rule and whether
+/// a running node applies a change (live). A result is not usable when a hard gate fails
+/// (min_tags, max_rms_px), degraded when a soft one does (min_tags_ok, warn_rms_px, pose jump).
 struct PoseSettings {
   std::string method = "refined";       ///< homography | refined
-  int min_tags = 1;                     ///< fewer usable tags: lost
+  int min_tags = 1;                     ///< fewer usable tags: insufficient_data
   int min_tags_ok = 2;                  ///< fewer usable tags: degraded
-  double max_rms_px = 3.0;              ///< reprojection RMS above: lost
+  double max_rms_px = 3.0;              ///< reprojection RMS above: quality_gate
   double warn_rms_px = 1.0;             ///< reprojection RMS above: degraded
   double max_jump_m = 0.05;             ///< camera moved more than this between poses...
   double max_jump_rad = 0.10;           ///< ...or turned more than this...
@@ -42,9 +44,14 @@ struct PoseSettings {
   double outlier_factor = 5.0;
   double outlier_min_px = 1.0;
 
-  /// Throws std::invalid_argument listing every violation, prefixed by `source`.
+  /// Throws std::invalid_argument listing every violation (table rules and the cross-field
+  /// rules), prefixed by `source`.
   void validate(const std::string& source = "planar_pose settings") const;
 };
+
+/// The parameter table of PoseSettings: the node's parameters, validate() and the README table
+/// come from it. Every field but `method` is live (PoseEstimator::update_live_settings).
+const params::Table<PoseSettings>& pose_parameters();
 
 /// One detected tag, corners in raw (distorted) OpenCV pixels, apriltag corner order.
 struct TagObservation {
@@ -53,9 +60,14 @@ struct TagObservation {
   std::array<Eigen::Vector2d, 4> corners_px;
 };
 
+/// One frame's pose. `outcome`: ok, degraded (a soft gate failed or notes such as rejected tags;
+/// the detail lists them, "; "-separated), or why there is no usable pose: invalid_input (tag
+/// map not built by make_tag_map), insufficient_data (no or too few tags), degenerate
+/// (collinear corners), not_converged (the solver gave no finite pose), quality_gate (camera
+/// behind the board, a corner behind the camera, RMS above max_rms_px). An ok outcome may carry
+/// notes in its detail (ignored or rejected tags).
 struct PoseResult {
-  TrackingStatus status = TrackingStatus::lost;
-  std::string reason;  ///< empty when ok; "; "-separated reasons otherwise
+  Outcome outcome = Outcome::failure(Code::insufficient_data, "not solved");
   PoseMethod method = PoseMethod::refined;
   Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
   /// T_world_camera * T_camera_projector; all NaN when no T_camera_projector was given.
@@ -72,10 +84,11 @@ struct PoseResult {
   std::vector<int> outlier_rejected_ids;  ///< tags that lost corners to the residual outlier test
   int corners_rejected = 0;               ///< corners dropped by the outlier test
 
-  bool has_pose() const { return status != TrackingStatus::lost; }
+  /// A pose to use (ok or degraded).
+  bool has_pose() const { return outcome.usable(); }
 };
 
-/// Single-frame solve, no history. Never throws on bad observations: status lost + reason.
+/// Single-frame solve, no history. Never throws on bad observations: an outcome that is not usable.
 /// Without `T_camera_projector` (nullopt) the result carries the camera pose only.
 PoseResult solve_pose(const TagMap& map, const CameraInfo& camera, const std::optional<Eigen::Isometry3d>& T_camera_projector,
                       const std::vector<TagObservation>& observations, PoseMethod method,
@@ -93,6 +106,11 @@ class PoseEstimator {
   /// The rig extrinsic became known (or changed). Throws std::invalid_argument if not finite.
   void set_T_camera_projector(const Eigen::Isometry3d& T_camera_projector);
   bool has_T_camera_projector() const { return T_camera_projector_.has_value(); }
+
+  /// Applies every setting but `method` from the next frame on. Throws std::invalid_argument if
+  /// `settings` is invalid or changes `method` (and leaves this estimator unchanged).
+  void update_live_settings(const PoseSettings& settings);
+  const PoseSettings& settings() const { return settings_; }
 
   const TagMap& tag_map() const { return map_; }
   const CameraInfo& camera() const { return camera_; }
