@@ -8,6 +8,7 @@ add_library(mpar_projection_planar_core SHARED
   src/content_loader.cpp
   src/fail_safe.cpp
   src/generator.cpp
+  src/node_settings.cpp
   src/pattern.cpp
   src/plane_frame.cpp
   src/warp.cpp)
@@ -15,14 +16,15 @@ add_library(mpar::projection_planar_core ALIAS mpar_projection_planar_core)
 target_include_directories(mpar_projection_planar_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(mpar_projection_planar_core
-  PUBLIC mpar::planar_pose_core Eigen3::Eigen opencv_core
+  PUBLIC mpar::planar_pose_core mpar::params_core mpar::outcome_core Eigen3::Eigen opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs mpar::defaults)
 
 if(BUILD_TESTING)
   mpar_add_gtest(test_projection_planar
-    SOURCES test/test_content.cpp test/test_warp.cpp test/test_fail_safe.cpp
-    LIBS mpar::projection_planar_core opencv_imgproc opencv_imgcodecs)
-  target_compile_definitions(test_projection_planar PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
+    SOURCES test/test_content.cpp test/test_warp.cpp test/test_fail_safe.cpp test/test_projection_parameters.cpp
+    LIBS mpar::projection_planar_core mpar::testing_readme opencv_imgproc opencv_imgcodecs)
+  target_compile_definitions(test_projection_planar PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}"
+                             MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")
 endif()
 
 if(MPAR_BUILD_BENCHMARKS AND TARGET mpar_apriltag_detector_core)

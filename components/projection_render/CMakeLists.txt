@@ -14,15 +14,16 @@ add_library(mpar::projection_render_core ALIAS mpar_projection_render_core)
 target_include_directories(mpar_projection_render_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(mpar_projection_render_core
-  PUBLIC mpar::renderer mpar::projection_planar_core Eigen3::Eigen opencv_core
+  PUBLIC mpar::renderer mpar::projection_planar_core mpar::params_core mpar::outcome_core Eigen3::Eigen opencv_core
   PRIVATE opencv_imgproc mpar::defaults)
 
 if(BUILD_TESTING)
   mpar_add_gtest(test_projection_render
     SOURCES test/test_line_pattern.cpp test/test_textured.cpp test/test_sim_ground_truth.cpp
-            test/test_fail_safe_and_input.cpp
-    LIBS mpar::projection_render_core mpar::sim_rig opencv_imgproc opencv_calib3d)
-  target_compile_definitions(test_projection_render PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
+            test/test_fail_safe_and_input.cpp test/test_render_parameters.cpp
+    LIBS mpar::projection_render_core mpar::sim_rig mpar::testing_readme opencv_imgproc opencv_calib3d)
+  target_compile_definitions(test_projection_render PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}"
+                             MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")
 endif()
 
 if(MPAR_BUILD_BENCHMARKS)

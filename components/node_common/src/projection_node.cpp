@@ -7,22 +7,44 @@
 #include <mpar/runtime/component.hpp>
 
 namespace mpar::node_common {
+namespace {
 
-ProjectionNode::ProjectionNode(const rt::NodeOptions& options) : rt::Node(options) {
-  projector_file_ = declare_parameter<std::string>("projector_info_file", "");
-  projector_frame_ = declare_parameter<std::string>("projector_frame", "projector_optical_frame");
-  fail_safe_.max_pose_age_s = declare_parameter<double>("max_pose_age_s", fail_safe_.max_pose_age_s, rt::ParameterDescriptor::in_range(0.001, 10.0));
-  fail_safe_.allow_degraded = declare_parameter<bool>("allow_degraded", fail_safe_.allow_degraded);
-  fail_safe_.min_content_depth_m =
-      declare_parameter<double>("min_content_depth_m", fail_safe_.min_content_depth_m, rt::ParameterDescriptor::in_range(0.0, 100.0));
-  fail_safe_.max_content_depth_m =
-      declare_parameter<double>("max_content_depth_m", fail_safe_.max_content_depth_m, rt::ParameterDescriptor::in_range(0.0, 100.0));
-  fail_safe_.fallback = declare_parameter<std::string>("fallback", fail_safe_.fallback, rt::ParameterDescriptor::one_of({"dark", "marker"}));
-  fail_safe_.validate("node '" + fully_qualified_name() + "'");
-  watchdog_hz_ = declare_parameter<double>("watchdog_rate_hz", 30.0, rt::ParameterDescriptor::in_range(1.0, 1000.0));
+// The tracker's verdict as it arrives: TrackingStatus carries a state and a reason, not the
+// tracker's code, so a lost pose comes in as quality_gate (its pose is not to be used).
+Outcome tracking_outcome(std::uint8_t state, const std::string& reason) {
+  namespace C = mpar_msgs::msg::TrackingStatus_Constants;
+  if (state == C::STATE_OK) return Outcome{Code::ok, reason};
+  if (state == C::STATE_DEGRADED) return Outcome::failure(Code::degraded, reason);
+  if (state == C::STATE_LOST) return Outcome::failure(Code::quality_gate, reason);
+  return Outcome::failure(Code::invalid_input, "unknown TrackingStatus state " + std::to_string(state));
+}
+
+}  // namespace
+
+ProjectionNode::ProjectionNode(const rt::NodeOptions& options)
+    : rt::Node(options),
+      node_settings_(*this, projection_planar::generator_node_parameters()),
+      fail_safe_settings_(*this, projection_planar::fail_safe_parameters()) {
+  const projection_planar::GeneratorNodeSettings n = node_settings_.current();
+  projector_file_ = n.projector_info_file;
+  projector_frame_ = n.projector_frame;
+  watchdog_hz_ = n.watchdog_rate_hz;
+  fail_safe_ = fail_safe_settings_.current();
 }
 
 void ProjectionNode::start_io() {
+  // Called under fail_safe_settings_' lock: never call its current() while holding mutex_.
+  fail_safe_settings_.on_change([this](const projection_planar::FailSafeSettings& s) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (configured()) update_fail_safe(s);
+    fail_safe_ = s;
+  });
+  // A change accepted before the callback existed (the derived node was still being built).
+  const projection_planar::FailSafeSettings now_in_force = fail_safe_settings_.current();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    fail_safe_ = now_in_force;
+  }
   if (!projector_file_.empty()) start(planar_pose::load_camera_info(rt::resolve_share_path(projector_file_)));
   image_pub_ = create_publisher<sensor_msgs::msg::Image>("projector/image", rt::QoS().keep_last(2));
   status_pub_ = create_publisher<mpar_msgs::msg::ProjectionStatus>("projection/status", rt::QoS().keep_last(10));
@@ -39,10 +61,7 @@ void ProjectionNode::start_io() {
         std::lock_guard<std::mutex> lock(mutex_);
         pose_.valid = true;
         pose_.stamp_s = rt::Time::from_msg(m->header().stamp()).seconds();
-        pose_.status = m->state() == 0   ? planar_pose::TrackingStatus::ok
-                       : m->state() == 1 ? planar_pose::TrackingStatus::degraded
-                                         : planar_pose::TrackingStatus::lost;
-        pose_.reason = m->reason();
+        pose_.outcome = tracking_outcome(m->state(), m->reason());
         pose_.T_world_projector = conv::from_pose_msg(m->world_projector());
         last_stamp_ = m->header().stamp();
         publish_frame();
@@ -72,25 +91,26 @@ void ProjectionNode::publish_frame() {
   msg->data().resize(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_) * 3);
   // Render straight into the message's buffer; copy only if the generator reallocated.
   cv::Mat frame(height_, width_, CV_8UC3, msg->data().data());
-  const Frame g = render(pose_, now().seconds(), frame);
+  const Outcome g = render(pose_, now().seconds(), frame);
+  const bool shown = g.usable();
   if (frame.data != msg->data().data()) std::memcpy(msg->data().data(), frame.data, msg->data().size());
   msg->header().stamp(last_stamp_);
   msg->header().frame_id(projector_frame_);
   // Log each change between projecting and the fail-safe, with its reason.
-  if (g.content_shown != showing_content_ || (!g.content_shown && g.reason != last_reason_)) {
-    if (g.content_shown) {
+  if (shown != showing_content_ || (!shown && g.detail != last_reason_)) {
+    if (shown) {
       logger().info("projecting content");
     } else {
-      logger().warn("fail-safe (%s frame): %s", fail_safe_.fallback.c_str(), g.reason.c_str());
+      logger().warn("fail-safe (%s frame): %s", fail_safe_.fallback.c_str(), g.to_string().c_str());
     }
   }
-  last_reason_ = g.content_shown ? std::string() : g.reason;
-  showing_content_ = g.content_shown;
+  last_reason_ = shown ? std::string() : g.detail;
+  showing_content_ = shown;
   const double ms = static_cast<double>(rt::steady_now_ns() - t0) * 1e-6;
   auto status = std::make_unique<mpar_msgs::msg::ProjectionStatus>();
   status->header(msg->header());
-  status->projecting(g.content_shown);
-  status->reason(g.reason);
+  status->projecting(shown);
+  status->reason(g.detail);
   status->pose_age_s(now().seconds() - pose_.stamp_s);
   status->render_time_ms(ms);
   image_pub_->publish(std::move(msg));

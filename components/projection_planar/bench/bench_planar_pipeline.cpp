@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
   projection_planar::PoseInput stale;
   stale.valid = true;
   stale.stamp_s = 0.0;
-  stale.status = planar_pose::TrackingStatus::ok;
+  stale.outcome = Outcome::success();
   stale.T_world_projector = T_world_projector;
   row(table, "fail-safe dark frame 1920x1080", 200, [&] { gen.generate(stale, 10.0, frame); });
 

@@ -8,23 +8,46 @@
 
 namespace mpar::projection_planar {
 
-void FailSafeSettings::validate(const std::string& source) const {
-  std::vector<std::string> errors;
-  if (!std::isfinite(max_pose_age_s) || max_pose_age_s <= 0.0) errors.push_back("max_pose_age_s: must be finite and > 0");
-  if (!std::isfinite(max_future_s) || max_future_s < 0.0) errors.push_back("max_future_s: must be finite and >= 0");
-  if (!std::isfinite(min_content_depth_m) || min_content_depth_m <= 0.0) {
-    errors.push_back("min_content_depth_m: must be finite and > 0");
-  }
-  if (!std::isfinite(max_content_depth_m) || !(max_content_depth_m > min_content_depth_m)) {
-    errors.push_back("max_content_depth_m: must be finite and > min_content_depth_m");
-  }
-  if (fallback != "dark" && fallback != "marker") errors.push_back("fallback: '" + fallback + "' is not dark or marker");
-  if (errors.empty()) return;
-  std::ostringstream out;
-  out << source << ": ";
-  for (std::size_t i = 0; i < errors.size(); ++i) out << (i ? "; " : "") << errors[i];
-  throw std::invalid_argument(out.str());
+const params::Table<FailSafeSettings>& fail_safe_parameters() {
+  using S = FailSafeSettings;
+  static const params::Table<S> table = {
+      params::field("max_pose_age_s", &S::max_pose_age_s, "s",
+                    "poses older than this are stale: the frame goes dark (the watchdog darkens it without new poses)")
+          .above(0.0)
+          .at_most(10.0)
+          .live(),
+      params::field("max_future_s", &S::max_future_s, "s", "poses stamped further ahead of now are rejected (clock error)")
+          .range(0.0, 10.0)
+          .live(),
+      params::field("allow_degraded", &S::allow_degraded, "", "show content while tracking is degraded").live(),
+      params::field("min_content_depth_m", &S::min_content_depth_m, "m",
+                    "content nearer to the projector than this is implausible: dark")
+          .above(0.0)
+          .at_most(100.0)
+          .live(),
+      params::field("max_content_depth_m", &S::max_content_depth_m, "m",
+                    "content farther than this is implausible: dark (> min_content_depth_m)")
+          .above(0.0)
+          .at_most(100.0)
+          .live(),
+      params::field("fallback", &S::fallback, "", "frame without content: black, or black with a red TRACKING LOST marker")
+          .one_of({"dark", "marker"})
+          .live(),
+  };
+  return table;
 }
+
+std::vector<std::string> FailSafeSettings::violations(const std::string& prefix) const {
+  std::vector<std::string> errors = params::violations(fail_safe_parameters(), *this, prefix);
+  if (std::isfinite(max_content_depth_m) && std::isfinite(min_content_depth_m) &&
+      !(max_content_depth_m > min_content_depth_m)) {
+    errors.push_back(prefix + "max_content_depth_m = " + params::to_string(max_content_depth_m) +
+                     ": must be > min_content_depth_m (" + params::to_string(min_content_depth_m) + ")");
+  }
+  return errors;
+}
+
+void FailSafeSettings::validate(const std::string& source) const { params::throw_if_any(source, violations()); }
 
 FailSafePolicy::FailSafePolicy(FailSafeSettings settings) : settings_(std::move(settings)) {
   settings_.validate();
@@ -36,47 +59,42 @@ FailSafeDecision FailSafePolicy::decide(const PoseInput& pose, double now_s, dou
   FailSafeDecision d;
   std::ostringstream why;
   why.precision(3);
-  if (!pose.valid) {
-    d.reason = "no pose received";
+  auto withhold = [&](Code code, const std::string& detail) {
+    d.outcome = Outcome::failure(code, detail);
     return d;
-  }
+  };
+  if (!pose.valid) return withhold(Code::not_initialised, "no pose received");
   const double age = now_s - pose.stamp_s;
-  if (!std::isfinite(age)) {
-    d.reason = "non-finite pose stamp";
-    return d;
-  }
+  if (!std::isfinite(age)) return withhold(Code::invalid_input, "non-finite pose stamp");
   if (age > settings_.max_pose_age_s) {
     why << "pose stale: " << age << " s > max_pose_age_s " << settings_.max_pose_age_s;
-    d.reason = why.str();
-    return d;
+    return withhold(Code::stale, why.str());
   }
   if (-age > settings_.max_future_s) {
     why << "pose stamped " << -age << " s in the future";
-    d.reason = why.str();
-    return d;
+    return withhold(Code::stale, why.str());
   }
-  if (pose.status == planar_pose::TrackingStatus::lost) {
-    d.reason = "tracking lost" + (pose.reason.empty() ? std::string() : ": " + pose.reason);
-    return d;
+  const std::string& note = pose.outcome.detail;
+  if (!pose.outcome.usable()) {
+    return withhold(pose.outcome.code, "tracking lost" + (note.empty() ? std::string() : ": " + note));
   }
-  if (pose.status == planar_pose::TrackingStatus::degraded && !settings_.allow_degraded) {
-    d.reason = "tracking degraded" + (pose.reason.empty() ? std::string() : ": " + pose.reason);
-    return d;
+  const bool degraded = !pose.outcome.ok();
+  if (degraded && !settings_.allow_degraded) {
+    return withhold(Code::quality_gate, "tracking degraded" + (note.empty() ? std::string() : ": " + note));
   }
   const Eigen::Matrix4d m = pose.T_world_projector.matrix();
   const Eigen::Matrix3d r = pose.T_world_projector.linear();
   if (!m.allFinite() || (r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
       std::abs(r.determinant() - 1.0) > 1e-6) {
-    d.reason = "invalid projector pose (non-finite or not a rotation)";
-    return d;
+    return withhold(Code::invalid_input, "invalid projector pose (non-finite or not a rotation)");
   }
   if (!(content_min_depth_m >= settings_.min_content_depth_m) || !(content_max_depth_m <= settings_.max_content_depth_m)) {
     why << "content depth [" << content_min_depth_m << ", " << content_max_depth_m << "] m outside ["
         << settings_.min_content_depth_m << ", " << settings_.max_content_depth_m << "] m";
-    d.reason = why.str();
-    return d;
+    return withhold(Code::quality_gate, why.str());
   }
-  d.show_content = true;
+  d.outcome = degraded ? Outcome::failure(Code::degraded, "tracking degraded" + (note.empty() ? std::string() : ": " + note))
+                       : Outcome::success();
   return d;
 }
 

@@ -12,21 +12,23 @@ GeneratedFrame PlanarProjectionGenerator::generate(const PoseInput& pose, double
   WarpStats depth;
   if (pose.valid && pose.T_world_projector.matrix().allFinite()) depth = warper_.depth_range(pose.T_world_projector);
   const FailSafeDecision decision = policy_.decide(pose, now_s, depth.min_depth_m, depth.max_depth_m);
-  if (!decision.show_content) {
-    policy_.render_fallback(frame, size, decision.reason);
-    out.reason = decision.reason;
+  out.outcome = decision.outcome;
+  if (!decision.show_content()) {
+    policy_.render_fallback(frame, size, out.outcome.detail);
     out.stats = depth;
     return out;
   }
   out.stats = warper_.render(pose.T_world_projector, frame);
-  out.content_shown = true;
   if (out.stats.items_behind > 0) {
     // Half an item would be drawn wrapped through infinity: withhold the whole frame.
-    policy_.render_fallback(frame, size, "content item behind the projector");
-    out.content_shown = false;
-    out.reason = "content item behind the projector";
+    out.outcome = Outcome::failure(Code::quality_gate, "content item behind the projector");
+    policy_.render_fallback(frame, size, out.outcome.detail);
   }
   return out;
+}
+
+void PlanarProjectionGenerator::update_fail_safe(const FailSafeSettings& settings) {
+  policy_ = FailSafePolicy(settings);  // validates before anything changes
 }
 
 }  // namespace mpar::projection_planar

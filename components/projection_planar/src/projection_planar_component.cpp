@@ -4,16 +4,21 @@
 #include <optional>
 
 #include <mpar/node_common/projection_node.hpp>
+#include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/projection_planar/generator.hpp>
+#include <mpar/projection_planar/node_settings.hpp>
 #include <mpar/runtime/component.hpp>
 
 namespace mpar::projection_planar {
 
 class ProjectionPlanarComponent : public node_common::ProjectionNode {
  public:
-  explicit ProjectionPlanarComponent(const rt::NodeOptions& options) : ProjectionNode(options) {
-    content_ = load_content(rt::resolve_share_path(declare_parameter<std::string>("content_file", "params/content_planar.yaml")));
-    warp_.precompensate_distortion = declare_parameter<bool>("precompensate_distortion", false);
+  explicit ProjectionPlanarComponent(const rt::NodeOptions& options)
+      : ProjectionNode(options),
+        node_settings_(*this, planar_node_parameters()),
+        warp_settings_(*this, warp_parameters()),
+        warp_(warp_settings_.current()) {
+    content_ = load_content(rt::resolve_share_path(node_settings_.current().content_file));
     start_io();
   }
 
@@ -23,11 +28,14 @@ class ProjectionPlanarComponent : public node_common::ProjectionNode {
     logger().info("projecting %zu content items at %dx%d", content_.items.size(), projector.width_px, projector.height_px);
   }
   bool configured() const override { return generator_.has_value(); }
-  Frame render(const PoseInput& pose, double now_s, cv::Mat& frame) override {
-    const GeneratedFrame g = generator_->generate(pose, now_s, frame);
-    return {g.content_shown, g.reason};
+  Outcome render(const PoseInput& pose, double now_s, cv::Mat& frame) override {
+    return generator_->generate(pose, now_s, frame).outcome;
   }
+  void update_fail_safe(const FailSafeSettings& settings) override { generator_->update_fail_safe(settings); }
 
+  // Content and lens pre-compensation are read at start-up (read-only parameters).
+  node_common::SettingsParameters<PlanarNodeSettings> node_settings_;
+  node_common::SettingsParameters<WarpSettings> warp_settings_;
   Content content_;
   WarpSettings warp_;
   std::optional<PlanarProjectionGenerator> generator_;

@@ -40,6 +40,19 @@ Eigen::Matrix3d plane_to_projector_homography(const Eigen::Matrix3d& K_p, const 
   return K_p * rt;
 }
 
+const params::Table<WarpSettings>& warp_parameters() {
+  using S = WarpSettings;
+  static const params::Table<S> table = {
+      params::field("precompensate_distortion", &S::precompensate_distortion, "",
+                    "pre-distort frames with the projector's lens model so that the lens undoes it (a full-frame remap)"),
+  };
+  return table;
+}
+
+void WarpSettings::validate(const std::string& source) const {
+  params::throw_if_any(source, params::violations(warp_parameters(), *this));
+}
+
 PlanarWarper::PlanarWarper(Content content, planar_pose::CameraInfo projector, WarpSettings settings)
     : content_(std::move(content)), projector_(std::move(projector)), settings_(settings) {
   projector_.validate("projector camera_info");

@@ -56,7 +56,7 @@ projection_planar::PoseInput pose(int i) {
   projection_planar::PoseInput p;
   p.valid = true;
   p.stamp_s = i;
-  p.status = planar_pose::TrackingStatus::ok;
+  p.outcome = Outcome::success();
   p.T_world_projector = render::look_at(eye, target, Eigen::Vector3d::UnitZ());
   return p;
 }
@@ -86,7 +86,7 @@ Row run(const std::string& name, projection_render::RenderGeneratorSettings sett
     const double cpu0 = process_cpu_ms();
     const auto out = gen.generate(pose(i + 5), i + 5, frame);
     row.cpu_ms.push_back(process_cpu_ms() - cpu0);
-    shown += out.content_shown ? 1 : 0;
+    shown += out.content_shown() ? 1 : 0;
     row.total_ms.push_back(out.stats.total_ms);
     row.render_ms.push_back(out.stats.render_ms);
   }

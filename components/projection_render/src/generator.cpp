@@ -145,16 +145,15 @@ GeneratedFrame ProjectionRenderGenerator::generate(const projection_planar::Pose
   GeneratedFrame out;
   const cv::Size size(projector_.width, projector_.height);
   const auto& fs = settings_.fail_safe;
-  auto withhold = [&](const std::string& reason) {
-    policy_.render_fallback(frame, size, reason);
-    out.content_shown = false;
-    out.reason = reason;
+  auto withhold = [&](const Outcome& why) {
+    policy_.render_fallback(frame, size, why.detail);
+    out.outcome = why;
     out.stats.total_ms = ms_since(start);
     return out;
   };
   // Pose checks first (the depth range is not known before rendering: pass an accepted one).
   const auto pose_decision = policy_.decide(pose, now_s, fs.min_content_depth_m, fs.max_content_depth_m);
-  if (!pose_decision.show_content) return withhold(pose_decision.reason);
+  if (!pose_decision.show_content()) return withhold(pose_decision.outcome);
 
   const Eigen::Isometry3d T_projector_world = pose.T_world_projector.inverse();
   out.stats.min_depth_m = std::numeric_limits<double>::quiet_NaN();
@@ -166,15 +165,31 @@ GeneratedFrame ProjectionRenderGenerator::generate(const projection_planar::Pose
       render_line_pattern(T_projector_world, frame, out.stats);
     }
   } catch (const std::exception& e) {
-    return withhold(std::string("render failed: ") + e.what());
+    return withhold(Outcome::failure(Code::internal_error, std::string("render failed: ") + e.what()));
   }
+  out.outcome = pose_decision.outcome;
   if (!std::isnan(out.stats.min_depth_m)) {
     const auto depth_decision = policy_.decide(pose, now_s, out.stats.min_depth_m, out.stats.max_depth_m);
-    if (!depth_decision.show_content) return withhold(depth_decision.reason);
+    if (!depth_decision.show_content()) return withhold(depth_decision.outcome);
   }
-  out.content_shown = true;
   out.stats.total_ms = ms_since(start);
   return out;
+}
+
+void ProjectionRenderGenerator::update_live_settings(const RenderGeneratorSettings& settings) {
+  std::vector<std::string> bad = settings.violations("settings.");
+  std::string fixed;
+  for (const auto& f : render_parameters()) {
+    if (f.change != params::Change::live && f.get(settings) != f.get(settings_)) fixed += (fixed.empty() ? "" : ", ") + f.name;
+  }
+  for (const auto& f : render::renderer_parameters()) {
+    if (f.get(settings.renderer) != f.get(settings_.renderer)) fixed += (fixed.empty() ? "" : ", ") + ("renderer." + f.name);
+  }
+  if (!fixed.empty()) bad.push_back(fixed + ": can only be set at construction");
+  params::throw_if_any("projection_render", bad);
+  projection_planar::FailSafePolicy policy(settings.fail_safe);
+  settings_ = settings;
+  policy_ = std::move(policy);
 }
 
 void ProjectionRenderGenerator::render_textured(const Eigen::Isometry3d& T_projector_world, cv::Mat& frame,

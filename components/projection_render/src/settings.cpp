@@ -15,59 +15,91 @@ RenderMode parse_render_mode(const std::string& text, const std::string& key) {
 
 namespace {
 
-bool is_colour(const cv::Scalar& c) {
-  for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(c[i]) || c[i] < 0.0 || c[i] > 255.0) return false;
-  }
-  return true;
+// A BGR colour as a 3-element double array parameter.
+params::Field<RenderGeneratorSettings> colour(std::string name, cv::Scalar RenderGeneratorSettings::*member,
+                                              std::string doc) {
+  return params::computed<RenderGeneratorSettings, std::vector<double>>(
+             std::move(name), "", std::move(doc),
+             [member](const RenderGeneratorSettings& s) {
+               const cv::Scalar& c = s.*member;
+               return std::vector<double>{c[0], c[1], c[2]};
+             },
+             [member](RenderGeneratorSettings& s, const std::vector<double>& v) {
+               if (v.size() != 3) {
+                 throw std::invalid_argument("a colour is [b, g, r], got " + std::to_string(v.size()) + " values");
+               }
+               s.*member = cv::Scalar(v[0], v[1], v[2]);
+             })
+      .range(0.0, 255.0);
 }
 
 }  // namespace
 
-std::vector<std::string> RenderGeneratorSettings::violations(const std::string& p) const {
-  std::vector<std::string> out;
-  auto rule = [&](bool ok, const std::string& text) {
-    if (!ok) out.push_back(p + text);
+const params::Table<RenderGeneratorSettings>& render_parameters() {
+  using S = RenderGeneratorSettings;
+  static const params::Table<S> table = {
+      params::choice("mode", &S::mode, {{"textured", RenderMode::textured}, {"line_pattern", RenderMode::line_pattern}},
+                     "textured: the model rendered from the projector; line_pattern: planned points and polylines, "
+                     "depth-tested against the model"),
+      params::field("line_thickness_px", &S::line_thickness_px, "px", "line pattern: width of the drawn lines")
+          .range(1, 64)
+          .live(),
+      params::field("point_radius_px", &S::point_radius_px, "px",
+                    "line pattern: radius of the disc drawn per point (0 = points not drawn, still depth-tested)")
+          .range(0.0, 256.0)
+          .live(),
+      colour("line_colour_bgr", &S::line_colour_bgr, "line pattern: colour of the lines, [b, g, r]").live(),
+      colour("point_colour_bgr", &S::point_colour_bgr, "line pattern: colour of the points, [b, g, r]").live(),
+      params::field("anti_aliased", &S::anti_aliased, "", "line pattern: LINE_AA (sub-pixel accurate) instead of LINE_8")
+          .live(),
+      params::field("occlusion_tolerance_m", &S::occlusion_tolerance_m, "m",
+                    "line pattern: a sample is visible up to this far behind the rendered model depth")
+          .range(0.0, 1.0)
+          .live(),
+      params::field("sample_step_px", &S::sample_step_px, "px",
+                    "line pattern: spacing of the depth-tested samples along a segment (occlusion edges exact to one step)")
+          .range(0.25, 100.0)
+          .live(),
+      params::field("depth_map_scale", &S::depth_map_scale, "",
+                    "line pattern: occlusion depth map resolution relative to the projector frame")
+          .range(0.05, 1.0),
+      params::field("textured_render_scale", &S::textured_render_scale, "",
+                    "textured: colour pass at this fraction of the projector resolution, upsampled (~1/scale^2 fewer "
+                    "fragments, softer frame)")
+          .range(0.25, 1.0),
+      params::field("textured_depth_check", &S::textured_depth_check, "",
+                    "textured: a coarse depth pass so that the fail-safe checks the content depth range")
+          .live(),
+      params::field("depth_check_stride_px", &S::depth_check_stride_px, "px",
+                    "textured: the depth-range map is rendered at 1/n of the projector resolution")
+          .range(1, 256),
+      params::field("precompensate_distortion", &S::precompensate_distortion, "",
+                    "pre-distort frames with the projector's lens model (camera_info with non-zero D)"),
   };
-  rule(mode == RenderMode::textured || mode == RenderMode::line_pattern, "mode: must be textured or line_pattern");
-  rule(line_thickness_px >= 1 && line_thickness_px <= 64, "line_thickness_px: must be in [1, 64]");
-  rule(std::isfinite(point_radius_px) && point_radius_px >= 0.0 && point_radius_px <= 256.0,
-       "point_radius_px: must be in [0, 256]");
-  rule(is_colour(line_colour_bgr), "line_colour_bgr: each channel must be in [0, 255]");
-  rule(is_colour(point_colour_bgr), "point_colour_bgr: each channel must be in [0, 255]");
-  rule(std::isfinite(occlusion_tolerance_m) && occlusion_tolerance_m >= 0.0 && occlusion_tolerance_m <= 1.0,
-       "occlusion_tolerance_m: must be in [0, 1]");
-  rule(std::isfinite(sample_step_px) && sample_step_px >= 0.25 && sample_step_px <= 100.0,
-       "sample_step_px: must be in [0.25, 100]");
-  rule(std::isfinite(depth_map_scale) && depth_map_scale >= 0.05 && depth_map_scale <= 1.0,
-       "depth_map_scale: must be in [0.05, 1]");
-  rule(std::isfinite(textured_render_scale) && textured_render_scale >= 0.25 && textured_render_scale <= 1.0,
-       "textured_render_scale: must be in [0.25, 1]");
-  rule(depth_check_stride_px >= 1 && depth_check_stride_px <= 256, "depth_check_stride_px: must be in [1, 256]");
-  for (const auto& v : renderer.violations(p)) out.push_back(v);
-  try {
-    fail_safe.validate("");
-  } catch (const std::invalid_argument& e) {
-    // FailSafeSettings reports ": a; b"; keep its rules, under our key prefix.
-    std::string text = e.what();
-    if (text.rfind(": ", 0) == 0) text = text.substr(2);
-    std::size_t start = 0;
-    while (start <= text.size()) {
-      const std::size_t end = text.find("; ", start);
-      out.push_back(p + "fail_safe." + text.substr(start, end == std::string::npos ? std::string::npos : end - start));
-      if (end == std::string::npos) break;
-      start = end + 2;
-    }
-  }
+  return table;
+}
+
+std::vector<std::string> RenderGeneratorSettings::violations(const std::string& p) const {
+  std::vector<std::string> out = params::violations(render_parameters(), *this, p);
+  for (auto& v : renderer.violations(p + "renderer.")) out.push_back(std::move(v));
+  for (auto& v : fail_safe.violations(p + "fail_safe.")) out.push_back(std::move(v));
   return out;
 }
 
-void RenderGeneratorSettings::validate(const std::string& source) const {
-  const auto bad = violations();
-  if (bad.empty()) return;
-  std::string text = source + ":";
-  for (const auto& b : bad) text += "\n  " + b;
-  throw std::invalid_argument(text);
+void RenderGeneratorSettings::validate(const std::string& source) const { params::throw_if_any(source, violations()); }
+
+const params::Table<RenderNodeSettings>& render_node_parameters() {
+  using S = RenderNodeSettings;
+  static const params::Table<S> table = {
+      params::field("bim_file", &S::bim_file, "", "BIM model file: the meshes to render and the planned points and lines"),
+  };
+  return table;
+}
+
+void RenderNodeSettings::validate(const std::string& source) const {
+  std::vector<std::string> errors = params::violations(render_node_parameters(), *this);
+  if (bim_file.empty()) errors.push_back("bim_file = \"\": must name a BIM model file");
+  params::throw_if_any(source, errors);
 }
 
 }  // namespace mpar::projection_render

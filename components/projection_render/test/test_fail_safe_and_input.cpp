@@ -9,8 +9,6 @@
 namespace mpar::projection_render {
 namespace {
 
-using planar_pose::TrackingStatus;
-
 LinePattern one_grid() {
   return make_grid_pattern({-0.3, 0.0, 0.0}, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), {0.3, 0.2}, 0.1);
 }
@@ -28,42 +26,39 @@ TEST_P(FailSafe, StaleLostMissingAndImplausiblePosesGiveAnAllZeroFrame) {
   cv::Mat frame;
 
   GeneratedFrame out = gen.generate(test::pose_at(eye, target, 10.0), 10.05, frame);
-  ASSERT_TRUE(out.content_shown) << out.reason;
+  ASSERT_EQ(out.outcome.code, Code::ok) << out.outcome.to_string();
   EXPECT_GT(lit(frame), 1000);
 
   out = gen.generate(test::pose_at(eye, target, 10.0), 10.0 + settings.fail_safe.max_pose_age_s + 0.01, frame);
-  EXPECT_FALSE(out.content_shown);
-  EXPECT_NE(out.reason.find("pose stale: 0.16 s > max_pose_age_s 0.15"), std::string::npos) << out.reason;
+  EXPECT_EQ(out.outcome.code, Code::stale) << out.outcome.to_string();
   EXPECT_EQ(frame.size(), cv::Size(1920, 1080));
   EXPECT_EQ(frame.type(), CV_8UC3);
   EXPECT_EQ(lit(frame), 0);
 
   out = gen.generate(test::pose_at(eye, target, 11.0), 11.0, frame);  // recovers on a fresh pose
-  EXPECT_TRUE(out.content_shown) << out.reason;
+  EXPECT_EQ(out.outcome.code, Code::ok) << out.outcome.to_string();
   EXPECT_GT(lit(frame), 1000);
 
   auto lost = test::pose_at(eye, target, 12.0);
-  lost.status = TrackingStatus::lost;
-  lost.reason = "ICP diverged";
+  lost.outcome = Outcome::failure(Code::diverged, "ICP diverged");
   out = gen.generate(lost, 12.0, frame);
-  EXPECT_FALSE(out.content_shown);
-  EXPECT_EQ(out.reason, "tracking lost: ICP diverged");
+  EXPECT_EQ(out.outcome.code, Code::diverged) << out.outcome.to_string();  // the tracker's code
   EXPECT_EQ(lit(frame), 0);
 
   out = gen.generate(projection_planar::PoseInput{}, 12.0, frame);
-  EXPECT_EQ(out.reason, "no pose received");
+  EXPECT_EQ(out.outcome.code, Code::not_initialised) << out.outcome.to_string();
   EXPECT_EQ(lit(frame), 0);
 
   auto nan = test::pose_at(eye, target, 12.0);
   nan.T_world_projector.translation().y() = std::nan("");
   out = gen.generate(nan, 12.0, frame);
-  EXPECT_NE(out.reason.find("invalid projector pose"), std::string::npos) << out.reason;
+  EXPECT_EQ(out.outcome.code, Code::invalid_input) << out.outcome.to_string();
   EXPECT_EQ(lit(frame), 0);
 
   // 0.15 m in front of the wall: content nearer than min_content_depth_m (0.2 m) is implausible.
   out = gen.generate(test::pose_at({-0.3, -0.05, 0.15}, {-0.3, -0.1, 0.0}, 12.0), 12.0, frame);
-  EXPECT_FALSE(out.content_shown);
-  EXPECT_NE(out.reason.find("content depth"), std::string::npos) << out.reason;
+  EXPECT_EQ(out.outcome.code, Code::quality_gate) << out.outcome.to_string();
+  EXPECT_LT(out.stats.min_depth_m, settings.fail_safe.min_content_depth_m);
   EXPECT_EQ(lit(frame), 0);
 }
 
@@ -76,7 +71,7 @@ TEST(FailSafe, MarkerFallbackIsRedOnly) {
   ProjectionRenderGenerator gen(settings, test::wall_and_box(), {}, test::rig_projector());
   cv::Mat frame;
   const GeneratedFrame out = gen.generate(test::pose_at({0, 0, 1}, {0, -0.2, 0}, 0.0), 5.0, frame);
-  EXPECT_FALSE(out.content_shown);
+  EXPECT_EQ(out.outcome.code, Code::stale) << out.outcome.to_string();
   std::vector<cv::Mat> ch;
   cv::split(frame, ch);
   EXPECT_EQ(cv::countNonZero(ch[0]), 0);
@@ -141,9 +136,10 @@ TEST(BadInput, SettingsListEveryViolation) {
   s.fail_safe.fallback = "blink";
   EXPECT_EQ(s.violations().size(), 11U);
   const std::string e = error_of([&] { s.validate("render_generator.yaml"); });
-  for (const char* key : {"render_generator.yaml", "line_thickness_px", "point_radius_px", "line_colour_bgr",
-                          "occlusion_tolerance_m", "sample_step_px", "depth_map_scale", "textured_render_scale", "depth_check_stride_px",
-                          "max_anisotropy", "fail_safe.max_pose_age_s", "fail_safe.fallback: 'blink'"}) {
+  for (const char* key : {"render_generator.yaml", "line_thickness_px = 0", "point_radius_px = nan", "line_colour_bgr",
+                          "occlusion_tolerance_m = -0.1", "sample_step_px = 0.0", "depth_map_scale = 2.0",
+                          "textured_render_scale = 0.1", "depth_check_stride_px = 0", "renderer.max_anisotropy = 0",
+                          "fail_safe.max_pose_age_s = 0.0", "fail_safe.fallback = \"blink\""}) {
     EXPECT_NE(e.find(key), std::string::npos) << key << " in " << e;
   }
   EXPECT_NO_THROW(RenderGeneratorSettings{}.validate());

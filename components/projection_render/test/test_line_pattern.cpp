@@ -44,7 +44,7 @@ TEST_F(LinePatternScene, PointsLandWhereEq1PutsThemOccludedOnesAreCulledRestIsBl
   const auto pose = test::pose_at({0.0, -0.15, 1.2}, {0.0, -0.35, 0.0}, 1.0);
   cv::Mat frame;
   const GeneratedFrame out = gen.generate(pose, 1.01, frame);
-  ASSERT_TRUE(out.content_shown) << out.reason;
+  ASSERT_TRUE(out.content_shown()) << out.outcome.to_string();
   ASSERT_EQ(frame.size(), cv::Size(1920, 1080));
   ASSERT_EQ(frame.type(), CV_8UC3);
 
@@ -118,7 +118,7 @@ TEST_F(LinePatternScene, FullResolutionDepthMapAndLine8GiveTheSameCulling) {
   const auto pose = test::pose_at({0.1, -0.1, 1.1}, {0.05, -0.3, 0.0}, 1.0);
   cv::Mat frame;
   const GeneratedFrame out = gen.generate(pose, 1.0, frame);
-  ASSERT_TRUE(out.content_shown) << out.reason;
+  ASSERT_TRUE(out.content_shown()) << out.outcome.to_string();
   EXPECT_EQ(gen.last_depth_map().size(), cv::Size(1920, 1080));
   EXPECT_EQ(out.stats.points_visible, 2);
   EXPECT_EQ(out.stats.points_occluded, 1);
@@ -142,7 +142,7 @@ TEST_F(LinePatternScene, SegmentsBehindTheProjectorOrOffFrameAreClippedNotWrappe
   const auto pose = test::pose_at({0.0, -0.15, 1.2}, {0.0, -0.35, 0.0}, 1.0);
   cv::Mat frame;
   const GeneratedFrame out = gen.generate(pose, 1.0, frame);
-  ASSERT_TRUE(out.content_shown) << out.reason;
+  ASSERT_TRUE(out.content_shown()) << out.outcome.to_string();
   EXPECT_EQ(out.stats.points_outside, 2);
   EXPECT_EQ(out.stats.segments_outside, 1);
   EXPECT_EQ(out.stats.segments_visible, 1);
@@ -167,7 +167,7 @@ TEST_F(LinePatternScene, LensPrecompensationDrawsAtTheDistortedPixel) {
   const auto pose = test::pose_at({0.0, -0.15, 1.2}, {0.0, -0.35, 0.0}, 1.0);
   cv::Mat frame;
   const GeneratedFrame out = gen.generate(pose, 1.0, frame);
-  ASSERT_TRUE(out.content_shown) << out.reason;
+  ASSERT_TRUE(out.content_shown()) << out.outcome.to_string();
   EXPECT_EQ(out.stats.points_visible, 2);
   EXPECT_EQ(out.stats.points_occluded, 1);
   for (const Eigen::Vector3d& x : {on_wall, on_box}) {
@@ -243,11 +243,11 @@ TEST(GridPattern, PaperGridOnTheCornerIsDrawnOnAllThreePlanes) {
   ProjectionRenderGenerator gen(s, corner, grid, projector);
   projection_planar::PoseInput pose;
   pose.valid = true;
-  pose.status = planar_pose::TrackingStatus::ok;
+  pose.outcome = Outcome::success();
   pose.T_world_projector = render::look_at({1.6, 1.6, 0.9}, {0.5, 0.5, 0.0}, Eigen::Vector3d::UnitZ());
   cv::Mat frame;
   const GeneratedFrame out = gen.generate(pose, 0.0, frame);
-  ASSERT_TRUE(out.content_shown) << out.reason;
+  ASSERT_TRUE(out.content_shown()) << out.outcome.to_string();
   EXPECT_EQ(out.stats.points_visible, 75);
   EXPECT_EQ(out.stats.points_occluded, 0);
   EXPECT_EQ(out.stats.segments_visible, 30);

@@ -65,11 +65,11 @@ TEST(SimGroundTruth, TexturedFeaturesLandWithin2mmOfTheirPlannedPlace) {
     projection_planar::PoseInput pose;
     pose.valid = true;
     pose.stamp_s = t;
-    pose.status = planar_pose::TrackingStatus::ok;
+    pose.outcome = Outcome::success();
     pose.T_world_projector = truth.T_world_projector;
     cv::Mat frame;
     const GeneratedFrame out = gen.generate(pose, t, frame);
-    ASSERT_TRUE(out.content_shown) << out.reason;
+    ASSERT_TRUE(out.content_shown()) << out.outcome.to_string();
     cv::Mat grey;
     cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
     for (const auto& b : scene.checkerboards) {

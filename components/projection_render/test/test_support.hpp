@@ -42,7 +42,7 @@ inline projection_planar::PoseInput pose_at(const Eigen::Vector3d& eye, const Ei
   projection_planar::PoseInput p;
   p.valid = true;
   p.stamp_s = stamp_s;
-  p.status = planar_pose::TrackingStatus::ok;
+  p.outcome = Outcome::success();
   p.T_world_projector = render::look_at(eye, target, Eigen::Vector3d::UnitY());
   return p;
 }

@@ -78,7 +78,7 @@ TEST(Textured, CheckerCornersLandWhereEq1PutsThemFromObliquePoses) {
     const auto pose = test::pose_at(eye, target, 2.0);
     cv::Mat frame;
     const GeneratedFrame out = gen.generate(pose, 2.0, frame);
-    ASSERT_TRUE(out.content_shown) << out.reason;
+    ASSERT_TRUE(out.content_shown()) << out.outcome.to_string();
     cv::Mat grey;
     cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
     std::vector<cv::Point2f> found;
@@ -116,7 +116,7 @@ TEST(Textured, ReducedRenderScaleKeepsFeaturesInPlace) {
     info.P.leftCols<3>() = info.K;
     ProjectionRenderGenerator gen(settings, model_with(board.mesh), {}, info);
     cv::Mat frame;
-    ASSERT_TRUE(gen.generate(pose, 0.0, frame).content_shown);
+    ASSERT_TRUE(gen.generate(pose, 0.0, frame).content_shown());
     ASSERT_EQ(frame.size(), cv::Size(1920, 1080));
     cv::Mat grey;
     cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
@@ -141,7 +141,7 @@ TEST(Textured, FrameIsTheAlbedoAndBlackOffTheModel) {
   const auto pose = test::pose_at({1.4, -0.2, 0.9}, {0.6, -0.3, 0.0}, 0.0);
   cv::Mat frame;
   const GeneratedFrame out = gen.generate(pose, 0.0, frame);
-  ASSERT_TRUE(out.content_shown) << out.reason;
+  ASSERT_TRUE(out.content_shown()) << out.outcome.to_string();
   // A wall point away from the poster shows the wall albedo (0.2, 0.4, 0.6) exactly (BGR 153, 102, 51).
   const Eigen::Vector2d uv = eq1(projector, pose.T_world_projector, {0.7, -0.3, 0.0});
   const cv::Vec3b wall = frame.at<cv::Vec3b>(static_cast<int>(std::lround(uv.y())), static_cast<int>(std::lround(uv.x())));
@@ -183,7 +183,7 @@ TEST(Textured, LensPrecompensationPutsCornersAtTheDistortedPixel) {
   ProjectionRenderGenerator gen(settings, model_with(board.mesh), {}, lens);
   const auto pose = test::pose_at({0.55, -0.05, 1.1}, {0.05, -0.15, 0.0}, 0.0);
   cv::Mat frame;
-  ASSERT_TRUE(gen.generate(pose, 0.0, frame).content_shown);
+  ASSERT_TRUE(gen.generate(pose, 0.0, frame).content_shown());
   cv::Mat grey;
   cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
   std::vector<Eigen::Vector2d> ideal;

@@ -5,15 +5,21 @@
 
 #include <mpar/bim_model/bim_model_file.hpp>
 #include <mpar/node_common/projection_node.hpp>
+#include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/projection_render/generator.hpp>
+#include <mpar/renderer/renderer.hpp>
 #include <mpar/runtime/component.hpp>
 
 namespace mpar::projection_render {
 
 class ProjectionRenderComponent : public node_common::ProjectionNode {
  public:
-  explicit ProjectionRenderComponent(const rt::NodeOptions& options) : ProjectionNode(options) {
-    const auto file = bim::load_bim_model_file(rt::resolve_share_path(declare_parameter<std::string>("bim_file", "params/bim_corner.yaml")));
+  explicit ProjectionRenderComponent(const rt::NodeOptions& options)
+      : ProjectionNode(options),
+        node_settings_(*this, render_node_parameters()),
+        render_settings_(*this, render_parameters()),
+        renderer_settings_(*this, render::renderer_parameters(), "renderer.") {
+    const auto file = bim::load_bim_model_file(rt::resolve_share_path(node_settings_.current().bim_file));
     model_ = bim::load_bim_model(file.model).meshes;
     for (const auto& p : file.planned.points) pattern_.points_world_m.push_back(p.position_m);
     for (const auto& l : file.planned.polylines) {
@@ -21,18 +27,21 @@ class ProjectionRenderComponent : public node_common::ProjectionNode {
       if (l.closed && !points.empty()) points.push_back(points.front());
       pattern_.polylines_world_m.push_back(std::move(points));
     }
-    settings_.mode = parse_render_mode(
-        declare_parameter<std::string>("mode", "textured", rt::ParameterDescriptor::one_of({"textured", "line_pattern"})));
-    settings_.line_thickness_px = declare_parameter<int>("line_thickness_px", settings_.line_thickness_px, rt::ParameterDescriptor::in_range(1, 50));
-    settings_.point_radius_px = declare_parameter<double>("point_radius_px", settings_.point_radius_px, rt::ParameterDescriptor::in_range(0.0, 100.0));
-    settings_.occlusion_tolerance_m =
-        declare_parameter<double>("occlusion_tolerance_m", settings_.occlusion_tolerance_m, rt::ParameterDescriptor::in_range(0.0, 1.0));
-    settings_.textured_render_scale =
-        declare_parameter<double>("textured_render_scale", settings_.textured_render_scale, rt::ParameterDescriptor::in_range(0.1, 1.0));
-    settings_.precompensate_distortion = declare_parameter<bool>("precompensate_distortion", false);
-    settings_.renderer.llvmpipe_threads = declare_parameter<int>("render_threads", 2, rt::ParameterDescriptor::in_range(0, 64));
+    settings_ = render_settings_.current();
+    settings_.renderer = renderer_settings_.current();
     settings_.fail_safe = fail_safe_;
     settings_.validate("node '" + fully_qualified_name() + "'");
+    // Line-pattern drawing settings change between frames (live() in render_parameters()); the
+    // rest shapes the GL passes and needs a restart. Called under render_settings_' lock: never
+    // call its current() while holding the frame lock.
+    render_settings_.on_change([this](const RenderGeneratorSettings& s) {
+      std::lock_guard<std::mutex> lock(frame_mutex());
+      RenderGeneratorSettings next = s;
+      next.renderer = settings_.renderer;
+      next.fail_safe = settings_.fail_safe;
+      if (generator_) generator_->update_live_settings(next);
+      settings_ = next;
+    });
     logger().info("BIM model %s: %zu meshes, %zu planned points, %zu polylines", file.source_file.c_str(), model_.size(),
                   pattern_.points_world_m.size(), pattern_.polylines_world_m.size());
     start_io();
@@ -40,17 +49,26 @@ class ProjectionRenderComponent : public node_common::ProjectionNode {
 
  private:
   void configure(const planar_pose::CameraInfo& projector) override {
+    settings_.fail_safe = fail_safe_;
     generator_.emplace(settings_, model_, pattern_, projector);
     logger().info("rendering (%s) at %dx%d: %s", to_string(settings_.mode), projector.width_px, projector.height_px,
                   generator_->backend_description().c_str());
   }
   bool configured() const override { return generator_.has_value(); }
-  Frame render(const projection_planar::PoseInput& pose, double now_s, cv::Mat& frame) override {
-    const GeneratedFrame g = generator_->generate(pose, now_s, frame);
-    return {g.content_shown, g.reason};
+  Outcome render(const projection_planar::PoseInput& pose, double now_s, cv::Mat& frame) override {
+    return generator_->generate(pose, now_s, frame).outcome;
+  }
+  void update_fail_safe(const projection_planar::FailSafeSettings& fail_safe) override {
+    RenderGeneratorSettings next = settings_;
+    next.fail_safe = fail_safe;
+    generator_->update_live_settings(next);
+    settings_ = next;
   }
 
-  RenderGeneratorSettings settings_;
+  node_common::SettingsParameters<RenderNodeSettings> node_settings_;
+  node_common::SettingsParameters<RenderGeneratorSettings> render_settings_;
+  node_common::SettingsParameters<render::RendererSettings> renderer_settings_;
+  RenderGeneratorSettings settings_;  // in force; under the frame lock once start_io has run
   std::vector<render::Mesh> model_;
   LinePattern pattern_;
   std::optional<ProjectionRenderGenerator> generator_;

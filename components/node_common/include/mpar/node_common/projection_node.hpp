@@ -15,39 +15,49 @@
 #include <mpar/msgs/mpar_msgs/TrackingStatus.hpp>
 #include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
+#include <mpar/node_common/settings_parameters.hpp>
+#include <mpar/outcome/outcome.hpp>
 #include <mpar/planar_pose/camera_info.hpp>
 #include <mpar/projection_planar/fail_safe.hpp>
+#include <mpar/projection_planar/node_settings.hpp>
 #include <mpar/runtime/node.hpp>
 
 namespace mpar::node_common {
 
 class ProjectionNode : public rt::Node {
  public:
-  /// Declares the fail-safe parameters (max_pose_age_s, allow_degraded, min/max_content_depth_m,
-  /// fallback), projector_info_file, projector_frame and watchdog_rate_hz; throws on bad values.
+  /// Declares the parameters of projection_planar::generator_node_parameters() (projector
+  /// calibration file, frame, watchdog rate; read-only) and fail_safe_parameters() (all live);
+  /// throws on bad values.
   explicit ProjectionNode(const rt::NodeOptions& options);
 
  protected:
-  struct Frame {
-    bool content_shown = false;
-    std::string reason;
-  };
-
-  /// Derived constructors call this last: it starts the generator from projector_info_file if
-  /// given, then subscribes and publishes.
+  /// Derived constructors call this last: from then on fail-safe changes are applied; it starts
+  /// the generator from projector_info_file if given, then subscribes and publishes.
   void start_io();
   /// Builds the generator for the projector (called once, under the lock). May throw.
   virtual void configure(const planar_pose::CameraInfo& projector) = 0;
   virtual bool configured() const = 0;
-  /// Projector frame for `pose` at `now_s` into `frame` (projector size, bgr8), under the lock.
-  virtual Frame render(const projection_planar::PoseInput& pose, double now_s, cv::Mat& frame) = 0;
+  /// Projector frame for `pose` at `now_s` into `frame` (projector size, bgr8), under the lock;
+  /// returns the generator's outcome (usable = content shown).
+  virtual Outcome render(const projection_planar::PoseInput& pose, double now_s, cv::Mat& frame) = 0;
+  /// Hands accepted fail-safe settings to the generator, if configured (under the lock). An
+  /// exception refuses the change.
+  virtual void update_fail_safe(const projection_planar::FailSafeSettings& settings) = 0;
 
+  /// The lock every frame and every virtual above is called under (the subscriptions' and the
+  /// watchdog's threads, and parameter changes).
+  std::mutex& frame_mutex() { return mutex_; }
+
+  /// The fail-safe settings in force; under the lock once start_io has run.
   projection_planar::FailSafeSettings fail_safe_;
 
  private:
   void start(const planar_pose::CameraInfo& projector);
   void publish_frame();
 
+  SettingsParameters<projection_planar::GeneratorNodeSettings> node_settings_;
+  SettingsParameters<projection_planar::FailSafeSettings> fail_safe_settings_;
   std::string projector_file_;
   std::string projector_frame_;
   double watchdog_hz_ = 30.0;

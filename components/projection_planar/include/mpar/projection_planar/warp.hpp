@@ -6,6 +6,8 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include <mpar/params/param_table.hpp>
+
 #include "mpar/planar_pose/camera_info.hpp"
 #include "mpar/projection_planar/content.hpp"
 
@@ -14,7 +16,13 @@ namespace mpar::projection_planar {
 struct WarpSettings {
   /// Pre-distort the frame with the projector's lens model so that the lens undoes it.
   bool precompensate_distortion = false;
+
+  /// Throws std::invalid_argument listing every violation, prefixed by `source`.
+  void validate(const std::string& source = "projection_planar warp settings") const;
 };
+
+/// The parameter table of WarpSettings (read at construction: the lens map is built once).
+const params::Table<WarpSettings>& warp_parameters();
 
 /// The paper's H_w^p = K_p [r1 r2 t] for a plane with frame T_projector_plane (plane z = 0).
 Eigen::Matrix3d plane_to_projector_homography(const Eigen::Matrix3d& K_p, const Eigen::Isometry3d& T_projector_plane);

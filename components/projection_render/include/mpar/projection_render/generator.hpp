@@ -33,10 +33,14 @@ struct RenderStats {
   double max_depth_m = 0.0;
 };
 
+/// One projector frame. `outcome`: the fail-safe's decision (projection_planar::FailSafeDecision:
+/// ok, degraded = shown on a degraded pose, or why it was withheld), or internal_error when the
+/// render failed.
 struct GeneratedFrame {
-  bool content_shown = false;
-  std::string reason;  ///< why the fallback frame was produced (empty when content is shown)
+  Outcome outcome = Outcome::failure(Code::not_initialised, "not generated");
   RenderStats stats;
+  /// The frame shows the content (ok or degraded); otherwise it is the fallback frame.
+  bool content_shown() const { return outcome.usable(); }
 };
 
 /// Projection generator for non-planar surfaces: renders the textured model from the projector
@@ -63,8 +67,13 @@ class ProjectionRenderGenerator {
   /// Writes the projector frame (CV_8UC3 BGR, projector size) for `pose` at `now_s` into `frame`
   /// (reused when it already has that size). Never throws for per-frame problems: a stale, lost
   /// or implausible pose, content depth out of range, or a render failure gives the fallback
-  /// frame and the reason.
+  /// frame and an outcome that is not usable.
   GeneratedFrame generate(const projection_planar::PoseInput& pose, double now_s, cv::Mat& frame);
+
+  /// Takes the live() fields of render_parameters() and the fail-safe settings (all live) from the
+  /// next frame on. Throws std::invalid_argument if `settings` is invalid or differs in a field
+  /// read at construction (mode, map scales, lens, renderer), and keeps the old settings.
+  void update_live_settings(const RenderGeneratorSettings& settings);
 
   /// The last depth map rendered (projector z, CV_32F, NaN = no model): the occlusion map of a
   /// line-pattern frame or the coarse depth-range map of a textured frame.

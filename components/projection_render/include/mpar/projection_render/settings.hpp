@@ -5,6 +5,8 @@
 
 #include <opencv2/core/types.hpp>
 
+#include <mpar/params/param_table.hpp>
+
 #include "mpar/projection_planar/fail_safe.hpp"
 #include "mpar/renderer/renderer.hpp"
 
@@ -18,6 +20,10 @@ const char* to_string(RenderMode mode);
 /// "textured" | "line_pattern"; throws std::invalid_argument naming `key` otherwise.
 RenderMode parse_render_mode(const std::string& text, const std::string& key = "mode");
 
+/// How the generator renders. The table render_parameters() gives each field's rule and whether a
+/// running generator takes a change (live: ProjectionRenderGenerator::update_live_settings);
+/// `renderer` has its own table (render::renderer_parameters(), all at start-up) and `fail_safe`
+/// projection_planar::fail_safe_parameters() (all live).
 struct RenderGeneratorSettings {
   RenderMode mode = RenderMode::textured;
 
@@ -52,10 +58,26 @@ struct RenderGeneratorSettings {
   render::RendererSettings renderer;
   projection_planar::FailSafeSettings fail_safe;
 
-  /// Every violated rule as "<prefix>key: rule".
+  /// Every violated rule as "<prefix>key = value: rule": this table's, the renderer's
+  /// ("<prefix>renderer.") and the fail-safe's ("<prefix>fail_safe.").
   std::vector<std::string> violations(const std::string& key_prefix = "") const;
   /// Throws std::invalid_argument listing every violation, prefixed by `source`.
   void validate(const std::string& source = "projection_render settings") const;
 };
+
+/// The parameter table of RenderGeneratorSettings without `renderer` and `fail_safe` (they have
+/// their own tables).
+const params::Table<RenderGeneratorSettings>& render_parameters();
+
+/// The projection_render node's own parameter (the model file).
+struct RenderNodeSettings {
+  std::string bim_file = "params/bim_corner.yaml";  ///< BIM model file (share-relative or absolute)
+
+  /// Throws std::invalid_argument listing every violation, prefixed by `source`.
+  void validate(const std::string& source = "projection_render node settings") const;
+};
+
+/// The parameter table of RenderNodeSettings (read at start-up).
+const params::Table<RenderNodeSettings>& render_node_parameters();
 
 }  // namespace mpar::projection_render
