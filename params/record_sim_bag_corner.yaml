@@ -32,8 +32,6 @@ apriltag_detector:
 planar_pose:
   ros__parameters:
     tag_map_file: params/tag_map_corner.yaml
-    method: refined
-    min_tags: 1
     min_tags_ok: 1
 
 icp_tracker:
@@ -41,12 +39,9 @@ icp_tracker:
 
 projection_render:
   ros__parameters:
-    bim_file: params/bim_corner.yaml
-    mode: textured
     textured_render_scale: 0.5
     # A frame every 0.2 s of sim time.
     max_pose_age_s: 0.3
-    fallback: dark
 
 recorder:
   ros__parameters:

@@ -38,16 +38,11 @@ apriltag_detector:
 
 planar_pose:
   ros__parameters:
-    tag_map_file: params/tag_map_wall.yaml
     extrinsics_file: params/calibration/camera_projector_extrinsics.yaml
-    method: refined
 
 projection_planar:
   ros__parameters:
-    content_file: params/content_planar.yaml
     projector_info_file: params/calibration/projector.yaml
-    max_pose_age_s: 0.15
-    fallback: dark
 
 projector_output:
   ros__parameters:

@@ -32,8 +32,6 @@ apriltag_detector:
 planar_pose:
   ros__parameters:
     tag_map_file: params/tag_map_corner.yaml
-    method: refined
-    min_tags: 1
     min_tags_ok: 1
 
 icp_tracker:
@@ -41,13 +39,10 @@ icp_tracker:
 
 projection_render:
   ros__parameters:
-    bim_file: params/bim_corner.yaml
-    mode: textured
     # Rendered at half resolution and upsampled to 1920x1080: with the detector and ICP on the
     # same 2 cores this keeps depth frame -> projector frame under 50 ms (full resolution: ~66 ms).
     textured_render_scale: 0.5
     max_pose_age_s: 0.2
-    fallback: dark
 
 projector_output:
   ros__parameters:

@@ -29,20 +29,14 @@ apriltag_detector:
     max_hamming: 2
 
 planar_pose:
-  ros__parameters:
-    tag_map_file: params/tag_map_wall.yaml
-    method: refined
+  ros__parameters: {}  # every parameter at its default (component README, Parameters)
 
 planar_pose_homography:
   ros__parameters:
-    tag_map_file: params/tag_map_wall.yaml
     method: homography
 
 projection_planar:
-  ros__parameters:
-    content_file: params/content_planar.yaml
-    max_pose_age_s: 0.15
-    fallback: dark
+  ros__parameters: {}  # every parameter at its default (component README, Parameters)
 
 projector_output:
   ros__parameters:
