@@ -84,7 +84,8 @@ add_dependencies(test_shipped_params mpar_sim_rig_component mpar_apriltag_detect
 # Run-time parameter changes: live ones apply, the others are refused as read-only.
 mpar_add_gtest(test_parameter_changes SOURCES params/test_parameter_changes.cpp LIBS mpar::runtime)
 add_dependencies(test_parameter_changes mpar_apriltag_detector mpar_projection_evaluator mpar_bag_recorder mpar_bag_player
-  mpar_sim_rig_component mpar_camera_capture_component mpar_projector_output mpar_icp_tracker)
+  mpar_sim_rig_component mpar_camera_capture_component mpar_projector_output mpar_icp_tracker
+  mpar_planar_pose mpar_projection_planar mpar_projection_render)
 
 # Bad input to the running planar pipeline: clear errors, the pipeline keeps running.
 mpar_add_gtest(test_pipeline_bad_input SOURCES planar_bad_input/test_pipeline_bad_input.cpp

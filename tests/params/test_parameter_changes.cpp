@@ -92,7 +92,13 @@ INSTANTIATE_TEST_SUITE_P(
                                   {"shutdown_when_done", "false"}},
                                  "start_offset_s", 1.0, "rate", 2.0, 0.0},
                       ChangeCase{"mpar::icp::IcpTrackerComponent", {}, "tracking.method", std::string("gicp"),
-                                 "tracking.max_rmse_m", 0.02, -1.0}),
+                                 "tracking.max_rmse_m", 0.02, -1.0},
+                      ChangeCase{"mpar::planar_pose::PlanarPoseComponent", {}, "method", std::string("homography"),
+                                 "warn_rms_px", 2.0, -1.0},
+                      ChangeCase{"mpar::projection_planar::ProjectionPlanarComponent", {}, "content_file",
+                                 std::string("params/content_planar.yaml"), "max_pose_age_s", 0.3, 0.0},
+                      ChangeCase{"mpar::projection_render::ProjectionRenderComponent", {}, "mode",
+                                 std::string("line_pattern"), "line_thickness_px", std::int64_t{5}, std::int64_t{0}}),
     [](const auto& info) {
       std::string n = print(info.param);
       std::string out;
