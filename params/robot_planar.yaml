@@ -9,17 +9,11 @@
 
 camera_capture:
   ros__parameters:
-    source: v4l2
-    device: /dev/video0
-    # 0 x 0: ask the camera for the calibration's resolution (camera.yaml: 1280x720).
-    width_px: 0
-    height_px: 0
-    fps: 30.0
+    # The defaults (components/camera_capture/README.md, Parameters) capture from V4L2 /dev/video0
+    # (device:= of the launch file) at the calibration's resolution (camera.yaml: 1280x720), 30 fps, bgr8.
     # Most USB cameras deliver 720p at 30 fps only as MJPG (YUYV is limited by USB 2 bandwidth).
     fourcc: MJPG
-    encoding: bgr8
     camera_info_file: params/calibration/camera.yaml
-    frame_id: camera_optical_frame
     report_period_s: 10.0
 
 apriltag_detector:
@@ -47,8 +41,6 @@ projection_planar:
 projector_output:
   ros__parameters:
     sink: window
-    window_name: mpar projector
-    # Top-left of the projector's screen in the desktop (e.g. 1920, 0 right of a 1080p monitor).
+    # Left of the projector's screen in the desktop (1920: right of a 1080p monitor); full screen
+    # at the top (screen_y 0) is the default.
     screen_x: 1920
-    screen_y: 0
-    fullscreen: true

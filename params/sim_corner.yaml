@@ -13,7 +13,6 @@ sim_rig:
     mode: lockstep
     rate_hz: 15.0
     lockstep_timeout_s: 1.0
-    publish_depth: true
 
 apriltag_detector:
   ros__parameters:

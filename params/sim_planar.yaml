@@ -7,10 +7,8 @@
 
 sim_rig:
   ros__parameters:
-    scene_file: params/scene_planar_wall.yaml
     rig_file: params/sim_rig_experiment3.yaml  # sim_planar.launch.yaml's rig_file:= argument sets it
     mode: lockstep
-    rate_hz: 30.0
     lockstep_timeout_s: 1.0
     publish_depth: false
 

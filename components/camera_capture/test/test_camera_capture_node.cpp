@@ -14,6 +14,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <mpar/camera_capture/capture_settings.hpp>
 #include <mpar/conversions/image.hpp>
 #include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
@@ -279,8 +280,10 @@ TEST(RobotPlanarParams, CameraCaptureAcceptsTheHardwareParameterFile) {
   EXPECT_EQ(node->get_parameter<std::string>("camera_info_file"), "params/calibration/camera.yaml");
   EXPECT_EQ(node->get_parameter<std::string>("frame_id"), "camera_optical_frame");
 
+  // The hardware file captures from the camera: it leaves source at its default, v4l2.
   const YAML::Node file = YAML::LoadFile(std::string(MPAR_PARAMS_DIR) + "/robot_planar.yaml");
-  EXPECT_EQ(file["camera_capture"]["ros__parameters"]["source"].as<std::string>(), "v4l2");
+  const YAML::Node source = file["camera_capture"]["ros__parameters"]["source"];
+  EXPECT_EQ(source ? source.as<std::string>() : camera_capture::CaptureSettings{}.source, "v4l2");
 }
 
 TEST(RobotPlanarParams, LaunchFileComposesTheHardwarePipelineFromThatFile) {
@@ -311,7 +314,10 @@ TEST(RobotPlanarParams, LaunchFileComposesTheHardwarePipelineFromThatFile) {
                                                                                   {"planar_pose", "extrinsics_file"},
                                                                                   {"planar_pose", "tag_map_file"},
                                                                                   {"projection_planar", "content_file"}}) {
-    const std::string rel = params[node]["ros__parameters"][key].as<std::string>();
+    // A key the file leaves out takes the node's default (checked by that component's tests).
+    const YAML::Node value = params[node]["ros__parameters"][key];
+    if (!value) continue;
+    const std::string rel = value.as<std::string>();
     EXPECT_TRUE(std::filesystem::exists(std::string(MPAR_SOURCE_DIR) + "/" + rel)) << node << "." << key << " = " << rel;
   }
   EXPECT_NO_THROW(planar_pose::load_camera_info(std::string(MPAR_SOURCE_DIR) + "/" +
