@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mpar_node_common: the node side that several component nodes share (message conversions of core
 # types, the tracker outputs, the projection generator node base). It links the runtime and the
 # generated messages so that no *_core library has to; see README.md for the rule.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Planar pose core: tag map, camera_info, homography (paper eq. 2-5) and refined PnP. No middleware.
 # Core library target: mpar_planar_pose_core (alias mpar::planar_pose_core); the DDS component wraps it.
 find_package(Eigen3 REQUIRED NO_MODULE)

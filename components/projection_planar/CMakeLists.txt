@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Planar projection generator core: content items, H_p^l = H_w^p H_l^w warp, fail-safe. No middleware.
 # Core library target: mpar_projection_planar_core (alias mpar::projection_planar_core); the DDS component wraps it.
 find_package(Eigen3 REQUIRED NO_MODULE)

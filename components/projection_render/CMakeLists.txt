@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Non-planar projection generator core (paper §3.2.2, §4.2.2): textured model render from the
 # projector pose with K_p, and the eq. 1 line pattern with depth-tested occlusion, behind the
 # planar generator's fail-safe. No middleware; the DDS node at the end wraps it.

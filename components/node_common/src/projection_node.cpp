@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/node_common/projection_node.hpp"
 
 #include <cstring>
@@ -49,7 +50,8 @@ void ProjectionNode::start_io() {
   image_pub_ = create_publisher<sensor_msgs::msg::Image>("projector/image", rt::QoS().keep_last(2));
   status_pub_ = create_publisher<mpar_msgs::msg::ProjectionStatus>("projection/status", rt::QoS().keep_last(10));
   info_sub_ = create_subscription<sensor_msgs::msg::CameraInfo>(
-      "projector/camera_info", rt::QoS::transient_local(), [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
+      "projector/camera_info", rt::QoS::transient_local(),
+      [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
         std::lock_guard<std::mutex> lock(mutex_);
         if (configured()) return;
         start(from_camera_info_msg(*m));

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Pose solve time for the wall poster (14 tags, 56 corners, 0.3 px noise) at 1.2 m, and the
 // accuracy the two methods reach for a few corner-noise levels and cameras.
 // Usage: bench_planar_pose [--json FILE]
@@ -29,8 +30,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: %s [--json FILE]\n", argv[0]);
     return 2;
   }
-  mpar::bench::JsonReport report("bench_planar_pose",
-                                 "planar pose solve time (wall poster, 56 corners, 0.3 px noise, 1.2 m) and accuracy of both methods");
+  mpar::bench::JsonReport report(
+      "bench_planar_pose",
+      "planar pose solve time (wall poster, 56 corners, 0.3 px noise, 1.2 m) and accuracy of both methods");
   auto& timing = report.table("solve_pose, 56 corners, 0.3 px noise (1000 solves per method)",
                               {"method", "median ms", "p95 ms", "max ms"});
   const std::string params = MPAR_PARAMS_DIR;
@@ -58,11 +60,12 @@ int main(int argc, char** argv) {
 
   // Accuracy: 300 frames per row over distances 0.9-1.4 m and angles -40..40 deg. "wall" is the
   // worst wall-plane error over the poster region per frame (see testing::wall_transfer_error_m).
-  std::printf("\n%-44s %-10s %9s %9s %9s %9s\n", "accuracy (300 frames, 0.9-1.4 m, -40..40 deg)", "method",
-              "cam med", "cam p95", "wall med", "wall p95");
+  std::printf("\n%-44s %-10s %9s %9s %9s %9s\n", "accuracy (300 frames, 0.9-1.4 m, -40..40 deg)", "method", "cam med",
+              "cam p95", "wall med", "wall p95");
   const CameraInfo shipped = load_camera_info(params + "/calibration/camera.yaml");
-  auto& accuracy = report.table("accuracy, 300 frames per row, 0.9-1.4 m, -40..40 deg (wall: worst wall-plane error per frame)",
-                                {"camera, corner noise", "method", "camera pos median mm", "p95 mm", "wall median mm", "p95 mm"});
+  auto& accuracy =
+      report.table("accuracy, 300 frames per row, 0.9-1.4 m, -40..40 deg (wall: worst wall-plane error per frame)",
+                   {"camera, corner noise", "method", "camera pos median mm", "p95 mm", "wall median mm", "p95 mm"});
   for (const CameraInfo* cam : {&camera, &shipped}) {
     for (double noise : {0.1, 0.3}) {
       for (PoseMethod method : {PoseMethod::homography, PoseMethod::refined}) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/planar_pose/camera_info.hpp"
 
 #include <cmath>
@@ -99,9 +100,9 @@ CameraInfo parse_camera_info(const std::string& yaml_text, const std::string& so
   const YAML::Node root = detail::load_yaml_text(yaml_text, source);
   detail::YamlReader reader(source);
   CameraInfo info;
-  if (reader.check_map(root, "", {"image_width", "image_height", "camera_name", "camera_matrix",
-                                  "distortion_model", "distortion_coefficients", "rectification_matrix",
-                                  "projection_matrix"})) {
+  if (reader.check_map(root, "",
+                       {"image_width", "image_height", "camera_name", "camera_matrix", "distortion_model",
+                        "distortion_coefficients", "rectification_matrix", "projection_matrix"})) {
     if (auto v = reader.integer(root, "", "image_width")) info.width_px = *v;
     if (auto v = reader.integer(root, "", "image_height")) info.height_px = *v;
     if (auto v = reader.text(root, "", "camera_name", false)) info.camera_name = *v;
@@ -134,8 +135,6 @@ CameraInfo parse_camera_info(const std::string& yaml_text, const std::string& so
   return info;
 }
 
-CameraInfo load_camera_info(const std::string& path) {
-  return parse_camera_info(detail::read_text_file(path), path);
-}
+CameraInfo load_camera_info(const std::string& path) { return parse_camera_info(detail::read_text_file(path), path); }
 
 }  // namespace mpar::planar_pose

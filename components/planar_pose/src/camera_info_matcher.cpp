@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/planar_pose/camera_info_matcher.hpp"
 
 #include <iterator>
@@ -56,7 +57,8 @@ std::vector<CameraInfoMatcher::Ready> CameraInfoMatcher::release(std::int64_t no
   return out;
 }
 
-std::vector<CameraInfoMatcher::Ready> CameraInfoMatcher::add_camera_info(std::int64_t stamp_ns, const CameraInfo& camera) {
+std::vector<CameraInfoMatcher::Ready> CameraInfoMatcher::add_camera_info(std::int64_t stamp_ns,
+                                                                         const CameraInfo& camera) {
   history_[stamp_ns] = camera;
   while (history_.size() > kHistory) history_.erase(history_.begin());
   // Deadlines are not checked here (no clock): a frame with nothing to use stays held.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <opencv2/calib3d.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/planar_pose/homography.hpp"
 
 #include <algorithm>

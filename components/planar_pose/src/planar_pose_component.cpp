@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // planar_pose component: tag detections -> T_world_camera and T_world_projector (paper eq. 2-5,
 // or the refined method), on tf, a covariance pose topic and a tracking status with reasons.
 // The camera pose needs only camera_info; the projector pose is added once the camera ->
@@ -29,7 +30,9 @@ namespace mpar::planar_pose {
 class PlanarPoseComponent : public rt::Node {
  public:
   explicit PlanarPoseComponent(const rt::NodeOptions& options)
-      : rt::Node(options), node_settings_(*this, planar_pose_node_parameters()), pose_settings_(*this, pose_parameters()) {
+      : rt::Node(options),
+        node_settings_(*this, planar_pose_node_parameters()),
+        pose_settings_(*this, pose_parameters()) {
     const PlanarPoseNodeSettings n = node_settings_.current();
     settings_ = pose_settings_.current();
     camera_frame_ = n.camera_frame;
@@ -53,24 +56,28 @@ class PlanarPoseComponent : public rt::Node {
 
     outputs_.emplace(*this);
     info_sub_ = create_subscription<sensor_msgs::msg::CameraInfo>(
-        "camera/camera_info", rt::QoS().keep_last(1), [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
+        "camera/camera_info", rt::QoS().keep_last(1),
+        [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
           CameraInfo c = node_common::from_camera_info_msg(*m);
           c.validate("camera/camera_info");  // throws: logged and dropped at the callback boundary
           std::lock_guard<std::mutex> lock(mutex_);
           answer(matcher_->add_camera_info(rt::Time::from_msg(m->header().stamp()).ns, c));
         });
     tf_static_sub_ = create_subscription<tf2_msgs::msg::TFMessage>(
-        "tf_static", rt::QoS::transient_local().keep_last(10), [this](const std::shared_ptr<const tf2_msgs::msg::TFMessage>& m) {
+        "tf_static", rt::QoS::transient_local().keep_last(10),
+        [this](const std::shared_ptr<const tf2_msgs::msg::TFMessage>& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           if (extrinsics_from_file_) return;  // the file given as a parameter wins
           for (const auto& t : m->transforms()) {
             if (t.header().frame_id() != camera_frame_ || t.child_frame_id() != projector_frame_) continue;
             const Eigen::Isometry3d T = conv::from_transform_msg(t.transform());
             if (!T.matrix().allFinite()) {
-              logger().warn("tf_static %s -> %s is not finite: ignored", camera_frame_.c_str(), projector_frame_.c_str());
+              logger().warn("tf_static %s -> %s is not finite: ignored", camera_frame_.c_str(),
+                            projector_frame_.c_str());
               continue;
             }
-            if (!T_camera_projector_) logger().info("camera -> projector calibration received: publishing the projector pose");
+            if (!T_camera_projector_)
+              logger().info("camera -> projector calibration received: publishing the projector pose");
             T_camera_projector_ = T;
             if (estimator_) estimator_->set_T_camera_projector(T);
           }
@@ -80,7 +87,8 @@ class PlanarPoseComponent : public rt::Node {
         [this](const std::shared_ptr<const apriltag_msgs::msg::AprilTagDetectionArray>& m) { on_detections(*m); });
     // Held frames end on their own deadline, not on the next message.
     if (wait_s > 0.0) {
-      const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(std::clamp(wait_s / 4.0, 0.005, 0.05) * 1e9));
+      const auto period =
+          std::chrono::nanoseconds(static_cast<std::int64_t>(std::clamp(wait_s / 4.0, 0.005, 0.05) * 1e9));
       expiry_timer_ = create_wall_timer(period, [this] {
         std::lock_guard<std::mutex> lock(mutex_);
         if (matcher_->held() > 0) answer(matcher_->expire(rt::steady_now_ns()));
@@ -113,8 +121,9 @@ class PlanarPoseComponent : public rt::Node {
     if (estimator_ && same_calibration(estimator_->camera(), camera)) return;
     const bool changed = estimator_.has_value();
     estimator_.emplace(map_, camera, T_camera_projector_, settings_);
-    logger().info("%s: %dx%d, fx %.1f; tracking with %zu tags, method %s", changed ? "camera_info changed" : "camera_info received",
-                  camera.width_px, camera.height_px, camera.K(0, 0), map_.tags.size(), settings_.method.c_str());
+    logger().info("%s: %dx%d, fx %.1f; tracking with %zu tags, method %s",
+                  changed ? "camera_info changed" : "camera_info received", camera.width_px, camera.height_px,
+                  camera.K(0, 0), map_.tags.size(), settings_.method.c_str());
   }
 
   void process(const CameraInfoMatcher::Ready& ready) {
@@ -135,13 +144,14 @@ class PlanarPoseComponent : public rt::Node {
       return;
     }
     use_camera(*ready.camera);
-    const PoseResult r = estimator_->estimate(ready.frame.observations, static_cast<double>(ready.frame.stamp_ns) * 1e-9);
+    const PoseResult r =
+        estimator_->estimate(ready.frame.observations, static_cast<double>(ready.frame.stamp_ns) * 1e-9);
     std::string reason = r.outcome.detail;
     auto note = [&](const std::string& n) { reason += (reason.empty() ? "" : "; ") + n; };
     if (ready.timed_out) note("no camera_info of this stamp within camera_info_wait_s: used the newest");
     if (r.has_pose() && !r.has_projector_pose) {
-      note("camera pose only: no camera->projector calibration yet (tf_static " + camera_frame_ + " -> " + projector_frame_ +
-           " or extrinsics_file)");
+      note("camera pose only: no camera->projector calibration yet (tf_static " + camera_frame_ + " -> " +
+           projector_frame_ + " or extrinsics_file)");
     }
     status->state(node_common::tracking_state(r.outcome));
     status->reason(reason);

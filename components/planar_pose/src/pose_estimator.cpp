@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/planar_pose/pose_estimator.hpp"
 
 #include <algorithm>
@@ -17,10 +18,10 @@ namespace mpar::planar_pose {
 namespace {
 
 struct Correspondences {
-  std::vector<Eigen::Vector2d> board_m;   // the paper's X~_w (board plane, Z = 0)
+  std::vector<Eigen::Vector2d> board_m;  // the paper's X~_w (board plane, Z = 0)
   std::vector<Eigen::Vector3d> world_m;
-  std::vector<Eigen::Vector2d> pixels;    // ideal (undistorted) pixels
-  std::vector<int> ids;                   // the tag of each corner
+  std::vector<Eigen::Vector2d> pixels;  // ideal (undistorted) pixels
+  std::vector<int> ids;                 // the tag of each corner
   int tags = 0;
   int ignored = 0;
   std::vector<int> border_rejected;
@@ -193,7 +194,8 @@ std::vector<int> reject_outliers(Correspondences& c, const Eigen::Matrix3d& k, E
       }
     }
     if (dropped.empty() || in.pixels.size() < 4) break;
-    const detail::LmResult lm = detail::refine_pose_lm(T_camera_board, board_points(in), in.pixels, k, settings.huber_delta_px);
+    const detail::LmResult lm =
+        detail::refine_pose_lm(T_camera_board, board_points(in), in.pixels, k, settings.huber_delta_px);
     if (!lm.finite) break;
     corners_rejected += static_cast<int>(dropped.size());
     threshold_px = limit;
@@ -254,7 +256,8 @@ Eigen::Matrix<double, 6, 6> covariance(const Eigen::Isometry3d& T_world_camera, 
 
 }  // namespace
 
-PoseResult solve_pose(const TagMap& map, const CameraInfo& camera, const std::optional<Eigen::Isometry3d>& T_camera_projector,
+PoseResult solve_pose(const TagMap& map, const CameraInfo& camera,
+                      const std::optional<Eigen::Isometry3d>& T_camera_projector,
                       const std::vector<TagObservation>& observations, PoseMethod method,
                       const PoseSettings& settings) {
   PoseResult result;
@@ -294,14 +297,16 @@ PoseResult solve_pose(const TagMap& map, const CameraInfo& camera, const std::op
           reject_outliers(c, camera.K, *T_camera_board, settings, result.corners_rejected, threshold_px);
       if (!result.outlier_rejected_ids.empty()) {
         append(c.notes, std::to_string(result.corners_rejected) + " corner(s) of tag(s) " +
-                            id_list(result.outlier_rejected_ids) + " rejected: residual > " + number(threshold_px) + " px");
+                            id_list(result.outlier_rejected_ids) + " rejected: residual > " + number(threshold_px) +
+                            " px");
         c.tags = c.distinct_tags();
         result.tags_used = c.tags;
         result.corners_used = static_cast<int>(c.pixels.size());
       }
     }
   }
-  if (!T_camera_board || !T_camera_board->matrix().allFinite()) return lost(Code::not_converged, "pose solver failed (non-finite pose)");
+  if (!T_camera_board || !T_camera_board->matrix().allFinite())
+    return lost(Code::not_converged, "pose solver failed (non-finite pose)");
 
   result.T_world_camera = map.T_world_board * T_camera_board->inverse();
   if (T_camera_projector) {
@@ -338,10 +343,7 @@ PoseResult solve_pose(const TagMap& map, const CameraInfo& camera, const std::op
 
 PoseEstimator::PoseEstimator(TagMap map, CameraInfo camera, std::optional<Eigen::Isometry3d> T_camera_projector,
                              PoseSettings settings)
-    : map_(std::move(map)),
-      camera_(std::move(camera)),
-      settings_(std::move(settings)),
-      method_(PoseMethod::refined) {
+    : map_(std::move(map)), camera_(std::move(camera)), settings_(std::move(settings)), method_(PoseMethod::refined) {
   settings_.validate();
   camera_.validate("planar_pose camera");
   if (T_camera_projector) set_T_camera_projector(*T_camera_projector);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <cmath>
 #include <stdexcept>
 
@@ -11,9 +12,7 @@ std::optional<PoseMethod> parse_pose_method(const std::string& name) {
   return std::nullopt;
 }
 
-const char* to_string(PoseMethod method) {
-  return method == PoseMethod::homography ? "homography" : "refined";
-}
+const char* to_string(PoseMethod method) { return method == PoseMethod::homography ? "homography" : "refined"; }
 
 const params::Table<PoseSettings>& pose_parameters() {
   using S = PoseSettings;
@@ -22,8 +21,12 @@ const params::Table<PoseSettings>& pose_parameters() {
       params::field("method", &S::method, "",
                     "refined: IPPE + robust LM on all corners; homography: the paper's DLT and decomposition")
           .one_of({"refined", "homography"}),
-      params::field("min_tags", &S::min_tags, "", "fewer usable tags: no pose (insufficient_data)").range(1, 1000).live(),
-      params::field("min_tags_ok", &S::min_tags_ok, "", "fewer usable tags: degraded (>= min_tags)").range(1, 1000).live(),
+      params::field("min_tags", &S::min_tags, "", "fewer usable tags: no pose (insufficient_data)")
+          .range(1, 1000)
+          .live(),
+      params::field("min_tags_ok", &S::min_tags_ok, "", "fewer usable tags: degraded (>= min_tags)")
+          .range(1, 1000)
+          .live(),
       params::field("max_rms_px", &S::max_rms_px, "px", "reprojection RMS above this: no pose (quality_gate)")
           .above(0.0)
           .at_most(1000.0)
@@ -32,8 +35,7 @@ const params::Table<PoseSettings>& pose_parameters() {
           .above(0.0)
           .at_most(1000.0)
           .live(),
-      params::field("max_jump_m", &S::max_jump_m, "m",
-                    "a camera move larger than this within jump_window_s: degraded")
+      params::field("max_jump_m", &S::max_jump_m, "m", "a camera move larger than this within jump_window_s: degraded")
           .above(0.0)
           .at_most(100.0)
           .live(),
@@ -63,7 +65,8 @@ const params::Table<PoseSettings>& pose_parameters() {
                     "again (>= 1, 0 = off)")
           .range(0.0, 1000.0)
           .live(),
-      params::field("outlier_min_px", &S::outlier_min_px, "px", "refined: the outlier test never drops a corner below this")
+      params::field("outlier_min_px", &S::outlier_min_px, "px",
+                    "refined: the outlier test never drops a corner below this")
           .range(0.0, 1000.0)
           .live(),
   };

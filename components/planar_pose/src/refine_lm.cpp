@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "refine_lm.hpp"
 
 #include <cmath>
@@ -71,8 +72,7 @@ LmResult refine_pose_lm(const Eigen::Isometry3d& initial, const std::vector<Eige
       Eigen::Isometry3d candidate = out.T_camera_object;
       const double angle = step.head<3>().norm();
       if (angle > 0.0) {
-        candidate.linear() =
-            Eigen::AngleAxisd(angle, step.head<3>() / angle).toRotationMatrix() * candidate.linear();
+        candidate.linear() = Eigen::AngleAxisd(angle, step.head<3>() / angle).toRotationMatrix() * candidate.linear();
       }
       candidate.translation() += step.tail<3>();
       const double cost = cost_of(candidate, object, pixels, K, delta);
@@ -99,7 +99,8 @@ LmResult refine_pose_lm(const Eigen::Isometry3d& initial, const std::vector<Eige
   return out;
 }
 
-std::vector<double> residual_lengths_px(const Eigen::Isometry3d& T_camera_object, const std::vector<Eigen::Vector3d>& object,
+std::vector<double> residual_lengths_px(const Eigen::Isometry3d& T_camera_object,
+                                        const std::vector<Eigen::Vector3d>& object,
                                         const std::vector<Eigen::Vector2d>& pixels, const Eigen::Matrix3d& K) {
   std::vector<double> out(object.size(), std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < object.size() && i < pixels.size(); ++i) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <vector>
@@ -24,7 +25,8 @@ LmResult refine_pose_lm(const Eigen::Isometry3d& initial, const std::vector<Eige
                         double huber_delta_px = 0.0, int max_iterations = 30);
 
 /// The 2-D reprojection residual length of every point at pose T (infinity behind the camera).
-std::vector<double> residual_lengths_px(const Eigen::Isometry3d& T_camera_object, const std::vector<Eigen::Vector3d>& object,
+std::vector<double> residual_lengths_px(const Eigen::Isometry3d& T_camera_object,
+                                        const std::vector<Eigen::Vector3d>& object,
                                         const std::vector<Eigen::Vector2d>& pixels, const Eigen::Matrix3d& K);
 
 }  // namespace mpar::planar_pose::detail

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/planar_pose/rig_extrinsics.hpp"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/planar_pose/tag_map.hpp"
 
 #include <cmath>
@@ -20,8 +21,7 @@ int TagMap::index_of(int id) const {
 
 std::array<Eigen::Vector3d, 4> tag_corners_in_tag_frame(double size_m) {
   const double h = size_m / 2.0;
-  return {Eigen::Vector3d(-h, -h, 0), Eigen::Vector3d(h, -h, 0), Eigen::Vector3d(h, h, 0),
-          Eigen::Vector3d(-h, h, 0)};
+  return {Eigen::Vector3d(-h, -h, 0), Eigen::Vector3d(h, -h, 0), Eigen::Vector3d(h, h, 0), Eigen::Vector3d(-h, h, 0)};
 }
 
 namespace {

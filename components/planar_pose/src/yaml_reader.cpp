@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/planar_pose/yaml_reader.hpp"
 
 #include <cmath>
@@ -27,9 +28,7 @@ YAML::Node load_yaml_text(const std::string& text, const std::string& source) {
   }
 }
 
-void YamlReader::error(const std::string& key, const std::string& rule) {
-  errors_.push_back(key + ": " + rule);
-}
+void YamlReader::error(const std::string& key, const std::string& rule) { errors_.push_back(key + ": " + rule); }
 
 void YamlReader::finish() const {
   if (errors_.empty()) return;
@@ -78,8 +77,7 @@ std::optional<double> YamlReader::number(const YAML::Node& map, const std::strin
   }
 }
 
-std::optional<int> YamlReader::integer(const YAML::Node& map, const std::string& path, const char* key,
-                                       bool required) {
+std::optional<int> YamlReader::integer(const YAML::Node& map, const std::string& path, const char* key, bool required) {
   const std::string name = join(path, key);
   if (!has(map, key)) {
     if (required) error(name, "required");
@@ -122,8 +120,8 @@ std::optional<bool> YamlReader::boolean(const YAML::Node& map, const std::string
   }
 }
 
-std::optional<std::vector<double>> YamlReader::numbers(const YAML::Node& map, const std::string& path,
-                                                       const char* key, std::size_t expected, bool required) {
+std::optional<std::vector<double>> YamlReader::numbers(const YAML::Node& map, const std::string& path, const char* key,
+                                                       std::size_t expected, bool required) {
   const std::string name = join(path, key);
   if (!has(map, key)) {
     if (required) error(name, "required");

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "synthetic_view.hpp"
 
 #include <algorithm>
@@ -22,8 +23,8 @@ Eigen::Isometry3d look_at_wall(double distance_m, double yaw_rad, double pitch_r
   return T;
 }
 
-std::vector<TagObservation> observe(const TagMap& map, const CameraInfo& camera, const Eigen::Isometry3d& T_world_camera,
-                                    double noise_px, std::mt19937& rng) {
+std::vector<TagObservation> observe(const TagMap& map, const CameraInfo& camera,
+                                    const Eigen::Isometry3d& T_world_camera, double noise_px, std::mt19937& rng) {
   std::normal_distribution<double> noise(0.0, noise_px);
   const Eigen::Isometry3d T_camera_world = T_world_camera.inverse();
   std::vector<TagObservation> out;
@@ -67,8 +68,8 @@ std::optional<Eigen::Vector3d> wall_point(const Eigen::Isometry3d& T_world_camer
 
 }  // namespace
 
-double wall_transfer_error_m(const Eigen::Isometry3d& T_world_camera_estimated, const Eigen::Isometry3d& T_world_camera_true,
-                             const CameraInfo& camera) {
+double wall_transfer_error_m(const Eigen::Isometry3d& T_world_camera_estimated,
+                             const Eigen::Isometry3d& T_world_camera_true, const CameraInfo& camera) {
   double worst = 0.0;
   const Eigen::Isometry3d T_camera_world = T_world_camera_true.inverse();
   for (int i = 0; i <= 8; ++i) {

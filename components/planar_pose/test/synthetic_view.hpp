@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <random>
@@ -18,15 +19,15 @@ Eigen::Isometry3d look_at_wall(double distance_m, double yaw_rad, double pitch_r
 
 /// Tag corners seen by `camera` at T_world_camera, with the camera's distortion applied and
 /// N(0, noise_px) added; tags with a corner outside the image are left out.
-std::vector<TagObservation> observe(const TagMap& map, const CameraInfo& camera, const Eigen::Isometry3d& T_world_camera,
-                                    double noise_px, std::mt19937& rng);
+std::vector<TagObservation> observe(const TagMap& map, const CameraInfo& camera,
+                                    const Eigen::Isometry3d& T_world_camera, double noise_px, std::mt19937& rng);
 
 /// Largest wall-plane (z = 0) error over a grid of wall points x in [-0.5, 0.5] m, y in
 /// [-0.3, 0.3] m (the poster and the content around it): each point is imaged with the true pose
 /// and cast back onto the wall with the estimated one. This is the error a projector at the
 /// camera would make there, the quantity the product cares about.
-double wall_transfer_error_m(const Eigen::Isometry3d& T_world_camera_estimated, const Eigen::Isometry3d& T_world_camera_true,
-                             const CameraInfo& camera);
+double wall_transfer_error_m(const Eigen::Isometry3d& T_world_camera_estimated,
+                             const Eigen::Isometry3d& T_world_camera_true, const CameraInfo& camera);
 
 CameraInfo test_camera();  ///< 1280x720, f = 1000 px, no distortion
 double rotation_error_rad(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "tag_board_image.hpp"
 
 #include <algorithm>
@@ -14,7 +15,8 @@ constexpr int kSupersample = 3;
 
 }  // namespace
 
-Eigen::Vector2d project_px(const CameraInfo& camera, const Eigen::Isometry3d& T_world_camera, const Eigen::Vector3d& p_world) {
+Eigen::Vector2d project_px(const CameraInfo& camera, const Eigen::Isometry3d& T_world_camera,
+                           const Eigen::Vector3d& p_world) {
   return (camera.K * (T_world_camera.inverse() * p_world)).hnormalized();
 }
 
@@ -27,8 +29,8 @@ cv::Mat draw_tag_board(const TagMap& map, const CameraInfo& camera, const Eigen:
   // The detected square of a tag spans cells [lo, hi]; in apriltag corner order (bottom-left,
   // bottom-right, top-right, top-left, y up in the tag frame) with cell rows growing downwards.
   const double lo = layout.border_start_cells, up = lo + layout.width_at_border_cells;
-  const std::vector<cv::Point2f> cell_corners = {{float(lo), float(up)}, {float(up), float(up)}, {float(up), float(lo)},
-                                                 {float(lo), float(lo)}};
+  const std::vector<cv::Point2f> cell_corners = {
+      {float(lo), float(up)}, {float(up), float(up)}, {float(up), float(lo)}, {float(lo), float(lo)}};
   const Eigen::Isometry3d T_camera_world = T_world_camera.inverse();
   for (const auto& tag : map.tags) {
     std::vector<cv::Point2f> corners_hi;
@@ -37,7 +39,8 @@ cv::Mat draw_tag_board(const TagMap& map, const CameraInfo& camera, const Eigen:
       in_front = in_front && (T_camera_world * c).z() > 0.05;
       const Eigen::Vector2d px = project_px(camera, T_world_camera, c);
       // Low-res pixel i spans [i - 0.5, i + 0.5]: its supersamples have centres ss i + (ss - 1) / 2 + k.
-      corners_hi.emplace_back(static_cast<float>(ss * px.x() + (ss - 1) / 2.0), static_cast<float>(ss * px.y() + (ss - 1) / 2.0));
+      corners_hi.emplace_back(static_cast<float>(ss * px.x() + (ss - 1) / 2.0),
+                              static_cast<float>(ss * px.y() + (ss - 1) / 2.0));
     }
     if (!in_front) continue;
     const cv::Mat cells = apriltag::tag_cells(map.family, tag.id);
@@ -56,7 +59,8 @@ cv::Mat draw_tag_board(const TagMap& map, const CameraInfo& camera, const Eigen:
     if (box.empty()) continue;
     const cv::Matx33d shift(1, 0, -box.x, 0, 1, -box.y, 0, 0, 1);
     cv::Mat roi = hi(box);
-    cv::warpPerspective(cells, roi, cv::Mat(shift * hi_from_source), box.size(), cv::INTER_NEAREST, cv::BORDER_TRANSPARENT);
+    cv::warpPerspective(cells, roi, cv::Mat(shift * hi_from_source), box.size(), cv::INTER_NEAREST,
+                        cv::BORDER_TRANSPARENT);
   }
   cv::Mat image;
   cv::resize(hi, image, cv::Size(camera.width_px, camera.height_px), 0, 0, cv::INTER_AREA);

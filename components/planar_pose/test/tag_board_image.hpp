@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Camera images of a tag map drawn with OpenCV: each tag's bitmap (libapriltag's tag36h11 codes,
 // through the detector core's tag_cells) warped by the homography its four world corners make
@@ -18,6 +19,7 @@ cv::Mat draw_tag_board(const TagMap& map, const CameraInfo& camera, const Eigen:
                        double noise_grey, unsigned seed);
 
 /// Ideal pixels of a world point (OpenCV convention: integer = pixel centre).
-Eigen::Vector2d project_px(const CameraInfo& camera, const Eigen::Isometry3d& T_world_camera, const Eigen::Vector3d& p_world);
+Eigen::Vector2d project_px(const CameraInfo& camera, const Eigen::Isometry3d& T_world_camera,
+                           const Eigen::Vector3d& p_world);
 
 }  // namespace mpar::planar_pose::testing

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Tags cut by the image border (issue 11, item 3), end to end on drawn images: OpenCV-drawn
 // views of the wall poster (tag_board_image.hpp) near 1 m at +-35 deg, aimed so that tags are cut
 // by the left, right, top or bottom border by 5-30 px, run through the AprilTag detector and
@@ -44,14 +45,15 @@ double outside_px(const TagMap& map, const CameraInfo& camera, const Eigen::Isom
 // A camera at `distance_m` / `yaw_deg` looking at the poster's centre, then panned (about its
 // own y axis for left/right, x axis for top/bottom) until the poster's outermost corner lies
 // `beyond_px` past the border.
-Eigen::Isometry3d view_cut_by(const TagMap& map, const CameraInfo& camera, Border border, double distance_m, double yaw_deg,
-                              double beyond_px) {
+Eigen::Isometry3d view_cut_by(const TagMap& map, const CameraInfo& camera, Border border, double distance_m,
+                              double yaw_deg, double beyond_px) {
   const bool horizontal = border == Border::left || border == Border::right;
   const Eigen::Isometry3d centred = testing::look_at_wall(distance_m, yaw_deg * kDeg, (horizontal ? 5.0 : 0.0) * kDeg);
   auto view = [&](double pan_rad) {
     Eigen::Isometry3d T = centred;
-    T.linear() = centred.linear() * Eigen::AngleAxisd(pan_rad, horizontal ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX())
-                                        .toRotationMatrix();
+    T.linear() =
+        centred.linear() *
+        Eigen::AngleAxisd(pan_rad, horizontal ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX()).toRotationMatrix();
     return T;
   };
   auto f = [&](double pan) { return outside_px(map, camera, view(pan), border) - beyond_px; };
@@ -60,8 +62,10 @@ Eigen::Isometry3d view_cut_by(const TagMap& map, const CameraInfo& camera, Borde
   EXPECT_LT(f(0.0), 0.0);
   double b = 0.0;
   for (double step = 0.002; step <= 1.0 && b == 0.0; step += 0.002) {
-    if (f(step) > 0.0) b = step;
-    else if (f(-step) > 0.0) b = -step;
+    if (f(step) > 0.0)
+      b = step;
+    else if (f(-step) > 0.0)
+      b = -step;
   }
   EXPECT_NE(b, 0.0) << name(border) << " " << distance_m << " m " << yaw_deg << " deg: no pan cuts the poster";
   double a = b > 0 ? b - 0.002 : b + 0.002;
@@ -168,14 +172,16 @@ TEST_F(BorderTags, CutTagsAreRejectedAndEveryFrameStaysWithin1p5mm) {
   };
   for (std::size_t i = 0; i < fixed.size(); ++i) {
     EXPECT_TRUE(fixed[i].has_pose) << fixed[i].label;
-    std::printf("%-28s content %.3f mm (old %.3f mm), camera %.2f mm (old %.2f mm), border-rejected %d, outlier corners %d\n",
-                fixed[i].label.c_str(), fixed[i].content_mm, before[i].content_mm, fixed[i].camera_mm, before[i].camera_mm,
-                fixed[i].border_rejected, fixed[i].corners_rejected);
+    std::printf(
+        "%-28s content %.3f mm (old %.3f mm), camera %.2f mm (old %.2f mm), border-rejected %d, outlier corners %d\n",
+        fixed[i].label.c_str(), fixed[i].content_mm, before[i].content_mm, fixed[i].camera_mm, before[i].camera_mm,
+        fixed[i].border_rejected, fixed[i].corners_rejected);
   }
   const Frame w = worst(fixed), wb = worst(before);
-  std::printf("worst content error: %.3f mm (%s) with the defaults, %.3f mm (%s) with margin 0 and least squares; "
-              "%d of 48 frames had a cut tag decoded\n",
-              w.content_mm, w.label.c_str(), wb.content_mm, wb.label.c_str(), frames_with_cut_detections);
+  std::printf(
+      "worst content error: %.3f mm (%s) with the defaults, %.3f mm (%s) with margin 0 and least squares; "
+      "%d of 48 frames had a cut tag decoded\n",
+      w.content_mm, w.label.c_str(), wb.content_mm, wb.label.c_str(), frames_with_cut_detections);
   // The views really exercise the defect: libapriltag decodes cut tags (measured: 22 of 48 frames).
   EXPECT_GE(frames_with_cut_detections, 10);
   // Measured 0.37 mm; the issue's bound is 1.5 mm.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <stdexcept>
@@ -14,9 +15,14 @@ const std::string kParams = MPAR_PARAMS_DIR;
 std::string camera_yaml(const std::string& k_data, const std::string& extra = "",
                         const std::string& model = "plumb_bob") {
   return "image_width: 640\nimage_height: 480\ncamera_name: cam\n"
-         "camera_matrix: {rows: 3, cols: 3, data: [" + k_data + "]}\n"
-         "distortion_model: " + model + "\n"
-         "distortion_coefficients: {rows: 1, cols: 5, data: [0.1, -0.05, 0.001, 0.002, 0.0]}\n" + extra;
+         "camera_matrix: {rows: 3, cols: 3, data: [" +
+         k_data +
+         "]}\n"
+         "distortion_model: " +
+         model +
+         "\n"
+         "distortion_coefficients: {rows: 1, cols: 5, data: [0.1, -0.05, 0.001, 0.002, 0.0]}\n" +
+         extra;
 }
 
 void expect_error(const std::string& yaml, const std::string& needle) {
@@ -49,9 +55,11 @@ TEST(CameraInfo, LoadsShippedCalibration) {
 }
 
 TEST(CameraInfo, ParsesFullRosLayout) {
-  const CameraInfo cam = parse_camera_info(camera_yaml("500, 0, 320, 0, 510, 240, 0, 0, 1",
-      "rectification_matrix: {rows: 3, cols: 3, data: [1, 0, 0, 0, 1, 0, 0, 0, 1]}\n"
-      "projection_matrix: {rows: 3, cols: 4, data: [500, 0, 320, 0, 0, 510, 240, 0, 0, 0, 1, 0]}\n"), "cam.yaml");
+  const CameraInfo cam = parse_camera_info(
+      camera_yaml("500, 0, 320, 0, 510, 240, 0, 0, 1",
+                  "rectification_matrix: {rows: 3, cols: 3, data: [1, 0, 0, 0, 1, 0, 0, 0, 1]}\n"
+                  "projection_matrix: {rows: 3, cols: 4, data: [500, 0, 320, 0, 0, 510, 240, 0, 0, 0, 1, 0]}\n"),
+      "cam.yaml");
   EXPECT_DOUBLE_EQ(cam.K(1, 1), 510.0);
   EXPECT_TRUE(cam.has_distortion());
   EXPECT_DOUBLE_EQ(cam.D[0], 0.1);
@@ -101,10 +109,10 @@ TEST(RigExtrinsics, LoadsShippedCalibration) {
   EXPECT_NEAR((rig.T_parent_child.translation() - Eigen::Vector3d(0.013, 0.102, 0.01)).norm(), 0.0, 1e-12);
   // The quaternion is rpy [-1.8, 0.8, 0.3] deg with R = Rz(yaw) Ry(pitch) Rx(roll).
   const double d = M_PI / 180.0;
-  const Eigen::Matrix3d expected = (Eigen::AngleAxisd(0.3 * d, Eigen::Vector3d::UnitZ()) *
-                                    Eigen::AngleAxisd(0.8 * d, Eigen::Vector3d::UnitY()) *
-                                    Eigen::AngleAxisd(-1.8 * d, Eigen::Vector3d::UnitX()))
-                                       .toRotationMatrix();
+  const Eigen::Matrix3d expected =
+      (Eigen::AngleAxisd(0.3 * d, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.8 * d, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(-1.8 * d, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   EXPECT_LT((rig.T_parent_child.linear() - expected).norm(), 1e-9);
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // CameraInfoMatcher: detections held for the camera_info of their stamp, bounded by a deadline;
 // times are given explicitly (no clock, no sleeps).
 #include <gtest/gtest.h>

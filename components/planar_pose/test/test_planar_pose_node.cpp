@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The planar_pose node composed in-process, fed hand-computed tag corners (pinhole projection of
 // the shipped tag map at known poses, synthetic_view.hpp) and hand-made camera_info:
 // - without the camera -> projector extrinsic it publishes pose/camera and tf world -> camera at
@@ -42,7 +43,8 @@ constexpr std::uint8_t kStateLost = mpar_msgs::msg::TrackingStatus_Constants::ST
 
 sensor_msgs::msg::CameraInfo camera_info_msg(const planar_pose::CameraInfo& c, std::int64_t stamp_ns) {
   Eigen::VectorXd d = Eigen::VectorXd::Zero(5);
-  auto m = conv::to_camera_info(c.K, d, static_cast<std::uint32_t>(c.width_px), static_cast<std::uint32_t>(c.height_px));
+  auto m =
+      conv::to_camera_info(c.K, d, static_cast<std::uint32_t>(c.width_px), static_cast<std::uint32_t>(c.height_px));
   m.header().stamp(rt::Time{stamp_ns}.to_msg());
   m.header().frame_id("camera_optical_frame");
   return m;
@@ -58,15 +60,17 @@ class PlanarPoseNode : public ::testing::Test {
     o.name = "probe";
     o.namespace_ = ns;
     probe_ = std::make_shared<rt::Node>(o);
-    tf_static_ = probe_->create_publisher<tf2_msgs::msg::TFMessage>("tf_static", rt::QoS::transient_local().keep_last(10));
+    tf_static_ =
+        probe_->create_publisher<tf2_msgs::msg::TFMessage>("tf_static", rt::QoS::transient_local().keep_last(10));
     info_ = probe_->create_publisher<sensor_msgs::msg::CameraInfo>("camera/camera_info", rt::QoS().keep_last(10));
-    detections_ = probe_->create_publisher<apriltag_msgs::msg::AprilTagDetectionArray>("tags/detections", rt::QoS().keep_last(10));
+    detections_ = probe_->create_publisher<apriltag_msgs::msg::AprilTagDetectionArray>("tags/detections",
+                                                                                       rt::QoS().keep_last(10));
     status_sub_ = probe_->create_subscription<mpar_msgs::msg::TrackingStatus>(
         "pose/tracking", rt::QoS().keep_last(100), [this](const auto& m) { statuses_.push(m); });
     pose_sub_ = probe_->create_subscription<geometry_msgs::msg::PoseWithCovarianceStamped>(
         "pose/camera", rt::QoS().keep_last(100), [this](const auto& m) { poses_.push(m); });
     tf_sub_ = probe_->create_subscription<tf2_msgs::msg::TFMessage>("tf", rt::QoS().keep_last(100),
-                                                                      [this](const auto& m) { tfs_.push(m); });
+                                                                    [this](const auto& m) { tfs_.push(m); });
     projection_sub_ = probe_->create_subscription<mpar_msgs::msg::ProjectionStatus>(
         "projection/status", rt::QoS().keep_last(100), [this](const auto& m) { projections_.push(m); });
 
@@ -101,7 +105,8 @@ class PlanarPoseNode : public ::testing::Test {
 
   void TearDown() override { executor_.stop(); }
 
-  void publish_detections(const planar_pose::CameraInfo& camera, const Eigen::Isometry3d& T_world_camera, std::int64_t stamp_ns) {
+  void publish_detections(const planar_pose::CameraInfo& camera, const Eigen::Isometry3d& T_world_camera,
+                          std::int64_t stamp_ns) {
     std::mt19937 rng(3);
     apriltag_msgs::msg::AprilTagDetectionArray a;
     a.header().stamp(rt::Time{stamp_ns}.to_msg());
@@ -145,7 +150,8 @@ class PlanarPoseNode : public ::testing::Test {
   planar_pose::TagMap map_ = planar_pose::load_tag_map(std::string(MPAR_SOURCE_DIR) + "/params/tag_map_wall.yaml");
   planar_pose::CameraInfo camera_ = planar_pose::testing::test_camera();
   Eigen::Isometry3d T_camera_projector_ =
-      planar_pose::load_rig_extrinsics(std::string(MPAR_SOURCE_DIR) + "/params/calibration/camera_projector_extrinsics.yaml")
+      planar_pose::load_rig_extrinsics(std::string(MPAR_SOURCE_DIR) +
+                                       "/params/calibration/camera_projector_extrinsics.yaml")
           .T_parent_child;
   Eigen::Isometry3d truth_ = planar_pose::testing::look_at_wall(1.2, 15 * kDeg, 0.0);
   rt::Executor executor_{2};
@@ -203,10 +209,12 @@ TEST_F(PlanarPoseNode, CameraPoseWithoutTheExtrinsicAndTheProjectorPoseOnceTfSta
   }
   ASSERT_TRUE(both) << "tf_static never taken";
   EXPECT_EQ(both->state(), kStateOk) << both->reason();
-  EXPECT_LT((conv::from_pose_msg(both->world_projector()).matrix() - (truth_ * T_camera_projector_).matrix()).norm(), 1e-6);
+  EXPECT_LT((conv::from_pose_msg(both->world_projector()).matrix() - (truth_ * T_camera_projector_).matrix()).norm(),
+            1e-6);
   ASSERT_TRUE(projections_.wait_for(statuses_.size(), 10s));
   bool lit = false;
-  for (const auto& p : projections_.snapshot()) lit = lit || (rt::Time::from_msg(p->header().stamp()).ns == stamp && p->projecting());
+  for (const auto& p : projections_.snapshot())
+    lit = lit || (rt::Time::from_msg(p->header().stamp()).ns == stamp && p->projecting());
   EXPECT_TRUE(lit) << "the frame with both poses was not projected";
 }
 
@@ -236,9 +244,9 @@ TEST_F(PlanarPoseNode, DetectionsBeforeTheirCameraInfoAreHeldAndAChangedCameraIn
   EXPECT_LT(position_error_m(s->world_camera(), truth_), 1e-6) << "solved with the old calibration";
   // Solving the new corners with the old K would be far off: the check above has teeth.
   std::mt19937 rng(3);
-  const auto wrong = planar_pose::solve_pose(map_, camera_, std::nullopt,
-                                             planar_pose::testing::observe(map_, wide, truth_, 0.0, rng),
-                                             planar_pose::PoseMethod::refined, planar_pose::PoseSettings{});
+  const auto wrong =
+      planar_pose::solve_pose(map_, camera_, std::nullopt, planar_pose::testing::observe(map_, wide, truth_, 0.0, rng),
+                              planar_pose::PoseMethod::refined, planar_pose::PoseSettings{});
   EXPECT_GT((wrong.T_world_camera.translation() - truth_.translation()).norm(), 0.05);
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -88,10 +89,11 @@ TEST_F(PlanarPose, NoisyCornersAt1p2mWithin2mm) {
     };
     const double worst_wall = *std::max_element(wall_m.begin(), wall_m.end());
     const double worst_position = *std::max_element(position_m.begin(), position_m.end());
-    std::printf("[ info ] %-10s camera position median %.3f mm max %.3f mm, rotation median %.3f mrad, "
-                "wall transfer median %.3f mm max %.3f mm (120 frames, 0.3 px)\n",
-                to_string(method), 1e3 * median(position_m), 1e3 * worst_position, 1e3 * median(rotation_rad),
-                1e3 * median(wall_m), 1e3 * worst_wall);
+    std::printf(
+        "[ info ] %-10s camera position median %.3f mm max %.3f mm, rotation median %.3f mrad, "
+        "wall transfer median %.3f mm max %.3f mm (120 frames, 0.3 px)\n",
+        to_string(method), 1e3 * median(position_m), 1e3 * worst_position, 1e3 * median(rotation_rad),
+        1e3 * median(wall_m), 1e3 * worst_wall);
     // The camera position itself trades off against rotation (lateral shift + tilt keep the
     // wall image), so it gets the 2 mm bound on the median; the quantity projection accuracy
     // depends on, the wall transfer error, gets it on the worst frame.

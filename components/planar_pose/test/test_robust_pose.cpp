@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Tags cut by the image border, single bad corners, and the camera pose without the rig
 // extrinsic, on hand-computed corner sets (pinhole projection of the shipped tag map).
 #include <gtest/gtest.h>
@@ -65,8 +66,8 @@ TEST_F(RobustPose, OneBadCornerCostsLessWithTheRobustSolver) {
     worst_robust = std::max(worst_robust, testing::wall_transfer_error_m(robust.T_world_camera, truth, camera));
     worst_plain = std::max(worst_plain, testing::wall_transfer_error_m(least_squares.T_world_camera, truth, camera));
   }
-  std::printf("one corner 5 px off (0.1 px noise), worst wall error: robust %.3f mm, least squares %.3f mm\n", worst_robust * 1e3,
-              worst_plain * 1e3);
+  std::printf("one corner 5 px off (0.1 px noise), worst wall error: robust %.3f mm, least squares %.3f mm\n",
+              worst_robust * 1e3, worst_plain * 1e3);
   // Measured: robust 0.34 mm (the 0.1 px noise floor), least squares 1.99 mm.
   EXPECT_LT(worst_robust, 1.0e-3);
   EXPECT_GT(worst_plain, 3.0 * worst_robust);
@@ -77,8 +78,8 @@ TEST_F(RobustPose, CleanNoisyFramesLoseNoCorners) {
   for (double yaw_deg : {-40.0, 0.0, 35.0}) {
     truth = look_at_wall(1.0, yaw_deg * kDeg, 5 * kDeg);
     for (int trial = 0; trial < 30; ++trial) {
-      const PoseResult r = solve_pose(map, camera, std::nullopt, observe(map, camera, truth, 0.3, rng),
-                                      PoseMethod::refined, settings);
+      const PoseResult r =
+          solve_pose(map, camera, std::nullopt, observe(map, camera, truth, 0.3, rng), PoseMethod::refined, settings);
       ASSERT_TRUE(r.has_pose()) << r.outcome.to_string();
       EXPECT_EQ(r.corners_rejected, 0) << r.outcome.to_string();
     }
@@ -94,7 +95,8 @@ TEST_F(RobustPose, WithoutTheExtrinsicTheCameraPoseAloneAndTheProjectorPoseIsNaN
   EXPECT_FALSE(r.T_world_projector.matrix().allFinite());
 
   const Eigen::Isometry3d T_camera_projector =
-      load_rig_extrinsics(std::string(MPAR_PARAMS_DIR) + "/calibration/camera_projector_extrinsics.yaml").T_parent_child;
+      load_rig_extrinsics(std::string(MPAR_PARAMS_DIR) + "/calibration/camera_projector_extrinsics.yaml")
+          .T_parent_child;
   PoseEstimator estimator(map, camera, std::nullopt, settings);
   EXPECT_FALSE(estimator.has_T_camera_projector());
   EXPECT_FALSE(estimator.estimate(obs, 1.0).has_projector_pose);
@@ -118,8 +120,8 @@ TEST(PoseSettingsRobust, RejectsNegativeMarginsAndFactorsBelowOne) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     const std::string msg = e.what();
-    for (const char* key :
-         {"border_margin_px = -1.0", "huber_delta_px = nan", "outlier_factor = 0.5: must be >= 1", "outlier_min_px = -2.0"}) {
+    for (const char* key : {"border_margin_px = -1.0", "huber_delta_px = nan", "outlier_factor = 0.5: must be >= 1",
+                            "outlier_min_px = -2.0"}) {
       EXPECT_NE(msg.find(key), std::string::npos) << key << " in " << msg;
     }
   }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <stdexcept>
@@ -62,18 +63,20 @@ TEST(TagMap, NonPlanarBoardIsAnError) {
                    "    - {id: 2, size_m: 0.1, position_m: [0.4, 0, 0.01], orientation_xyzw: [0, 0, 0, 1]}\n",
                "off the board plane (non-planar board");
   // A tag turned 90 degrees about y is not on the board either.
-  expect_error(kHead +
-                   "    - {id: 0, size_m: 0.1, position_m: [0, 0, 0], orientation_xyzw: [0, 0, 0, 1]}\n"
-                   "    - {id: 1, size_m: 0.1, position_m: [0.2, 0, 0], orientation_xyzw: [0, 0.7071068, 0, 0.7071068]}\n",
-               "face normal differs");
+  expect_error(
+      kHead +
+          "    - {id: 0, size_m: 0.1, position_m: [0, 0, 0], orientation_xyzw: [0, 0, 0, 1]}\n"
+          "    - {id: 1, size_m: 0.1, position_m: [0.2, 0, 0], orientation_xyzw: [0, 0.7071068, 0, 0.7071068]}\n",
+      "face normal differs");
 }
 
 TEST(TagMap, BadSizesAndDegenerateCornersAreErrors) {
-  const std::string msg = expect_error(kHead +
-                   "    - {id: 0, size_m: 0.0, position_m: [0, 0, 0], orientation_xyzw: [0, 0, 0, 1]}\n"
-                   "    - {id: 1, size_m: -0.1, position_m: [0.2, 0, 0], orientation_xyzw: [0, 0, 0, 1]}\n"
-                   "    - {id: -2, size_m: 0.1, position_m: [0.4, 0, 0], orientation_xyzw: [0, 0, 0, 1]}\n",
-               "tags[0] (id 0).size_m: must be finite and > 0");
+  const std::string msg =
+      expect_error(kHead +
+                       "    - {id: 0, size_m: 0.0, position_m: [0, 0, 0], orientation_xyzw: [0, 0, 0, 1]}\n"
+                       "    - {id: 1, size_m: -0.1, position_m: [0.2, 0, 0], orientation_xyzw: [0, 0, 0, 1]}\n"
+                       "    - {id: -2, size_m: 0.1, position_m: [0.4, 0, 0], orientation_xyzw: [0, 0, 0, 1]}\n",
+                   "tags[0] (id 0).size_m: must be finite and > 0");
   EXPECT_NE(msg.find("tags[1] (id 1).size_m"), std::string::npos) << msg;
   EXPECT_NE(msg.find("tags[2] (id -2).id: must be >= 0"), std::string::npos) << msg;
   expect_error(kHead + "    - {id: 2, size_m: .nan, position_m: [0.4, 0, 0], orientation_xyzw: [0, 0, 0, 1]}\n",
@@ -88,8 +91,9 @@ TEST(TagMap, BadSizesAndDegenerateCornersAreErrors) {
 
 TEST(TagMap, FormsAndKeysAreChecked) {
   expect_error(kHead + "    - {id: 0, size_m: 0.1}\n", "give either position_m + orientation_xyzw or corners_m");
-  expect_error(kHead + "    - {id: 0, size_m: 0.1, position_m: [0, 0, 0], orientation_xyzw: [0, 0, 0, 1], colour: red}\n",
-               "tag_map.tags[0].colour: unknown key");
+  expect_error(
+      kHead + "    - {id: 0, size_m: 0.1, position_m: [0, 0, 0], orientation_xyzw: [0, 0, 0, 1], colour: red}\n",
+      "tag_map.tags[0].colour: unknown key");
   expect_error("tag_map:\n  name: t\n  board: 1\n  tags: []\n", "tag_map.board: unknown key");
   expect_error("tagmap: {}\n", "tagmap: unknown key");
   EXPECT_THROW(load_tag_map(kParams + "/no_such_map.yaml"), std::invalid_argument);
@@ -97,9 +101,10 @@ TEST(TagMap, FormsAndKeysAreChecked) {
 
 TEST(TagMap, CornerFormAndTiltedBoard) {
   // A board in the plane x = 1 facing -x (a side wall), given by corners.
-  const TagMap map = parse_tag_map(kHead +
-      "    - {id: 5, size_m: 0.1, corners_m: [[1, 0, -0.05], [1, 0, 0.05], [1, 0.1, 0.05], [1, 0.1, -0.05]]}\n"
-      "    - {id: 6, size_m: 0.1, position_m: [1, 0.05, 0.3], orientation_xyzw: [0, -0.7071068, 0, 0.7071068]}\n",
+  const TagMap map = parse_tag_map(
+      kHead +
+          "    - {id: 5, size_m: 0.1, corners_m: [[1, 0, -0.05], [1, 0, 0.05], [1, 0.1, 0.05], [1, 0.1, -0.05]]}\n"
+          "    - {id: 6, size_m: 0.1, position_m: [1, 0.05, 0.3], orientation_xyzw: [0, -0.7071068, 0, 0.7071068]}\n",
       "map.yaml");
   ASSERT_EQ(map.tags.size(), 2u);
   EXPECT_NEAR((map.T_world_board.linear().col(2) - Eigen::Vector3d(-1, 0, 0)).norm(), 0, 1e-6);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Per-stage cost of the planar chain on this machine: detect (1280x720, the 14-tag poster as the
 // rig camera sees it at ~1.2 m, noise sigma 3), pose (56 corners), warp (1920x1080, the shipped
 // content and a worst-case full-frame item). Prints one table.
@@ -54,8 +55,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: %s [--json FILE]\n", argv[0]);
     return 2;
   }
-  bench::JsonReport report("bench_planar_pipeline",
-                           "per-stage cost of the planar chain: detect 1280x720 (14 tags at 1.2 m), pose (56 corners), warp 1920x1080");
+  bench::JsonReport report(
+      "bench_planar_pipeline",
+      "per-stage cost of the planar chain: detect 1280x720 (14 tags at 1.2 m), pose (56 corners), warp 1920x1080");
   auto& table = report.table("planar chain stages", {"stage", "runs", "median ms", "p95 ms", "max ms"});
   const auto map = planar_pose::load_tag_map(kParams + "/tag_map_wall.yaml");
   const auto camera = planar_pose::load_camera_info(kParams + "/calibration/camera.yaml");
@@ -98,7 +100,8 @@ int main(int argc, char** argv) {
   apriltag::DetectorSettings ds;  // the detector's defaults (adaptive decimation 1..2, 1 thread)
   apriltag::Detector detector(ds);
   std::size_t found = 0;
-  row(table, "detect mono8 1280x720, defaults (14 tags)", 200, [&] { found = detector.detect(image, "mono8").detections.size(); });
+  row(table, "detect mono8 1280x720, defaults (14 tags)", 200,
+      [&] { found = detector.detect(image, "mono8").detections.size(); });
   row(table, "detect bgr8 1280x720, defaults (14 tags)", 200, [&] { detector.detect(bgr, "bgr8"); });
 
   std::mt19937 rng(3);
@@ -127,9 +130,10 @@ int main(int argc, char** argv) {
   cv::Mat big(1080, 1920, CV_8UC3);
   cv::randu(big, cv::Scalar::all(0), cv::Scalar::all(255));
   const double hw = 0.77 * 1.3, hh = 0.43 * 1.3;  // larger than the projector's view at 1.2 m
-  full.items.push_back(projection_planar::make_content_item(
-      "full", big,
-      {Eigen::Vector3d(-hw, hh, 0), Eigen::Vector3d(hw, hh, 0), Eigen::Vector3d(hw, -hh, 0), Eigen::Vector3d(-hw, -hh, 0)}));
+  full.items.push_back(
+      projection_planar::make_content_item("full", big,
+                                           {Eigen::Vector3d(-hw, hh, 0), Eigen::Vector3d(hw, hh, 0),
+                                            Eigen::Vector3d(hw, -hh, 0), Eigen::Vector3d(-hw, -hh, 0)}));
   projection_planar::PlanarWarper full_warper(full, projector);
   row(table, "warp 1920x1080, one item filling the frame", 100, [&] { full_warper.render(T_world_projector, frame); });
 
@@ -143,7 +147,8 @@ int main(int argc, char** argv) {
   const auto t0 = Clock::now();
   projection_planar::PlanarWarper lens_warper(content, lens, projection_planar::WarpSettings{true});
   const double map_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  row(table, "warp 1920x1080, 4 items + lens pre-compensation", 100, [&] { lens_warper.render(T_world_projector, frame); });
+  row(table, "warp 1920x1080, 4 items + lens pre-compensation", 100,
+      [&] { lens_warper.render(T_world_projector, frame); });
 
   projection_planar::PlanarProjectionGenerator gen(content, projector, {}, {});
   projection_planar::PoseInput stale;

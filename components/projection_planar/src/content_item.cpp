@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -69,8 +70,8 @@ ContentItem make_content_item(std::string name, const cv::Mat& image, const std:
       // Orient the plane so that the image reads unmirrored from its front side (TL->TR->BR is
       // clockwise seen from the front, i.e. the image's "x cross y" points away from the viewer).
       const Eigen::Vector3d front = -(corners[1] - corners[0]).cross(corners[3] - corners[0]);
-      item.T_world_plane = detail::plane_frame(front.dot(plane->normal) >= 0 ? plane->normal : -plane->normal,
-                                               plane->centroid);
+      item.T_world_plane =
+          detail::plane_frame(front.dot(plane->normal) >= 0 ? plane->normal : -plane->normal, plane->centroid);
       const Eigen::Isometry3d T_plane_world = item.T_world_plane.inverse();
       std::array<Eigen::Vector2d, 4> q;
       for (int k = 0; k < 4; ++k) q[k] = (T_plane_world * corners[k]).head<2>();
@@ -80,12 +81,15 @@ ContentItem make_content_item(std::string name, const cv::Mat& image, const std:
       for (int k = 0; k < 4; ++k) {
         const Eigen::Vector2d e1 = q[(k + 1) % 4] - q[k], e2 = q[(k + 2) % 4] - q[(k + 1) % 4];
         const double turn = e1.x() * e2.y() - e1.y() * e2.x();
-        if (turn > 1e-6 * scale * scale) ++positive;
-        else if (turn < -1e-6 * scale * scale) ++negative;
+        if (turn > 1e-6 * scale * scale)
+          ++positive;
+        else if (turn < -1e-6 * scale * scale)
+          ++negative;
       }
       if (positive != 4 && negative != 4) {
-        errors.push_back(key + ".corners_world_m: self-intersecting (bow-tie), non-convex or degenerate quad; "
-                               "order must be image top-left, top-right, bottom-right, bottom-left");
+        errors.push_back(key +
+                         ".corners_world_m: self-intersecting (bow-tie), non-convex or degenerate quad; "
+                         "order must be image top-left, top-right, bottom-right, bottom-left");
       } else if (!image.empty()) {
         item.H_plane_image = four_point_homography(image_corners(image), q);
       }

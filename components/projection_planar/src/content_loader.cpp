@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <filesystem>
 #include <set>
 #include <stdexcept>
@@ -19,8 +20,8 @@ std::optional<cv::Scalar> colour(YamlReader& reader, const YAML::Node& node, con
 }
 
 std::optional<PatternSpec> read_pattern(YamlReader& reader, const YAML::Node& node, const std::string& path) {
-  if (!reader.check_map(node, path,
-                        {"type", "width_px", "height_px", "cell_px", "line_px", "color_bgr", "background_bgr", "text"})) {
+  if (!reader.check_map(
+          node, path, {"type", "width_px", "height_px", "cell_px", "line_px", "color_bgr", "background_bgr", "text"})) {
     return std::nullopt;
   }
   PatternSpec spec;

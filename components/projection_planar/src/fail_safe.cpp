@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/projection_planar/fail_safe.hpp"
 
 #include <cmath>
@@ -16,7 +17,8 @@ const params::Table<FailSafeSettings>& fail_safe_parameters() {
           .above(0.0)
           .at_most(10.0)
           .live(),
-      params::field("max_future_s", &S::max_future_s, "s", "poses stamped further ahead of now are rejected (clock error)")
+      params::field("max_future_s", &S::max_future_s, "s",
+                    "poses stamped further ahead of now are rejected (clock error)")
           .range(0.0, 10.0)
           .live(),
       params::field("allow_degraded", &S::allow_degraded, "", "show content while tracking is degraded").live(),
@@ -30,7 +32,8 @@ const params::Table<FailSafeSettings>& fail_safe_parameters() {
           .above(0.0)
           .at_most(100.0)
           .live(),
-      params::field("fallback", &S::fallback, "", "frame without content: black, or black with a red TRACKING LOST marker")
+      params::field("fallback", &S::fallback, "",
+                    "frame without content: black, or black with a red TRACKING LOST marker")
           .one_of({"dark", "marker"})
           .live(),
   };
@@ -88,13 +91,15 @@ FailSafeDecision FailSafePolicy::decide(const PoseInput& pose, double now_s, dou
       std::abs(r.determinant() - 1.0) > 1e-6) {
     return withhold(Code::invalid_input, "invalid projector pose (non-finite or not a rotation)");
   }
-  if (!(content_min_depth_m >= settings_.min_content_depth_m) || !(content_max_depth_m <= settings_.max_content_depth_m)) {
+  if (!(content_min_depth_m >= settings_.min_content_depth_m) ||
+      !(content_max_depth_m <= settings_.max_content_depth_m)) {
     why << "content depth [" << content_min_depth_m << ", " << content_max_depth_m << "] m outside ["
         << settings_.min_content_depth_m << ", " << settings_.max_content_depth_m << "] m";
     return withhold(Code::quality_gate, why.str());
   }
-  d.outcome = degraded ? Outcome::failure(Code::degraded, "tracking degraded" + (note.empty() ? std::string() : ": " + note))
-                       : Outcome::success();
+  d.outcome = degraded
+                  ? Outcome::failure(Code::degraded, "tracking degraded" + (note.empty() ? std::string() : ": " + note))
+                  : Outcome::success();
   return d;
 }
 
@@ -115,7 +120,9 @@ void FailSafePolicy::render_fallback(cv::Mat& frame, cv::Size size, const std::s
   if (!reason.empty()) {
     const double small = scale / 3.0;
     const cv::Size line = cv::getTextSize(reason, cv::FONT_HERSHEY_SIMPLEX, small, 1, &baseline);
-    cv::putText(frame, reason, cv::Point(std::max(border * 2, (size.width - line.width) / 2), (size.height + text.height) / 2 + 2 * line.height + text.height / 2),
+    cv::putText(frame, reason,
+                cv::Point(std::max(border * 2, (size.width - line.width) / 2),
+                          (size.height + text.height) / 2 + 2 * line.height + text.height / 2),
                 cv::FONT_HERSHEY_SIMPLEX, small, red, std::max(1, thickness / 2), cv::LINE_AA);
   }
 }

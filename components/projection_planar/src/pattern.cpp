@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <sstream>
 #include <stdexcept>
 
@@ -61,8 +62,7 @@ cv::Mat render_pattern(const PatternSpec& spec) {
     // Fit the text into 80 % of the image.
     const double fit = std::min(0.8 * spec.width_px / size.width, 0.6 * spec.height_px / (size.height + baseline));
     const cv::Size fitted = cv::getTextSize(spec.text, cv::FONT_HERSHEY_SIMPLEX, fit, thickness, &baseline);
-    cv::putText(image, spec.text,
-                cv::Point((spec.width_px - fitted.width) / 2, (spec.height_px + fitted.height) / 2),
+    cv::putText(image, spec.text, cv::Point((spec.width_px - fitted.width) / 2, (spec.height_px + fitted.height) / 2),
                 cv::FONT_HERSHEY_SIMPLEX, fit, spec.color_bgr, thickness, cv::LINE_AA);
   }
   return image;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "plane_frame.hpp"
 
 #include <Eigen/SVD>
@@ -16,7 +17,8 @@ std::optional<PlaneFit> fit_plane(const std::vector<Eigen::Vector3d>& points) {
   const Eigen::Vector3d sv = svd.singularValues();
   if (!(sv(1) > 1e-9 * std::max(1.0, sv(0)))) return std::nullopt;
   fit.normal = svd.matrixU().col(2);
-  for (const auto& p : points) fit.max_distance_m = std::max(fit.max_distance_m, std::abs(fit.normal.dot(p - fit.centroid)));
+  for (const auto& p : points)
+    fit.max_distance_m = std::max(fit.max_distance_m, std::abs(fit.normal.dot(p - fit.centroid)));
   return fit;
 }
 

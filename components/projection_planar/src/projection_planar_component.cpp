@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // projection_planar component: BIM content warped into the projector frame for the tracked
 // projector pose (H_p^l = H_w^p H_l^w), with the fail-safe: a dark (or marked) frame whenever
 // the pose is stale, lost or implausible.
@@ -25,7 +26,8 @@ class ProjectionPlanarComponent : public node_common::ProjectionNode {
  private:
   void configure(const planar_pose::CameraInfo& projector) override {
     generator_.emplace(content_, projector, warp_, fail_safe_);
-    logger().info("projecting %zu content items at %dx%d", content_.items.size(), projector.width_px, projector.height_px);
+    logger().info("projecting %zu content items at %dx%d", content_.items.size(), projector.width_px,
+                  projector.height_px);
   }
   bool configured() const override { return generator_.has_value(); }
   Outcome render(const PoseInput& pose, double now_s, cv::Mat& frame) override {

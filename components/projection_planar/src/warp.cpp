@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/projection_planar/warp.hpp"
 
 #include <cmath>
@@ -43,8 +44,9 @@ Eigen::Matrix3d plane_to_projector_homography(const Eigen::Matrix3d& K_p, const 
 const params::Table<WarpSettings>& warp_parameters() {
   using S = WarpSettings;
   static const params::Table<S> table = {
-      params::field("precompensate_distortion", &S::precompensate_distortion, "",
-                    "pre-distort frames with the projector's lens model so that the lens undoes it (a full-frame remap)"),
+      params::field(
+          "precompensate_distortion", &S::precompensate_distortion, "",
+          "pre-distort frames with the projector's lens model so that the lens undoes it (a full-frame remap)"),
   };
   return table;
 }
@@ -115,8 +117,8 @@ WarpStats PlanarWarper::render(const Eigen::Isometry3d& T_world_projector, cv::M
     // The bilinear edge ramp reaches half a source pixel beyond the image: bound that.
     double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
     const double w = item.image_bgr.cols, hgt = item.image_bgr.rows;
-    for (const Eigen::Vector2d& p : {Eigen::Vector2d(-1, -1), Eigen::Vector2d(w, -1), Eigen::Vector2d(w, hgt),
-                                     Eigen::Vector2d(-1, hgt)}) {
+    for (const Eigen::Vector2d& p :
+         {Eigen::Vector2d(-1, -1), Eigen::Vector2d(w, -1), Eigen::Vector2d(w, hgt), Eigen::Vector2d(-1, hgt)}) {
       const Eigen::Vector3d q = h_item * p.homogeneous();
       if (!(q.z() > 0.0)) {
         behind = true;
@@ -132,8 +134,10 @@ WarpStats PlanarWarper::render(const Eigen::Isometry3d& T_world_projector, cv::M
       continue;
     }
     // Pixel centres within [x0, x1] are the only ones the item can cover.
-    const cv::Rect box(cv::Point(static_cast<int>(std::floor(std::max(x0, -1.0))), static_cast<int>(std::floor(std::max(y0, -1.0)))),
-                       cv::Point(static_cast<int>(std::ceil(std::min(x1, 1e5))) + 1, static_cast<int>(std::ceil(std::min(y1, 1e5))) + 1));
+    const cv::Rect box(
+        cv::Point(static_cast<int>(std::floor(std::max(x0, -1.0))), static_cast<int>(std::floor(std::max(y0, -1.0)))),
+        cv::Point(static_cast<int>(std::ceil(std::min(x1, 1e5))) + 1,
+                  static_cast<int>(std::ceil(std::min(y1, 1e5))) + 1));
     const cv::Rect roi = box & frame_rect;
     if (roi.empty()) {
       ++stats.items_outside;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <stdexcept>
@@ -77,30 +78,33 @@ TEST(Content, NonPlanarCornersAreAnError) {
 
 TEST(Content, SelfIntersectingOrNonConvexCornersAreAnError) {
   // Bow-tie: bottom corners swapped.
-  expect_error(kHead + item("bowtie", "[[0, 0.1, 0], [0.2, 0.1, 0], [0, 0, 0], [0.2, 0, 0]]"), "self-intersecting (bow-tie)");
+  expect_error(kHead + item("bowtie", "[[0, 0.1, 0], [0.2, 0.1, 0], [0, 0, 0], [0.2, 0, 0]]"),
+               "self-intersecting (bow-tie)");
   // Dart (non-convex): one corner pushed inside.
   expect_error(kHead + item("dart", "[[0, 0.1, 0], [0.2, 0.1, 0], [0.05, 0.07, 0], [0, 0, 0]]"), "non-convex");
   // Collinear.
   expect_error(kHead + item("line", "[[0, 0, 0], [0.1, 0, 0], [0.2, 0, 0], [0.3, 0, 0]]"), "degenerate");
   // A plane other than the wall is fine: a side wall x = 1 read from the origin's side faces -x.
-  const ContentItem side = make_content_item(
-      "side", cv::Mat(10, 20, CV_8UC3),
-      {Eigen::Vector3d(1, 0.1, 0.0), Eigen::Vector3d(1, 0.1, 0.2), Eigen::Vector3d(1, 0, 0.2), Eigen::Vector3d(1, 0, 0.0)});
+  const ContentItem side = make_content_item("side", cv::Mat(10, 20, CV_8UC3),
+                                             {Eigen::Vector3d(1, 0.1, 0.0), Eigen::Vector3d(1, 0.1, 0.2),
+                                              Eigen::Vector3d(1, 0, 0.2), Eigen::Vector3d(1, 0, 0.0)});
   EXPECT_NEAR((side.T_world_plane.linear().col(2) - Eigen::Vector3d(-1, 0, 0)).norm(), 0.0, 1e-9);
 }
 
 TEST(Content, DocumentErrorsAreCollected) {
-  const std::string msg = expect_error(
-      kHead + item("a", "[[0, 0.1, 0], [0.2, 0.1, 0], [0, 0, 0], [0.2, 0, 0]]") +
-          item("a", "[[0, 0.1, 0], [0.2, 0.1, 0], [0.2, 0, 0]]") +
-          item("c", "[[0, 0.1, 0], [0.2, 0.1, 0], [0.2, 0, 0], [0, 0, 0]]", "image: content/missing.png") +
-          item("d", "[[0, 0.1, 0], [0.2, 0.1, 0], [0.2, 0, 0], [0, 0, 0]]", "pattern: {type: spiral, width_px: 10, height_px: 10}") +
-          "    - {name: e, colour: red}\n",
-      "content.items[0]: item 'a'.corners_world_m: self-intersecting");
+  const std::string msg =
+      expect_error(kHead + item("a", "[[0, 0.1, 0], [0.2, 0.1, 0], [0, 0, 0], [0.2, 0, 0]]") +
+                       item("a", "[[0, 0.1, 0], [0.2, 0.1, 0], [0.2, 0, 0]]") +
+                       item("c", "[[0, 0.1, 0], [0.2, 0.1, 0], [0.2, 0, 0], [0, 0, 0]]", "image: content/missing.png") +
+                       item("d", "[[0, 0.1, 0], [0.2, 0.1, 0], [0.2, 0, 0], [0, 0, 0]]",
+                            "pattern: {type: spiral, width_px: 10, height_px: 10}") +
+                       "    - {name: e, colour: red}\n",
+                   "content.items[0]: item 'a'.corners_world_m: self-intersecting");
   for (const char* needle :
-       {"content.items[1].name: duplicate item name 'a'", "content.items[1].corners_world_m: must be a sequence of 4 points",
-        "content.items[2].image: cannot read image", "missing.png", "content.items[3].pattern: type: 'spiral'",
-        "content.items[4].colour: unknown key", "content.items[4]: give exactly one of image or pattern"}) {
+       {"content.items[1].name: duplicate item name 'a'",
+        "content.items[1].corners_world_m: must be a sequence of 4 points", "content.items[2].image: cannot read image",
+        "missing.png", "content.items[3].pattern: type: 'spiral'", "content.items[4].colour: unknown key",
+        "content.items[4]: give exactly one of image or pattern"}) {
     EXPECT_NE(msg.find(needle), std::string::npos) << needle << " in " << msg;
   }
   expect_error("content:\n  items: []\n", "content.items: required non-empty sequence");

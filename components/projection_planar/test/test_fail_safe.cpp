@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -127,8 +128,8 @@ TEST_F(Generator, MarkerFallbackShowsRedTrackingLostOnly) {
   const GeneratedFrame out = gen.generate(good_pose(1.0), 3.0, frame);
   EXPECT_EQ(out.outcome.code, Code::stale);
   const int red = red_pixels(frame);
-  EXPECT_GT(red, 20000);                   // border and text
-  EXPECT_LT(red, 1920 * 1080 / 5);         // mostly dark
+  EXPECT_GT(red, 20000);            // border and text
+  EXPECT_LT(red, 1920 * 1080 / 5);  // mostly dark
   // Nothing but red: no content colours leak.
   std::vector<cv::Mat> ch;
   cv::split(frame, ch);
@@ -146,7 +147,8 @@ TEST(FailSafeSettings, ValidateCollectsEveryViolation) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     const std::string msg = e.what();
-    for (const char* k : {"projection.yaml", "max_pose_age_s = 0.0", "min_content_depth_m = -1.0", "fallback = \"blink\""}) {
+    for (const char* k :
+         {"projection.yaml", "max_pose_age_s = 0.0", "min_content_depth_m = -1.0", "fallback = \"blink\""}) {
       EXPECT_NE(msg.find(k), std::string::npos) << k << " in " << msg;
     }
   }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -67,9 +68,7 @@ Eigen::Vector2d project(const planar_pose::CameraInfo& p, const Eigen::Isometry3
 struct Warp : ::testing::Test {
   planar_pose::CameraInfo projector = planar_pose::load_camera_info(kParams + "/calibration/projector.yaml");
   Content content;
-  void SetUp() override {
-    content.items.push_back(make_content_item("dot", dot_image(), rect(-0.1, 0.15, 0.1, 0.25)));
-  }
+  void SetUp() override { content.items.push_back(make_content_item("dot", dot_image(), rect(-0.1, 0.15, 0.1, 0.25))); }
   Eigen::Vector3d dot_world() const {
     return {(content.items[0].H_plane_image * Eigen::Vector3d(60, 40, 1)).hnormalized().x(),
             (content.items[0].H_plane_image * Eigen::Vector3d(60, 40, 1)).hnormalized().y(), 0.0};
@@ -106,15 +105,16 @@ TEST_F(Warp, WorldPointLandsWhereKpTPredicts) {
           (warper.item_homography(0, T_world_projector.inverse()) * Eigen::Vector3d(60, 40, 1)).hnormalized();
       EXPECT_LT((via_h - predicted).norm(), 1e-9);
       const Eigen::Vector2d seen = blob_centroid(frame, predicted);
-      EXPECT_LT((seen - predicted).norm(), 0.5) << "yaw " << yaw_deg << " d " << distance << " seen " << seen.transpose()
-                                                << " predicted " << predicted.transpose();
+      EXPECT_LT((seen - predicted).norm(), 0.5) << "yaw " << yaw_deg << " d " << distance << " seen "
+                                                << seen.transpose() << " predicted " << predicted.transpose();
     }
   }
 }
 
 TEST_F(Warp, ItemCornersAndBackground) {
   Content white;
-  white.items.push_back(make_content_item("white", cv::Mat(50, 100, CV_8UC3, cv::Scalar::all(255)), rect(-0.2, -0.1, 0.2, 0.1)));
+  white.items.push_back(
+      make_content_item("white", cv::Mat(50, 100, CV_8UC3, cv::Scalar::all(255)), rect(-0.2, -0.1, 0.2, 0.1)));
   PlanarWarper warper(white, projector);
   const Eigen::Isometry3d pose = projector_pose(1.0, 0.0, 0.0);
   cv::Mat frame;
@@ -156,9 +156,12 @@ TEST_F(Warp, ItemCornersAndBackground) {
 
 TEST_F(Warp, LaterItemsDrawOverEarlierOnesAndOffscreenItemsAreSkipped) {
   Content two;
-  two.items.push_back(make_content_item("red", cv::Mat(10, 10, CV_8UC3, cv::Scalar(0, 0, 255)), rect(-0.1, -0.1, 0.1, 0.1)));
-  two.items.push_back(make_content_item("blue", cv::Mat(10, 10, CV_8UC3, cv::Scalar(255, 0, 0)), rect(0.0, -0.1, 0.2, 0.1)));
-  two.items.push_back(make_content_item("far", cv::Mat(10, 10, CV_8UC3, cv::Scalar(0, 255, 0)), rect(5.0, 0, 5.1, 0.1)));
+  two.items.push_back(
+      make_content_item("red", cv::Mat(10, 10, CV_8UC3, cv::Scalar(0, 0, 255)), rect(-0.1, -0.1, 0.1, 0.1)));
+  two.items.push_back(
+      make_content_item("blue", cv::Mat(10, 10, CV_8UC3, cv::Scalar(255, 0, 0)), rect(0.0, -0.1, 0.2, 0.1)));
+  two.items.push_back(
+      make_content_item("far", cv::Mat(10, 10, CV_8UC3, cv::Scalar(0, 255, 0)), rect(5.0, 0, 5.1, 0.1)));
   PlanarWarper warper(two, projector);
   const Eigen::Isometry3d pose = projector_pose(1.0, 0.0, 0.0);
   cv::Mat frame;
@@ -204,7 +207,7 @@ TEST(WarpShipped, AllShippedItemsVisibleFromTheRig) {
   cv::Mat frame;
   // The paper's experiment 3 sweeps: distance 0.9-1.4 m head-on, angle -40..40 deg at 1.2 m,
   // with either the camera or the projector aimed at the grid centre (the sim can anchor either).
-  const std::vector<std::pair<double, double>> poses{{0.9, 0.0},   {1.1, 0.0},  {1.4, 0.0},  {1.2, -40.0},
+  const std::vector<std::pair<double, double>> poses{{0.9, 0.0},   {1.1, 0.0},  {1.4, 0.0}, {1.2, -40.0},
                                                      {1.2, -20.0}, {1.2, 20.0}, {1.2, 40.0}};
   for (const bool camera_anchor : {true, false}) {
     for (const auto& [distance, yaw_deg] : poses) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // bench_projection_render [frames] [max_anisotropy] [--json FILE]: 1920x1080 projector frames of the corner
 // scene (params/scene_corner.yaml) from a moving projector, textured and line-pattern modes.
 #include <algorithm>
@@ -67,7 +68,8 @@ void texture_planes(std::vector<render::Mesh>& meshes) {
   for (int v = 0; v < tex.rows; ++v) {
     for (int u = 0; u < tex.cols; ++u) {
       const bool line = (u % 128) < 6 || (v % 128) < 6;
-      tex.at<cv::Vec3b>(v, u) = line ? cv::Vec3b(30, 60, 200) : cv::Vec3b(200, 200, static_cast<uchar>(150 + (u * v) % 90));
+      tex.at<cv::Vec3b>(v, u) =
+          line ? cv::Vec3b(30, 60, 200) : cv::Vec3b(200, 200, static_cast<uchar>(150 + (u * v) % 90));
     }
   }
   for (auto& m : meshes) {
@@ -105,8 +107,8 @@ int main(int argc, char** argv) {
   std::vector<render::Mesh> textured_corner = corner;
   texture_planes(textured_corner);
 
-  projection_render::LinePattern grid = projection_render::make_grid_pattern(
-      {0.6, 0.0, 0.6}, -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ(), {1.0, 0.8}, 0.1);
+  projection_render::LinePattern grid = projection_render::make_grid_pattern({0.6, 0.0, 0.6}, -Eigen::Vector3d::UnitX(),
+                                                                             Eigen::Vector3d::UnitZ(), {1.0, 0.8}, 0.1);
   projection_render::append(grid, projection_render::make_grid_pattern({0.0, 0.6, 0.6}, Eigen::Vector3d::UnitY(),
                                                                        Eigen::Vector3d::UnitZ(), {1.0, 0.8}, 0.1));
   projection_render::append(grid, projection_render::make_grid_pattern({0.6, 0.6, 0.0}, Eigen::Vector3d::UnitX(),
@@ -128,20 +130,25 @@ int main(int argc, char** argv) {
       "far_away", {50.0, 50.0, -50.0}, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), {0.1, 0.1})};
 
   std::vector<Row> rows;
-  rows.push_back(run("textured, nothing in view (clear, colour read-back, depth-range pass)", textured, out_of_view, {}, frames));
+  rows.push_back(
+      run("textured, nothing in view (clear, colour read-back, depth-range pass)", textured, out_of_view, {}, frames));
   rows.push_back(run("textured, corner scene (1 tag textured)", textured, corner, {}, frames));
   rows.push_back(run("textured, corner scene, no depth-range pass", no_depth, corner, {}, frames));
   rows.push_back(run("textured, all 3 planes 1024^2 textured", textured, textured_corner, {}, frames));
-  rows.push_back(run("textured, all 3 planes 1024^2 textured, textured_render_scale 0.5", half, textured_corner, {}, frames));
+  rows.push_back(
+      run("textured, all 3 planes 1024^2 textured, textured_render_scale 0.5", half, textured_corner, {}, frames));
   const std::string grid_text = "line pattern, 3 grids (" + std::to_string(grid.points_world_m.size()) + " points, " +
                                 std::to_string(grid.segment_count()) + " lines)";
   rows.push_back(run(grid_text + ", depth map 0.5", line, corner, grid, frames));
   rows.push_back(run(grid_text + ", depth map 1.0", line_full, corner, grid, frames));
 
-  std::printf("bench_projection_render: 1920x1080, %d frames per case, moving pose, max_anisotropy %d\n", frames, aniso);
-  std::printf("| case | median ms | p99 ms | render median ms | CPU median ms (all threads) |\n|---|---|---|---|---|\n");
-  bench::JsonReport report("bench_projection_render",
-                           "1920x1080 projector frames of the corner scene from a moving projector, textured and line-pattern modes");
+  std::printf("bench_projection_render: 1920x1080, %d frames per case, moving pose, max_anisotropy %d\n", frames,
+              aniso);
+  std::printf(
+      "| case | median ms | p99 ms | render median ms | CPU median ms (all threads) |\n|---|---|---|---|---|\n");
+  bench::JsonReport report(
+      "bench_projection_render",
+      "1920x1080 projector frames of the corner scene from a moving projector, textured and line-pattern modes");
   report.setting("frames_per_case", frames);
   report.setting("max_anisotropy", aniso);
   auto& table = report.table("projector frame generation",

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "frustum.hpp"
 
 #include <algorithm>
@@ -10,9 +11,9 @@ Frustum::Frustum(const render::PinholeIntrinsics& k, double margin_px) {
   const double right = k.width - 0.5 + margin_px - k.cx;
   const double top = k.cy + 0.5 + margin_px;
   const double bottom = k.height - 0.5 + margin_px - k.cy;
-  planes_ = {Eigen::Vector4d(0, 0, 1, -k.near_m),  Eigen::Vector4d(0, 0, -1, k.far_m),
-             Eigen::Vector4d(k.fx, 0, left, 0),    Eigen::Vector4d(-k.fx, 0, right, 0),
-             Eigen::Vector4d(0, k.fy, top, 0),     Eigen::Vector4d(0, -k.fy, bottom, 0)};
+  planes_ = {Eigen::Vector4d(0, 0, 1, -k.near_m), Eigen::Vector4d(0, 0, -1, k.far_m),
+             Eigen::Vector4d(k.fx, 0, left, 0),   Eigen::Vector4d(-k.fx, 0, right, 0),
+             Eigen::Vector4d(0, k.fy, top, 0),    Eigen::Vector4d(0, -k.fy, bottom, 0)};
 }
 
 bool Frustum::contains(const Eigen::Vector3d& p) const {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/projection_render/generator.hpp"
 
 #include <algorithm>
@@ -80,7 +81,8 @@ ProjectionRenderGenerator::ProjectionRenderGenerator(const RenderGeneratorSettin
       }()) {
   depth_intrinsics_ = scaled(projector_, settings_.depth_map_scale);
   depth_check_intrinsics_ = scaled(projector_, 1.0 / settings_.depth_check_stride_px);
-  texture_intrinsics_ = settings_.textured_render_scale < 1.0 ? scaled(projector_, settings_.textured_render_scale) : projector_;
+  texture_intrinsics_ =
+      settings_.textured_render_scale < 1.0 ? scaled(projector_, settings_.textured_render_scale) : projector_;
   renderer_ = std::make_unique<render::Renderer>(settings_.renderer);
   renderer_->set_projector_enabled(false);
   for (const render::Mesh& m : model_meshes_world) renderer_->add_mesh(m);
@@ -125,7 +127,8 @@ ProjectionRenderGenerator::ProjectionRenderGenerator(const RenderGeneratorSettin
   for (int y = 0; y < projector_.height; ++y) {
     auto* row = map.ptr<cv::Vec2f>(y);
     for (int x = 0; x < projector_.width; ++x, ++it) {
-      row[x] = cv::Vec2f(static_cast<float>((it->x() + 0.5) * sx - 0.5), static_cast<float>((it->y() + 0.5) * sy - 0.5));
+      row[x] =
+          cv::Vec2f(static_cast<float>((it->x() + 0.5) * sx - 0.5), static_cast<float>((it->y() + 0.5) * sy - 0.5));
     }
   }
   cv::convertMaps(map, cv::noArray(), map1_, map2_, CV_16SC2);
@@ -133,7 +136,8 @@ ProjectionRenderGenerator::ProjectionRenderGenerator(const RenderGeneratorSettin
 
 ProjectionRenderGenerator::~ProjectionRenderGenerator() = default;
 
-std::vector<Eigen::Vector2d> ProjectionRenderGenerator::physical_pixels(const std::vector<Eigen::Vector2d>& ideal) const {
+std::vector<Eigen::Vector2d> ProjectionRenderGenerator::physical_pixels(
+    const std::vector<Eigen::Vector2d>& ideal) const {
   return precompensate_ ? planar_pose::distort_pixels(lens_, ideal) : ideal;
 }
 
@@ -180,10 +184,12 @@ void ProjectionRenderGenerator::update_live_settings(const RenderGeneratorSettin
   std::vector<std::string> bad = settings.violations("settings.");
   std::string fixed;
   for (const auto& f : render_parameters()) {
-    if (f.change != params::Change::live && f.get(settings) != f.get(settings_)) fixed += (fixed.empty() ? "" : ", ") + f.name;
+    if (f.change != params::Change::live && f.get(settings) != f.get(settings_))
+      fixed += (fixed.empty() ? "" : ", ") + f.name;
   }
   for (const auto& f : render::renderer_parameters()) {
-    if (f.get(settings.renderer) != f.get(settings_.renderer)) fixed += (fixed.empty() ? "" : ", ") + ("renderer." + f.name);
+    if (f.get(settings.renderer) != f.get(settings_.renderer))
+      fixed += (fixed.empty() ? "" : ", ") + ("renderer." + f.name);
   }
   if (!fixed.empty()) bad.push_back(fixed + ": can only be set at construction");
   params::throw_if_any("projection_render", bad);
@@ -284,7 +290,8 @@ void ProjectionRenderGenerator::render_line_pattern(const Eigen::Isometry3d& T_p
         pixel_run.clear();
         for (const auto& p : pixels) pixel_run.push_back(fixed_point(p));
         if (pixel_run.size() == 1) pixel_run.push_back(pixel_run.front());
-        cv::polylines(frame, pixel_run, false, settings_.line_colour_bgr, settings_.line_thickness_px, line_type, kShift);
+        cv::polylines(frame, pixel_run, false, settings_.line_colour_bgr, settings_.line_thickness_px, line_type,
+                      kShift);
       }
       const bool any_visible = !runs.empty();
       ++(any_visible ? stats.segments_visible : stats.segments_occluded);
@@ -310,8 +317,9 @@ void ProjectionRenderGenerator::render_line_pattern(const Eigen::Isometry3d& T_p
     ++stats.points_visible;
     widen(stats, p.z());
     if (radius > 0.0) {
-      cv::circle(frame, fixed_point(precompensate_ ? physical_pixels({uv}).front() : uv), static_cast<int>(std::lround(radius * kSubPixel)), settings_.point_colour_bgr,
-                 cv::FILLED, line_type, kShift);
+      cv::circle(frame, fixed_point(precompensate_ ? physical_pixels({uv}).front() : uv),
+                 static_cast<int>(std::lround(radius * kSubPixel)), settings_.point_colour_bgr, cv::FILLED, line_type,
+                 kShift);
     }
   }
   stats.draw_ms = ms_since(start);

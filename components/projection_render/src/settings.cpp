@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/projection_render/settings.hpp"
 
 #include <cmath>
@@ -50,14 +51,16 @@ const params::Table<RenderGeneratorSettings>& render_parameters() {
           .live(),
       colour("line_colour_bgr", &S::line_colour_bgr, "line pattern: colour of the lines, [b, g, r]").live(),
       colour("point_colour_bgr", &S::point_colour_bgr, "line pattern: colour of the points, [b, g, r]").live(),
-      params::field("anti_aliased", &S::anti_aliased, "", "line pattern: LINE_AA (sub-pixel accurate) instead of LINE_8")
+      params::field("anti_aliased", &S::anti_aliased, "",
+                    "line pattern: LINE_AA (sub-pixel accurate) instead of LINE_8")
           .live(),
       params::field("occlusion_tolerance_m", &S::occlusion_tolerance_m, "m",
                     "line pattern: a sample is visible up to this far behind the rendered model depth")
           .range(0.0, 1.0)
           .live(),
-      params::field("sample_step_px", &S::sample_step_px, "px",
-                    "line pattern: spacing of the depth-tested samples along a segment (occlusion edges exact to one step)")
+      params::field(
+          "sample_step_px", &S::sample_step_px, "px",
+          "line pattern: spacing of the depth-tested samples along a segment (occlusion edges exact to one step)")
           .range(0.25, 100.0)
           .live(),
       params::field("depth_map_scale", &S::depth_map_scale, "",
@@ -91,7 +94,8 @@ void RenderGeneratorSettings::validate(const std::string& source) const { params
 const params::Table<RenderNodeSettings>& render_node_parameters() {
   using S = RenderNodeSettings;
   static const params::Table<S> table = {
-      params::field("bim_file", &S::bim_file, "", "BIM model file: the meshes to render and the planned points and lines"),
+      params::field("bim_file", &S::bim_file, "",
+                    "BIM model file: the meshes to render and the planned points and lines"),
   };
   return table;
 }

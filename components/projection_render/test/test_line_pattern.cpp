@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -66,8 +67,8 @@ TEST_F(LinePatternScene, PointsLandWhereEq1PutsThemOccludedOnesAreCulledRestIsBl
     double mass = 0.0;
     const Eigen::Vector2d c = centroid(frame, 2, expected, 12, &mass);
     EXPECT_GT(mass, 255.0 * 50) << x.transpose();
-    EXPECT_LE((c - expected).norm(), 0.5) << "point " << x.transpose() << " at " << c.transpose() << ", eq. 1 "
-                                          << expected.transpose();
+    EXPECT_LE((c - expected).norm(), 0.5)
+        << "point " << x.transpose() << " at " << c.transpose() << ", eq. 1 " << expected.transpose();
     EXPECT_LE((c - expected).norm(), 0.1);  // what it measures: anti-aliased disc, 1/16 px centre
   }
   double hidden_mass = -1.0;
@@ -125,8 +126,9 @@ TEST_F(LinePatternScene, FullResolutionDepthMapAndLine8GiveTheSameCulling) {
   // The depth map is the model's projector z: the wall point straight ahead of the projector.
   const Eigen::Vector3d on_wall_p = pose.T_world_projector.inverse() * on_wall;
   const Eigen::Vector2d uv = eq1(projector, pose.T_world_projector, on_wall);
-  EXPECT_NEAR(gen.last_depth_map().at<float>(static_cast<int>(std::lround(uv.y())), static_cast<int>(std::lround(uv.x()))),
-              on_wall_p.z(), 2e-3);
+  EXPECT_NEAR(
+      gen.last_depth_map().at<float>(static_cast<int>(std::lround(uv.y())), static_cast<int>(std::lround(uv.x()))),
+      on_wall_p.z(), 2e-3);
   const Eigen::Vector2d c = centroid(frame, 2, uv, 12);
   EXPECT_LE((c - uv).norm(), 0.5);
 }
@@ -178,7 +180,8 @@ TEST_F(LinePatternScene, LensPrecompensationDrawsAtTheDistortedPixel) {
     EXPECT_LE((c - physical).norm(), 0.5) << x.transpose();
   }
   // The straight wall line bends with the lens: its far end sits at the distorted pixel.
-  const Eigen::Vector2d end = planar_pose::distort_pixels(lens, {eq1(k, pose.T_world_projector, {0.65, -0.05, 0.0})}).front();
+  const Eigen::Vector2d end =
+      planar_pose::distort_pixels(lens, {eq1(k, pose.T_world_projector, {0.65, -0.05, 0.0})}).front();
   double mass = 0.0;
   centroid(frame, 1, end, 2, &mass);
   EXPECT_GT(mass, 255.0 * 5);
@@ -203,8 +206,8 @@ TEST(GridPattern, LinesAndCrossingsOnThePlane) {
   EXPECT_TRUE(grid.polylines_world_m[0][0].isApprox(Eigen::Vector3d(0.8, 0.0, 0.35), 1e-12));
   EXPECT_TRUE(grid.polylines_world_m[0][1].isApprox(Eigen::Vector3d(0.8, 0.0, 0.65), 1e-12));
   // Spacing not dividing the size: the remainder is split evenly.
-  const LinePattern uneven = make_grid_pattern(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(),
-                                               Eigen::Vector3d::UnitY(), {0.25, 0.1}, 0.1);
+  const LinePattern uneven =
+      make_grid_pattern(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), {0.25, 0.1}, 0.1);
   ASSERT_EQ(uneven.polylines_world_m.size(), 3U + 2U);
   EXPECT_NEAR(uneven.polylines_world_m[0][0].x(), -0.1, 1e-12);
   EXPECT_NEAR(uneven.polylines_world_m[3][0].x(), -0.125, 1e-12);
@@ -231,10 +234,14 @@ TEST(GridPattern, LinesAndCrossingsOnThePlane) {
 TEST(GridPattern, PaperGridOnTheCornerIsDrawnOnAllThreePlanes) {
   // Three planes meeting in a corner; a grid on each (paper Fig. 9-like pattern).
   std::vector<render::Mesh> corner;
-  corner.push_back(render::make_rectangle("floor", {0.75, 0.75, 0.0}, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), {1.5, 1.5}));
-  corner.push_back(render::make_rectangle("wall_a", {0.75, 0.0, 0.6}, -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ(), {1.5, 1.2}));
-  corner.push_back(render::make_rectangle("wall_b", {0.0, 0.75, 0.6}, Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), {1.5, 1.2}));
-  LinePattern grid = make_grid_pattern({0.4, 0.0, 0.5}, -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ(), {0.4, 0.4}, 0.1);
+  corner.push_back(render::make_rectangle("floor", {0.75, 0.75, 0.0}, Eigen::Vector3d::UnitX(),
+                                          Eigen::Vector3d::UnitY(), {1.5, 1.5}));
+  corner.push_back(render::make_rectangle("wall_a", {0.75, 0.0, 0.6}, -Eigen::Vector3d::UnitX(),
+                                          Eigen::Vector3d::UnitZ(), {1.5, 1.2}));
+  corner.push_back(render::make_rectangle("wall_b", {0.0, 0.75, 0.6}, Eigen::Vector3d::UnitY(),
+                                          Eigen::Vector3d::UnitZ(), {1.5, 1.2}));
+  LinePattern grid =
+      make_grid_pattern({0.4, 0.0, 0.5}, -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ(), {0.4, 0.4}, 0.1);
   append(grid, make_grid_pattern({0.0, 0.4, 0.5}, Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), {0.4, 0.4}, 0.1));
   append(grid, make_grid_pattern({0.4, 0.4, 0.0}, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), {0.4, 0.4}, 0.1));
   RenderGeneratorSettings s;

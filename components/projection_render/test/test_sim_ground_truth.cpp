@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -36,9 +37,12 @@ sim_rig::CheckerboardItem board(const std::string& name, const Eigen::Vector3d& 
 // ask the simulator's ray caster where those projector pixels land.
 TEST(SimGroundTruth, TexturedFeaturesLandWithin2mmOfTheirPlannedPlace) {
   sim_rig::SceneDescription scene = sim_rig::load_scene(kParams + "/scene_corner.yaml");
-  scene.checkerboards.push_back(board("on_wall_a", {1.1, 0.0, 0.6}, -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()));
-  scene.checkerboards.push_back(board("on_wall_b", {0.0, 1.1, 0.6}, Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()));
-  scene.checkerboards.push_back(board("on_floor", {1.2, 0.35, 0.0}, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()));
+  scene.checkerboards.push_back(
+      board("on_wall_a", {1.1, 0.0, 0.6}, -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()));
+  scene.checkerboards.push_back(
+      board("on_wall_b", {0.0, 1.1, 0.6}, Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()));
+  scene.checkerboards.push_back(
+      board("on_floor", {1.2, 0.35, 0.0}, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()));
   sim_rig::RigDescription rig = sim_rig::load_rig(kParams + "/sim_rig.yaml");
   rig.trajectory.type = sim_rig::TrajectoryType::fixed;
   rig.trajectory.anchor = sim_rig::TrajectoryAnchor::projector;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <cmath>
@@ -55,7 +56,8 @@ inline Eigen::Vector2d eq1(const render::PinholeIntrinsics& k, const Eigen::Isom
 }
 
 /// Intensity-weighted centroid of channel `c` in a (2r+1)^2 window around `guess`.
-inline Eigen::Vector2d centroid(const cv::Mat& bgr, int c, const Eigen::Vector2d& guess, int r, double* mass = nullptr) {
+inline Eigen::Vector2d centroid(const cv::Mat& bgr, int c, const Eigen::Vector2d& guess, int r,
+                                double* mass = nullptr) {
   double m = 0.0;
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   const int u0 = static_cast<int>(std::lround(guess.x()));

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -44,8 +45,8 @@ struct CheckerWall {
     const double ny = kSquaresY + kCells;
     for (int j = 1; j < kSquaresY; ++j) {
       for (int i = 1; i < kSquaresX; ++i) {
-        inner_corners_world.push_back(centre + Eigen::Vector3d(((i + 1) / nx - 0.5) * size_m.x(),
-                                                               (0.5 - (j + 1) / ny) * size_m.y(), 0.0));
+        inner_corners_world.push_back(
+            centre + Eigen::Vector3d(((i + 1) / nx - 0.5) * size_m.x(), (0.5 - (j + 1) / ny) * size_m.y(), 0.0));
       }
     }
   }
@@ -68,7 +69,7 @@ TEST(Textured, CheckerCornersLandWhereEq1PutsThemFromObliquePoses) {
   ProjectionRenderGenerator gen(settings, model_with(board.mesh), {}, projector);
   const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> poses = {
       // The projector throws upwards (only ~7 deg of its view is below the axis): aim at the board's foot.
-      {{0.05, -0.1, 1.2}, {0.05, -0.15, 0.0}},  // head-on
+      {{0.05, -0.1, 1.2}, {0.05, -0.15, 0.0}},   // head-on
       {{0.55, -0.05, 1.1}, {0.05, -0.15, 0.0}},  // ~25 deg from the right
       {{-0.75, 0.0, 0.9}, {0.05, -0.17, 0.0}},   // ~40 deg from the left
       {{0.2, -0.6, 1.2}, {0.05, -0.2, 0.0}},     // from below
@@ -128,7 +129,8 @@ TEST(Textured, ReducedRenderScaleKeepsFeaturesInPlace) {
     cv::cornerSubPix(grey, found, cv::Size(6, 6), cv::Size(-1, -1),
                      cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
     for (std::size_t i = 0; i < found.size(); ++i) {
-      EXPECT_LE((Eigen::Vector2d(found[i].x, found[i].y) - expected[i]).norm(), 0.5) << "lens " << lens << " corner " << i;
+      EXPECT_LE((Eigen::Vector2d(found[i].x, found[i].y) - expected[i]).norm(), 0.5)
+          << "lens " << lens << " corner " << i;
     }
   }
 }
@@ -144,7 +146,8 @@ TEST(Textured, FrameIsTheAlbedoAndBlackOffTheModel) {
   ASSERT_TRUE(out.content_shown()) << out.outcome.to_string();
   // A wall point away from the poster shows the wall albedo (0.2, 0.4, 0.6) exactly (BGR 153, 102, 51).
   const Eigen::Vector2d uv = eq1(projector, pose.T_world_projector, {0.7, -0.3, 0.0});
-  const cv::Vec3b wall = frame.at<cv::Vec3b>(static_cast<int>(std::lround(uv.y())), static_cast<int>(std::lround(uv.x())));
+  const cv::Vec3b wall =
+      frame.at<cv::Vec3b>(static_cast<int>(std::lround(uv.y())), static_cast<int>(std::lround(uv.x())));
   EXPECT_NEAR(wall[0], 153, 1);
   EXPECT_NEAR(wall[1], 102, 1);
   EXPECT_NEAR(wall[2], 51, 1);
@@ -199,8 +202,8 @@ TEST(Textured, LensPrecompensationPutsCornersAtTheDistortedPixel) {
     worst = std::max(worst, (Eigen::Vector2d(found[i].x, found[i].y) - physical[i]).norm());
     shift = std::max(shift, (physical[i] - ideal[i]).norm());
   }
-  EXPECT_GT(shift, 5.0);    // the lens moves these corners visibly...
-  EXPECT_LE(worst, 0.5);    // ...and the frame follows it
+  EXPECT_GT(shift, 5.0);  // the lens moves these corners visibly...
+  EXPECT_LE(worst, 0.5);  // ...and the frame follows it
 }
 
 }  // namespace

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // projection_render component: the non-planar projection generator. Renders the textured BIM
 // model (or the depth-tested line pattern of its planned points and polylines) from the tracked
 // projector pose with K_p, behind the same fail-safe as the planar generator.
@@ -42,8 +43,8 @@ class ProjectionRenderComponent : public node_common::ProjectionNode {
       if (generator_) generator_->update_live_settings(next);
       settings_ = next;
     });
-    logger().info("BIM model %s: %zu meshes, %zu planned points, %zu polylines", file.source_file.c_str(), model_.size(),
-                  pattern_.points_world_m.size(), pattern_.polylines_world_m.size());
+    logger().info("BIM model %s: %zu meshes, %zu planned points, %zu polylines", file.source_file.c_str(),
+                  model_.size(), pattern_.points_world_m.size(), pattern_.polylines_world_m.size());
     start_io();
   }
 

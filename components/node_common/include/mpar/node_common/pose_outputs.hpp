@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The rig-pose outputs every tracker node publishes (planar_pose from tags, icp_tracker from
 // depth): pose/tracking with the verdict and both poses, and, when there is a pose, pose/camera
@@ -53,7 +54,8 @@ class PoseOutputs {
  public:
   explicit PoseOutputs(rt::Node& node)
       : tf_pub_(node.create_publisher<tf2_msgs::msg::TFMessage>("tf", rt::QoS().keep_last(100))),
-        pose_pub_(node.create_publisher<geometry_msgs::msg::PoseWithCovarianceStamped>("pose/camera", rt::QoS().keep_last(10))),
+        pose_pub_(node.create_publisher<geometry_msgs::msg::PoseWithCovarianceStamped>("pose/camera",
+                                                                                       rt::QoS().keep_last(10))),
         status_pub_(node.create_publisher<mpar_msgs::msg::TrackingStatus>("pose/tracking", rt::QoS().keep_last(10))) {}
 
   /// Publishes `status` (header: stamp, world frame); with `has_pose`, also its world_camera as

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The DDS side every projection generator node shares (planar warp, rendered model): the
 // fail-safe's parameters, the projector's calibration (latched camera_info or a file),

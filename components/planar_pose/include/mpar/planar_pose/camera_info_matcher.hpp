@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Pairs each frame's tag detections with the camera_info of the same stamp. On a fresh start and
 // in bags the detections of an image often arrive before its camera_info (the detector answers

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <array>
@@ -29,13 +30,13 @@ class YamlReader {
   void finish() const;
 
   /// False (with an error) unless `node` is a map; flags keys outside `allowed`.
-  bool check_map(const YAML::Node& node, const std::string& path,
-                 std::initializer_list<const char*> allowed);
+  bool check_map(const YAML::Node& node, const std::string& path, std::initializer_list<const char*> allowed);
   bool has(const YAML::Node& map, const char* key) const { return map[key].IsDefined() && !map[key].IsNull(); }
 
   std::optional<double> number(const YAML::Node& map, const std::string& path, const char* key, bool required = true);
   std::optional<int> integer(const YAML::Node& map, const std::string& path, const char* key, bool required = true);
-  std::optional<std::string> text(const YAML::Node& map, const std::string& path, const char* key, bool required = true);
+  std::optional<std::string> text(const YAML::Node& map, const std::string& path, const char* key,
+                                  bool required = true);
   std::optional<bool> boolean(const YAML::Node& map, const std::string& path, const char* key, bool required = true);
   /// A flow sequence of finite numbers; `expected` = 0 accepts any length.
   std::optional<std::vector<double>> numbers(const YAML::Node& map, const std::string& path, const char* key,

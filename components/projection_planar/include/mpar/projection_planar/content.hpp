@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <array>
@@ -30,7 +31,8 @@ struct Content {
 /// Validates and completes an item: image non-empty (converted to BGR), corners finite, on one
 /// plane (within `planarity_tolerance_m`), forming a convex, non-self-intersecting quad of
 /// non-zero area. Throws std::invalid_argument naming `source` and the item.
-ContentItem make_content_item(std::string name, const cv::Mat& image, const std::array<Eigen::Vector3d, 4>& corners_world_m,
+ContentItem make_content_item(std::string name, const cv::Mat& image,
+                              const std::array<Eigen::Vector3d, 4>& corners_world_m,
                               const std::string& source = "content", double planarity_tolerance_m = 5e-4);
 
 /// Loads

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <string>
@@ -29,9 +30,9 @@ Eigen::Matrix3d plane_to_projector_homography(const Eigen::Matrix3d& K_p, const 
 
 struct WarpStats {
   int items_drawn = 0;
-  int items_outside = 0;       ///< entirely outside the projector frame
-  int items_behind = 0;        ///< a corner at or behind the projector plane: not drawn
-  double min_depth_m = 0.0;    ///< nearest item corner along the projector's z (0 if none)
+  int items_outside = 0;     ///< entirely outside the projector frame
+  int items_behind = 0;      ///< a corner at or behind the projector plane: not drawn
+  double min_depth_m = 0.0;  ///< nearest item corner along the projector's z (0 if none)
   double max_depth_m = 0.0;
 };
 
@@ -63,8 +64,8 @@ class PlanarWarper {
   WarpSettings settings_;
   std::vector<cv::Mat> coverage_;  // per item: 255 over the image (alpha source)
   cv::Mat colour_tmp_, alpha_tmp_;
-  cv::Mat ideal_;           // undistorted frame when pre-compensating
-  cv::Mat map1_, map2_;     // distorted projector pixel -> ideal pixel (fixed point)
+  cv::Mat ideal_;        // undistorted frame when pre-compensating
+  cv::Mat map1_, map2_;  // distorted projector pixel -> ideal pixel (fixed point)
 };
 
 }  // namespace mpar::projection_planar

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <memory>
@@ -22,10 +23,10 @@ struct RenderStats {
   double total_ms = 0.0;
   int points_visible = 0;
   int points_occluded = 0;
-  int points_outside = 0;    ///< behind the projector or off the frame
-  int segments_visible = 0;  ///< segments with at least one visible sample
-  int segments_occluded = 0; ///< segments in the frustum whose samples are all occluded
-  int segments_outside = 0;  ///< segments entirely outside the frustum
+  int points_outside = 0;     ///< behind the projector or off the frame
+  int segments_visible = 0;   ///< segments with at least one visible sample
+  int segments_occluded = 0;  ///< segments in the frustum whose samples are all occluded
+  int segments_outside = 0;   ///< segments entirely outside the frustum
   int samples_visible = 0;
   int samples_occluded = 0;
   /// Depth range (projector z) of the content that is shown; NaN if nothing is in view.
@@ -51,15 +52,16 @@ class ProjectionRenderGenerator {
   /// Throws std::invalid_argument on invalid settings, an empty model, non-finite vertices or
   /// pattern points, an empty pattern in line-pattern mode or invalid projector intrinsics;
   /// std::runtime_error if the renderer cannot be created.
-  ProjectionRenderGenerator(const RenderGeneratorSettings& settings, const std::vector<render::Mesh>& model_meshes_world,
-                            LinePattern pattern, const render::PinholeIntrinsics& projector);
+  ProjectionRenderGenerator(const RenderGeneratorSettings& settings,
+                            const std::vector<render::Mesh>& model_meshes_world, LinePattern pattern,
+                            const render::PinholeIntrinsics& projector);
   /// The projector as its camera_info describes it (K, size, lens); `near_m`/`far_m` clip the
   /// render. With settings.precompensate_distortion and a distorted lens, frames are pre-distorted
   /// (textured: a remap map built here, ~1-2 s at 1080p). Throws as above, also for an invalid
   /// camera_info.
-  ProjectionRenderGenerator(const RenderGeneratorSettings& settings, const std::vector<render::Mesh>& model_meshes_world,
-                            LinePattern pattern, const planar_pose::CameraInfo& projector_info, double near_m = 0.1,
-                            double far_m = 10.0);
+  ProjectionRenderGenerator(const RenderGeneratorSettings& settings,
+                            const std::vector<render::Mesh>& model_meshes_world, LinePattern pattern,
+                            const planar_pose::CameraInfo& projector_info, double near_m = 0.1, double far_m = 10.0);
   ~ProjectionRenderGenerator();
   ProjectionRenderGenerator(const ProjectionRenderGenerator&) = delete;
   ProjectionRenderGenerator& operator=(const ProjectionRenderGenerator&) = delete;
@@ -100,8 +102,8 @@ class ProjectionRenderGenerator {
   cv::Mat depth_;
   bool precompensate_ = false;
   planar_pose::CameraInfo lens_;
-  cv::Mat ideal_;          // textured colour pass when it is not the output frame itself
-  cv::Mat map1_, map2_;    // physical projector pixel -> pixel of ideal_ (fixed point)
+  cv::Mat ideal_;        // textured colour pass when it is not the output frame itself
+  cv::Mat map1_, map2_;  // physical projector pixel -> pixel of ideal_ (fixed point)
 };
 
 /// Pinhole part of a camera_info (K and size) with the given clip distances.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <string>
@@ -29,14 +30,14 @@ struct RenderGeneratorSettings {
 
   // --- line pattern ---
   int line_thickness_px = 3;
-  double point_radius_px = 6.0;              ///< filled disc per pattern point; 0 = points not drawn
+  double point_radius_px = 6.0;  ///< filled disc per pattern point; 0 = points not drawn
   cv::Scalar line_colour_bgr{0, 255, 0};
   cv::Scalar point_colour_bgr{0, 0, 255};
-  bool anti_aliased = true;                  ///< cv::LINE_AA (sub-pixel accurate) instead of LINE_8
+  bool anti_aliased = true;  ///< cv::LINE_AA (sub-pixel accurate) instead of LINE_8
   /// A sample is visible if its projector z <= rendered model depth + this (depth-test slack for
   /// rasterised depth on oblique surfaces and for pattern points lying on the model surface).
   double occlusion_tolerance_m = 0.01;
-  double sample_step_px = 2.0;               ///< spacing of depth-tested samples along segments
+  double sample_step_px = 2.0;  ///< spacing of depth-tested samples along segments
   /// Resolution of the occlusion depth map relative to the projector frame (1 = full).
   double depth_map_scale = 0.5;
 
