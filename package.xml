@@ -40,6 +40,7 @@
   <test_depend>libx11-dev</test_depend>
   <test_depend>xvfb</test_depend>
   <test_depend>iproute2</test_depend>
+  <test_depend>clang-format</test_depend>
   <test_depend>nodejs</test_depend>
 
   <export>

@@ -51,6 +51,16 @@ if(MPAR_NODE AND MPAR_NPM)
   set_tests_properties(wire_interop_tracking_status PROPERTIES TIMEOUT 300 RESOURCE_LOCK mcap_interop_npm)
 endif()
 
+# Sources follow .clang-format and carry SPDX lines (tests/format/check_sources.sh).
+find_program(MPAR_CLANG_FORMAT NAMES clang-format clang-format-14)
+if(MPAR_CLANG_FORMAT)
+  add_test(NAME source_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format/check_sources.sh ${MPAR_SOURCE_DIR}
+                                      ${MPAR_CLANG_FORMAT})
+  set_tests_properties(source_format PROPERTIES TIMEOUT 300)
+else()
+  message(WARNING "clang-format not found: the source_format test is not registered")
+endif()
+
 # Closed-loop planar MPAR on the simulated rig (composed bringup), accuracy against ground truth.
 mpar_add_gtest(test_planar_closed_loop SOURCES planar_closed_loop/test_planar_closed_loop.cpp LIBS mpar::runtime TIMEOUT 900)
 target_compile_definitions(test_planar_closed_loop PRIVATE MPAR_BRINGUP_DIR="${MPAR_SOURCE_DIR}/bringup")
