@@ -36,7 +36,8 @@ std::vector<std::string> CaptureSettings::violations() const {
   std::vector<std::string> v = params::violations(capture_parameters(), *this);
   const bool is_device = source == "v4l2";
   const bool is_file = source == "video" || source == "images";
-  if (is_device && device.empty()) v.push_back("device = \"\": must name a V4L2 device (/dev/videoN or an index) for source v4l2");
+  if (is_device && device.empty())
+    v.push_back("device = \"\": must name a V4L2 device (/dev/videoN or an index) for source v4l2");
   if (is_file && path.empty()) {
     v.push_back("path = \"\": must name a video file, image directory or glob for source " + source);
   }

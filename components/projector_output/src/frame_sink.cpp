@@ -34,8 +34,10 @@ const params::Table<SinkSettings>& sink_parameters() {
 
 void SinkSettings::validate(const std::string& source) const {
   std::vector<std::string> errors = params::violations(sink_parameters(), *this);
-  if (sink == "file" && output_dir.empty()) errors.push_back("output_dir = \"\": must name a directory for the file sink");
-  if (sink == "window" && window_name.empty()) errors.push_back("window_name = \"\": must name the window for the window sink");
+  if (sink == "file" && output_dir.empty())
+    errors.push_back("output_dir = \"\": must name a directory for the file sink");
+  if (sink == "window" && window_name.empty())
+    errors.push_back("window_name = \"\": must name the window for the window sink");
   params::throw_if_any(source, errors);
 }
 
@@ -57,9 +59,11 @@ void FrameSink::update_live_settings(const SinkSettings& settings) {
   settings.validate("projector_output");
   std::string fixed;
   for (const auto& f : sink_parameters()) {
-    if (f.change != params::Change::live && f.get(settings) != f.get(settings_)) fixed += (fixed.empty() ? "" : ", ") + f.name;
+    if (f.change != params::Change::live && f.get(settings) != f.get(settings_))
+      fixed += (fixed.empty() ? "" : ", ") + f.name;
   }
-  if (!fixed.empty()) throw std::invalid_argument("projector_output: " + fixed + " can only be set when the sink is made");
+  if (!fixed.empty())
+    throw std::invalid_argument("projector_output: " + fixed + " can only be set when the sink is made");
   settings_ = settings;
 }
 
@@ -75,7 +79,8 @@ class FileSink : public FrameSink {
  public:
   explicit FileSink(const SinkSettings& s) : FrameSink(s) {
     if (mkdir(s.output_dir.c_str(), 0755) != 0 && errno != EEXIST) {
-      throw std::runtime_error("projector_output: cannot create output_dir '" + s.output_dir + "': " + std::strerror(errno));
+      throw std::runtime_error("projector_output: cannot create output_dir '" + s.output_dir +
+                               "': " + std::strerror(errno));
     }
   }
   // settings_ is read per frame: file_every_n and max_files changes apply from the next frame.

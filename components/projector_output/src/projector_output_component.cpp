@@ -40,7 +40,8 @@ class ProjectorOutputComponent : public rt::Node {
       std::lock_guard<std::mutex> lock(sink_mutex_);
       shown = sink_->show(frame, frames_);
     }
-    if (!shown.ok()) logger().error("frame %llu: %s", static_cast<unsigned long long>(frames_), shown.to_string().c_str());
+    if (!shown.ok())
+      logger().error("frame %llu: %s", static_cast<unsigned long long>(frames_), shown.to_string().c_str());
     const std::int64_t t = rt::steady_now_ns();
     if (last_ns_ > 0) {
       const double dt = static_cast<double>(t - last_ns_) * 1e-6;
@@ -52,8 +53,9 @@ class ProjectorOutputComponent : public rt::Node {
     ++frames_;
     const double report_period_s = report_period_s_.load();
     if (report_period_s > 0 && static_cast<double>(t - report_ns_) * 1e-9 >= report_period_s && intervals_ > 0) {
-      logger().info("%llu frames, %.1f fps, interval mean %.1f ms max %.1f ms", static_cast<unsigned long long>(frames_),
-                    1000.0 * static_cast<double>(intervals_) / sum_ms_, sum_ms_ / static_cast<double>(intervals_), max_ms_);
+      logger().info("%llu frames, %.1f fps, interval mean %.1f ms max %.1f ms",
+                    static_cast<unsigned long long>(frames_), 1000.0 * static_cast<double>(intervals_) / sum_ms_,
+                    sum_ms_ / static_cast<double>(intervals_), max_ms_);
       report_ns_ = t;
       sum_ms_ = max_ms_ = 0.0;
       intervals_ = 0;

@@ -36,8 +36,8 @@ TEST(RendererParameters, EveryBrokenRuleIsListedWithThePrefix) {
   s.shadow_bias = -1e-6;
   const auto v = s.violations("renderer.");
   ASSERT_EQ(v.size(), 4u);
-  for (const char* name : {"renderer.llvmpipe_threads", "renderer.max_anisotropy", "renderer.shadow_map_scale",
-                           "renderer.shadow_bias"}) {
+  for (const char* name :
+       {"renderer.llvmpipe_threads", "renderer.max_anisotropy", "renderer.shadow_map_scale", "renderer.shadow_bias"}) {
     bool found = false;
     for (const auto& m : v) found = found || m.rfind(name, 0) == 0;
     EXPECT_TRUE(found) << name;

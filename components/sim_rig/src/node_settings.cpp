@@ -6,7 +6,8 @@ namespace mpar::sim_rig {
 const params::Table<SimRigNodeSettings>& sim_rig_node_parameters() {
   using S = SimRigNodeSettings;
   static const params::Table<S> table = {
-      params::field("scene_file", &S::scene_file, "", "scene YAML (planes, boxes, tags, meshes); relative: the share directory"),
+      params::field("scene_file", &S::scene_file, "",
+                    "scene YAML (planes, boxes, tags, meshes); relative: the share directory"),
       params::field("rig_file", &S::rig_file, "",
                     "rig YAML (calibration, lighting, noise, trajectory, seed); relative: the share directory"),
       params::choice("mode", &S::mode, {{"realtime", StepMode::realtime}, {"lockstep", StepMode::lockstep}},
@@ -20,7 +21,9 @@ const params::Table<SimRigNodeSettings>& sim_rig_node_parameters() {
           .range(0.001, 60.0)
           .live(),
       params::field("publish_depth", &S::publish_depth, "", "render the depth camera and publish camera/depth/points"),
-      params::field("max_steps", &S::max_steps, "", "stop stepping after this many steps (0 = no limit)").at_least(0).live(),
+      params::field("max_steps", &S::max_steps, "", "stop stepping after this many steps (0 = no limit)")
+          .at_least(0)
+          .live(),
       params::field("wait_for_subscribers", &S::wait_for_subscribers, "",
                     "hold the first step until camera/image_raw has this many subscriptions (0 = do not wait)")
           .at_least(0),

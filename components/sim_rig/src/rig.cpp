@@ -10,7 +10,8 @@ namespace {
 
 bool is_rigid(const Eigen::Isometry3d& T) {
   const Eigen::Matrix3d R = T.linear();
-  return T.matrix().allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 && R.determinant() > 0.0;
+  return T.matrix().allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 &&
+         R.determinant() > 0.0;
 }
 
 // [x, y, z, roll, pitch, yaw] (m, deg; R = Rz Ry Rx) of a pose, as the table lists poses.
@@ -18,8 +19,12 @@ std::vector<double> pose_numbers(const Eigen::Isometry3d& T) {
   const Eigen::Matrix3d R = T.linear();
   const double deg = 180.0 / M_PI;
   const Eigen::Vector3d t = T.translation();
-  std::vector<double> out{t.x(), t.y(), t.z(), std::atan2(R(2, 1), R(2, 2)) * deg,
-                          std::asin(std::clamp(-R(2, 0), -1.0, 1.0)) * deg, std::atan2(R(1, 0), R(0, 0)) * deg};
+  std::vector<double> out{t.x(),
+                          t.y(),
+                          t.z(),
+                          std::atan2(R(2, 1), R(2, 2)) * deg,
+                          std::asin(std::clamp(-R(2, 0), -1.0, 1.0)) * deg,
+                          std::atan2(R(1, 0), R(0, 0)) * deg};
   for (double& x : out) x += 0.0;  // -0.0 (asin(-0)) reads as 0.0
   return out;
 }
@@ -33,14 +38,15 @@ Eigen::Isometry3d pose_from_numbers(const double* v) {
 
 void expect_size(const std::vector<double>& v, std::size_t n, const char* what) {
   if (v.size() != n) {
-    throw std::invalid_argument(std::string(what) + " needs " + std::to_string(n) + " numbers, got " + std::to_string(v.size()));
+    throw std::invalid_argument(std::string(what) + " needs " + std::to_string(n) + " numbers, got " +
+                                std::to_string(v.size()));
   }
 }
 
 // A 3-vector member of a trajectory block as a list of 3 numbers.
 template <class Block>
-params::Field<TrajectorySettings> vector3(std::string name, Block TrajectorySettings::*block, Eigen::Vector3d Block::*member,
-                                          std::string unit, std::string doc) {
+params::Field<TrajectorySettings> vector3(std::string name, Block TrajectorySettings::*block,
+                                          Eigen::Vector3d Block::*member, std::string unit, std::string doc) {
   return params::computed<TrajectorySettings, std::vector<double>>(
       std::move(name), std::move(unit), std::move(doc),
       [block, member](const TrajectorySettings& s) {
@@ -58,10 +64,12 @@ params::Field<TrajectorySettings> vector3(std::string name, Block TrajectorySett
 const params::Table<TrajectorySettings>& trajectory_parameters() {
   using S = TrajectorySettings;
   static const params::Table<S> table = {
-      params::choice("type", &S::type,
-                     {{"fixed", TrajectoryType::fixed}, {"sweep", TrajectoryType::sweep}, {"random", TrajectoryType::random}},
-                     "fixed: a list of poses; sweep: distances x angles in front of a target; random: smooth seeded motion"),
-      params::choice("anchor", &S::anchor, {{"camera", TrajectoryAnchor::camera}, {"projector", TrajectoryAnchor::projector}},
+      params::choice(
+          "type", &S::type,
+          {{"fixed", TrajectoryType::fixed}, {"sweep", TrajectoryType::sweep}, {"random", TrajectoryType::random}},
+          "fixed: a list of poses; sweep: distances x angles in front of a target; random: smooth seeded motion"),
+      params::choice("anchor", &S::anchor,
+                     {{"camera", TrajectoryAnchor::camera}, {"projector", TrajectoryAnchor::projector}},
                      "the rig frame the trajectory moves; the others follow through the true extrinsics"),
       params::field("loop", &S::loop, "", "fixed / sweep: start again after the last pose (else hold it)"),
       params::computed<S, std::vector<double>>(
@@ -77,12 +85,15 @@ const params::Table<TrajectorySettings>& trajectory_parameters() {
             return out;
           },
           [](S& s, const std::vector<double>& v) {
-            if (v.size() % 6 != 0) throw std::invalid_argument("poses need 6 numbers each, got " + std::to_string(v.size()));
+            if (v.size() % 6 != 0)
+              throw std::invalid_argument("poses need 6 numbers each, got " + std::to_string(v.size()));
             s.fixed.T_world_anchor.clear();
             for (std::size_t i = 0; i < v.size(); i += 6) s.fixed.T_world_anchor.push_back(pose_from_numbers(&v[i]));
           }),
-      params::field("fixed.dwell_s", &S::fixed, &FixedTrajectory::dwell_s, "s", "fixed: time spent at each pose").above(0.0),
-      vector3("sweep.target_m", &S::sweep, &SweepTrajectory::target_m, "m", "sweep: the world point every pose looks at"),
+      params::field("fixed.dwell_s", &S::fixed, &FixedTrajectory::dwell_s, "s", "fixed: time spent at each pose")
+          .above(0.0),
+      vector3("sweep.target_m", &S::sweep, &SweepTrajectory::target_m, "m",
+              "sweep: the world point every pose looks at"),
       vector3("sweep.surface_normal", &S::sweep, &SweepTrajectory::surface_normal, "",
               "sweep: unit direction from the target to the 0-degree poses"),
       vector3("sweep.up", &S::sweep, &SweepTrajectory::up, "",
@@ -93,7 +104,8 @@ const params::Table<TrajectorySettings>& trajectory_parameters() {
       params::field("sweep.angles_deg", &S::sweep, &SweepTrajectory::angles_deg, "deg",
                     "sweep: rotations of the viewing direction about up, inner loop (at least one)")
           .range(-89.0, 89.0),
-      params::field("sweep.dwell_s", &S::sweep, &SweepTrajectory::dwell_s, "s", "sweep: time spent at each pose").above(0.0),
+      params::field("sweep.dwell_s", &S::sweep, &SweepTrajectory::dwell_s, "s", "sweep: time spent at each pose")
+          .above(0.0),
       params::computed<S, std::vector<double>>(
           "random.centre", "m, deg",
           "random: T_world_anchor the motion starts at and stays around, [x, y, z, roll, pitch, yaw] (the file also "

@@ -67,7 +67,8 @@ class SimRigComponent : public rt::Node {
 
     image_pub_ = create_publisher<sensor_msgs::msg::Image>("camera/image_raw", rt::QoS().keep_last(5));
     info_pub_ = create_publisher<sensor_msgs::msg::CameraInfo>("camera/camera_info", rt::QoS().keep_last(5));
-    projector_info_pub_ = create_publisher<sensor_msgs::msg::CameraInfo>("projector/camera_info", rt::QoS::transient_local());
+    projector_info_pub_ =
+        create_publisher<sensor_msgs::msg::CameraInfo>("projector/camera_info", rt::QoS::transient_local());
     // The projector's true intrinsics of each step (they drift with distance, paper 4.3.2).
     true_projector_info_pub_ =
         create_publisher<sensor_msgs::msg::CameraInfo>("ground_truth/projector/camera_info", rt::QoS().keep_last(50));
@@ -111,7 +112,9 @@ class SimRigComponent : public rt::Node {
 
  private:
   // Real time steps at rate_hz; lock-step wakes every lockstep_timeout_s to step past a missing answer.
-  double timer_period_s(const SimRigNodeSettings& s) const { return lockstep_ ? s.lockstep_timeout_s : 1.0 / s.rate_hz; }
+  double timer_period_s(const SimRigNodeSettings& s) const {
+    return lockstep_ ? s.lockstep_timeout_s : 1.0 / s.rate_hz;
+  }
 
   std::shared_ptr<rt::Timer> make_timer(const SimRigNodeSettings& s) {
     return create_wall_timer(std::chrono::nanoseconds(static_cast<std::int64_t>(timer_period_s(s) * 1e9)),

@@ -7,6 +7,7 @@
 
 #include <stdlib.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -27,10 +28,15 @@ double stamp_ns(const sensor_msgs::msg::Image& m) {
   return static_cast<double>(m.header().stamp().sec()) * 1e9 + static_cast<double>(m.header().stamp().nanosec());
 }
 
-// Mean period in ms between the stamps of images [first, last] (real time: stamped when stepped).
-double mean_period_ms(const std::vector<std::shared_ptr<const sensor_msgs::msg::Image>>& images, std::size_t first,
-                      std::size_t last) {
-  return (stamp_ns(*images[last]) - stamp_ns(*images[first])) * 1e-6 / static_cast<double>(last - first);
+// Median interval in ms between the stamps of consecutive images in [first, last]. Real time
+// stamps a frame after rendering it, so a slow render (the first frames compile shaders) moves one
+// stamp: the median ignores it where a mean over a few frames would not.
+double median_period_ms(const std::vector<std::shared_ptr<const sensor_msgs::msg::Image>>& images, std::size_t first,
+                        std::size_t last) {
+  std::vector<double> dt;
+  for (std::size_t i = first; i < last; ++i) dt.push_back((stamp_ns(*images[i + 1]) - stamp_ns(*images[i])) * 1e-6);
+  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+  return dt[dt.size() / 2];
 }
 
 TEST(SimRigNode, LiveRateChangesThePeriodAndRestartOnlySettingsAreRefused) {
@@ -53,7 +59,7 @@ TEST(SimRigNode, LiveRateChangesThePeriodAndRestartOnlySettingsAreRefused) {
   executor.add_node(sim);
   executor.start();
 
-  constexpr std::size_t kBefore = 6;
+  constexpr std::size_t kBefore = 9;
   ASSERT_TRUE(images.wait_for(kBefore, 30s)) << images.size() << " images";
   // Restart-only: the scene and the renderer (its GL objects exist) stay as they were.
   EXPECT_FALSE(sim->try_set_parameter("scene_file", std::string("params/scene_corner.yaml")).successful);
@@ -62,18 +68,19 @@ TEST(SimRigNode, LiveRateChangesThePeriodAndRestartOnlySettingsAreRefused) {
   const auto r = sim->try_set_parameter("rate_hz", 12.5);
   ASSERT_TRUE(r.successful) << r.reason;
   const std::size_t changed_at = images.size();
-  constexpr std::size_t kAfter = 10;
+  constexpr std::size_t kAfter = 13;
   ASSERT_TRUE(images.wait_for(changed_at + kAfter, 30s)) << images.size() << " images";
   executor.stop();
   const auto got = images.snapshot();
   // The first frame after the change may still be on the old timer; the next ones are not.
-  const double before_ms = mean_period_ms(got, 1, kBefore - 1);
-  const double after_ms = mean_period_ms(got, changed_at + 2, changed_at + kAfter - 1);
+  const double before_ms = median_period_ms(got, 2, kBefore - 1);
+  const double after_ms = median_period_ms(got, changed_at + 2, changed_at + kAfter - 1);
   std::printf("sim_rig period at 5 Hz: %.2f ms, after a live change to 12.5 Hz: %.2f ms\n", before_ms, after_ms);
-  // Measured 199.76..201.21 / 79.47..80.62 ms over 3 runs (the timer keeps an absolute schedule;
-  // a step that overruns it restarts it); 5 ms is ~4x the worst deviation, far from the other rate.
-  EXPECT_NEAR(before_ms, 200.0, 5.0);
-  EXPECT_NEAR(after_ms, 80.0, 5.0);
+  // Median intervals measured 199.9..203.7 / 79.4..80.4 ms over 3 runs at load 2.2 (the timer keeps an
+  // absolute schedule; a frame's stamp follows its render time); 10 ms is ~3x the worst deviation
+  // and far from the other rate.
+  EXPECT_NEAR(before_ms, 200.0, 10.0);
+  EXPECT_NEAR(after_ms, 80.0, 10.0);
 }
 
 }  // namespace

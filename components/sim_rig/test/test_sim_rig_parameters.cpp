@@ -63,8 +63,9 @@ TEST(SimRigParameters, NodeSettingsListEveryBrokenRule) {
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
     EXPECT_EQ(what.rfind("node '/sim'", 0), 0u) << what;
-    for (const char* head : {"\n  rate_hz = 0.0:", "\n  max_steps = -1:", "\n  occlusion_intervals_s = [2.0, 1.0, 3.0]: must hold",
-                             "\n  occlusion_intervals_s = [2.0, 1.0, 3.0]: interval 0"}) {
+    for (const char* head :
+         {"\n  rate_hz = 0.0:", "\n  max_steps = -1:", "\n  occlusion_intervals_s = [2.0, 1.0, 3.0]: must hold",
+          "\n  occlusion_intervals_s = [2.0, 1.0, 3.0]: interval 0"}) {
       EXPECT_NE(what.find(head), std::string::npos) << head << " in " << what;
     }
   }

@@ -15,12 +15,12 @@ namespace mpar::projector_output {
 /// Where projector frames go: a display (the real projector is one), files, or nowhere.
 /// sink_parameters() has the rules; file_every_n and max_files may change between frames.
 struct SinkSettings {
-  std::string sink = "null";        ///< null | file | window
+  std::string sink = "null";                    ///< null | file | window
   std::string output_dir = "projector_frames";  ///< file: PNG files <output_dir>/frame_<n>.png
-  int file_every_n = 1;             ///< file: write every n-th frame (>= 1)
-  int max_files = 0;                ///< file: stop writing after this many (0 = no limit)
+  int file_every_n = 1;                         ///< file: write every n-th frame (>= 1)
+  int max_files = 0;                            ///< file: stop writing after this many (0 = no limit)
   std::string window_name = "mpar projector";
-  int screen_x = 0;                 ///< window: top-left of the projector's screen in the desktop
+  int screen_x = 0;  ///< window: top-left of the projector's screen in the desktop
   int screen_y = 0;
   bool fullscreen = true;
   /// Throws std::invalid_argument listing every violation (table rules and cross-field rules),
