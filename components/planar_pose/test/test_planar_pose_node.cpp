@@ -6,7 +6,8 @@
 //   dark; tf_static with the extrinsic adds the projector pose and the projection lights up;
 // - detections that come before their camera_info are held for it; without any camera_info a
 //   frame is answered "waiting for camera/camera_info" by the node's timer after
-//   camera_info_wait_s; a camera_info that changes mid-stream is taken.
+//   camera_info_wait_s; a camera_info that changes mid-stream is taken;
+// - a live quality gate (min_tags_ok) changes the verdict of the next frame, the method is refused.
 #include <gtest/gtest.h>
 
 #include <stdlib.h>
@@ -216,6 +217,27 @@ TEST_F(PlanarPoseNode, CameraPoseWithoutTheExtrinsicAndTheProjectorPoseOnceTfSta
   for (const auto& p : projections_.snapshot())
     lit = lit || (rt::Time::from_msg(p->header().stamp()).ns == stamp && p->projecting());
   EXPECT_TRUE(lit) << "the frame with both poses was not projected";
+
+  // Live, while running: the generator stops showing degraded poses, and the pose node degrades
+  // every pose (more tags asked for than the map has): the next frame is not projected.
+  ASSERT_TRUE(projection_->try_set_parameter("allow_degraded", false).successful);
+  ASSERT_TRUE(pose_node_->try_set_parameter("min_tags_ok", std::int64_t{100}).successful);
+  const std::size_t answered = statuses_.size();  // before publishing: the answer may come at once
+  stamp = probe_->now().ns;
+  info_->publish(camera_info_msg(camera_, stamp));
+  publish_detections(camera_, truth_, stamp);
+  const auto degraded = answer(answered + 1, stamp);
+  ASSERT_TRUE(degraded);
+  EXPECT_EQ(degraded->state(), mpar_msgs::msg::TrackingStatus_Constants::STATE_DEGRADED) << degraded->reason();
+  std::shared_ptr<const mpar_msgs::msg::ProjectionStatus> withheld;
+  // Its projection status may already be in (then the first wait returns at once).
+  for (std::size_t n = projections_.size(); n < 200 && !withheld && projections_.wait_for(n, 10s); ++n) {
+    for (const auto& p : projections_.snapshot()) {
+      if (rt::Time::from_msg(p->header().stamp()).ns == stamp) withheld = p;
+    }
+  }
+  ASSERT_TRUE(withheld) << "no projection status for the degraded frame";
+  EXPECT_FALSE(withheld->projecting()) << withheld->reason();
 }
 
 TEST_F(PlanarPoseNode, DetectionsBeforeTheirCameraInfoAreHeldAndAChangedCameraInfoIsTaken) {
@@ -264,4 +286,35 @@ TEST_F(PlanarPoseNode, WithoutCameraInfoAFrameIsAnsweredAtItsDeadlineByTheTimer)
   EXPECT_GE(waited_s, 0.3);
   EXPECT_LT(waited_s, 5.0);
   std::printf("answered %.3f s after the detections (camera_info_wait_s 0.3)\n", waited_s);
+}
+
+TEST_F(PlanarPoseNode, LiveGateChangeAppliesToTheNextFrameAndTheMethodIsRefused) {
+  start({{"camera_info_wait_s", "10.0"}});
+  // Ok with min_tags_ok 2; degraded once it asks for more tags than the map has (14).
+  std::int64_t t = 2000 * kFrameNs;
+  info_->publish(camera_info_msg(camera_, t));
+  publish_detections(camera_, truth_, t);
+  auto s = answer(1, t);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->state(), kStateOk) << s->reason();
+
+  auto r = pose_node_->try_set_parameter("min_tags_ok", std::int64_t{100});
+  ASSERT_TRUE(r.successful) << r.reason;
+  r = pose_node_->try_set_parameter("method", std::string("homography"));
+  EXPECT_FALSE(r.successful);
+  t += kFrameNs;
+  info_->publish(camera_info_msg(camera_, t));
+  publish_detections(camera_, truth_, t);
+  s = answer(2, t);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->state(), mpar_msgs::msg::TrackingStatus_Constants::STATE_DEGRADED) << s->reason();
+  EXPECT_EQ(s->method(), "refined");
+
+  ASSERT_TRUE(pose_node_->try_set_parameter("min_tags_ok", std::int64_t{2}).successful);
+  t += kFrameNs;
+  info_->publish(camera_info_msg(camera_, t));
+  publish_detections(camera_, truth_, t);
+  s = answer(3, t);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->state(), kStateOk) << s->reason();
 }
