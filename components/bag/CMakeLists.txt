@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mpar_bag: middleware-free MCAP (rosbag2 layout) writer, reader, recover and ros2msg schema table.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MPAR_BAG_ZSTD REQUIRED IMPORTED_TARGET libzstd)

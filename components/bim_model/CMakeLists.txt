@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mpar_bim_model: middleware-free core that loads as-built / as-planned BIM models (Assimp), places
 # them in `world`, samples model point clouds for registration and reads the planned features
 # (points, polylines) of a BIM parameter file. The DDS node and the tracker wrap it.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # projection_evaluator: projection error of the running pipeline against the simulator's truth.
 # The core (no runtime, no messages): per-point errors, stamp matching, buckets, statistics, tables.
 add_library(mpar_projection_evaluator_core SHARED

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Recording benchmark: 1280x720 bgr8 images at 30 Hz + 640x576 xyz float32 clouds at 30 Hz,
 // `--seconds` of data written as fast as possible, then read back through the index.
 //   mpar_bag_bench [--seconds 60] [--compression zstd|lz4|none] [--level 1] [--threads 0]
@@ -108,7 +109,10 @@ int main(int argc, char** argv) {
     } else if (a == "--keep") {
       keep = true;
     } else {
-      std::fprintf(stderr, "usage: %s [--seconds N] [--compression zstd|lz4|none] [--level L] [--threads T] [--chunk-mib M] [--background] [--no-data-crc] [--out FILE] [--keep] [--json FILE]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--seconds N] [--compression zstd|lz4|none] [--level L] [--threads T] [--chunk-mib M] "
+                   "[--background] [--no-data-crc] [--out FILE] [--keep] [--json FILE]\n",
+                   argv[0]);
       return 2;
     }
   }
@@ -126,7 +130,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   const auto si = w.add_schema("sensor_msgs/msg/Image", "ros2msg", full_schema_text("sensor_msgs/msg/Image").value());
-  const auto sc = w.add_schema("sensor_msgs/msg/PointCloud2", "ros2msg", full_schema_text("sensor_msgs/msg/PointCloud2").value());
+  const auto sc =
+      w.add_schema("sensor_msgs/msg/PointCloud2", "ros2msg", full_schema_text("sensor_msgs/msg/PointCloud2").value());
   const std::string qos = qos_profiles_to_yaml({QosProfile::sensor_data()});
   const auto ci = w.add_channel("/camera/image_raw", si.value, "cdr", {{"offered_qos_profiles", qos}});
   const auto cc = w.add_channel("/camera/depth/points", sc.value, "cdr", {{"offered_qos_profiles", qos}});
@@ -155,17 +160,21 @@ int main(int argc, char** argv) {
   }
   const double file_mb = static_cast<double>(w.bytes_written()) / 1e6;
   const double raw_mb = static_cast<double>(raw_bytes) / 1e6;
-  std::printf("write: %d s of data (%d images 1280x720 bgr8 + %d clouds 640x576 xyz), compression %s level %d, %d zstd threads, chunk %.1f MiB, %s\n",
-              seconds, frames, frames, *compression_name(o.compression) != 0 ? compression_name(o.compression) : "none",
-              o.compression_level, o.compression_threads, static_cast<double>(o.chunk_size_bytes) / 1048576.0,
-              o.background_thread ? "background writer thread" : "inline");
-  std::printf("write: %.0f MB raw -> %.0f MB file (ratio %.2f) in %.2f s: %.0f MB/s raw, %.2fx real time, "
-              "slowest frame pair %.1f ms -> %s\n",
-              raw_mb, file_mb, raw_mb / file_mb, write_s, raw_mb / write_s, seconds / write_s, max_write_s * 1e3,
-              write_s < seconds ? "keeps up" : "DOES NOT keep up");
+  std::printf(
+      "write: %d s of data (%d images 1280x720 bgr8 + %d clouds 640x576 xyz), compression %s level %d, %d zstd "
+      "threads, chunk %.1f MiB, %s\n",
+      seconds, frames, frames, *compression_name(o.compression) != 0 ? compression_name(o.compression) : "none",
+      o.compression_level, o.compression_threads, static_cast<double>(o.chunk_size_bytes) / 1048576.0,
+      o.background_thread ? "background writer thread" : "inline");
+  std::printf(
+      "write: %.0f MB raw -> %.0f MB file (ratio %.2f) in %.2f s: %.0f MB/s raw, %.2fx real time, "
+      "slowest frame pair %.1f ms -> %s\n",
+      raw_mb, file_mb, raw_mb / file_mb, write_s, raw_mb / write_s, seconds / write_s, max_write_s * 1e3,
+      write_s < seconds ? "keeps up" : "DOES NOT keep up");
   std::printf("write: CPU %.2f core-seconds per second of data (the machine has 2 cores)\n", write_cpu_s / seconds);
-  mpar::bench::JsonReport report("mpar_bag_bench",
-                                 "MCAP writer then reader: 1280x720 bgr8 images + 640x576 xyz clouds at 30 Hz each, written as fast as possible");
+  mpar::bench::JsonReport report(
+      "mpar_bag_bench",
+      "MCAP writer then reader: 1280x720 bgr8 images + 640x576 xyz clouds at 30 Hz each, written as fast as possible");
   report.setting("seconds_of_data", seconds);
   report.setting("compression", *compression_name(o.compression) != 0 ? compression_name(o.compression) : "none");
   report.setting("level", o.compression_level);
@@ -173,8 +182,9 @@ int main(int argc, char** argv) {
   report.setting("chunk_mib", static_cast<double>(o.chunk_size_bytes) / 1048576.0);
   report.setting("background_thread", o.background_thread);
   report.setting("data_crc", o.compute_data_crc);
-  report.table("write", {"raw MB", "file MB", "ratio", "wall s", "raw MB/s", "real-time factor", "slowest frame pair ms",
-                         "CPU core-s per s of data"})
+  report
+      .table("write", {"raw MB", "file MB", "ratio", "wall s", "raw MB/s", "real-time factor", "slowest frame pair ms",
+                       "CPU core-s per s of data"})
       .row({raw_mb, file_mb, raw_mb / file_mb, write_s, raw_mb / write_s, seconds / write_s, max_write_s * 1e3,
             write_cpu_s / seconds});
   report.target("writer keeps up (real-time factor)", seconds / write_s, ">=", 1.0, "x");
@@ -199,7 +209,9 @@ int main(int argc, char** argv) {
   std::printf("read:  %llu messages, %.0f MB in %.2f s: %.0f MB/s of messages (%.0f MB/s of file)\n",
               static_cast<unsigned long long>(read_msgs), static_cast<double>(read_bytes) / 1e6, read_s,
               static_cast<double>(read_bytes) / 1e6 / read_s, file_mb / read_s);
-  report.table("read back through the index", {"messages", "MB of messages", "wall s", "MB/s of messages", "MB/s of file"})
+  report
+      .table("read back through the index",
+             {"messages", "MB of messages", "wall s", "MB/s of messages", "MB/s of file"})
       .row({read_msgs, static_cast<double>(read_bytes) / 1e6, read_s, static_cast<double>(read_bytes) / 1e6 / read_s,
             file_mb / read_s});
   if (!report.write(json)) return 1;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Synthetic sensor payloads for the recording benchmarks (mpar_bag_bench, mpar_record_bench):
 // a 1280x720 bgr8 image and a 640x576 xyz float32 cloud that compress like a real sensor
@@ -30,7 +31,8 @@ inline std::vector<uint8_t> synthetic_bgr8(int variant) {
       const int noise = static_cast<int>(rng.next() >> 29) - 4;  // -4..3
       const int v = tag ? 20 + noise : wall + noise;
       for (int c = 0; c < 3; ++c) {
-        px[static_cast<size_t>((y * kImageWidth + x) * 3 + c)] = static_cast<uint8_t>(std::min(255, std::max(0, v + 10 * c)));
+        px[static_cast<size_t>((y * kImageWidth + x) * 3 + c)] =
+            static_cast<uint8_t>(std::min(255, std::max(0, v + 10 * c)));
       }
     }
   }
@@ -45,7 +47,8 @@ inline std::vector<uint8_t> synthetic_xyz(int variant) {
   for (int v = 0; v < kCloudHeight; ++v) {
     for (int u = 0; u < kCloudWidth; ++u) {
       const double z_m = std::round((2.0 + 0.4 * std::fabs(u - 320 - variant) / 320.0) * 1000.0 +
-                                    static_cast<int>(rng.next() >> 30) - 2) / 1000.0;
+                                    static_cast<int>(rng.next() >> 30) - 2) /
+                         1000.0;
       const float xyz[3] = {static_cast<float>((u - 320) / 504.0 * z_m), static_cast<float>((v - 288) / 504.0 * z_m),
                             static_cast<float>(z_m)};
       std::memcpy(&data[static_cast<size_t>((v * kCloudWidth + u) * 12)], xyz, 12);

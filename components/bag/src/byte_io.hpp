@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Little-endian encoding into a byte vector and bounds-checked decoding from a byte range.
 // Internal to mpar_bag.
@@ -123,9 +124,8 @@ class Cursor {
   bool need(uint64_t n, const char* field) {
     if (!status_.ok()) return false;
     if (n > remaining()) {
-      fail(ErrorCode::kTruncated, std::string(field) + " needs " + std::to_string(n) +
-                                      " bytes but only " + std::to_string(remaining()) +
-                                      " remain in the record");
+      fail(ErrorCode::kTruncated, std::string(field) + " needs " + std::to_string(n) + " bytes but only " +
+                                      std::to_string(remaining()) + " remain in the record");
       return false;
     }
     return true;

@@ -1,7 +1,8 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "chunk_io.hpp"
 
-#include "mpar/bag/crc32.hpp"
 #include "compression.hpp"
+#include "mpar/bag/crc32.hpp"
 
 namespace mpar::bag::detail {
 
@@ -25,8 +26,7 @@ Status decode_record_prefix(const uint8_t* b, uint64_t offset, uint64_t end, Rec
   out.length = load_u64(b + 1);
   if (!opcode_allowed(out.opcode)) {
     return Status::error(ErrorCode::kMalformed, offset,
-                         "opcode " + std::to_string(out.opcode) +
-                             " is reserved: not an MCAP record (garbage data?)");
+                         "opcode " + std::to_string(out.opcode) + " is reserved: not an MCAP record (garbage data?)");
   }
   const uint64_t room = end - offset - kRecordPrefix;
   if (out.length > room) {
@@ -38,8 +38,8 @@ Status decode_record_prefix(const uint8_t* b, uint64_t offset, uint64_t end, Rec
   return {};
 }
 
-Status load_chunk(const FileReader& file, const RecordPrefix& prefix, uint64_t max_uncompressed,
-                  bool verify_crc, LoadedChunk& out) {
+Status load_chunk(const FileReader& file, const RecordPrefix& prefix, uint64_t max_uncompressed, bool verify_crc,
+                  LoadedChunk& out) {
   if (prefix.opcode != static_cast<uint8_t>(Opcode::kChunk)) {
     return Status::error(ErrorCode::kMalformed, prefix.offset,
                          std::string("expected a Chunk record, found ") + opcode_name(prefix.opcode));
@@ -56,11 +56,10 @@ Status load_chunk(const FileReader& file, const RecordPrefix& prefix, uint64_t m
                              " exceeds the reader limit " + std::to_string(max_uncompressed));
   }
   if (h.message_start_time > h.message_end_time) {
-    return Status::error(ErrorCode::kMalformed, prefix.offset,
-                         "Chunk message_start_time is after message_end_time");
+    return Status::error(ErrorCode::kMalformed, prefix.offset, "Chunk message_start_time is after message_end_time");
   }
-  s = decompress(h.compression, h.records, static_cast<size_t>(h.records_size), h.uncompressed_size,
-                 out.records, prefix.offset);
+  s = decompress(h.compression, h.records, static_cast<size_t>(h.records_size), h.uncompressed_size, out.records,
+                 prefix.offset);
   if (!s.ok()) return s;
   if (verify_crc && h.uncompressed_crc != 0) {
     const uint32_t crc = crc32(out.records.data(), out.records.size());
@@ -76,8 +75,8 @@ Status load_chunk(const FileReader& file, const RecordPrefix& prefix, uint64_t m
 Status walk_chunk_records(const std::vector<uint8_t>& records, uint64_t chunk_offset,
                           const std::function<Status(uint8_t, Cursor&, size_t)>& fn) {
   size_t pos = 0;
-  const std::string where = "record in Chunk at file offset " + std::to_string(chunk_offset) +
-                            " (offset is within the decompressed records)";
+  const std::string where =
+      "record in Chunk at file offset " + std::to_string(chunk_offset) + " (offset is within the decompressed records)";
   while (pos < records.size()) {
     if (records.size() - pos < kRecordPrefix) {
       return Status::error(ErrorCode::kTruncated, pos, where + ": record prefix cut off");
@@ -91,8 +90,7 @@ Status walk_chunk_records(const std::vector<uint8_t>& records, uint64_t chunk_of
     if (!opcode_allowed(op)) {
       return Status::error(ErrorCode::kMalformed, pos, where + ": reserved opcode " + std::to_string(op));
     }
-    Cursor c(records.data() + pos + kRecordPrefix, static_cast<size_t>(len), pos + kRecordPrefix,
-             where.c_str());
+    Cursor c(records.data() + pos + kRecordPrefix, static_cast<size_t>(len), pos + kRecordPrefix, where.c_str());
     Status s = fn(op, c, pos);
     if (!s.ok()) return s;
     pos += static_cast<size_t>(kRecordPrefix + len);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Reading top-level records and chunk contents with every length checked. Internal to mpar_bag.
 
@@ -33,8 +34,8 @@ struct LoadedChunk {
 };
 
 /// Reads, decompresses and (if verify_crc) checks the Chunk record `prefix`.
-Status load_chunk(const FileReader& file, const RecordPrefix& prefix, uint64_t max_uncompressed,
-                  bool verify_crc, LoadedChunk& out);
+Status load_chunk(const FileReader& file, const RecordPrefix& prefix, uint64_t max_uncompressed, bool verify_crc,
+                  LoadedChunk& out);
 
 /// Calls fn(opcode, body cursor, record position in chunk) for each record of decompressed chunk
 /// data; `chunk_offset` is the file offset of the Chunk record, for error messages.

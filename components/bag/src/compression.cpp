@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "compression.hpp"
 
 #include <lz4frame.h>
@@ -31,9 +32,7 @@ Compressor::~Compressor() = default;
 
 Status Compressor::compress(const uint8_t* src, size_t size, std::vector<uint8_t>& out) {
   switch (compression_) {
-    case Compression::kNone:
-      out.assign(src, src + size);
-      return {};
+    case Compression::kNone: out.assign(src, src + size); return {};
     case Compression::kZstd: {
       if (ctx_->zstd == nullptr) return Status::error(ErrorCode::kIo, 0, "zstd context not created");
       out.resize(ZSTD_compressBound(size));
@@ -49,8 +48,7 @@ Status Compressor::compress(const uint8_t* src, size_t size, std::vector<uint8_t
       prefs.frameInfo.contentSize = size;
       prefs.frameInfo.blockSizeID = LZ4F_max4MB;
       out.resize(LZ4F_compressFrameBound(size, &prefs));
-      const size_t n =
-          LZ4F_compressFrame(out.data(), out.size(), src, size, &prefs);
+      const size_t n = LZ4F_compressFrame(out.data(), out.size(), src, size, &prefs);
       if (LZ4F_isError(n) != 0u) {
         return Status::error(ErrorCode::kIo, 0, std::string("lz4: ") + LZ4F_getErrorName(n));
       }
@@ -63,8 +61,7 @@ Status Compressor::compress(const uint8_t* src, size_t size, std::vector<uint8_t
 
 namespace {
 
-Status decompress_lz4(const uint8_t* src, size_t size, std::vector<uint8_t>& out,
-                      uint64_t offset) {
+Status decompress_lz4(const uint8_t* src, size_t size, std::vector<uint8_t>& out, uint64_t offset) {
   LZ4F_dctx* dctx = nullptr;
   if (LZ4F_isError(LZ4F_createDecompressionContext(&dctx, LZ4F_VERSION)) != 0u) {
     return Status::error(ErrorCode::kIo, offset, "lz4: cannot create decompression context");
@@ -82,8 +79,8 @@ Status decompress_lz4(const uint8_t* src, size_t size, std::vector<uint8_t>& out
     }
     hint = LZ4F_decompress(dctx, out.data() + out_pos, &out_n, src + in_pos, &in_n, nullptr);
     if (LZ4F_isError(hint) != 0u) {
-      status = Status::error(ErrorCode::kMalformed, offset,
-                             std::string("lz4 frame is corrupt: ") + LZ4F_getErrorName(hint));
+      status =
+          Status::error(ErrorCode::kMalformed, offset, std::string("lz4 frame is corrupt: ") + LZ4F_getErrorName(hint));
       break;
     }
     in_pos += in_n;
@@ -97,16 +94,16 @@ Status decompress_lz4(const uint8_t* src, size_t size, std::vector<uint8_t>& out
   LZ4F_freeDecompressionContext(dctx);
   if (status.ok() && out_pos != out.size()) {
     status = Status::error(ErrorCode::kMalformed, offset,
-                           "lz4 frame gives " + std::to_string(out_pos) +
-                               " bytes, chunk uncompressed_size says " + std::to_string(out.size()));
+                           "lz4 frame gives " + std::to_string(out_pos) + " bytes, chunk uncompressed_size says " +
+                               std::to_string(out.size()));
   }
   return status;
 }
 
 }  // namespace
 
-Status decompress(const std::string& compression, const uint8_t* src, size_t size,
-                  uint64_t uncompressed_size, std::vector<uint8_t>& out, uint64_t offset) {
+Status decompress(const std::string& compression, const uint8_t* src, size_t size, uint64_t uncompressed_size,
+                  std::vector<uint8_t>& out, uint64_t offset) {
   if (compression.empty()) {
     if (size != uncompressed_size) {
       return Status::error(ErrorCode::kMalformed, offset,
@@ -154,8 +151,8 @@ Status decompress(const std::string& compression, const uint8_t* src, size_t siz
     }
     if (n != uncompressed_size) {
       return Status::error(ErrorCode::kMalformed, offset,
-                           "zstd frame gives " + std::to_string(n) +
-                               " bytes, chunk uncompressed_size says " + std::to_string(uncompressed_size));
+                           "zstd frame gives " + std::to_string(n) + " bytes, chunk uncompressed_size says " +
+                               std::to_string(uncompressed_size));
     }
     return {};
   }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Chunk compression: zstd frames and LZ4 frames (the formats MCAP names "zstd" and "lz4").
 
@@ -31,7 +32,7 @@ class Compressor {
 };
 
 /// Decompresses exactly `uncompressed_size` bytes; any other outcome is an error at `offset`.
-Status decompress(const std::string& compression, const uint8_t* src, size_t size,
-                  uint64_t uncompressed_size, std::vector<uint8_t>& out, uint64_t offset);
+Status decompress(const std::string& compression, const uint8_t* src, size_t size, uint64_t uncompressed_size,
+                  std::vector<uint8_t>& out, uint64_t offset);
 
 }  // namespace mpar::bag::detail

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "file_reader.hpp"
 
 #include <fcntl.h>
@@ -40,8 +41,7 @@ Status FileReader::read(uint64_t offset, uint64_t n, std::vector<uint8_t>& out, 
   out.resize(static_cast<size_t>(n));
   uint64_t done = 0;
   while (done < n) {
-    const ssize_t r = ::pread(fd_, out.data() + done, static_cast<size_t>(n - done),
-                              static_cast<off_t>(offset + done));
+    const ssize_t r = ::pread(fd_, out.data() + done, static_cast<size_t>(n - done), static_cast<off_t>(offset + done));
     if (r < 0 && errno == EINTR) continue;
     if (r <= 0) {
       return Status::error(ErrorCode::kIo, offset + done,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Bounds-checked positional reads of a file. Internal to mpar_bag.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/bag/lockstep.hpp"
 
 #include <algorithm>
@@ -65,8 +66,7 @@ AckKind LockstepBook::on_ack(std::int64_t stamp_ns) {
       ++counts_.late;
       return AckKind::kLate;
     case State::kAnswered:
-    case State::kLateAnswered:
-      break;
+    case State::kLateAnswered: break;
   }
   ++counts_.duplicate;
   return AckKind::kDuplicate;

@@ -42,8 +42,10 @@ const params::Table<RecorderSettings>& recorder_parameters() {
       params::field("stop_topic", &S::stop_topic, "", "close the bag after stop_count messages on this topic"),
       params::field("stop_count", &S::stop_count, "", "messages on stop_topic that close the bag (0 = none)")
           .range(0, kMaxCount),
-      params::field("shutdown_when_done", &S::shutdown_when_done, "", "ask the process to exit when a limit closed the bag"),
-      params::field("progress_interval_s", &S::progress_interval_s, "s", "period of the progress line and the duration check")
+      params::field("shutdown_when_done", &S::shutdown_when_done, "",
+                    "ask the process to exit when a limit closed the bag"),
+      params::field("progress_interval_s", &S::progress_interval_s, "s",
+                    "period of the progress line and the duration check")
           .range(0.05, 3600.0),
   };
   return table;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/bag/qos.hpp"
 
 #include <limits>
@@ -75,10 +76,12 @@ std::string qos_profiles_to_yaml(const std::vector<QosProfile>& profiles, QosYam
   const bool named = style == QosYamlStyle::kNamed;
   std::string y;
   for (const auto& q : profiles) {
-    y += "- history: " + (named ? std::string(history_name(q.history)) : std::to_string(static_cast<int>(q.history))) + "\n";
+    y += "- history: " + (named ? std::string(history_name(q.history)) : std::to_string(static_cast<int>(q.history))) +
+         "\n";
     y += "  depth: " + std::to_string(q.depth) + "\n";
     y += "  reliability: " +
-         (named ? std::string(reliability_name(q.reliability)) : std::to_string(static_cast<int>(q.reliability))) + "\n";
+         (named ? std::string(reliability_name(q.reliability)) : std::to_string(static_cast<int>(q.reliability))) +
+         "\n";
     y += "  durability: " +
          (named ? std::string(durability_name(q.durability)) : std::to_string(static_cast<int>(q.durability))) + "\n";
     y += duration("deadline", q.deadline_ns);
@@ -132,7 +135,8 @@ std::vector<QosProfile> qos_profiles_from_yaml(const std::string& yaml, std::str
     for (const auto& node : root) {
       if (!node.IsMap()) throw std::invalid_argument("each offered QoS profile must be a map");
       QosProfile q;
-      q.history = parse_policy<QosProfile::History>(node, "history", {"system_default", "keep_last", "keep_all", "unknown"});
+      q.history =
+          parse_policy<QosProfile::History>(node, "history", {"system_default", "keep_last", "keep_all", "unknown"});
       q.reliability = parse_policy<QosProfile::Reliability>(node, "reliability",
                                                             {"system_default", "reliable", "best_effort", "unknown"});
       q.durability = parse_policy<QosProfile::Durability>(node, "durability",

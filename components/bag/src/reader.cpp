@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/bag/reader.hpp"
 
 #include <algorithm>
@@ -50,8 +51,8 @@ Status McapReader::open(const std::string& path, const ReaderOptions& options) {
 
   Bytes b;
   if (file_size_ < kMagic.size()) {
-    return Status::error(ErrorCode::kBadMagic, 0, "file is " + std::to_string(file_size_) +
-                                                      " bytes, shorter than the 8-byte MCAP magic");
+    return Status::error(ErrorCode::kBadMagic, 0,
+                         "file is " + std::to_string(file_size_) + " bytes, shorter than the 8-byte MCAP magic");
   }
   s = file.read(0, kMagic.size(), b, "magic");
   if (!s.ok()) return s;
@@ -62,9 +63,9 @@ Status McapReader::open(const std::string& path, const ReaderOptions& options) {
   s = detail::read_record_prefix(file, kMagic.size(), file_size_, p);
   if (!s.ok()) return s;
   if (p.opcode != static_cast<uint8_t>(Opcode::kHeader)) {
-    return Status::error(ErrorCode::kMalformed, p.offset,
-                         std::string("the first record after the magic must be a Header, found ") +
-                             detail::opcode_name(p.opcode));
+    return Status::error(
+        ErrorCode::kMalformed, p.offset,
+        std::string("the first record after the magic must be a Header, found ") + detail::opcode_name(p.opcode));
   }
   s = file.read(p.offset + kRecordPrefix, p.length, b, "Header record");
   if (!s.ok()) return s;
@@ -134,9 +135,9 @@ Status McapReader::load_summary(uint64_t footer_offset, Summary& out) {
     return Status::error(ErrorCode::kIncomplete, footer_offset, "Footer says the file has no summary section");
   }
   if (footer.summary_start < impl_->header_end || footer.summary_start > footer_offset) {
-    return Status::error(ErrorCode::kMalformed, footer_offset,
-                         "Footer summary_start " + std::to_string(footer.summary_start) +
-                             " is outside [end of Header, Footer]");
+    return Status::error(
+        ErrorCode::kMalformed, footer_offset,
+        "Footer summary_start " + std::to_string(footer.summary_start) + " is outside [end of Header, Footer]");
   }
   if (footer.summary_offset_start != 0 &&
       (footer.summary_offset_start < footer.summary_start || footer.summary_offset_start > footer_offset)) {
@@ -169,15 +170,14 @@ Status McapReader::load_summary(uint64_t footer_offset, Summary& out) {
     const uint64_t len = detail::load_u64(sum.data() + pos + 1);
     if (len > sum_len - pos - kRecordPrefix) {
       return Status::error(ErrorCode::kTruncated, off,
-                           std::string("summary ") + detail::opcode_name(op) + " record length " +
-                               std::to_string(len) + " runs past the Footer");
+                           std::string("summary ") + detail::opcode_name(op) + " record length " + std::to_string(len) +
+                               " runs past the Footer");
     }
     if (!detail::opcode_allowed(op)) {
       return Status::error(ErrorCode::kMalformed, off, "reserved opcode " + std::to_string(op) + " in summary");
     }
     record_at[off] = op;
-    Cursor c(sum.data() + pos + kRecordPrefix, static_cast<size_t>(len), off + kRecordPrefix,
-             detail::opcode_name(op));
+    Cursor c(sum.data() + pos + kRecordPrefix, static_cast<size_t>(len), off + kRecordPrefix, detail::opcode_name(op));
     switch (static_cast<Opcode>(op)) {
       case Opcode::kSchema: {
         Schema x = detail::parse_schema(c);
@@ -208,11 +208,8 @@ Status McapReader::load_summary(uint64_t footer_offset, Summary& out) {
         out.chunk_indexes.push_back(std::move(ci));
         break;
       }
-      case Opcode::kSummaryOffset:
-        groups.push_back(detail::parse_summary_offset(c));
-        break;
-      default:
-        break;  // attachment/metadata indexes: the data-section walk finds those records itself
+      case Opcode::kSummaryOffset: groups.push_back(detail::parse_summary_offset(c)); break;
+      default: break;  // attachment/metadata indexes: the data-section walk finds those records itself
     }
     if (!c.ok()) return c.status();
     pos += static_cast<size_t>(kRecordPrefix + len);
@@ -277,8 +274,8 @@ Status McapReader::merge_summary(const Summary& summary, const detail::DataWalk&
   }
   if (st.message_count == 0 && !walk.chunks.empty()) {
     return Status::error(ErrorCode::kIncomplete, at,
-                         "Statistics message_count is 0 but the data section has " + std::to_string(walk.chunks.size()) +
-                             " Chunk records");
+                         "Statistics message_count is 0 but the data section has " +
+                             std::to_string(walk.chunks.size()) + " Chunk records");
   }
   if (st.message_count > 0 && st.channel_message_counts.empty()) {
     return Status::error(ErrorCode::kIncomplete, at, "Statistics has no per-channel message counts");
@@ -337,9 +334,9 @@ Status McapReader::merge_summary(const Summary& summary, const detail::DataWalk&
   }
   for (const auto& [id, ch] : channels) {
     if (ch.schema_id != 0 && schemas.count(ch.schema_id) == 0) {
-      return Status::error(ErrorCode::kIncomplete, at,
-                           "summary has no Schema record for schema " + std::to_string(ch.schema_id) +
-                               " of channel " + ch.topic);
+      return Status::error(
+          ErrorCode::kIncomplete, at,
+          "summary has no Schema record for schema " + std::to_string(ch.schema_id) + " of channel " + ch.topic);
     }
   }
   schemas_ = std::move(schemas);

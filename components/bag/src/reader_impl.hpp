@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // State McapReader keeps behind its pimpl, and the data-section walk it is built from. Internal
 // to mpar_bag.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <algorithm>
 #include <memory>
 #include <queue>
@@ -60,7 +61,8 @@ Status McapReader::read_messages(const ReadFilter& filter, const MessageCallback
     if (any) sources.push_back({ci.message_start_time, ci.message_end_time, ci.chunk_start_offset, &ci, nullptr});
   }
   for (const auto& run : impl_->loose) {
-    if (in_window(run.start_time, run.end_time)) sources.push_back({run.start_time, run.end_time, run.offset, nullptr, &run});
+    if (in_window(run.start_time, run.end_time))
+      sources.push_back({run.start_time, run.end_time, run.offset, nullptr, &run});
   }
   std::sort(sources.begin(), sources.end(), [](const Source& a, const Source& b) {
     return a.start_time != b.start_time ? a.start_time < b.start_time : a.offset < b.offset;
@@ -87,7 +89,8 @@ Status McapReader::read_messages(const ReadFilter& filter, const MessageCallback
       Status s = detail::read_record_prefix(file, ci.chunk_start_offset, ci.chunk_start_offset + ci.chunk_length, p);
       if (!s.ok()) return s;
       if (p.end() != ci.chunk_start_offset + ci.chunk_length) {
-        return Status::error(ErrorCode::kMalformed, p.offset, "Chunk record length disagrees with its ChunkIndex chunk_length");
+        return Status::error(ErrorCode::kMalformed, p.offset,
+                             "Chunk record length disagrees with its ChunkIndex chunk_length");
       }
       s = detail::load_chunk(file, p, options_.max_chunk_uncompressed_bytes, options_.verify_crcs, l.chunk);
       if (!s.ok()) return s;
@@ -105,15 +108,14 @@ Status McapReader::read_messages(const ReadFilter& filter, const MessageCallback
       if (m.log_time < src.start_time || m.log_time > src.end_time) {
         return Status::error(ErrorCode::kMalformed, where,
                              std::string(src.chunk != nullptr ? "Chunk" : "Message run") + " declares messages in [" +
-                                 std::to_string(src.start_time) + ", " +
-                                 std::to_string(src.end_time) + "] but holds one at log time " +
-                                 std::to_string(m.log_time));
+                                 std::to_string(src.start_time) + ", " + std::to_string(src.end_time) +
+                                 "] but holds one at log time " + std::to_string(m.log_time));
       }
       if (wanted.count(m.channel_id) == 0) {
         if (channels_.count(m.channel_id) == 0) {
-          return Status::error(ErrorCode::kMalformed, where,
-                               "a Message on channel " + std::to_string(m.channel_id) +
-                                   ", which no Channel record defines");
+          return Status::error(
+              ErrorCode::kMalformed, where,
+              "a Message on channel " + std::to_string(m.channel_id) + ", which no Channel record defines");
         }
         return {};
       }
@@ -121,7 +123,9 @@ Status McapReader::read_messages(const ReadFilter& filter, const MessageCallback
       return {};
     });
     if (!s.ok()) return s;
-    auto by_time = [](const detail::MessageRecord& a, const detail::MessageRecord& b) { return a.log_time < b.log_time; };
+    auto by_time = [](const detail::MessageRecord& a, const detail::MessageRecord& b) {
+      return a.log_time < b.log_time;
+    };
     if (!std::is_sorted(l.msgs.begin(), l.msgs.end(), by_time)) std::stable_sort(l.msgs.begin(), l.msgs.end(), by_time);
     return {};
   };
@@ -191,7 +195,8 @@ Status McapReader::read_attachment(const AttachmentInfo& a, std::vector<uint8_t>
       detail::load_u64(b.data() + 1) != a.length - kRecordPrefix) {
     return Status::error(ErrorCode::kMalformed, a.offset, "no Attachment record of that length at this offset");
   }
-  Cursor c(b.data() + kRecordPrefix, static_cast<size_t>(a.length - kRecordPrefix), a.offset + kRecordPrefix, "Attachment");
+  Cursor c(b.data() + kRecordPrefix, static_cast<size_t>(a.length - kRecordPrefix), a.offset + kRecordPrefix,
+           "Attachment");
   uint64_t covered = 0;
   const AttachmentInfo head = detail::parse_attachment_head(c, &covered);
   const uint8_t* p = c.bytes(head.data_size, "attachment.data");

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One pass over the data section's top-level records: where the chunks, unchunked messages,
 // attachments and metadata are, and the Schema/Channel records outside chunks. Only record
 // prefixes and record heads are read (through a small window, so runs of small records cost one
@@ -57,17 +58,17 @@ Status parse_chunk_head(const uint8_t* p, uint64_t n, const RecordPrefix& rp, ui
   ci.compressed_size = c.u64();
   if (!c.ok()) {
     if (n < rp.length) {
-      return Status::error(ErrorCode::kMalformed, rp.offset,
-                           "Chunk head (times, sizes, compression name) is longer than " +
-                               std::to_string(kChunkHeadBytes) + " bytes");
+      return Status::error(
+          ErrorCode::kMalformed, rp.offset,
+          "Chunk head (times, sizes, compression name) is longer than " + std::to_string(kChunkHeadBytes) + " bytes");
     }
     return c.status();
   }
   const uint64_t room = rp.length - c.position();
   if (ci.compressed_size > room) {
     return Status::error(ErrorCode::kTruncated, c.offset(),
-                         "Chunk: chunk.records needs " + std::to_string(ci.compressed_size) +
-                             " bytes but only " + std::to_string(room) + " remain in the record");
+                         "Chunk: chunk.records needs " + std::to_string(ci.compressed_size) + " bytes but only " +
+                             std::to_string(room) + " remain in the record");
   }
   if (ci.uncompressed_size > max_uncompressed) {
     return Status::error(ErrorCode::kLimit, rp.offset,
@@ -112,9 +113,9 @@ Status walk_data_section(const FileReader& file, uint64_t begin, uint64_t end, b
   const uint8_t* p = nullptr;
   while (pos < end && !ended) {
     if (end - pos < kRecordPrefix) {
-      return Status::error(ErrorCode::kTruncated, pos,
-                           "record prefix (opcode + length, 9 bytes) cut off: " + std::to_string(end - pos) +
-                               " bytes left");
+      return Status::error(
+          ErrorCode::kTruncated, pos,
+          "record prefix (opcode + length, 9 bytes) cut off: " + std::to_string(end - pos) + " bytes left");
     }
     Status s = w.get(pos, kRecordPrefix, p, "record prefix");
     if (!s.ok()) return s;
@@ -212,16 +213,15 @@ Status walk_data_section(const FileReader& file, uint64_t begin, uint64_t end, b
         if (!c.ok()) return c.status();
         if (a.data_size > rp.length || covered + 4 > rp.length) {
           return Status::error(ErrorCode::kTruncated, pos,
-                               "Attachment data of " + std::to_string(a.data_size) + " bytes and its CRC run past the " +
-                                   std::to_string(rp.length) + "-byte record");
+                               "Attachment data of " + std::to_string(a.data_size) +
+                                   " bytes and its CRC run past the " + std::to_string(rp.length) + "-byte record");
         }
         a.offset = pos;
         a.length = rp.end() - pos;
         out.attachments.push_back(std::move(a));
         break;
       }
-      default:
-        break;  // summary records, user records (opcode >= 0x80): not data
+      default: break;  // summary records, user records (opcode >= 0x80): not data
     }
     index_owner = next_owner;
     pos = rp.end();

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "record_codec.hpp"
 
 namespace mpar::bag::detail {
@@ -49,8 +50,8 @@ void encode_channel(Bytes& out, const Channel& c) {
   });
 }
 
-void encode_message(Bytes& out, uint16_t channel_id, uint32_t sequence, uint64_t log_time,
-                    uint64_t publish_time, const uint8_t* data, size_t size) {
+void encode_message(Bytes& out, uint16_t channel_id, uint32_t sequence, uint64_t log_time, uint64_t publish_time,
+                    const uint8_t* data, size_t size) {
   put_u8(out, static_cast<uint8_t>(Opcode::kMessage));
   put_u64(out, 2 + 4 + 8 + 8 + size);
   put_u16(out, channel_id);
@@ -60,8 +61,8 @@ void encode_message(Bytes& out, uint16_t channel_id, uint32_t sequence, uint64_t
   put_raw(out, data, size);
 }
 
-void encode_chunk_prefix(Bytes& out, uint64_t start, uint64_t end, uint64_t uncompressed_size,
-                         uint32_t crc, const std::string& compression, uint64_t records_size) {
+void encode_chunk_prefix(Bytes& out, uint64_t start, uint64_t end, uint64_t uncompressed_size, uint32_t crc,
+                         const std::string& compression, uint64_t records_size) {
   put_u8(out, static_cast<uint8_t>(Opcode::kChunk));
   put_u64(out, 8 + 8 + 8 + 4 + 4 + compression.size() + 8 + records_size);
   put_u64(out, start);
@@ -72,8 +73,7 @@ void encode_chunk_prefix(Bytes& out, uint64_t start, uint64_t end, uint64_t unco
   put_u64(out, records_size);
 }
 
-void encode_message_index(Bytes& out, uint16_t channel_id,
-                          const std::vector<MessageIndexEntry>& entries) {
+void encode_message_index(Bytes& out, uint16_t channel_id, const std::vector<MessageIndexEntry>& entries) {
   record(out, Opcode::kMessageIndex, [&] {
     put_u16(out, channel_id);
     put_u32(out, static_cast<uint32_t>(entries.size() * 16));
@@ -246,13 +246,12 @@ std::vector<MessageIndexEntry> parse_message_index(Cursor& c, uint16_t* channel_
   const uint32_t n = c.u32();
   if (!c.ok()) return entries;
   if (n % 16 != 0) {
-    c.fail(ErrorCode::kMalformed, "message_index.records byte length " + std::to_string(n) +
-                                      " is not a multiple of 16");
+    c.fail(ErrorCode::kMalformed,
+           "message_index.records byte length " + std::to_string(n) + " is not a multiple of 16");
     return entries;
   }
   if (n > c.remaining()) {
-    c.fail(ErrorCode::kTruncated, "message_index.records length " + std::to_string(n) +
-                                      " exceeds the record");
+    c.fail(ErrorCode::kTruncated, "message_index.records length " + std::to_string(n) + " exceeds the record");
     return entries;
   }
   entries.resize(n / 16);

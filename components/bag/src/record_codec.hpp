@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Serialisation of MCAP records to bytes and parsing of record bodies. Internal to mpar_bag.
 
@@ -20,13 +21,12 @@ void encode_header(Bytes& out, const Header& h);
 void encode_footer(Bytes& out, const Footer& f);
 void encode_schema(Bytes& out, const Schema& s);
 void encode_channel(Bytes& out, const Channel& c);
-void encode_message(Bytes& out, uint16_t channel_id, uint32_t sequence, uint64_t log_time,
-                    uint64_t publish_time, const uint8_t* data, size_t size);
+void encode_message(Bytes& out, uint16_t channel_id, uint32_t sequence, uint64_t log_time, uint64_t publish_time,
+                    const uint8_t* data, size_t size);
 /// Writes everything of a Chunk record except the compressed records themselves.
-void encode_chunk_prefix(Bytes& out, uint64_t start, uint64_t end, uint64_t uncompressed_size,
-                         uint32_t crc, const std::string& compression, uint64_t records_size);
-void encode_message_index(Bytes& out, uint16_t channel_id,
-                          const std::vector<MessageIndexEntry>& entries);
+void encode_chunk_prefix(Bytes& out, uint64_t start, uint64_t end, uint64_t uncompressed_size, uint32_t crc,
+                         const std::string& compression, uint64_t records_size);
+void encode_message_index(Bytes& out, uint16_t channel_id, const std::vector<MessageIndexEntry>& entries);
 void encode_chunk_index(Bytes& out, const ChunkIndex& ci);
 void encode_statistics(Bytes& out, const Statistics& s);
 void encode_summary_offset(Bytes& out, const SummaryOffset& so);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/bag/recording.hpp"
 
 #include "mpar/bag/msg_definitions.hpp"
@@ -29,10 +30,12 @@ Status Recording::add_topic(const std::string& topic, const std::string& type, c
   // rosbag2 (Iron and later) stores the RIHS01 hash beside the QoS; Jazzy readers expect both.
   const auto hash = type_hash(type);
   if (!hash) {
-    return Status::error(ErrorCode::kInvalidArgument, 0, "topic '" + topic + "': no RIHS01 type hash for '" + type + "'");
+    return Status::error(ErrorCode::kInvalidArgument, 0,
+                         "topic '" + topic + "': no RIHS01 type hash for '" + type + "'");
   }
-  auto channel = writer_.add_channel(topic, schema->second, "cdr",
-                                     {{kOfferedQosProfilesKey, qos_profiles_to_yaml(offered)}, {kTopicTypeHashKey, *hash}});
+  auto channel =
+      writer_.add_channel(topic, schema->second, "cdr",
+                          {{kOfferedQosProfilesKey, qos_profiles_to_yaml(offered)}, {kTopicTypeHashKey, *hash}});
   if (!channel.ok()) return channel.status;
   channels_[topic] = Topic{channel.value, 0};
   return Status::success();

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/bag/recover.hpp"
 
 #include <map>
@@ -98,9 +99,18 @@ Result<RecoverReport> recover(const std::string& input_path, const std::string& 
       if (s.ok()) {
         s = detail::walk_chunk_records(chunk.records, p.offset, [&](uint8_t o, Cursor& c, size_t) -> Status {
           switch (static_cast<Opcode>(o)) {
-            case Opcode::kSchema: schemas.push_back(detail::parse_schema(c)); order.emplace_back(0, schemas.size() - 1); break;
-            case Opcode::kChannel: channels.push_back(detail::parse_channel(c)); order.emplace_back(1, channels.size() - 1); break;
-            case Opcode::kMessage: msgs.push_back(detail::parse_message(c)); order.emplace_back(2, msgs.size() - 1); break;
+            case Opcode::kSchema:
+              schemas.push_back(detail::parse_schema(c));
+              order.emplace_back(0, schemas.size() - 1);
+              break;
+            case Opcode::kChannel:
+              channels.push_back(detail::parse_channel(c));
+              order.emplace_back(1, channels.size() - 1);
+              break;
+            case Opcode::kMessage:
+              msgs.push_back(detail::parse_message(c));
+              order.emplace_back(2, msgs.size() - 1);
+              break;
             default: break;
           }
           return c.status();

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/bag/rosbag2_metadata.hpp"
 
 #include <cstdint>
@@ -97,7 +98,8 @@ std::string rosbag2_serialized_metadata(const std::vector<Schema>& schemas, cons
                                         const Statistics& statistics, const Rosbag2BagInfo& info) {
   // rosbag2 starts with starting_time = nanoseconds::max() and keeps it when no message came.
   const bool any = statistics.message_count > 0;
-  const uint64_t start = any ? statistics.message_start_time : static_cast<uint64_t>(std::numeric_limits<int64_t>::max());
+  const uint64_t start =
+      any ? statistics.message_start_time : static_cast<uint64_t>(std::numeric_limits<int64_t>::max());
   const uint64_t length = any ? statistics.message_end_time - statistics.message_start_time : 0;
 
   YAML::Node topics(YAML::NodeType::Sequence);
@@ -148,8 +150,7 @@ std::string rosbag2_serialized_metadata(const std::vector<Schema>& schemas, cons
 
 Status write_rosbag2_metadata(McapWriter& writer, const std::string& path, Rosbag2BagInfo info) {
   if (info.relative_file_path.empty()) info.relative_file_path = file_name(path);
-  const std::string yaml =
-      rosbag2_serialized_metadata(writer.schemas(), writer.channels(), writer.statistics(), info);
+  const std::string yaml = rosbag2_serialized_metadata(writer.schemas(), writer.channels(), writer.statistics(), info);
   return writer.write_metadata(kRosbag2MetadataName, {{kSerializedMetadataKey, yaml}});
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/bag/status.hpp"
 
 namespace mpar::bag {
@@ -21,8 +22,7 @@ const char* to_string(ErrorCode code) {
 
 std::string Status::to_string() const {
   if (ok()) return "ok";
-  return std::string(mpar::bag::to_string(code)) + " at offset " + std::to_string(offset) + ": " +
-         message;
+  return std::string(mpar::bag::to_string(code)) + " at offset " + std::to_string(offset) + ": " + message;
 }
 
 }  // namespace mpar::bag

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/bag/type_hash.hpp"
 
 #include <algorithm>
@@ -15,10 +16,10 @@ namespace {
 // rosidl_adapter maps .msg `char` to IDL uint8 and `byte` to octet, hence UINT8 / BYTE here.
 const std::map<std::string, uint8_t>& primitive_ids() {
   static const std::map<std::string, uint8_t> m = {
-      {"bool", field_type::kBoolean}, {"byte", field_type::kByte},       {"char", field_type::kUint8},
-      {"int8", field_type::kInt8},    {"uint8", field_type::kUint8},     {"int16", field_type::kInt16},
-      {"uint16", field_type::kUint16}, {"int32", field_type::kInt32},    {"uint32", field_type::kUint32},
-      {"int64", field_type::kInt64},  {"uint64", field_type::kUint64},   {"float32", field_type::kFloat},
+      {"bool", field_type::kBoolean},   {"byte", field_type::kByte},     {"char", field_type::kUint8},
+      {"int8", field_type::kInt8},      {"uint8", field_type::kUint8},   {"int16", field_type::kInt16},
+      {"uint16", field_type::kUint16},  {"int32", field_type::kInt32},   {"uint32", field_type::kUint32},
+      {"int64", field_type::kInt64},    {"uint64", field_type::kUint64}, {"float32", field_type::kFloat},
       {"float64", field_type::kDouble}, {"string", field_type::kString}, {"wstring", field_type::kWString}};
   return m;
 }
@@ -31,7 +32,8 @@ std::string trim(const std::string& s) {
 
 bool is_identifier(const std::string& s) {
   if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
-  return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+  return std::all_of(s.begin(), s.end(),
+                     [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
 }
 
 // Drops a '#' comment that is not inside a quoted default value.
@@ -40,8 +42,10 @@ std::string strip_comment(const std::string& line) {
   for (size_t i = 0; i < line.size(); ++i) {
     const char c = line[i];
     if (quote != 0) {
-      if (c == '\\') ++i;
-      else if (c == quote) quote = 0;
+      if (c == '\\')
+        ++i;
+      else if (c == quote)
+        quote = 0;
     } else if (c == '"' || c == '\'') {
       quote = c;
     } else if (c == '#') {
@@ -52,7 +56,8 @@ std::string strip_comment(const std::string& line) {
 }
 
 bool parse_bound(const std::string& text, uint64_t* out) {
-  if (text.empty() || text.size() > 12 || !std::all_of(text.begin(), text.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
+  if (text.empty() || text.size() > 12 ||
+      !std::all_of(text.begin(), text.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
     return false;
   }
   *out = std::stoull(text);
@@ -174,7 +179,9 @@ Result<IndividualTypeDescription> parse_msg_fields(const std::string& type_name,
     }
     const std::string rest = trim(line.substr(type_end));
     size_t name_end = 0;
-    while (name_end < rest.size() && (std::isalnum(static_cast<unsigned char>(rest[name_end])) || rest[name_end] == '_')) ++name_end;
+    while (name_end < rest.size() &&
+           (std::isalnum(static_cast<unsigned char>(rest[name_end])) || rest[name_end] == '_'))
+      ++name_end;
     FieldDescription f;
     f.name = rest.substr(0, name_end);
     if (!is_identifier(f.name)) {
@@ -224,8 +231,8 @@ Result<TypeDescription> type_description_from_ros2msg(const std::string& type_na
     if (expect_header) {
       if (t.empty()) continue;
       if (t.rfind("MSG: ", 0) != 0) {
-        r.status = invalid("ros2msg schema of " + root + ": a line of '=' must be followed by 'MSG: pkg/Type', got '" + t +
-                           "' (IDL sections are not supported)");
+        r.status = invalid("ros2msg schema of " + root + ": a line of '=' must be followed by 'MSG: pkg/Type', got '" +
+                           t + "' (IDL sections are not supported)");
         return r;
       }
       current = canonical_type(trim(t.substr(5)));

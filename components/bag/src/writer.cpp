@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/bag/writer.hpp"
 
 #include <algorithm>
@@ -69,8 +70,7 @@ struct MetadataIndexEntry {
 }  // namespace
 
 struct McapWriter::Impl {
-  Impl(const WriterOptions& o)
-      : options(o), compressor(o.compression, o.compression_level, o.compression_threads) {}
+  Impl(const WriterOptions& o) : options(o), compressor(o.compression, o.compression_level, o.compression_threads) {}
 
   // --- owned by the caller thread ---
   Job current;  // the chunk being filled
@@ -137,9 +137,8 @@ struct McapWriter::Impl {
     ci.chunk_length = file_offset.load() - ci.chunk_start_offset;
     scratch.clear();
     for (auto& [id, entries] : job.index) {
-      std::stable_sort(entries.begin(), entries.end(), [](const MessageIndexEntry& a, const MessageIndexEntry& b) {
-        return a.log_time < b.log_time;
-      });
+      std::stable_sort(entries.begin(), entries.end(),
+                       [](const MessageIndexEntry& a, const MessageIndexEntry& b) { return a.log_time < b.log_time; });
       ci.message_index_offsets[id] = file_offset.load() + scratch.size();
       detail::encode_message_index(scratch, id, entries);
     }
@@ -152,7 +151,8 @@ struct McapWriter::Impl {
 
   // Writes one job and flushes: a completed chunk is then in the kernel and survives SIGKILL.
   Status process(Job& job) {
-    if (!job.metadata_name.empty()) metadata_indexes.push_back({file_offset.load(), job.bytes.size(), job.metadata_name});
+    if (!job.metadata_name.empty())
+      metadata_indexes.push_back({file_offset.load(), job.bytes.size(), job.metadata_name});
     Status s = job.is_chunk ? write_chunk(job) : write_raw(job.bytes.data(), job.bytes.size());
     if (s.ok() && std::fflush(file) != 0) s = io_error("flush of");
     if (s.ok() && job.is_chunk) {
@@ -193,9 +193,7 @@ struct McapWriter::Impl {
       return s;
     }
     std::unique_lock<std::mutex> lock(mutex);
-    cv.wait(lock, [&] {
-      return !failed.ok() || static_cast<int>(queue.size()) < options.max_queued_chunks;
-    });
+    cv.wait(lock, [&] { return !failed.ok() || static_cast<int>(queue.size()) < options.max_queued_chunks; });
     if (!failed.ok()) return failed;
     queue.push_back(std::move(job));
     cv.notify_all();
@@ -281,8 +279,7 @@ Status McapWriter::open(const std::string& path, const WriterOptions& options) {
   return {};
 }
 
-Result<uint16_t> McapWriter::add_schema(const std::string& name, const std::string& encoding,
-                                        const std::string& data) {
+Result<uint16_t> McapWriter::add_schema(const std::string& name, const std::string& encoding, const std::string& data) {
   if (!is_open()) return {Status::error(ErrorCode::kNotOpen, 0, "add_schema: writer not open"), 0};
   Impl& m = *impl_;
   if (Status f = m.background_status(); !f.ok()) return {f, 0};
@@ -331,7 +328,8 @@ Status McapWriter::write_metadata(const std::string& name, const std::map<std::s
   if (Status f = m.background_status(); !f.ok()) return f;
   if (!m.options.background_thread && !m.failed.ok()) return m.failed;
   if (name.empty()) {
-    return Status::error(ErrorCode::kInvalidArgument, 0, "write_metadata: name must not be empty (the summary indexes it by name)");
+    return Status::error(ErrorCode::kInvalidArgument, 0,
+                         "write_metadata: name must not be empty (the summary indexes it by name)");
   }
   Job job;
   detail::encode_metadata(job.bytes, name, metadata);
@@ -352,8 +350,8 @@ const std::vector<Channel>& McapWriter::channels() const {
   return impl_ ? impl_->channels : kNone;
 }
 
-Status McapWriter::write(uint16_t channel_id, uint32_t sequence, uint64_t log_time_ns,
-                         uint64_t publish_time_ns, const uint8_t* data, size_t size) {
+Status McapWriter::write(uint16_t channel_id, uint32_t sequence, uint64_t log_time_ns, uint64_t publish_time_ns,
+                         const uint8_t* data, size_t size) {
   if (!is_open()) return Status::error(ErrorCode::kNotOpen, 0, "write: writer not open");
   Impl& m = *impl_;
   if (!m.options.background_thread && !m.failed.ok()) return m.failed;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Minimal hand-written CDR (XCDR1, little endian, ROS 2 encapsulation 00 01 00 00) for tests and
 // the interop tool; the runtime's DDS types will replace it.
@@ -17,7 +18,7 @@ class CdrWriter {
   void i32(int32_t v);
   void f32(float v);
   void f64(double v);
-  void string(const std::string& s);  ///< uint32 length incl. NUL, chars, NUL
+  void string(const std::string& s);          ///< uint32 length incl. NUL, chars, NUL
   void bytes(const std::vector<uint8_t>& b);  ///< uint8[] sequence
   const std::vector<uint8_t>& data() const { return buf_; }
 

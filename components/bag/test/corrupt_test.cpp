@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Malformed inputs: every one must give a clear error status (offset + rule), never a crash or a
 // huge allocation. Also built as bag_corrupt_asan_test under ASan + UBSan.
 #include <gtest/gtest.h>
@@ -62,7 +63,8 @@ TEST(Corrupt, TruncatedAtEveryOffsetNeverCrashes) {
   size_t errors = 0;
   std::vector<size_t> cuts;
   for (size_t cut = 0; cut < fx.bytes.size(); ++cut) {
-    const bool near_edge = cut < 200 || (cut + 200 > fx.data_end && cut < fx.data_end + 200) || cut + 100 > fx.bytes.size();
+    const bool near_edge =
+        cut < 200 || (cut + 200 > fx.data_end && cut < fx.data_end + 200) || cut + 100 > fx.bytes.size();
     if (near_edge || cut % 31 == 0) cuts.push_back(cut);
   }
   for (size_t cut : cuts) {
@@ -234,7 +236,9 @@ TEST(Corrupt, RandomMutationsNeverCrash) {
       switch (rng() % 3) {
         case 0: b[at] ^= static_cast<uint8_t>(1u << (rng() % 8)); break;
         case 1: b[at] = static_cast<uint8_t>(rng()); break;
-        default: if (at + 8 <= b.size()) store64(b, at, rng() % 2 != 0u ? UINT64_MAX : rng()); break;
+        default:
+          if (at + 8 <= b.size()) store64(b, at, rng() % 2 != 0u ? UINT64_MAX : rng());
+          break;
       }
     }
     testing::write_bytes(p, b);

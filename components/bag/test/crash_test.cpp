@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Crash safety: a writer killed with SIGKILL leaves every completed chunk recoverable; a writer
 // hitting "disk full" reports an I/O status.
 #include <gtest/gtest.h>
@@ -99,8 +100,8 @@ TEST_P(Crash, SigkillWhileWritingKeepsEveryCompletedChunk) {
   uint32_t next = 0;
   bool payload_ok = true;
   ASSERT_TRUE(r.read_messages({}, [&](const MessageView& v) {
-                 payload_ok = payload_ok && v.sequence == next &&
-                              std::vector<uint8_t>(v.data, v.data + v.size) == payload(next);
+                 payload_ok =
+                     payload_ok && v.sequence == next && std::vector<uint8_t>(v.data, v.data + v.size) == payload(next);
                  ++next;
                  return true;
                }).ok());
@@ -171,9 +172,9 @@ TEST(Recover, CorruptMiddleChunkIsDroppedAndCounted) {
   const auto ci = r0.chunk_indexes()[5];
   uint64_t in_chunk = 0;
   ASSERT_TRUE(r0.read_messages({ci.message_start_time, ci.message_end_time + 1, {}}, [&](const MessageView&) {
-                   ++in_chunk;
-                   return true;
-                 }).ok());
+                  ++in_chunk;
+                  return true;
+                }).ok());
   auto b = testing::read_bytes(dir.file("a.mcap"));
   b[ci.chunk_start_offset + ci.chunk_length - 2] ^= 0xFF;
   testing::write_bytes(dir.file("c.mcap"), b);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target (clang only): mpar_bag_fuzz_reader [corpus_dir] -max_total_time=60
 // Writes each input to a file, opens it with and without the summary and reads every message.
 #include <unistd.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Byte-level golden files worked out by hand from the MCAP specification.
 #include <gtest/gtest.h>
 
@@ -28,32 +29,32 @@ TEST(Golden, EmptyBagEveryByte) {
   ASSERT_TRUE(w.open(path, o).ok());
   ASSERT_TRUE(w.close().ok());
 
-  Bytes e = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};                 // [0, 8) magic
-  e.push_back(0x01);                                                     // Header opcode
-  u64(e, 13);                                                            // 4+4 "ros2", 4+1 "x"
+  Bytes e = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};  // [0, 8) magic
+  e.push_back(0x01);                                      // Header opcode
+  u64(e, 13);                                             // 4+4 "ros2", 4+1 "x"
   u32(e, 4);
   e.insert(e.end(), {'r', 'o', 's', '2'});
   u32(e, 1);
-  e.push_back('x');                                                      // ends at 30
+  e.push_back('x');  // ends at 30
   ASSERT_EQ(e.size(), 30u);
   const uint32_t data_crc = crc32(e.data(), e.size());
-  e.push_back(0x0F);                                                     // DataEnd
+  e.push_back(0x0F);  // DataEnd
   u64(e, 4);
-  u32(e, data_crc);                                                      // ends at 43
-  e.push_back(0x0B);                                                     // Statistics, all zero
-  u64(e, 46);                                                            // 8+2+4+4+4+4+8+8+4
-  e.insert(e.end(), 46, 0);                                              // ends at 98
-  e.push_back(0x0E);                                                     // SummaryOffset
+  u32(e, data_crc);          // ends at 43
+  e.push_back(0x0B);         // Statistics, all zero
+  u64(e, 46);                // 8+2+4+4+4+4+8+8+4
+  e.insert(e.end(), 46, 0);  // ends at 98
+  e.push_back(0x0E);         // SummaryOffset
   u64(e, 17);
   e.push_back(0x0B);
   u64(e, 43);
-  u64(e, 55);                                                            // ends at 124
-  e.push_back(0x02);                                                     // Footer
+  u64(e, 55);         // ends at 124
+  e.push_back(0x02);  // Footer
   u64(e, 20);
-  u64(e, 43);                                                            // summary_start
-  u64(e, 98);                                                            // summary_offset_start
+  u64(e, 43);  // summary_start
+  u64(e, 98);  // summary_offset_start
   ASSERT_EQ(e.size(), 149u);
-  u32(e, crc32(e.data() + 43, 149 - 43));                                // summary_crc
+  u32(e, crc32(e.data() + 43, 149 - 43));  // summary_crc
   e.insert(e.end(), {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'});
   ASSERT_EQ(e.size(), 161u);
 

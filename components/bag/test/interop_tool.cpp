@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Interop helper for tests/mcap_interop:
 //   mpar_bag_interop_tool write-sample <out.mcap> <none|zstd|lz4>
 //   mpar_bag_interop_tool check-foreign <in.mcap> <frames>
@@ -121,8 +122,8 @@ int check_foreign(const std::string& path, int frames, bool use_summary) {
     }
   }
   if (r.statistics().message_count != count) fail("statistics message_count differs from content");
-  std::printf("check-foreign %s (%s): %llu messages, %d failures\n", path.c_str(),
-              use_summary ? "indexed" : "linear", static_cast<unsigned long long>(count), failures);
+  std::printf("check-foreign %s (%s): %llu messages, %d failures\n", path.c_str(), use_summary ? "indexed" : "linear",
+              static_cast<unsigned long long>(count), failures);
   return failures == 0 ? 0 : 1;
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Lock-step bookkeeping: answers are matched to frames by stamp (issue 11, item 6), so a late
 // answer never acknowledges a later frame; and the header-stamp / schema helpers it relies on.
 #include <gtest/gtest.h>
@@ -112,8 +113,8 @@ TEST(LockstepBook, AStampPlayedAgainInALoopIsANewFrame) {
 TEST(HeaderStamp, ReadsSecAndNanosecAfterTheEncapsulation) {
   // Hand-written: CDR_LE encapsulation, sec = 1700000000 (0x6553F100), nanosec = 123456789
   // (0x075BCD15), then the frame_id string "cam" (length 4 incl. NUL).
-  const std::uint8_t le[] = {0x00, 0x01, 0x00, 0x00, 0x00, 0xF1, 0x53, 0x65, 0x15, 0xCD, 0x5B, 0x07,
-                             0x04, 0x00, 0x00, 0x00, 'c',  'a',  'm',  0x00};
+  const std::uint8_t le[] = {0x00, 0x01, 0x00, 0x00, 0x00, 0xF1, 0x53, 0x65, 0x15, 0xCD,
+                             0x5B, 0x07, 0x04, 0x00, 0x00, 0x00, 'c',  'a',  'm',  0x00};
   EXPECT_EQ(header_stamp_ns(le, sizeof le), 1700000000LL * 1000000000LL + 123456789);
   const std::uint8_t be[] = {0x00, 0x00, 0x00, 0x00, 0x65, 0x53, 0xF1, 0x00, 0x07, 0x5B, 0xCD, 0x15};
   EXPECT_EQ(header_stamp_ns(be, sizeof be), 1700000000LL * 1000000000LL + 123456789);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include "mpar/bag/qos.hpp"
@@ -27,7 +28,6 @@ TEST(Qos, NamedFormAsJazzyWritesIt) {
       << y;
   EXPECT_EQ(qos_profiles_to_yaml({}), "");
 }
-
 
 TEST(Qos, ParsesBothStylesBack) {
   QosProfile latched = QosProfile::latched();

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Layouts the MCAP specification allows but MPAR's writer never produces, written byte by byte:
 // messages outside chunks in no time order, with a summary that has Statistics, Schema and
 // Channel records but no chunk index; the same with a Statistics-only summary; a chunk between

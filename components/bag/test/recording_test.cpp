@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -15,7 +16,8 @@ TEST(Recording, ChannelsCarrySchemaAndOfferedQosAndMessagesComeBack) {
   ASSERT_TRUE(rec.add_topic("/tf_static", "tf2_msgs/msg/TFMessage", {QosProfile::latched()}).ok());
   ASSERT_TRUE(rec.add_topic("/camera/image_raw", "sensor_msgs/msg/Image", {}).ok()) << "adding twice is a no-op";
   const std::vector<uint8_t> bytes = {0, 1, 0, 0, 42, 43};
-  for (uint64_t i = 0; i < 5; ++i) ASSERT_TRUE(rec.write("/camera/image_raw", 100 + i, 100 + i, bytes.data(), bytes.size()).ok());
+  for (uint64_t i = 0; i < 5; ++i)
+    ASSERT_TRUE(rec.write("/camera/image_raw", 100 + i, 100 + i, bytes.data(), bytes.size()).ok());
   ASSERT_TRUE(rec.write("/tf_static", 90, 90, bytes.data(), bytes.size()).ok());
   const Status unknown = rec.add_topic("/x", "my_msgs/msg/Unknown", {});
   EXPECT_EQ(unknown.code, ErrorCode::kInvalidArgument);
@@ -36,11 +38,14 @@ TEST(Recording, ChannelsCarrySchemaAndOfferedQosAndMessagesComeBack) {
   ASSERT_EQ(qos.size(), 1U);
   EXPECT_EQ(qos[0].durability, QosProfile::Durability::kTransientLocal);
   std::vector<uint32_t> sequences;
-  ASSERT_TRUE(reader.read_messages({}, [&](const MessageView& m) {
-                      if (m.channel->topic == "/camera/image_raw") sequences.push_back(m.sequence);
-                      EXPECT_EQ(std::vector<uint8_t>(m.data, m.data + m.size), bytes);
-                      return true;
-                    }).ok());
+  ASSERT_TRUE(reader
+                  .read_messages({},
+                                 [&](const MessageView& m) {
+                                   if (m.channel->topic == "/camera/image_raw") sequences.push_back(m.sequence);
+                                   EXPECT_EQ(std::vector<uint8_t>(m.data, m.data + m.size), bytes);
+                                   return true;
+                                 })
+                  .ok());
   EXPECT_EQ(sequences, (std::vector<uint32_t>{1, 2, 3, 4, 5}));
   std::remove(path.c_str());
 }

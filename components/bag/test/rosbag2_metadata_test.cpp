@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What the writer writes for rosbag2 (Jazzy) readers: `topic_type_hash` channel metadata and the
 // `rosbag2` Metadata record (serialized_metadata YAML, version 9) with its MetadataIndex. The file
 // is walked record by record here, independently of MPAR's reader.
@@ -102,7 +103,9 @@ Walked walk_file(const std::string& path) {
 void write_rig_bag(Recording& rec, uint64_t t0) {
   const std::vector<uint8_t> payload = {0, 1, 0, 0, 1, 2, 3, 4};
   for (int i = 0; i < 5; ++i) {
-    ASSERT_TRUE(rec.write("/camera/image_raw", t0 + i * 33000000ull, t0 + i * 33000000ull, payload.data(), payload.size()).ok());
+    ASSERT_TRUE(
+        rec.write("/camera/image_raw", t0 + i * 33000000ull, t0 + i * 33000000ull, payload.data(), payload.size())
+            .ok());
   }
   for (int i = 0; i < 3; ++i) {
     ASSERT_TRUE(rec.write("/camera/camera_info", t0 + i * 33000000ull + 5, t0, payload.data(), payload.size()).ok());
@@ -185,9 +188,10 @@ TEST_P(Rosbag2Layout, ChannelHashesMetadataRecordAndIndex) {
   const YAML::Node m = YAML::Load(yaml);
   std::vector<std::string> keys;
   for (const auto& kv : m) keys.push_back(kv.first.as<std::string>());
-  EXPECT_EQ(keys, (std::vector<std::string>{"version", "storage_identifier", "duration", "starting_time", "message_count",
-                                            "topics_with_message_count", "compression_format", "compression_mode",
-                                            "relative_file_paths", "files", "custom_data", "ros_distro"}));
+  EXPECT_EQ(keys,
+            (std::vector<std::string>{"version", "storage_identifier", "duration", "starting_time", "message_count",
+                                      "topics_with_message_count", "compression_format", "compression_mode",
+                                      "relative_file_paths", "files", "custom_data", "ros_distro"}));
   const uint64_t start = t0 - 1000, end = t0 + 4 * 33000000ull;
   EXPECT_EQ(m["version"].as<int>(), 9);
   EXPECT_EQ(m["storage_identifier"].as<std::string>(), "mcap");
@@ -274,7 +278,8 @@ TEST(Rosbag2Metadata, ForeignChannelMetadataIsCarriedOver) {
   Schema s{1, "std_msgs/msg/String", "ros2msg", "string data\n"};
   const std::string jazzy_qos =
       "- history: keep_all\n  depth: 0\n  reliability: best_effort\n  durability: volatile\n  deadline:\n"
-      "    sec: 1\n    nsec: 500\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: manual_by_topic\n"
+      "    sec: 1\n    nsec: 500\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: "
+      "manual_by_topic\n"
       "  liveliness_lease_duration:\n    sec: 2\n    nsec: 0\n  avoid_ros_namespace_conventions: true";
   std::vector<Channel> channels = {
       {0, 1, "/chatter", "cdr", {{"offered_qos_profiles", jazzy_qos}, {"topic_type_hash", "RIHS01_x"}}},
@@ -284,7 +289,8 @@ TEST(Rosbag2Metadata, ForeignChannelMetadataIsCarriedOver) {
   st.message_start_time = 10;
   st.message_end_time = 40;
   st.channel_message_counts = {{0, 2}, {1, 1}};
-  const YAML::Node m = YAML::Load(rosbag2_serialized_metadata({s}, channels, st, Rosbag2BagInfo{"x.mcap", "jazzy", {}}));
+  const YAML::Node m =
+      YAML::Load(rosbag2_serialized_metadata({s}, channels, st, Rosbag2BagInfo{"x.mcap", "jazzy", {}}));
   const YAML::Node a = m["topics_with_message_count"][0]["topic_metadata"];
   EXPECT_EQ(a["offered_qos_profiles"][0]["history"].as<std::string>(), "keep_all");
   EXPECT_EQ(a["offered_qos_profiles"][0]["liveliness"].as<std::string>(), "manual_by_topic");

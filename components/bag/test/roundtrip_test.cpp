@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -71,12 +72,12 @@ TEST_P(RoundTrip, IndexedSeeksReturnExactlyTheWindow) {
   ASSERT_TRUE(r.indexed());
   const uint64_t t0 = all.front().log_time;
   std::vector<ReadFilter> filters = {
-      {t0 + 1000000, t0 + 2000000, {}},                       // a middle window, all topics
-      {t0 + 1000000, t0 + 2000000, {"/tf"}},                  // one topic
-      {t0, t0 + 1, {}},                                       // only the first message
+      {t0 + 1000000, t0 + 2000000, {}},       // a middle window, all topics
+      {t0 + 1000000, t0 + 2000000, {"/tf"}},  // one topic
+      {t0, t0 + 1, {}},                       // only the first message
       {t0 + 10000 * 137, t0 + 10000 * 137 + 1, {"/camera/depth/points", "/clock"}},
-      {0, t0, {}},                                            // before the first message
-      {all.back().log_time + 1, UINT64_MAX, {}},              // after the last
+      {0, t0, {}},                                // before the first message
+      {all.back().log_time + 1, UINT64_MAX, {}},  // after the last
       {0, UINT64_MAX, {"/no/such/topic"}},
       {t0 + 3000000, UINT64_MAX, {"/clock", "/camera/image_raw"}},
   };

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "sample_bag.hpp"
 
 #include <cmath>
@@ -107,8 +108,7 @@ Status write_sample_bag(const std::string& path, const WriterOptions& options, c
   for (auto& t : topics) {
     auto schema = w.add_schema(t.type, "ros2msg", full_schema_text(t.type).value_or(""));
     if (!schema.ok()) return schema.status;
-    auto ch = w.add_channel(t.name, schema.value, "cdr",
-                            {{"offered_qos_profiles", qos_profiles_to_yaml({t.qos})}});
+    auto ch = w.add_channel(t.name, schema.value, "cdr", {{"offered_qos_profiles", qos_profiles_to_yaml({t.qos})}});
     if (!ch.ok()) return ch.status;
     t.channel = ch.value;
   }
@@ -123,8 +123,8 @@ Status write_sample_bag(const std::string& path, const WriterOptions& options, c
   return w.close();
 }
 
-std::string check_sample_message(const SampleSpec& spec, const std::string& topic, const uint8_t* data,
-                                 size_t size, int* frame) {
+std::string check_sample_message(const SampleSpec& spec, const std::string& topic, const uint8_t* data, size_t size,
+                                 int* frame) {
   CdrReader r(data, size);
   std::string e;
   if (topic == kImageTopic) {
@@ -139,7 +139,8 @@ std::string check_sample_message(const SampleSpec& spec, const std::string& topi
     if (!r.ok()) return "image cut off";
     if (h != 6 || wd != 8 || enc != "bgr8" || be != 0 || step != 24 || px.size() != 144) return "image geometry";
     for (size_t i = 0; i < px.size(); ++i) {
-      if (px[i] != static_cast<uint8_t>((7 * i + static_cast<size_t>(*frame)) & 0xFF)) return "pixel " + std::to_string(i);
+      if (px[i] != static_cast<uint8_t>((7 * i + static_cast<size_t>(*frame)) & 0xFF))
+        return "pixel " + std::to_string(i);
     }
     return {};
   }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Deterministic sample bag (Image, TFMessage, PointCloud2 with real CDR payloads). The Node
 // interop scripts in tests/mcap_interop compute the same values from the same formulas.
@@ -34,7 +35,7 @@ Status write_sample_bag(const std::string& path, const WriterOptions& options, c
 
 /// Decodes `data` as the sample message of `topic` and compares every field with the formulas;
 /// returns "" when all agree, else what differs. *frame receives the decoded frame number.
-std::string check_sample_message(const SampleSpec& spec, const std::string& topic,
-                                 const uint8_t* data, size_t size, int* frame);
+std::string check_sample_message(const SampleSpec& spec, const std::string& topic, const uint8_t* data, size_t size,
+                                 int* frame);
 
 }  // namespace mpar::bag::testing

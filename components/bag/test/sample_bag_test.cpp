@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The interop sample (hand-written CDR) read back and checked field by field in C++.
 #include <gtest/gtest.h>
 

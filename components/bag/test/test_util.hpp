@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Shared helpers for the bag tests: temp dirs, file bytes, a seeded multi-channel bag.
 
@@ -50,8 +51,8 @@ struct Msg {
   uint64_t publish_time = 0;
   std::vector<uint8_t> data;
   bool operator==(const Msg& o) const {
-    return topic == o.topic && sequence == o.sequence && log_time == o.log_time &&
-           publish_time == o.publish_time && data == o.data;
+    return topic == o.topic && sequence == o.sequence && log_time == o.log_time && publish_time == o.publish_time &&
+           data == o.data;
   }
 };
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // RIHS01 type hashes against values published by ROS 2 itself, SHA-256 against FIPS/hashlib
 // vectors, and MPAR's .msg table against its idl/ files.
 #include <gtest/gtest.h>
@@ -71,20 +72,25 @@ const std::vector<Published>& published() {
       {"std_msgs/msg/Header", "RIHS01_f49fb3ae2cf070f793645ff749683ac6b06203e41c891e17701b1cb597ce6a01", "K R"},
       {"sensor_msgs/msg/Image", "RIHS01_d31d41a9a4c4bc8eae9be757b0beed306564f7526c88ea6a4588fb9582527d47", "K"},
       {"sensor_msgs/msg/CameraInfo", "RIHS01_b3dfd68ff46c9d56c80fd3bd4ed22c7a4ddce8c8348f2f59c299e73118e7e275", "K"},
-      {"sensor_msgs/msg/RegionOfInterest", "RIHS01_ad16bcba5f9131dcdba6fbded19f726f5440e3c513b4fb586dd3027eeed8abb1", "K"},
+      {"sensor_msgs/msg/RegionOfInterest", "RIHS01_ad16bcba5f9131dcdba6fbded19f726f5440e3c513b4fb586dd3027eeed8abb1",
+       "K"},
       {"geometry_msgs/msg/PoseWithCovarianceStamped",
        "RIHS01_26432f9803e43727d3c8f668d1fdb3c630f548af631e2f4e31382371bfea3b6e", "K R"},
-      {"geometry_msgs/msg/PoseWithCovariance", "RIHS01_9a7c0fd234b7f45c6098745ecccd773ca1085670e64107135397aee31c02e1bb", "K R"},
+      {"geometry_msgs/msg/PoseWithCovariance",
+       "RIHS01_9a7c0fd234b7f45c6098745ecccd773ca1085670e64107135397aee31c02e1bb", "K R"},
       {"geometry_msgs/msg/Pose", "RIHS01_d501954e9476cea2996984e812054b68026ae0bfae789d9a10b23daf35cc90fa", "K R"},
       {"geometry_msgs/msg/Point", "RIHS01_6963084842a9b04494d6b2941d11444708d892da2f4b09843b9c43f42a7f6881", "K R"},
-      {"geometry_msgs/msg/Quaternion", "RIHS01_8a765f66778c8ff7c8ab94afcc590a2ed5325a1d9a076ffff38fbce36f458684", "K R"},
+      {"geometry_msgs/msg/Quaternion", "RIHS01_8a765f66778c8ff7c8ab94afcc590a2ed5325a1d9a076ffff38fbce36f458684",
+       "K R"},
       {"geometry_msgs/msg/Vector3", "RIHS01_cc12fe83e4c02719f1ce8070bfd14aecd40f75a96696a67a2a1f37f7dbb0765d", "K"},
       {"geometry_msgs/msg/Transform", "RIHS01_beb83fbe698636351461f6f35d1abb20010c43d55374d81bd041f1ba2581fddc", "K"},
       {"sensor_msgs/msg/PointCloud2", "RIHS01_9198cabf7da3796ae6fe19c4cb3bdd3525492988c70522628af5daa124bae2b5", "K"},
       {"sensor_msgs/msg/PointField", "RIHS01_5c6a4750728c2bcfbbf7037225b20b02d4429634732146b742dee1726637ef01", "K"},
-      {"sensor_msgs/msg/CompressedImage", "RIHS01_15640771531571185e2efc8a100baf923961a4d15d5569652e6cb6691e8e371a", "U"},
+      {"sensor_msgs/msg/CompressedImage", "RIHS01_15640771531571185e2efc8a100baf923961a4d15d5569652e6cb6691e8e371a",
+       "U"},
       {"rosgraph_msgs/msg/Clock", "RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564", "C"},
-      {"geometry_msgs/msg/TransformStamped", "RIHS01_0a241f87d04668d94099cbb5ba11691d5ad32c2f29682e4eb5653424bd275206", "C"},
+      {"geometry_msgs/msg/TransformStamped", "RIHS01_0a241f87d04668d94099cbb5ba11691d5ad32c2f29682e4eb5653424bd275206",
+       "C"},
       {"geometry_msgs/msg/PoseStamped", "RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8", "A"},
       {"tf2_msgs/msg/TFMessage", "RIHS01_e369d0f05a23ae52508854b66f6aa0437f3449d652e8cbf22d5abe85d020f087", "T"},
   };
@@ -112,8 +118,10 @@ TEST(TypeHash, HeaderJsonIsRosidlsText) {
       "{\"name\": \"frame_id\", \"type\": {\"type_id\": 17, \"capacity\": 0, \"string_capacity\": 0, "
       "\"nested_type_name\": \"\"}}]}, "
       "\"referenced_type_descriptions\": [{\"type_name\": \"builtin_interfaces/msg/Time\", \"fields\": ["
-      "{\"name\": \"sec\", \"type\": {\"type_id\": 6, \"capacity\": 0, \"string_capacity\": 0, \"nested_type_name\": \"\"}}, "
-      "{\"name\": \"nanosec\", \"type\": {\"type_id\": 7, \"capacity\": 0, \"string_capacity\": 0, \"nested_type_name\": \"\"}}]}]}";
+      "{\"name\": \"sec\", \"type\": {\"type_id\": 6, \"capacity\": 0, \"string_capacity\": 0, \"nested_type_name\": "
+      "\"\"}}, "
+      "{\"name\": \"nanosec\", \"type\": {\"type_id\": 7, \"capacity\": 0, \"string_capacity\": 0, "
+      "\"nested_type_name\": \"\"}}]}]}";
   EXPECT_EQ(type_description_hash_json(d.value), want);
   EXPECT_EQ("RIHS01_" + sha256_hex(want), "RIHS01_f49fb3ae2cf070f793645ff749683ac6b06203e41c891e17701b1cb597ce6a01");
 }
@@ -154,14 +162,15 @@ TEST(TypeHash, ChangedFieldNameOrTypeChangesTheHash) {
   const std::string header_tail = kSep + "MSG: builtin_interfaces/Time\n";
   const std::string base = "builtin_interfaces/Time stamp\nstring frame_id\n" + header_tail;
   const std::string published_header = "RIHS01_f49fb3ae2cf070f793645ff749683ac6b06203e41c891e17701b1cb597ce6a01";
-  EXPECT_EQ(type_hash_from_ros2msg("std_msgs/msg/Header", base + "int32 sec\nuint32 nanosec\n").value, published_header);
+  EXPECT_EQ(type_hash_from_ros2msg("std_msgs/msg/Header", base + "int32 sec\nuint32 nanosec\n").value,
+            published_header);
   // Negative controls: each single change gives another hash.
   const std::vector<std::string> changed = {
-      base + "int32 sec\nuint32 nsec\n",                                        // field renamed
-      base + "int64 sec\nuint32 nanosec\n",                                     // field type
-      base + "uint32 nanosec\nint32 sec\n",                                     // field order
-      base + "int32 sec\nuint32[1] nanosec\n",                                  // array
-      base + "int32 sec\nuint32 nanosec\nbool extra\n",                         // added field
+      base + "int32 sec\nuint32 nsec\n",                 // field renamed
+      base + "int64 sec\nuint32 nanosec\n",              // field type
+      base + "uint32 nanosec\nint32 sec\n",              // field order
+      base + "int32 sec\nuint32[1] nanosec\n",           // array
+      base + "int32 sec\nuint32 nanosec\nbool extra\n",  // added field
       "builtin_interfaces/Time stamp\nstring<=10 frame_id\n" + header_tail + "int32 sec\nuint32 nanosec\n",
   };
   for (const auto& text : changed) {
@@ -171,7 +180,10 @@ TEST(TypeHash, ChangedFieldNameOrTypeChangesTheHash) {
   }
   // Default values and constants are not part of the hash (rosidl drops them).
   const auto quat = type_hash("geometry_msgs/msg/Quaternion").value();
-  EXPECT_EQ(type_hash_from_ros2msg("geometry_msgs/msg/Quaternion", "float64 x 7\nfloat64 y\nfloat64 z\nfloat64 w 0\nint8 K=3\n").value, quat);
+  EXPECT_EQ(type_hash_from_ros2msg("geometry_msgs/msg/Quaternion",
+                                   "float64 x 7\nfloat64 y\nfloat64 z\nfloat64 w 0\nint8 K=3\n")
+                .value,
+            quat);
 }
 
 TEST(TypeHash, FieldTypeIdsOfBoundedAndArrayTypes) {
@@ -188,15 +200,15 @@ TEST(TypeHash, FieldTypeIdsOfBoundedAndArrayTypes) {
     EXPECT_EQ(t.nested_type_name, nested) << d.value.fields[i].name;
   };
   // Ids from type_description_interfaces/msg/FieldType.msg.
-  is(0, 21, 0, 8, "");                   // FIELD_TYPE_BOUNDED_STRING
-  is(1, 102, 3, 0, "");                  // FIELD_TYPE_INT32_BOUNDED_SEQUENCE
-  is(2, 69, 2, 5, "");                   // FIELD_TYPE_BOUNDED_STRING_ARRAY
-  is(3, 18, 0, 0, "");                   // FIELD_TYPE_WSTRING
-  is(4, 3, 0, 0, "");                    // .msg char is IDL uint8
-  is(5, 16, 0, 0, "");                   // FIELD_TYPE_BYTE
-  is(6, 154, 0, 0, "");                  // FIELD_TYPE_FLOAT_UNBOUNDED_SEQUENCE
-  is(7, 49, 4, 0, "my_pkg/msg/T2");      // FIELD_TYPE_NESTED_TYPE_ARRAY
-  is(8, 145, 0, 0, "other_pkg/msg/U");   // FIELD_TYPE_NESTED_TYPE_UNBOUNDED_SEQUENCE
+  is(0, 21, 0, 8, "");                  // FIELD_TYPE_BOUNDED_STRING
+  is(1, 102, 3, 0, "");                 // FIELD_TYPE_INT32_BOUNDED_SEQUENCE
+  is(2, 69, 2, 5, "");                  // FIELD_TYPE_BOUNDED_STRING_ARRAY
+  is(3, 18, 0, 0, "");                  // FIELD_TYPE_WSTRING
+  is(4, 3, 0, 0, "");                   // .msg char is IDL uint8
+  is(5, 16, 0, 0, "");                  // FIELD_TYPE_BYTE
+  is(6, 154, 0, 0, "");                 // FIELD_TYPE_FLOAT_UNBOUNDED_SEQUENCE
+  is(7, 49, 4, 0, "my_pkg/msg/T2");     // FIELD_TYPE_NESTED_TYPE_ARRAY
+  is(8, 145, 0, 0, "other_pkg/msg/U");  // FIELD_TYPE_NESTED_TYPE_UNBOUNDED_SEQUENCE
   EXPECT_EQ(d.value.fields[9].default_value, "\"a # not a comment\"");
   // An empty message gets rosidl's placeholder member.
   const auto empty = parse_msg_fields("std_msgs/msg/Empty", "# nothing\n");
@@ -209,7 +221,8 @@ TEST(TypeHash, FieldTypeIdsOfBoundedAndArrayTypes) {
 TEST(TypeHash, BadInputIsAClearError) {
   auto h = type_hash_from_ros2msg("std_msgs/msg/Header", "builtin_interfaces/Time stamp\nstring frame_id\n");
   EXPECT_EQ(h.status.code, ErrorCode::kInvalidArgument);
-  EXPECT_NE(h.status.message.find("builtin_interfaces/msg/Time has no MSG section"), std::string::npos) << h.status.message;
+  EXPECT_NE(h.status.message.find("builtin_interfaces/msg/Time has no MSG section"), std::string::npos)
+      << h.status.message;
   h = type_hash_from_ros2msg("a/msg/B", "int32 x\nstr!ng y\n");
   EXPECT_NE(h.status.message.find("a/msg/B line 2 'str!ng y': unknown field type 'str!ng'"), std::string::npos)
       << h.status.message;
@@ -242,7 +255,8 @@ std::vector<IdlMember> idl_members(const std::filesystem::path& file) {
   std::string line;
   std::vector<IdlMember> out;
   bool inside = false;
-  const std::regex member(R"(^\s*(sequence<\s*([^>]+?)\s*>|[A-Za-z_:][A-Za-z0-9_: ]*?)\s+([A-Za-z_][A-Za-z0-9_]*)\s*(\[(\d+)\])?\s*;)");
+  const std::regex member(
+      R"(^\s*(sequence<\s*([^>]+?)\s*>|[A-Za-z_:][A-Za-z0-9_: ]*?)\s+([A-Za-z_][A-Za-z0-9_]*)\s*(\[(\d+)\])?\s*;)");
   while (std::getline(in, line)) {
     line = line.substr(0, line.find("//"));
     if (line.find("struct ") != std::string::npos) {
@@ -284,13 +298,17 @@ bool compatible(const IdlMember& idl, const FieldTypeDescription& msg) {
     container = 'a';
   }
   if (container != idl.container || (container == 'a' && msg.capacity != idl.size)) return false;
-  static const std::map<std::string, std::vector<int>> wire = {
-      {"octet", {field_type::kUint8, field_type::kByte}}, {"boolean", {field_type::kBoolean}},
-      {"unsigned long", {field_type::kUint32}},          {"long", {field_type::kInt32}},
-      {"unsigned short", {field_type::kUint16}},         {"short", {field_type::kInt16}},
-      {"unsigned long long", {field_type::kUint64}},     {"long long", {field_type::kInt64}},
-      {"float", {field_type::kFloat}},                   {"double", {field_type::kDouble}},
-      {"string", {field_type::kString}}};
+  static const std::map<std::string, std::vector<int>> wire = {{"octet", {field_type::kUint8, field_type::kByte}},
+                                                               {"boolean", {field_type::kBoolean}},
+                                                               {"unsigned long", {field_type::kUint32}},
+                                                               {"long", {field_type::kInt32}},
+                                                               {"unsigned short", {field_type::kUint16}},
+                                                               {"short", {field_type::kInt16}},
+                                                               {"unsigned long long", {field_type::kUint64}},
+                                                               {"long long", {field_type::kInt64}},
+                                                               {"float", {field_type::kFloat}},
+                                                               {"double", {field_type::kDouble}},
+                                                               {"string", {field_type::kString}}};
   if (auto it = wire.find(idl.type); it != wire.end()) {
     return std::find(it->second.begin(), it->second.end(), element) != it->second.end();
   }

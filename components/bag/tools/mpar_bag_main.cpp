@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mpar_bag: record, play, inspect and recover MCAP bags (rosbag2 layout), like `ros2 bag`.
 // record and play run the recorder / player component in this process; info and recover use
 // the bag library directly.
@@ -78,16 +79,26 @@ int record(const Args& args) {
       if (i + 1 >= a.size()) throw std::invalid_argument(std::string(what) + " needs a value");
       return a[++i];
     };
-    if (a[i] == "-o" || a[i] == "--output") params.emplace_back("output", "\"" + value("-o") + "\"");
-    else if (a[i] == "-a" || a[i] == "--all") all = true;
-    else if (a[i] == "--compression") params.emplace_back("compression", value("--compression"));
-    else if (a[i] == "--compression-level") params.emplace_back("compression_level", value("--compression-level"));
-    else if (a[i] == "--duration") params.emplace_back("max_duration_s", value("--duration"));
-    else if (a[i] == "--max-messages") params.emplace_back("max_messages", value("--max-messages"));
-    else if (a[i] == "--chunk-size") params.emplace_back("chunk_size_bytes", value("--chunk-size"));
-    else if (a[i] == "--use-sim-time") params.emplace_back("use_sim_time", "true");
-    else if (is_flag(a[i])) throw std::invalid_argument("record: unknown option '" + a[i] + "'");
-    else topics.push_back(a[i]);
+    if (a[i] == "-o" || a[i] == "--output")
+      params.emplace_back("output", "\"" + value("-o") + "\"");
+    else if (a[i] == "-a" || a[i] == "--all")
+      all = true;
+    else if (a[i] == "--compression")
+      params.emplace_back("compression", value("--compression"));
+    else if (a[i] == "--compression-level")
+      params.emplace_back("compression_level", value("--compression-level"));
+    else if (a[i] == "--duration")
+      params.emplace_back("max_duration_s", value("--duration"));
+    else if (a[i] == "--max-messages")
+      params.emplace_back("max_messages", value("--max-messages"));
+    else if (a[i] == "--chunk-size")
+      params.emplace_back("chunk_size_bytes", value("--chunk-size"));
+    else if (a[i] == "--use-sim-time")
+      params.emplace_back("use_sim_time", "true");
+    else if (is_flag(a[i]))
+      throw std::invalid_argument("record: unknown option '" + a[i] + "'");
+    else
+      topics.push_back(a[i]);
   }
   if (!all && topics.empty()) throw std::invalid_argument("record: give topics or -a");
   if (all && !topics.empty()) throw std::invalid_argument("record: -a and a topic list exclude each other");
@@ -109,18 +120,27 @@ int play(const Args& args) {
       return a[++i];
     };
     if (!is_flag(a[i])) {
-      if (list) list->push_back(a[i]);
-      else if (file.empty()) file = a[i];
-      else throw std::invalid_argument("play: one bag at a time ('" + a[i] + "')");
+      if (list)
+        list->push_back(a[i]);
+      else if (file.empty())
+        file = a[i];
+      else
+        throw std::invalid_argument("play: one bag at a time ('" + a[i] + "')");
       continue;
     }
     list = nullptr;
-    if (a[i] == "--rate" || a[i] == "-r") params.emplace_back("rate", value("--rate"));
-    else if (a[i] == "--loop" || a[i] == "-l") params.emplace_back("loop", "true");
-    else if (a[i] == "--start-offset") params.emplace_back("start_offset_s", value("--start-offset"));
-    else if (a[i] == "--clock") params.emplace_back("publish_clock", "true");
-    else if (a[i] == "--topics") list = &topics;
-    else if (a[i] == "--wait-for-subscribers") list = &wait;
+    if (a[i] == "--rate" || a[i] == "-r")
+      params.emplace_back("rate", value("--rate"));
+    else if (a[i] == "--loop" || a[i] == "-l")
+      params.emplace_back("loop", "true");
+    else if (a[i] == "--start-offset")
+      params.emplace_back("start_offset_s", value("--start-offset"));
+    else if (a[i] == "--clock")
+      params.emplace_back("publish_clock", "true");
+    else if (a[i] == "--topics")
+      list = &topics;
+    else if (a[i] == "--wait-for-subscribers")
+      list = &wait;
     else if (a[i] == "--remap" || a[i] == "-m") {
       const std::string r = value("--remap");
       const auto sep = r.find(":=");
@@ -158,13 +178,18 @@ int recover(const Args& args) {
   std::string in, out;
   const auto& a = args.own;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (a[i] == "-o" && i + 1 < a.size()) out = a[++i];
-    else if (is_flag(a[i])) throw std::invalid_argument("recover: unknown option '" + a[i] + "'");
-    else if (in.empty()) in = a[i];
-    else throw std::invalid_argument("recover: one file at a time");
+    if (a[i] == "-o" && i + 1 < a.size())
+      out = a[++i];
+    else if (is_flag(a[i]))
+      throw std::invalid_argument("recover: unknown option '" + a[i] + "'");
+    else if (in.empty())
+      in = a[i];
+    else
+      throw std::invalid_argument("recover: one file at a time");
   }
   if (in.empty()) throw std::invalid_argument("recover: which file?");
-  if (out.empty()) out = (in.size() > 5 && in.substr(in.size() - 5) == ".mcap" ? in.substr(0, in.size() - 5) : in) + ".recovered.mcap";
+  if (out.empty())
+    out = (in.size() > 5 && in.substr(in.size() - 5) == ".mcap" ? in.substr(0, in.size() - 5) : in) + ".recovered.mcap";
   struct stat st {};
   const double mb = stat(in.c_str(), &st) == 0 ? static_cast<double>(st.st_size) / 1048576.0 : 0.0;
   std::fprintf(stderr, "recovering %s (%.1f MiB) into %s...\n", in.c_str(), mb, out.c_str());
@@ -179,7 +204,8 @@ int recover(const Args& args) {
               static_cast<unsigned long long>(rep.chunks_discarded), static_cast<unsigned long long>(rep.messages_kept),
               static_cast<unsigned long long>(rep.schemas_kept), static_cast<unsigned long long>(rep.channels_kept));
   if (rep.tail_bytes_discarded > 0) {
-    std::printf("  discarded the last %llu bytes from offset %llu: %s\n", static_cast<unsigned long long>(rep.tail_bytes_discarded),
+    std::printf("  discarded the last %llu bytes from offset %llu: %s\n",
+                static_cast<unsigned long long>(rep.tail_bytes_discarded),
                 static_cast<unsigned long long>(rep.valid_until_offset), rep.tail_reason.c_str());
   }
   return 0;

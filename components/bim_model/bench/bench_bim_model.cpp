@@ -1,8 +1,9 @@
+// SPDX-License-Identifier: Apache-2.0
 // Load + sample time of a BIM model (default: the shipped corner model) at 10 mm and 5 mm spacing.
 // Usage: bench_bim_model [bim yaml] [repetitions] [--json FILE]
+#include <mpar/bench/json_report.hpp>
 #include <mpar/bim_model/bim_model_file.hpp>
 #include <mpar/bim_model/model_cloud.hpp>
-#include <mpar/bench/json_report.hpp>
 
 #include <algorithm>
 #include <chrono>

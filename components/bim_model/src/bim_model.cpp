@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/bim_model/bim_model.hpp>
 #include <mpar/bim_model/mesh_loader.hpp>
 
@@ -64,7 +65,8 @@ const params::Table<BimModelSettings>& bim_model_parameters() {
                     "model cloud for registration: about one point per spacing^2; finer is slower")
           .above(S::kMinSpacing_m)
           .at_most(S::kMaxSpacing_m),
-      params::field("sample_seed", &S::sample_seed, "", "jitter of the model cloud's lattice cells (same seed, same cloud)"),
+      params::field("sample_seed", &S::sample_seed, "",
+                    "jitter of the model cloud's lattice cells (same seed, same cloud)"),
   };
   return table;
 }

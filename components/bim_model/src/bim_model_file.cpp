@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/bim_model/bim_model_file.hpp>
 #include <mpar/bim_model/surface_query.hpp>
 
@@ -58,7 +59,8 @@ void read_planned(yaml::Map& planned, PlannedFeatures& out, yaml::Problems& prob
     r.reject_unknown();
     check_name(key, l.name);
     if (points_read && l.points_m.size() < 2) {
-      problems.add(key + ".points_m", "a polyline needs at least 2 points (got " + std::to_string(l.points_m.size()) + ")");
+      problems.add(key + ".points_m",
+                   "a polyline needs at least 2 points (got " + std::to_string(l.points_m.size()) + ")");
     }
     if (!colour_ok(l.colour_rgb)) problems.add(key + ".colour_rgb", "each channel must be in [0, 1]");
     out.polylines.push_back(l);
@@ -89,7 +91,8 @@ BimModelFile load_bim_model_file(const std::string& yaml_path) {
       s.file = (fs::path(yaml_path).parent_path() / s.file).lexically_normal().string();
     }
     problems.add_keyed(s.violations("model"));
-    if (!s.file.empty() && !fs::is_regular_file(s.file)) problems.add("model.file", "model file does not exist: " + s.file);
+    if (!s.file.empty() && !fs::is_regular_file(s.file))
+      problems.add("model.file", "model file does not exist: " + s.file);
   }
   if (auto p = root.map("planned", true)) read_planned(*p, out.planned, problems);
   root.reject_unknown();

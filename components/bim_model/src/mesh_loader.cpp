@@ -1,9 +1,10 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/bim_model/mesh_loader.hpp>
 
-#include <assimp/Importer.hpp>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -179,7 +180,8 @@ class SceneReader {
       if (bgr.empty()) throw std::runtime_error(what + " (embedded) cannot be decoded");
     } else {
       const fs::path image = file_.parent_path() / ref;
-      if (!fs::is_regular_file(image)) throw std::runtime_error(what + " not found (looked for " + image.string() + ")");
+      if (!fs::is_regular_file(image))
+        throw std::runtime_error(what + " not found (looked for " + image.string() + ")");
       bgr = cv::imread(image.string(), cv::IMREAD_COLOR);
       if (bgr.empty()) throw std::runtime_error(what + " cannot be decoded as an image (" + image.string() + ")");
     }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/bim_model/model_cloud.hpp>
 
 #include <algorithm>
@@ -95,7 +96,7 @@ std::vector<std::size_t> patches_of(const std::vector<Triangle>& tris,
 }
 
 struct Lattice {
-  Eigen::Vector3d origin, u, w;  // in-plane orthonormal axes
+  Eigen::Vector3d origin, u, w;           // in-plane orthonormal axes
   double offset_u = 0.0, offset_w = 0.0;  // in cells, [0, 1)
   std::uint64_t key = 0;
 };
@@ -118,8 +119,8 @@ void sample_triangle(const Triangle& tri, const Lattice& lat, double s, ModelClo
   for (long long i = i0; i <= i1; ++i) {
     for (long long j = j0; j <= j1; ++j) {
       // The jitter is a function of (patch, cell) only: coplanar neighbours share each cell's point.
-      const std::uint64_t h = mix(lat.key ^ mix(static_cast<std::uint64_t>(i) * 0xD6E8FEB86659FD93ULL ^
-                                                static_cast<std::uint64_t>(j)));
+      const std::uint64_t h =
+          mix(lat.key ^ mix(static_cast<std::uint64_t>(i) * 0xD6E8FEB86659FD93ULL ^ static_cast<std::uint64_t>(j)));
       const Eigen::Vector2d c(static_cast<double>(i) + lat.offset_u + unit_of(h),
                               static_cast<double>(j) + lat.offset_w + unit_of(mix(h)));
       const Eigen::Vector2d e1 = q[1] - q[0], e2 = q[2] - q[0], d = c - q[0];

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "strict_yaml.hpp"
 
 #include <cmath>
@@ -117,8 +118,8 @@ void Map::text(const std::string& key, std::string& out, bool required) {
 
 bool parse_vec3(const YAML::Node& node, const std::string& key, Problems& problems, Eigen::Vector3d& out) {
   if (!node.IsSequence() || node.size() != 3) {
-    problems.add(key, "expected [x, y, z] (got " + (node.IsSequence() ? std::to_string(node.size()) + " values"
-                                                                      : describe(node)) + ")");
+    problems.add(key, "expected [x, y, z] (got " +
+                          (node.IsSequence() ? std::to_string(node.size()) + " values" : describe(node)) + ")");
     return false;
   }
   Eigen::Vector3d v;
@@ -145,7 +146,8 @@ void Map::vec2(const std::string& key, Eigen::Vector2d& out, bool required) {
   for (std::size_t i = 0; i < 2; ++i) {
     const auto x = to_number(c[i]);
     if (!x || !std::isfinite(*x)) {
-      problems_->add(key_path(key) + "[" + std::to_string(i) + "]", "expected a finite number (got " + describe(c[i]) + ")");
+      problems_->add(key_path(key) + "[" + std::to_string(i) + "]",
+                     "expected a finite number (got " + describe(c[i]) + ")");
       return;
     }
     v(static_cast<Eigen::Index>(i)) = *x;

@@ -1,10 +1,11 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Strict reading of small YAML parameter files: every missing, mistyped or unknown key is
 // collected with the file and its key path, then reported in one std::invalid_argument.
 
-#include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Core>
 
 #include <cstdint>
 #include <optional>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The shipped as-planned BIM of the corner scene (params/bim_corner.yaml, params/bim/) against the
 // simulated scene it describes (params/scene_corner.yaml, read by sim_rig): the tracker registers
 // depth clouds of the sim to this model, so their surfaces must coincide.
@@ -158,8 +159,9 @@ TEST_F(BimCorner, TextureShowsEachDrillPointWhereItIsPlanned) {
     EXPECT_GT(texel[2], 200) << p.name;
     EXPECT_LT(texel[1], 60) << p.name;
     // 1 cm away diagonally, between the cross arms and inside its circle: background.
-    const auto off = uv_at(*mesh, p.position_m + 0.007 * (mesh->positions_m[1] - mesh->positions_m[0]).cast<double>().normalized() +
-                                      0.007 * (mesh->positions_m[3] - mesh->positions_m[0]).cast<double>().normalized());
+    const auto off =
+        uv_at(*mesh, p.position_m + 0.007 * (mesh->positions_m[1] - mesh->positions_m[0]).cast<double>().normalized() +
+                         0.007 * (mesh->positions_m[3] - mesh->positions_m[0]).cast<double>().normalized());
     ASSERT_TRUE(off) << p.name;
     EXPECT_LT(texel_at(mesh->texture_bgr, *off)[2], 60) << p.name;
   }
@@ -253,7 +255,8 @@ TEST(BimCornerGenerator, RejectsAScenePlanDoesNotFit) {
 }
 
 TEST(BimCornerConventions, RotationMatchesSimRig) {
-  for (const Eigen::Vector3d& rpy : {Eigen::Vector3d(10, -20, 35), Eigen::Vector3d(0, 0, -35), Eigen::Vector3d(90, 45, 180)}) {
+  for (const Eigen::Vector3d& rpy :
+       {Eigen::Vector3d(10, -20, 35), Eigen::Vector3d(0, 0, -35), Eigen::Vector3d(90, 45, 180)}) {
     EXPECT_LT((rotation_from_rpy_deg(rpy) - sim_rig::rotation_from_rpy_deg(rpy)).norm(), 1e-12);
   }
 }

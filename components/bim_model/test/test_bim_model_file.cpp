@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/bim_model/bim_model_file.hpp>
 #include <mpar/bim_model/surface_query.hpp>
 
@@ -66,9 +67,9 @@ TEST_F(BimModelFileTest, ReadsEveryKeyAndResolvesTheModelPath) {
 TEST_F(BimModelFileTest, FeaturesOffTheSurfaceAreReported) {
   BimModelFile f = load_bim_model_file(dir_.write("bim.yaml", good_yaml()));
   const BimModel model = load_bim_model(f.model);
-  f.planned.points[0].position_m.y() = 0.003;       // 3 mm in front of the wall
-  f.planned.points[1].surface = "ceiling";           // no such mesh
-  f.planned.polylines[0].points_m[2].x() = 1.6;     // the second segment leaves the wall
+  f.planned.points[0].position_m.y() = 0.003;    // 3 mm in front of the wall
+  f.planned.points[1].surface = "ceiling";       // no such mesh
+  f.planned.polylines[0].points_m[2].x() = 1.6;  // the second segment leaves the wall
   const auto v = planned_feature_violations(f.planned, model, 1e-6);
   ASSERT_EQ(v.size(), 3U);
   EXPECT_NE(v[0].find("drill_1"), std::string::npos);
@@ -100,8 +101,8 @@ TEST_F(BimModelFileTest, UnknownKeysAreErrorsNamingFileAndKey) {
   const std::string yaml = dir_.write("bim.yaml", good_yaml("  colour: red\n", "extras: 1\n"));
   expect_throw_with<std::invalid_argument>([&] { load_bim_model_file(yaml); },
                                            {yaml, "model.colour: unknown key", "extras: unknown key", "2 problems"});
-  const std::string in_point = dir_.write(
-      "p.yaml", good_yaml() + "    - {name: x, points_m: [[0, 0, 0], [1, 0, 0]], width_px: 3}\n");
+  const std::string in_point =
+      dir_.write("p.yaml", good_yaml() + "    - {name: x, points_m: [[0, 0, 0], [1, 0, 0]], width_px: 3}\n");
   expect_throw_with<std::invalid_argument>([&] { load_bim_model_file(in_point); },
                                            {"planned.polylines[2].width_px: unknown key"});
 }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/bim_model/bim_model.hpp>
 #include <mpar/bim_model/mesh_loader.hpp>
 #include <mpar/bim_model/model_cloud.hpp>
@@ -102,8 +103,9 @@ TEST(MeshLoader, ObjTexturePathWithBackslashesAndSubdirectory) {
 TEST(MeshLoader, OneMeshPerMaterialAndObject) {
   TempDir dir;
   dir.write("two.mtl", "newmtl red\nKd 1 0 0\nnewmtl blue\nKd 0 0 1\n");
-  const std::string obj = "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\n"
-                          "o left\nusemtl red\nf 1 2 3\no right\nusemtl blue\nf 1 3 4\nf 1 4 5\n";
+  const std::string obj =
+      "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\n"
+      "o left\nusemtl red\nf 1 2 3\no right\nusemtl blue\nf 1 3 4\nf 1 4 5\n";
   BimModelSettings s;
   s.file = dir.write("two.obj", obj);
   const BimModel model = load_bim_model(s);
@@ -128,8 +130,10 @@ TEST(MeshLoader, AsciiPlyPolygonIsTriangulated) {
   BimModelSettings s = placed(dir.write("quad.ply", ply));
   const BimModel model = load_bim_model(s);
   EXPECT_EQ(model.triangle_count, 2U);
-  EXPECT_LT((model.bounds_world_m.min() - (world_of(s, {0, 0, 0}).cwiseMin(world_of(s, {1, 1, 0})).cwiseMin(
-                                               world_of(s, {1, 0, 0})).cwiseMin(world_of(s, {0, 1, 0}))))
+  EXPECT_LT((model.bounds_world_m.min() - (world_of(s, {0, 0, 0})
+                                               .cwiseMin(world_of(s, {1, 1, 0}))
+                                               .cwiseMin(world_of(s, {1, 0, 0}))
+                                               .cwiseMin(world_of(s, {0, 1, 0}))))
                 .norm(),
             kTol_m);
   // Counter-clockwise seen from +z: the sampled normals are the placed +z.
@@ -146,7 +150,9 @@ TEST(MeshLoader, AsciiStlTetrahedronHasOutwardNormals) {
   std::string stl = "solid tet\n";
   for (const auto& f : faces) {
     stl += "facet normal 0 0 0\n outer loop\n";
-    for (int k : f) stl += "  vertex " + std::to_string(v[k].x()) + " " + std::to_string(v[k].y()) + " " + std::to_string(v[k].z()) + "\n";
+    for (int k : f)
+      stl += "  vertex " + std::to_string(v[k].x()) + " " + std::to_string(v[k].y()) + " " + std::to_string(v[k].z()) +
+             "\n";
     stl += " endloop\nendfacet\n";
   }
   stl += "endsolid tet\n";
@@ -168,17 +174,21 @@ std::string gltf_quad(const std::string& image_uri, const std::string& node_extr
   const float pos[4][3] = {{0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {0, 1, 0}};
   const float uv[4][2] = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
   const std::uint16_t idx[6] = {0, 1, 2, 0, 2, 3};
-  for (const auto& p : pos) for (float c : p) append_raw(buf, c);
-  for (const auto& t : uv) for (float c : t) append_raw(buf, c);
+  for (const auto& p : pos)
+    for (float c : p) append_raw(buf, c);
+  for (const auto& t : uv)
+    for (float c : t) append_raw(buf, c);
   for (std::uint16_t i : idx) append_raw(buf, i);
   return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
-  "nodes": [{"name": "quad_node", "mesh": 0)" + node_extra + R"(}],
+  "nodes": [{"name": "quad_node", "mesh": 0)" +
+         node_extra + R"(}],
   "meshes": [{"name": "quad", "primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}],
   "materials": [{"name": "coded", "pbrMetallicRoughness": {"baseColorFactor": [0.25, 0.5, 1.0, 1.0], "baseColorTexture": {"index": 0}}}],
   "textures": [{"source": 0}],
-  "images": [{"uri": ")" + image_uri + R"("}],
-  "buffers": [{"byteLength": )" + std::to_string(buf.size()) +
-         R"(, "uri": "data:application/octet-stream;base64,)" + base64(buf) + R"("}],
+  "images": [{"uri": ")" +
+         image_uri + R"("}],
+  "buffers": [{"byteLength": )" +
+         std::to_string(buf.size()) + R"(, "uri": "data:application/octet-stream;base64,)" + base64(buf) + R"("}],
   "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 32},
                   {"buffer": 0, "byteOffset": 80, "byteLength": 12}],
   "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0, 0, 0], "max": [2, 1, 0]},
@@ -224,8 +234,10 @@ std::string glb_quad(const std::string& png) {
   const float pos[4][3] = {{0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {0, 1, 0}};
   const float uv[4][2] = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
   const std::uint16_t idx[6] = {0, 1, 2, 0, 2, 3};
-  for (const auto& p : pos) for (float c : p) append_raw(bin, c);
-  for (const auto& t : uv) for (float c : t) append_raw(bin, c);
+  for (const auto& p : pos)
+    for (float c : p) append_raw(bin, c);
+  for (const auto& t : uv)
+    for (float c : t) append_raw(bin, c);
   for (std::uint16_t i : idx) append_raw(bin, i);
   bin += std::string(4 - bin.size() % 4, '\0');  // 92 → 96: the image view starts aligned
   const std::size_t image_offset = bin.size();
@@ -237,11 +249,12 @@ std::string glb_quad(const std::string& png) {
   "materials": [{"name": "coded", "pbrMetallicRoughness": {"baseColorFactor": [0.25, 0.5, 1.0, 1.0], "baseColorTexture": {"index": 0}}}],
   "textures": [{"source": 0}],
   "images": [{"bufferView": 3, "mimeType": "image/png"}],
-  "buffers": [{"byteLength": )" + std::to_string(bin.size()) + R"(}],
+  "buffers": [{"byteLength": )" +
+                     std::to_string(bin.size()) + R"(}],
   "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 32},
                   {"buffer": 0, "byteOffset": 80, "byteLength": 12},
-                  {"buffer": 0, "byteOffset": )" + std::to_string(image_offset) + R"(, "byteLength": )" +
-                     std::to_string(png.size()) + R"(}],
+                  {"buffer": 0, "byteOffset": )" +
+                     std::to_string(image_offset) + R"(, "byteLength": )" + std::to_string(png.size()) + R"(}],
   "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0, 0, 0], "max": [2, 1, 0]},
                 {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
                 {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}]})";
@@ -358,11 +371,13 @@ TEST(MeshLoaderErrors, AbsurdScaleAndPose) {
   for (double bad : {0.0, -1.0, 1e9}) {
     BimModelSettings b = s;
     b.scale = bad;
-    expect_throw_with<std::invalid_argument>([&] { load_bim_model(b); }, {"quad.obj", "scale = ", "must be [0.0001, 10000]"});
+    expect_throw_with<std::invalid_argument>([&] { load_bim_model(b); },
+                                             {"quad.obj", "scale = ", "must be [0.0001, 10000]"});
   }
   BimModelSettings nan_scale = s;
   nan_scale.scale = std::numeric_limits<double>::quiet_NaN();
-  expect_throw_with<std::invalid_argument>([&] { load_bim_model(nan_scale); }, {"quad.obj", "scale = nan: must be a number"});
+  expect_throw_with<std::invalid_argument>([&] { load_bim_model(nan_scale); },
+                                           {"quad.obj", "scale = nan: must be a number"});
   BimModelSettings nan_pose = s;
   nan_pose.translation_m.y() = std::numeric_limits<double>::quiet_NaN();
   nan_pose.rotation_rpy_deg.z() = std::numeric_limits<double>::infinity();

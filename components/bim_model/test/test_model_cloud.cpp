@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/bim_model/model_cloud.hpp>
 
 #include "test_support.hpp"
@@ -134,7 +135,8 @@ TEST(ModelCloud, GentlyCurvedSurfaceKeepsItsDensity) {
 }
 
 TEST(ModelCloud, DeterministicForASeed) {
-  const std::vector<render::Mesh> meshes{grid_quad(1.0, 4), render::make_box("b", {2, 0, 0.5}, Eigen::Matrix3d::Identity(), {0.3, 0.2, 0.1})};
+  const std::vector<render::Mesh> meshes{
+      grid_quad(1.0, 4), render::make_box("b", {2, 0, 0.5}, Eigen::Matrix3d::Identity(), {0.3, 0.2, 0.1})};
   const ModelCloud a = sample_mesh_cloud(meshes, 0.02, 123);
   const ModelCloud b = sample_mesh_cloud(meshes, 0.02, 123);
   const ModelCloud other = sample_mesh_cloud(meshes, 0.02, 124);

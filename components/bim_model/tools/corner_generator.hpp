@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Builds the as-planned BIM model of the simulated corner scene from the scene file's numbers:

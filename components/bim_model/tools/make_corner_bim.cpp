@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Regenerates the shipped as-planned BIM of the corner scene:
 //   make_corner_bim [scene.yaml] [output dir for obj/mtl/png] [bim yaml]
 // Defaults: params/scene_corner.yaml, params/bim/, params/bim_corner.yaml of the source tree.

@@ -1,11 +1,12 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/projection_evaluator/evaluation.hpp"
 
 #include <cmath>
 
 namespace mpar::projection_evaluator {
 
-std::optional<Eigen::Vector2d> drawn_pixel(const render::PinholeIntrinsics& K, const Eigen::Isometry3d& T_world_projector,
-                                           const Eigen::Vector3d& X_world) {
+std::optional<Eigen::Vector2d> drawn_pixel(const render::PinholeIntrinsics& K,
+                                           const Eigen::Isometry3d& T_world_projector, const Eigen::Vector3d& X_world) {
   return render::project(K, T_world_projector.inverse() * X_world);
 }
 
@@ -25,7 +26,8 @@ std::vector<PointError> evaluate_points(const sim_rig::RayCaster& scene, const r
     const auto uv = drawn_pixel(K_given, T_world_projector_estimated, X);
     if (uv) {
       e.projector_px = *uv;
-      e.in_frame = uv->x() >= -0.5 && uv->y() >= -0.5 && uv->x() <= K_given.width - 0.5 && uv->y() <= K_given.height - 0.5;
+      e.in_frame =
+          uv->x() >= -0.5 && uv->y() >= -0.5 && uv->x() <= K_given.width - 0.5 && uv->y() <= K_given.height - 0.5;
       e.landed_world_m = sim_rig::projector_pixel_to_world(scene, K_true, T_world_projector_true, *uv);
       if (e.landed_world_m) e.error_m = (*e.landed_world_m - X).norm();
     }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/projection_evaluator/evaluator.hpp"
 
 #include <cmath>
@@ -75,12 +76,13 @@ Evaluator::Evaluator(EvaluatorSettings settings, sim_rig::RayCaster scene, std::
 
 void Evaluator::set_given_intrinsics(const render::PinholeIntrinsics& K_given) { K_given_ = K_given; }
 
-void Evaluator::add_true_projector_intrinsics(std::int64_t stamp_ns, const render::PinholeIntrinsics& K_projector_true) {
+void Evaluator::add_true_projector_intrinsics(std::int64_t stamp_ns,
+                                              const render::PinholeIntrinsics& K_projector_true) {
   matcher_.add_projector_intrinsics(stamp_ns, K_projector_true);
 }
 
-void Evaluator::add_true_transform(std::int64_t stamp_ns, const std::string& parent_frame, const std::string& child_frame,
-                                   const Eigen::Isometry3d& T_parent_child) {
+void Evaluator::add_true_transform(std::int64_t stamp_ns, const std::string& parent_frame,
+                                   const std::string& child_frame, const Eigen::Isometry3d& T_parent_child) {
   matcher_.add_transform(stamp_ns, parent_frame, child_frame, T_parent_child);
 }
 
@@ -173,13 +175,14 @@ std::string Evaluator::report() const {
   char line[256];
   for (const auto& [name, c] : counts_) {
     const auto s = table_.summary(name);
-    std::snprintf(line, sizeof line, "%s: %llu frames evaluated, %llu lost; median %.2f mm, p95 %.2f mm\n", name.c_str(),
-                  static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.lost),
+    std::snprintf(line, sizeof line, "%s: %llu frames evaluated, %llu lost; median %.2f mm, p95 %.2f mm\n",
+                  name.c_str(), static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.lost),
                   s ? 1e3 * s->first : NAN, s ? 1e3 * s->second : NAN);
     out += line;
   }
   std::snprintf(line, sizeof line, "projector: %llu frames with content, %llu fail-safe frames\n",
-                static_cast<unsigned long long>(frames_with_content_), static_cast<unsigned long long>(frames_fail_safe_));
+                static_cast<unsigned long long>(frames_with_content_),
+                static_cast<unsigned long long>(frames_fail_safe_));
   return out + line;
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/projection_evaluator/frame_matcher.hpp"
 
 #include <utility>

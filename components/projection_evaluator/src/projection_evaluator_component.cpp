@@ -1,13 +1,14 @@
+// SPDX-License-Identifier: Apache-2.0
 // projection_evaluator component: the topic adapter of the evaluator core (evaluator.hpp). It
 // converts the simulator's ground truth and the tracking results to core types, publishes each
 // frame's projection error, prints the core's status line and final report, writes its CSV and
 // PNG snapshots, and ends the run after `frames` results.
 #include <sys/stat.h>
 
-#include <cerrno>
-#include <cstring>
-#include <cstdio>
 #include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <mutex>
 
@@ -80,7 +81,8 @@ class ProjectionEvaluatorComponent : public rt::Node {
     std::string source = content_file;
     if (!run.bim_file.empty()) {
       source = rt::resolve_share_path(run.bim_file);
-      for (const auto& p : bim::load_bim_model_file(source).planned.points) planned.push_back({p.position_m, p.surface});
+      for (const auto& p : bim::load_bim_model_file(source).planned.points)
+        planned.push_back({p.position_m, p.surface});
     } else {
       for (const auto& item : projection_planar::load_content(content_file).items) {
         for (const auto& c : item.corners_world_m) planned.push_back({c, ""});
@@ -95,9 +97,11 @@ class ProjectionEvaluatorComponent : public rt::Node {
     }
     logger().info("evaluating %zu planned points of %s against %s", planned_count, source.c_str(), scene_file.c_str());
 
-    error_pub_ = create_publisher<mpar_msgs::msg::ProjectionError>("evaluation/projection_error", rt::QoS().keep_last(10));
+    error_pub_ =
+        create_publisher<mpar_msgs::msg::ProjectionError>("evaluation/projection_error", rt::QoS().keep_last(10));
     given_sub_ = create_subscription<sensor_msgs::msg::CameraInfo>(
-        "projector/camera_info", rt::QoS::transient_local(), [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
+        "projector/camera_info", rt::QoS::transient_local(),
+        [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
           std::lock_guard<std::mutex> l(mutex_);
           evaluator_->set_given_intrinsics(intrinsics(*m));
         });
@@ -112,19 +116,21 @@ class ProjectionEvaluatorComponent : public rt::Node {
         "tf", rt::QoS().keep_last(200), [this](const std::shared_ptr<const tf2_msgs::msg::TFMessage>& m) {
           std::lock_guard<std::mutex> l(mutex_);
           for (const auto& t : m->transforms()) {
-            evaluator_->add_true_transform(rt::Time::from_msg(t.header().stamp()).ns, t.header().frame_id(), t.child_frame_id(),
-                                           conv::from_transform_msg(t.transform()));
+            evaluator_->add_true_transform(rt::Time::from_msg(t.header().stamp()).ns, t.header().frame_id(),
+                                           t.child_frame_id(), conv::from_transform_msg(t.transform()));
           }
           drain();
         });
     status_sub_ = create_subscription<mpar_msgs::msg::ProjectionStatus>(
-        "projection/status", rt::QoS().keep_last(50), [this](const std::shared_ptr<const mpar_msgs::msg::ProjectionStatus>& m) {
+        "projection/status", rt::QoS().keep_last(50),
+        [this](const std::shared_ptr<const mpar_msgs::msg::ProjectionStatus>& m) {
           std::lock_guard<std::mutex> l(mutex_);
           evaluator_->count_projector_frame(m->projecting());
         });
     for (const auto& method : methods_) {
       tracking_subs_.push_back(create_subscription<mpar_msgs::msg::TrackingStatus>(
-          method, rt::QoS().keep_last(50), [this, method](const std::shared_ptr<const mpar_msgs::msg::TrackingStatus>& m) {
+          method, rt::QoS().keep_last(50),
+          [this, method](const std::shared_ptr<const mpar_msgs::msg::TrackingStatus>& m) {
             std::lock_guard<std::mutex> l(mutex_);
             TrackingSample s;
             s.method = method;
@@ -140,14 +146,13 @@ class ProjectionEvaluatorComponent : public rt::Node {
       if (mkdir(run.output_dir.c_str(), 0755) != 0 && errno != EEXIST) {
         throw std::runtime_error("output_dir '" + run.output_dir + "': " + std::strerror(errno));
       }
-      image_sub_ = create_subscription<sensor_msgs::msg::Image>("camera/image_raw", rt::QoS::sensor_data(),
-                                                                [this](const std::shared_ptr<const sensor_msgs::msg::Image>& m) {
-                                                                  save_png(*m, "camera", camera_count_++);
-                                                                });
-      projector_sub_ = create_subscription<sensor_msgs::msg::Image>("projector/image", rt::QoS().keep_last(2),
-                                                                    [this](const std::shared_ptr<const sensor_msgs::msg::Image>& m) {
-                                                                      save_png(*m, "projector", projector_count_++);
-                                                                    });
+      image_sub_ = create_subscription<sensor_msgs::msg::Image>(
+          "camera/image_raw", rt::QoS::sensor_data(),
+          [this](const std::shared_ptr<const sensor_msgs::msg::Image>& m) { save_png(*m, "camera", camera_count_++); });
+      projector_sub_ = create_subscription<sensor_msgs::msg::Image>(
+          "projector/image", rt::QoS().keep_last(2), [this](const std::shared_ptr<const sensor_msgs::msg::Image>& m) {
+            save_png(*m, "projector", projector_count_++);
+          });
     }
     started_ns_ = rt::steady_now_ns();
   }

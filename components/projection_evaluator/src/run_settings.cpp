@@ -10,7 +10,8 @@ namespace mpar::projection_evaluator {
 const params::Table<RunSettings>& run_parameters() {
   using S = RunSettings;
   static const params::Table<S> table = {
-      params::field("scene_file", &S::scene_file, "", "sim_rig scene the true projector casts onto (relative: share dir)"),
+      params::field("scene_file", &S::scene_file, "",
+                    "sim_rig scene the true projector casts onto (relative: share dir)"),
       params::field("content_file", &S::content_file, "", "planar content whose corners are the planned points"),
       params::field("bim_file", &S::bim_file, "",
                     "BIM model file whose planned points (with their surface) are measured instead (\"\" = content)"),
@@ -18,14 +19,16 @@ const params::Table<RunSettings>& run_parameters() {
                     "the run ends after this many results of the first tracking topic, lost ones included (0 = never)")
           .at_least(0),
       params::field("csv_file", &S::csv_file, "", "the table as CSV at the end of the run (\"\" = none)"),
-      params::field("output_dir", &S::output_dir, "", "folder of PNG snapshots of the camera and projector images (\"\" = none)"),
+      params::field("output_dir", &S::output_dir, "",
+                    "folder of PNG snapshots of the camera and projector images (\"\" = none)"),
       params::field("png_every_n", &S::png_every_n, "", "every n-th camera and projector image is saved (0 = none)")
           .at_least(0)
           .live(),
       params::field("status_period_s", &S::status_period_s, "s", "status line on stderr at most this often (0 = none)")
           .range(0.0, 3600.0)
           .live(),
-      params::field("shutdown_when_done", &S::shutdown_when_done, "", "ask the process to exit after the report of `frames`"),
+      params::field("shutdown_when_done", &S::shutdown_when_done, "",
+                    "ask the process to exit after the report of `frames`"),
   };
   return table;
 }

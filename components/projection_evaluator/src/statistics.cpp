@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/projection_evaluator/statistics.hpp"
 
 #include <algorithm>
@@ -46,8 +47,8 @@ std::vector<TableRow> ErrorTable::rows() const {
 std::string ErrorTable::format() const {
   std::ostringstream s;
   char line[160];
-  std::snprintf(line, sizeof line, "%-12s %-10s %-10s %8s %10s %10s %10s\n", "method", "by", "bucket", "points", "median_mm",
-                "p95_mm", "max_mm");
+  std::snprintf(line, sizeof line, "%-12s %-10s %-10s %8s %10s %10s %10s\n", "method", "by", "bucket", "points",
+                "median_mm", "p95_mm", "max_mm");
   s << line;
   for (const auto& r : rows()) {
     std::snprintf(line, sizeof line, "%-12s %-10s %-10s %8zu %10.2f %10.2f %10.2f\n", r.method.c_str(), r.by.c_str(),

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Distance and angle buckets, with samples exactly on bucket boundaries.
 #include <gtest/gtest.h>
 
@@ -75,7 +76,8 @@ TEST(Buckets, CornerSweepAboutVerticalUp) {
   const Eigen::Vector3d right = Eigen::Vector3d::UnitZ().cross(n_h);
   for (double deg : {-30.0, 0.0, 30.0}) {
     const double a = deg * M_PI / 180.0;
-    const Eigen::Vector3d eye = s.target_world_m + 1.0 * (std::cos(a) * n_h + std::sin(a) * right) + 0.3 * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d eye =
+        s.target_world_m + 1.0 * (std::cos(a) * n_h + std::sin(a) * right) + 0.3 * Eigen::Vector3d::UnitZ();
     const ViewBucket v = b.bucket_of(render::look_at(eye, s.target_world_m, Eigen::Vector3d::UnitZ()));
     EXPECT_EQ(v.angle_deg, deg);
     EXPECT_EQ(v.distance_label, "100cm");  // sqrt(1 + 0.09) = 1.044 m
@@ -94,16 +96,20 @@ TEST(Buckets, BadGeometryIsRefusedWithTheRule) {
   const std::string head = "bucket settings: invalid settings:\n  ";
   BucketSettings parallel;
   parallel.normal_world = Eigen::Vector3d(0.0, 3.0, 0.0);  // along up
-  EXPECT_EQ(refused(parallel), head + "normal = [0.0, 3.0, 0.0], up = [0.0, 1.0, 0.0]: must be non-zero, finite and not parallel");
+  EXPECT_EQ(refused(parallel),
+            head + "normal = [0.0, 3.0, 0.0], up = [0.0, 1.0, 0.0]: must be non-zero, finite and not parallel");
   BucketSettings zero_normal;
   zero_normal.normal_world = Eigen::Vector3d::Zero();
-  EXPECT_EQ(refused(zero_normal), head + "normal = [0.0, 0.0, 0.0], up = [0.0, 1.0, 0.0]: must be non-zero, finite and not parallel");
+  EXPECT_EQ(refused(zero_normal),
+            head + "normal = [0.0, 0.0, 0.0], up = [0.0, 1.0, 0.0]: must be non-zero, finite and not parallel");
   BucketSettings zero_up;
   zero_up.up_world = Eigen::Vector3d::Zero();
-  EXPECT_EQ(refused(zero_up), head + "normal = [0.0, 0.0, 1.0], up = [0.0, 0.0, 0.0]: must be non-zero, finite and not parallel");
+  EXPECT_EQ(refused(zero_up),
+            head + "normal = [0.0, 0.0, 1.0], up = [0.0, 0.0, 0.0]: must be non-zero, finite and not parallel");
   BucketSettings inf_up;
   inf_up.up_world = Eigen::Vector3d(INFINITY, 1.0, 0.0);
-  EXPECT_EQ(refused(inf_up), head + "normal = [0.0, 0.0, 1.0], up = [inf, 1.0, 0.0]: must be non-zero, finite and not parallel");
+  EXPECT_EQ(refused(inf_up),
+            head + "normal = [0.0, 0.0, 1.0], up = [inf, 1.0, 0.0]: must be non-zero, finite and not parallel");
   BucketSettings nan_up;
   nan_up.up_world = Eigen::Vector3d(NAN, 1.0, 0.0);
   EXPECT_EQ(refused(nan_up), head + "up = [nan, 1.0, 0.0]: must be a number, not NaN");

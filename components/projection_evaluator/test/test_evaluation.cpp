@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Per-point error of a known projector pose offset, worked out by hand.
 #include <gtest/gtest.h>
 
@@ -46,8 +47,8 @@ TEST(Evaluation, OneMillimetreShiftAlongTheWallIsOneMillimetreAtEveryPoint) {
   const auto scene = test::wall();
   Eigen::Isometry3d estimated = frontal(1.2);
   estimated.translation() += Eigen::Vector3d(0.0006, 0.0008, 0.0);  // |s| = 1 mm, in the wall's plane
-  const auto errors = evaluate_points(scene, projector_intrinsics(), estimated, projector_intrinsics(), frontal(1.2),
-                                      grid_on_wall());
+  const auto errors =
+      evaluate_points(scene, projector_intrinsics(), estimated, projector_intrinsics(), frontal(1.2), grid_on_wall());
   ASSERT_EQ(errors.size(), 15u);
   for (const auto& e : errors) {
     ASSERT_TRUE(e.in_frame && e.visible && e.landed_world_m) << e.planned_world_m.transpose();
@@ -66,7 +67,8 @@ TEST(Evaluation, TenthOfADegreeOfYawAtKnownDistance) {
   Eigen::Isometry3d estimated = frontal(D);
   estimated.linear() = estimated.linear() * Eigen::AngleAxisd(d, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const std::vector<Eigen::Vector3d> planned{{0.0, 0.0, 0.0}, {0.3, 0.0, 0.0}, {-0.3, 0.0, 0.0}};
-  const auto errors = evaluate_points(scene, projector_intrinsics(), estimated, projector_intrinsics(), frontal(D), planned);
+  const auto errors =
+      evaluate_points(scene, projector_intrinsics(), estimated, projector_intrinsics(), frontal(D), planned);
   EXPECT_NEAR(errors[0].error_m, 0.0020943972, 1e-9);
   EXPECT_NEAR(errors[0].error_m, D * std::tan(d), 1e-12);
   for (std::size_t i = 1; i < 3; ++i) {
@@ -102,8 +104,8 @@ TEST(Evaluation, PoseErrorParallelToTheWallShowsOneToOne) {
   const sim_rig::RayCaster scene(sim_rig::load_scene(std::string(MPAR_PARAMS_DIR) + "/scene_planar_wall.yaml"));
   Eigen::Isometry3d estimated = frontal(1.2);
   estimated.translation().x() += 0.01;  // the pipeline thinks the projector is 1 cm to the right
-  const auto errors =
-      evaluate_points(scene, projector_intrinsics(), estimated, projector_intrinsics(), frontal(1.2), {{0.0, 0.0, 0.0}});
+  const auto errors = evaluate_points(scene, projector_intrinsics(), estimated, projector_intrinsics(), frontal(1.2),
+                                      {{0.0, 0.0, 0.0}});
   ASSERT_TRUE(errors[0].landed_world_m.has_value());
   // Content is drawn 1 cm too far left in the projector, so it lands 1 cm left of its place.
   EXPECT_NEAR(errors[0].error_m, 0.01, 1e-9);

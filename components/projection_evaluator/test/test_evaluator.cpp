@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The evaluator core end to end on hand-built input: truth and results in, per-frame errors,
 // table, report and CSV out.
 #include <gtest/gtest.h>

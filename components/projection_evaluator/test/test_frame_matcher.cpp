@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Stamp matching: results wait for their complete ground truth, whatever the arrival order.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Hand-built inputs for the evaluator's core tests: a wall in code (no scene file), the
 // experiment-3 projector intrinsics and poses in front of the wall.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Median / p95 / max of known sets and the table rows they make.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // player component: plays an MCAP bag (ours or rosbag2's) onto its topics with each channel's
 // recorded QoS, in real time scaled by `rate`, from a start offset, filtered, looped, optionally
 // publishing /clock; or in lock-step: after the messages of a trigger message's log time (one
@@ -20,8 +21,8 @@
 #include <mpar/bag/qos.hpp>
 #include <mpar/bag/reader.hpp>
 #include <mpar/msgs/diagnostic_msgs/DiagnosticArray.hpp>
-#include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/msgs/rosgraph_msgs/Clock.hpp>
+#include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
 #include <mpar/runtime/names.hpp>
@@ -70,8 +71,7 @@ class RateLimit {
 
 class PlayerComponent : public rt::Node {
  public:
-  explicit PlayerComponent(const rt::NodeOptions& options)
-      : rt::Node(options), settings_(*this, player_parameters()) {
+  explicit PlayerComponent(const rt::NodeOptions& options) : rt::Node(options), settings_(*this, player_parameters()) {
     const PlayerSettings settings = settings_.current();
     path_ = settings.bag;
     trigger_topic_ = settings.lockstep_trigger_topic;
@@ -96,7 +96,8 @@ class PlayerComponent : public rt::Node {
     const Status s = reader_.open(path_);
     if (!s.ok()) throw std::runtime_error("player: cannot play '" + path_ + "': " + s.to_string());
     if (!reader_.indexed()) {
-      logger().warn("%s has no usable summary (%s); reading it linearly", path_.c_str(), reader_.summary_status().to_string().c_str());
+      logger().warn("%s has no usable summary (%s); reading it linearly", path_.c_str(),
+                    reader_.summary_status().to_string().c_str());
     }
 
     std::set<std::string> wanted;
@@ -116,18 +117,19 @@ class PlayerComponent : public rt::Node {
       (qos.durability == rt::QoS::Durability::kTransientLocal ? latched_.topics : filter_.topics).push_back(c.topic);
     }
     if (filter_.topics.empty()) filter_.topics.push_back("");  // an empty list would mean every topic
-    if (publishers_.empty()) throw std::runtime_error("player: '" + path_ + "' has no playable topic" +
-                                                      (wanted.empty() ? std::string() : " among those asked for"));
-    if (settings.publish_clock) clock_pub_ = create_publisher<rosgraph_msgs::msg::Clock>("/clock", rt::QoS().keep_last(10));
+    if (publishers_.empty())
+      throw std::runtime_error("player: '" + path_ + "' has no playable topic" +
+                               (wanted.empty() ? std::string() : " among those asked for"));
+    if (settings.publish_clock)
+      clock_pub_ = create_publisher<rosgraph_msgs::msg::Clock>("/clock", rt::QoS().keep_last(10));
     if (!ack_topic.empty()) {
       check_lockstep_types(settings.lockstep_ack_type);
       if (!status_topic.empty()) {
         status_pub_ = create_publisher<diagnostic_msgs::msg::DiagnosticArray>(status_topic, rt::QoS().keep_last(100));
       }
-      ack_sub_ = create_serialized_subscription(ack_topic, settings.lockstep_ack_type, rt::QoS().keep_last(100),
-                                                [this](const std::shared_ptr<const rt::SerializedMessage>& msg) {
-                                                  on_ack(*msg);
-                                                });
+      ack_sub_ = create_serialized_subscription(
+          ack_topic, settings.lockstep_ack_type, rt::QoS().keep_last(100),
+          [this](const std::shared_ptr<const rt::SerializedMessage>& msg) { on_ack(*msg); });
     }
     const auto& st = reader_.statistics();
     first_ns_ = st.message_start_time;
@@ -135,12 +137,13 @@ class PlayerComponent : public rt::Node {
     duration_s_ = (st.message_end_time - st.message_start_time) * 1e-9;
     for (const auto& t : settings.wait_for_subscribers) {
       auto it = publishers_.find(rt::resolve_topic_name(t, "/", name(), {}));
-      if (it == publishers_.end()) throw std::invalid_argument("player: wait_for_subscribers topic '" + t + "' is not played");
+      if (it == publishers_.end())
+        throw std::invalid_argument("player: wait_for_subscribers topic '" + t + "' is not played");
       wait_for_.push_back(it->second);
     }
     wait_s_ = settings.wait_for_subscribers_timeout_s;
-    logger().info("playing %s: %zu topics, %.1f s at rate %.2f%s", path_.c_str(), publishers_.size(), duration_s_, settings.rate,
-                  trigger_topic_.empty() ? "" : " (lock-step)");
+    logger().info("playing %s: %zu topics, %.1f s at rate %.2f%s", path_.c_str(), publishers_.size(), duration_s_,
+                  settings.rate, trigger_topic_.empty() ? "" : " (lock-step)");
     thread_ = std::thread([this] { play(); });
   }
 
@@ -161,8 +164,10 @@ class PlayerComponent : public rt::Node {
       }
     }
     // Lock-step: the first frame's answer is lost if its publisher does not write to us yet.
-    if (ack_sub_ && !ack_sub_->wait_for_publishers(1, std::chrono::milliseconds(static_cast<std::int64_t>(wait_s_ * 1e3)))) {
-      logger().warn("no publisher on the ack topic %s after %.1f s; playing anyway", ack_sub_->topic().c_str(), wait_s_);
+    if (ack_sub_ &&
+        !ack_sub_->wait_for_publishers(1, std::chrono::milliseconds(static_cast<std::int64_t>(wait_s_ * 1e3)))) {
+      logger().warn("no publisher on the ack topic %s after %.1f s; playing anyway", ack_sub_->topic().c_str(),
+                    wait_s_);
     }
     std::uint64_t played = 0;
     // Lock-step: a trigger was played and its frame's other messages (same log time) follow.
@@ -214,10 +219,10 @@ class PlayerComponent : public rt::Node {
             frame_open = true;
             frame_time = m.log_time_ns;
           } else if (std::uint64_t held = 0; allow_unstamped_log(held)) {
-            logger().warn("lock-step: trigger on %s at log time %llu has no readable header stamp (CDR, "
-                          "std_msgs/Header first); not waiting for its answer (%llu more since the last line)",
-                          topic.c_str(), static_cast<unsigned long long>(m.log_time_ns),
-                          static_cast<unsigned long long>(held));
+            logger().warn(
+                "lock-step: trigger on %s at log time %llu has no readable header stamp (CDR, "
+                "std_msgs/Header first); not waiting for its answer (%llu more since the last line)",
+                topic.c_str(), static_cast<unsigned long long>(m.log_time_ns), static_cast<unsigned long long>(held));
           }
         }
         if (clock_pub_) {
@@ -261,12 +266,13 @@ class PlayerComponent : public rt::Node {
         c = book_.counts();
         waiting = !book_.done_waiting();
       }
-      logger().info("lock-step: %llu frames, %llu answered, %llu timed out%s; answers late %llu, duplicate %llu, "
-                    "unknown stamp %llu",
-                    static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.answered),
-                    static_cast<unsigned long long>(c.timed_out), waiting ? ", the last one still waited for at stop" : "",
-                    static_cast<unsigned long long>(c.late), static_cast<unsigned long long>(c.duplicate),
-                    static_cast<unsigned long long>(c.unknown));
+      logger().info(
+          "lock-step: %llu frames, %llu answered, %llu timed out%s; answers late %llu, duplicate %llu, "
+          "unknown stamp %llu",
+          static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.answered),
+          static_cast<unsigned long long>(c.timed_out), waiting ? ", the last one still waited for at stop" : "",
+          static_cast<unsigned long long>(c.late), static_cast<unsigned long long>(c.duplicate),
+          static_cast<unsigned long long>(c.unknown));
       publish_status("done", 0, c);
     }
     if (shutdown_when_done_ && !stopped()) rt::request_shutdown();
@@ -286,10 +292,12 @@ class PlayerComponent : public rt::Node {
     }
     const auto text = msg_text(ack_type);
     if (!text) {
-      logger().warn("lock-step: ack type '%s' is not in MPAR's message table; assuming it starts with a std_msgs/Header",
-                    ack_type.c_str());
+      logger().warn(
+          "lock-step: ack type '%s' is not in MPAR's message table; assuming it starts with a std_msgs/Header",
+          ack_type.c_str());
     } else if (!first_field_is_header(*text)) {
-      throw std::invalid_argument("node '" + fully_qualified_name() + "': lockstep_ack_type '" + ack_type + "': " + rule);
+      throw std::invalid_argument("node '" + fully_qualified_name() + "': lockstep_ack_type '" + ack_type +
+                                  "': " + rule);
     }
   }
 
@@ -297,9 +305,10 @@ class PlayerComponent : public rt::Node {
     const auto stamp = header_stamp_ns(msg.data.data(), msg.data.size());
     if (!stamp) {
       if (std::uint64_t held = 0; allow_unstamped_log(held)) {
-        logger().warn("lock-step: answer on %s without a readable header stamp (%zu bytes); ignored "
-                      "(%llu more since the last line)",
-                      ack_sub_->topic().c_str(), msg.data.size(), static_cast<unsigned long long>(held));
+        logger().warn(
+            "lock-step: answer on %s without a readable header stamp (%zu bytes); ignored "
+            "(%llu more since the last line)",
+            ack_sub_->topic().c_str(), msg.data.size(), static_cast<unsigned long long>(held));
       }
       return;
     }
@@ -314,13 +323,14 @@ class PlayerComponent : public rt::Node {
       if (kind != AckKind::kAnswer) log = ack_log_[static_cast<int>(kind)].allow(held);
     }
     if (log) {
-      logger().warn("lock-step: %s answer for stamp %lld ns on %s (%s; %llu late, %llu duplicate, %llu unknown so "
-                    "far; %llu lines held back)",
-                    to_string(kind), static_cast<long long>(*stamp), ack_sub_->topic().c_str(),
-                    kind == AckKind::kLate ? "its frame had timed out; it acknowledges no other frame"
-                                           : "it acknowledges no frame",
-                    static_cast<unsigned long long>(counts.late), static_cast<unsigned long long>(counts.duplicate),
-                    static_cast<unsigned long long>(counts.unknown), static_cast<unsigned long long>(held));
+      logger().warn(
+          "lock-step: %s answer for stamp %lld ns on %s (%s; %llu late, %llu duplicate, %llu unknown so "
+          "far; %llu lines held back)",
+          to_string(kind), static_cast<long long>(*stamp), ack_sub_->topic().c_str(),
+          kind == AckKind::kLate ? "its frame had timed out; it acknowledges no other frame"
+                                 : "it acknowledges no frame",
+          static_cast<unsigned long long>(counts.late), static_cast<unsigned long long>(counts.duplicate),
+          static_cast<unsigned long long>(counts.unknown), static_cast<unsigned long long>(held));
     }
     // The status goes out before the player thread is woken, so that status events keep the
     // order of the frames.
@@ -344,10 +354,11 @@ class PlayerComponent : public rt::Node {
     book_.timed_out();
     const LockstepBook::Counts counts = book_.counts();
     lock.unlock();
-    logger().warn("lock-step: no answer on the ack topic for the frame stamped %lld ns within %.2f s; going on "
-                  "(%llu of %llu frames timed out)",
-                  static_cast<long long>(stamp), timeout_s, static_cast<unsigned long long>(counts.timed_out),
-                  static_cast<unsigned long long>(counts.frames));
+    logger().warn(
+        "lock-step: no answer on the ack topic for the frame stamped %lld ns within %.2f s; going on "
+        "(%llu of %llu frames timed out)",
+        static_cast<long long>(stamp), timeout_s, static_cast<unsigned long long>(counts.timed_out),
+        static_cast<unsigned long long>(counts.frames));
     publish_status("timed_out", stamp, counts);
   }
 
@@ -412,12 +423,12 @@ class PlayerComponent : public rt::Node {
   std::shared_ptr<rt::Publisher<diagnostic_msgs::msg::DiagnosticArray>> status_pub_;
   std::mutex mutex_;
   std::condition_variable cv_;
-  PlaybackClock clock_;         // guarded by mutex_
-  bool loop_ = false;           // guarded by mutex_
+  PlaybackClock clock_;              // guarded by mutex_
+  bool loop_ = false;                // guarded by mutex_
   double lockstep_timeout_s_ = 5.0;  // guarded by mutex_
-  LockstepBook book_;           // guarded by mutex_
-  RateLimit ack_log_[4];        // per AckKind (kAnswer unused); guarded by mutex_
-  RateLimit unstamped_log_;     // guarded by mutex_
+  LockstepBook book_;                // guarded by mutex_
+  RateLimit ack_log_[4];             // per AckKind (kAnswer unused); guarded by mutex_
+  RateLimit unstamped_log_;          // guarded by mutex_
   bool stop_ = false;
   std::thread thread_;
 };

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // recorder component: records topics (named, or every topic whose type the message table knows)
 // into an MCAP bag in rosbag2's layout. Subscriptions follow discovery, with each writer's
 // offered reliability and durability, so latched calibration is recorded too.
@@ -31,7 +32,7 @@ QosProfile profile_of(const rt::QoS& q) {
   p.reliability = q.reliability == rt::QoS::Reliability::kReliable ? QosProfile::Reliability::kReliable
                                                                    : QosProfile::Reliability::kBestEffort;
   p.durability = q.durability == rt::QoS::Durability::kTransientLocal ? QosProfile::Durability::kTransientLocal
-                                                                     : QosProfile::Durability::kVolatile;
+                                                                      : QosProfile::Durability::kVolatile;
   p.depth = static_cast<uint32_t>(q.depth);
   return p;
 }
@@ -52,7 +53,8 @@ class RecorderComponent : public rt::Node {
     output_ = settings.output.empty() ? default_output() : settings.output;
     for (const auto& t : settings.topics) wanted_.insert(rt::resolve_topic_name(t, get_namespace(), name(), {}));
     all_ = settings.all;
-    if (!settings.stop_topic.empty()) stop_topic_ = rt::resolve_topic_name(settings.stop_topic, get_namespace(), name(), {});
+    if (!settings.stop_topic.empty())
+      stop_topic_ = rt::resolve_topic_name(settings.stop_topic, get_namespace(), name(), {});
     const WriterOptions w = settings.writer_options();
     const Status s = recording_.open(output_, w);
     if (!s.ok()) throw std::runtime_error("recorder: cannot open '" + output_ + "': " + s.to_string());
@@ -62,9 +64,9 @@ class RecorderComponent : public rt::Node {
     discovery_timer_ = create_wall_timer(std::chrono::milliseconds(100), [this] { follow_discovery(); });
     progress_timer_ = create_wall_timer(
         std::chrono::nanoseconds(static_cast<std::int64_t>(settings.progress_interval_s * 1e9)), [this] {
-      report();
-      check_limits();
-    });
+          report();
+          check_limits();
+        });
     follow_discovery();
   }
 
@@ -97,10 +99,9 @@ class RecorderComponent : public rt::Node {
         }
       }
       const std::string topic = t.topic;
-      auto sub = create_serialized_subscription(topic, t.ros_type, qos,
-                                                [this, topic](const std::shared_ptr<const rt::SerializedMessage>& m) {
-                                                  write(topic, *m);
-                                                });
+      auto sub = create_serialized_subscription(
+          topic, t.ros_type, qos,
+          [this, topic](const std::shared_ptr<const rt::SerializedMessage>& m) { write(topic, *m); });
       std::lock_guard<std::mutex> lock(mutex_);
       subscriptions_.push_back(sub);
       subscribed_.insert(topic);
@@ -148,8 +149,8 @@ class RecorderComponent : public rt::Node {
     done_ = true;
     const Status s = recording_.close();
     if (s.ok()) {
-      logger().info("closed %s: %llu messages on %zu topics", output_.c_str(), static_cast<unsigned long long>(messages_),
-                    subscribed_.size());
+      logger().info("closed %s: %llu messages on %zu topics", output_.c_str(),
+                    static_cast<unsigned long long>(messages_), subscribed_.size());
     } else {
       logger().error("closing %s failed: %s (run `mpar_bag recover` on it)", output_.c_str(), s.to_string().c_str());
     }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Lock-step bookkeeping of the player: which played frame an answer on the ack topic belongs to.
 // Frames and answers are matched by the header stamp of the frame's trigger message (the pipeline

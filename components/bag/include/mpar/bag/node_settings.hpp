@@ -24,8 +24,8 @@ struct RecorderSettings {
   /// (level 1 packs 12 % tighter but runs at the limit; see mpar_record_bench in the README).
   int compression_level = -3;
   std::int64_t chunk_size_bytes = 4 << 20;
-  int compression_threads = 0;  ///< 0: the writer's thread compresses; more: zstd's own workers
-  double max_duration_s = 0.0;  ///< close after this long (0 = no limit)
+  int compression_threads = 0;    ///< 0: the writer's thread compresses; more: zstd's own workers
+  double max_duration_s = 0.0;    ///< close after this long (0 = no limit)
   std::int64_t max_messages = 0;  ///< close after this many messages (0 = no limit)
   std::string stop_topic;         ///< close after stop_count messages on this topic ("" = none)
   std::int64_t stop_count = 0;
@@ -51,18 +51,18 @@ bool recording_limited(const RecorderSettings& s);
 
 /// The player node's settings.
 struct PlayerSettings {
-  std::string bag;  ///< required
+  std::string bag;    ///< required
   double rate = 1.0;  ///< real time scaled by this (not in lock-step)
   bool loop = false;
-  double start_offset_s = 0.0;  ///< from the first message's log time
-  std::vector<std::string> topics;  ///< played topics; empty = every playable one
-  bool publish_clock = false;       ///< /clock from each message's log time
+  double start_offset_s = 0.0;                    ///< from the first message's log time
+  std::vector<std::string> topics;                ///< played topics; empty = every playable one
+  bool publish_clock = false;                     ///< /clock from each message's log time
   std::vector<std::string> wait_for_subscribers;  ///< played topics that need a subscriber before playing
   double wait_for_subscribers_timeout_s = 10.0;
   std::string lockstep_trigger_topic;  ///< lock-step: the message that starts a frame ("" = real time)
   std::string lockstep_ack_topic;      ///< lock-step: where the pipeline answers a frame
   std::string lockstep_ack_type = "sensor_msgs/msg/Image";
-  double lockstep_timeout_s = 5.0;  ///< lock-step: wait this long for an answer
+  double lockstep_timeout_s = 5.0;    ///< lock-step: wait this long for an answer
   std::string lockstep_status_topic;  ///< lock-step events as diagnostic_msgs/DiagnosticArray ("" = none)
   bool shutdown_when_done = true;     ///< ask the process to exit after the last message
   double progress_interval_s = 1.0;
@@ -94,7 +94,7 @@ class PlaybackClock {
 
  private:
   double rate_;
-  std::int64_t anchor_wall_ns_ = 0;   ///< anchor_log_ns_ is due then
+  std::int64_t anchor_wall_ns_ = 0;  ///< anchor_log_ns_ is due then
   std::uint64_t anchor_log_ns_ = 0;
 };
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // `offered_qos_profiles` channel metadata as rosbag2 writes it: a YAML sequence of profiles.
 
@@ -41,7 +42,6 @@ enum class QosYamlStyle { kNumeric, kNamed };
 /// their defaults. Returns an empty vector with `error` set on malformed YAML or unknown values.
 std::vector<QosProfile> qos_profiles_from_yaml(const std::string& yaml, std::string* error = nullptr);
 
-std::string qos_profiles_to_yaml(const std::vector<QosProfile>& profiles,
-                                 QosYamlStyle style = QosYamlStyle::kNumeric);
+std::string qos_profiles_to_yaml(const std::vector<QosProfile>& profiles, QosYamlStyle style = QosYamlStyle::kNumeric);
 
 }  // namespace mpar::bag

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // MCAP reader. `open` walks the data section's top-level records (record prefixes and small
 // record heads only, never chunk contents) and takes schemas, channels, statistics and chunk

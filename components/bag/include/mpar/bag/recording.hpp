@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A recording in rosbag2's (Jazzy) layout: one channel per topic with its ros2msg schema, the
 // offered QoS and the RIHS01 type hash as metadata, and on close the `rosbag2` Metadata record,
@@ -27,7 +28,8 @@ class Recording {
   bool has_topic(const std::string& topic) const { return channels_.count(topic) != 0; }
 
   /// Appends one CDR message (encapsulation header included) of a topic added before.
-  Status write(const std::string& topic, uint64_t log_time_ns, uint64_t publish_time_ns, const uint8_t* data, size_t size);
+  Status write(const std::string& topic, uint64_t log_time_ns, uint64_t publish_time_ns, const uint8_t* data,
+               size_t size);
 
   /// Writes the `rosbag2` Metadata record (serialized_metadata) and closes the file. When the
   /// writer failed earlier, the file is still closed and that error returned.

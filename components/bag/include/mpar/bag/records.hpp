@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Plain-data forms of the MCAP records this library writes and reads (MCAP specification v0).
 
@@ -60,7 +61,7 @@ struct ChunkIndex {
   uint64_t message_start_time = 0;
   uint64_t message_end_time = 0;
   uint64_t chunk_start_offset = 0;
-  uint64_t chunk_length = 0;  ///< whole Chunk record incl. opcode and length prefix
+  uint64_t chunk_length = 0;                           ///< whole Chunk record incl. opcode and length prefix
   std::map<uint16_t, uint64_t> message_index_offsets;  ///< channel id -> file offset
   uint64_t message_index_length = 0;
   std::string compression;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The `rosbag2` Metadata record that rosbag2 (Jazzy) writes into every MCAP file: one entry
 // `serialized_metadata` holding the bag's rosbag2_storage::BagMetadata as YAML (version 9), which

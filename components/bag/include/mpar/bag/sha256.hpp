@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // SHA-256 (FIPS 180-4), for the RIHS01 type hashes rosbag2 stores per topic. Our own so that the
 // bag library needs no crypto dependency; speed does not matter here (a few hundred bytes a type).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Status values returned by the hot path and by every reader entry point: no exceptions there.
 
@@ -9,16 +10,16 @@ namespace mpar::bag {
 
 enum class ErrorCode {
   kOk = 0,
-  kIo,            ///< open/read/write/flush failed (errno text in the message)
-  kBadMagic,      ///< leading or trailing MCAP magic missing
-  kTruncated,     ///< a record or field extends past the end of the file or record
-  kMalformed,     ///< a record violates a rule of the specification
-  kCrcMismatch,   ///< a stored CRC32 does not match the data
-  kUnsupported,   ///< unknown compression or similar
-  kLimit,         ///< a length exceeds a configured safety limit
+  kIo,           ///< open/read/write/flush failed (errno text in the message)
+  kBadMagic,     ///< leading or trailing MCAP magic missing
+  kTruncated,    ///< a record or field extends past the end of the file or record
+  kMalformed,    ///< a record violates a rule of the specification
+  kCrcMismatch,  ///< a stored CRC32 does not match the data
+  kUnsupported,  ///< unknown compression or similar
+  kLimit,        ///< a length exceeds a configured safety limit
   kInvalidArgument,
   kNotOpen,
-  kIncomplete,    ///< legal but incomplete summary: the reader scanned the data section instead
+  kIncomplete,  ///< legal but incomplete summary: the reader scanned the data section instead
 };
 
 const char* to_string(ErrorCode code);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // RIHS01 type hashes (REP 2011) as rosidl computes them, from ros2msg texts: the value rosbag2
 // (Iron and later) stores as `topic_type_hash` channel metadata and `type_description_hash`.
@@ -21,10 +22,9 @@ namespace mpar::bag {
 /// type_description_interfaces/msg/FieldType ids. Arrays add 48, bounded sequences 96,
 /// unbounded sequences 144 to the element's id.
 namespace field_type {
-inline constexpr uint8_t kNestedType = 1, kInt8 = 2, kUint8 = 3, kInt16 = 4, kUint16 = 5, kInt32 = 6,
-                         kUint32 = 7, kInt64 = 8, kUint64 = 9, kFloat = 10, kDouble = 11, kChar = 13,
-                         kBoolean = 15, kByte = 16, kString = 17, kWString = 18, kBoundedString = 21,
-                         kBoundedWString = 22;
+inline constexpr uint8_t kNestedType = 1, kInt8 = 2, kUint8 = 3, kInt16 = 4, kUint16 = 5, kInt32 = 6, kUint32 = 7,
+                         kInt64 = 8, kUint64 = 9, kFloat = 10, kDouble = 11, kChar = 13, kBoolean = 15, kByte = 16,
+                         kString = 17, kWString = 18, kBoundedString = 21, kBoundedWString = 22;
 inline constexpr uint8_t kArrayOffset = 48, kBoundedSequenceOffset = 96, kUnboundedSequenceOffset = 144;
 }  // namespace field_type
 

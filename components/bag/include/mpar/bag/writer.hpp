@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // MCAP writer in rosbag2's layout: chunked, indexed, crash-tolerant (every completed chunk and its
 // message indexes are flushed to the kernel before the next chunk starts).
@@ -54,18 +55,16 @@ class McapWriter {
   Status open(const std::string& path, const WriterOptions& options = {});
 
   /// Writes a Schema record (outside chunks, so it survives a crash). Ids start at 1.
-  Result<uint16_t> add_schema(const std::string& name, const std::string& encoding,
-                              const std::string& data);
+  Result<uint16_t> add_schema(const std::string& name, const std::string& encoding, const std::string& data);
   /// Writes a Channel record. schema_id 0 means "no schema". Ids start at 0.
-  Result<uint16_t> add_channel(const std::string& topic, uint16_t schema_id,
-                               const std::string& message_encoding,
+  Result<uint16_t> add_channel(const std::string& topic, uint16_t schema_id, const std::string& message_encoding,
                                const std::map<std::string, std::string>& metadata);
 
   /// Appends one message to the open chunk; closes the chunk when it is full.
-  Status write(uint16_t channel_id, uint32_t sequence, uint64_t log_time_ns,
-               uint64_t publish_time_ns, const uint8_t* data, size_t size);
-  Status write(uint16_t channel_id, uint32_t sequence, uint64_t log_time_ns,
-               uint64_t publish_time_ns, const std::vector<uint8_t>& data) {
+  Status write(uint16_t channel_id, uint32_t sequence, uint64_t log_time_ns, uint64_t publish_time_ns,
+               const uint8_t* data, size_t size);
+  Status write(uint16_t channel_id, uint32_t sequence, uint64_t log_time_ns, uint64_t publish_time_ns,
+               const std::vector<uint8_t>& data) {
     return write(channel_id, sequence, log_time_ns, publish_time_ns, data.data(), data.size());
   }
 

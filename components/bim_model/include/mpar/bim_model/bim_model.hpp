@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <mpar/params/param_table.hpp>
@@ -17,8 +18,8 @@ struct BimModelSettings {
   std::string file;  ///< absolute, or relative to the working directory (YAML loaders resolve it)
   Eigen::Vector3d translation_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d rotation_rpy_deg = Eigen::Vector3d::Zero();  ///< R = Rz(yaw) Ry(pitch) Rx(roll)
-  double scale = 1.0;                 ///< model units → metres, in [kMinScale, kMaxScale]
-  double sample_spacing_m = 0.01;     ///< model cloud: about one point per spacing², (0.5 mm, 0.5 m]
+  double scale = 1.0;                                          ///< model units → metres, in [kMinScale, kMaxScale]
+  double sample_spacing_m = 0.01;  ///< model cloud: about one point per spacing², (0.5 mm, 0.5 m]
   std::uint32_t sample_seed = 1;
 
   static constexpr double kMinScale = 1e-4;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <mpar/bim_model/bim_model.hpp>
@@ -13,7 +14,7 @@ namespace mpar::bim {
 struct PlannedPoint {
   std::string name;
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
-  std::string surface;  ///< model mesh it lies on; "" = any
+  std::string surface;                        ///< model mesh it lies on; "" = any
   Eigen::Vector3d colour_rgb{1.0, 0.0, 0.0};  ///< linear, [0, 1]
 };
 

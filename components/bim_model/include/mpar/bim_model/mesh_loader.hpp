@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <mpar/renderer/mesh.hpp>
@@ -24,7 +25,6 @@ Eigen::Matrix3d rotation_from_rpy_deg(const Eigen::Vector3d& rpy_deg);
 /// file and the rule for a missing file, an OBJ's missing MTL, an Assimp parse error, no triangle
 /// at all (only points/lines or nothing), non-finite vertices or uvs, and a missing or
 /// undecodable texture.
-std::vector<render::Mesh> load_mesh_file(const std::string& path, const Eigen::Isometry3d& T_world_model,
-                                         double scale);
+std::vector<render::Mesh> load_mesh_file(const std::string& path, const Eigen::Isometry3d& T_world_model, double scale);
 
 }  // namespace mpar::bim

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <mpar/bim_model/bim_model.hpp>
@@ -22,7 +23,7 @@ std::optional<SurfacePoint> closest_surface_point(const BimModel& model, const E
                                                   const std::string& surface = "");
 
 /// Closest point to p on triangle (a, b, c).
-Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                          const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                          const Eigen::Vector3d& c);
 
 }  // namespace mpar::bim

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Distance and viewing-angle buckets of the true projector pose, for the tables per sweep step.
 

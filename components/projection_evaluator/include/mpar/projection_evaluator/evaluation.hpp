@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Where planned points truly land: the per-frame error of an estimated projector pose.
 
@@ -22,7 +23,7 @@ struct PointError {
   /// The true projector sees the planned point (nothing of the scene stands in between): a
   /// point it cannot reach is no measure of the projection's accuracy.
   bool visible = true;
-  double error_m = 0.0;   ///< |landed - planned|, valid when landed and in frame
+  double error_m = 0.0;  ///< |landed - planned|, valid when landed and in frame
 };
 
 /// Pixel the pipeline draws `X_world` at: the given projector model applied to its estimate.

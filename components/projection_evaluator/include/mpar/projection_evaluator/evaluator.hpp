@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The evaluator's core: tracking results in, per-frame projection errors and the accumulated
 // table out. The node feeds it messages converted to these types and prints / publishes what

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Pairs each tracking result with the simulator's ground truth of the same stamp. Results and
 // the parts of the truth (true intrinsics, true projector and camera poses) arrive on separate
@@ -33,10 +34,10 @@ struct GroundTruth {
 
 /// One tracking result of one method (its tracking topic).
 struct TrackingSample {
-  std::string method;      ///< the tracking topic it came on, e.g. "pose/tracking"
+  std::string method;         ///< the tracking topic it came on, e.g. "pose/tracking"
   std::int64_t stamp_ns = 0;  ///< the camera frame's stamp: the key to the ground truth
-  std::string frame_id;    ///< the result's header frame, passed through to the evaluation
-  bool lost = false;       ///< the tracker's state was LOST: counted, not measured
+  std::string frame_id;       ///< the result's header frame, passed through to the evaluation
+  bool lost = false;          ///< the tracker's state was LOST: counted, not measured
   Eigen::Isometry3d T_world_projector_estimated = Eigen::Isometry3d::Identity();
 };
 

@@ -14,12 +14,12 @@ namespace mpar::projection_evaluator {
 struct RunSettings {
   std::string scene_file = "params/scene_planar_wall.yaml";  ///< relative: to the share directory
   std::string content_file = "params/content_planar.yaml";   ///< planned points: the content's corners
-  std::string bim_file;  ///< when set, the BIM model's planned points (with their surface) instead
-  std::int64_t frames = 0;  ///< the run ends after this many results of the first method (0 = never)
-  std::string csv_file;     ///< the table as CSV at the end ("" = none)
-  std::string output_dir;   ///< PNG snapshots of the camera and projector images ("" = none)
-  std::int64_t png_every_n = 60;  ///< every n-th image of each is saved (0 = none)
-  double status_period_s = 1.0;   ///< status line on stderr at most this often (0 = none)
+  std::string bim_file;            ///< when set, the BIM model's planned points (with their surface) instead
+  std::int64_t frames = 0;         ///< the run ends after this many results of the first method (0 = never)
+  std::string csv_file;            ///< the table as CSV at the end ("" = none)
+  std::string output_dir;          ///< PNG snapshots of the camera and projector images ("" = none)
+  std::int64_t png_every_n = 60;   ///< every n-th image of each is saved (0 = none)
+  double status_period_s = 1.0;    ///< status line on stderr at most this often (0 = none)
   bool shutdown_when_done = true;  ///< ask the process to exit after the report of `frames`
 
   /// Throws std::invalid_argument listing every rule of run_parameters() broken, after `source`.

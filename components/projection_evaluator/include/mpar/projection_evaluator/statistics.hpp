@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Error statistics and the per-method, per-bucket table the evaluator prints and writes as CSV.
 
