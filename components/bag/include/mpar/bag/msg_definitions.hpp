@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // ros2msg schema texts of MPAR's message set (docs/wire_contract.md), field for field as the ROS 2 packages.
 
