@@ -3,9 +3,7 @@
 # Relative paths are resolved against the package share directory. Replace the calibration
 # files in params/calibration/ with those of your rig (ROS camera_info YAML for the camera and
 # the projector; camera_projector_extrinsics.yaml for T_camera_projector).
-/**:
-  ros__parameters:
-    use_sim_time: false
+# Wall time (use_sim_time defaults to false): no /**: section needed.
 
 camera_capture:
   ros__parameters:
