@@ -59,6 +59,8 @@ class SettingsParameters {
     return state_->settings;
   }
   /// Applies accepted changes to the component; an exception it throws refuses the change.
+  /// `apply` runs with this object's lock held: it must not call current(), and the component
+  /// must not call current() while holding a lock that `apply` takes (that would deadlock).
   void on_change(std::function<void(const S&)> apply) {
     std::lock_guard<std::mutex> lock(state_->mutex);
     state_->apply = std::move(apply);
