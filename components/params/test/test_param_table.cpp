@@ -22,6 +22,7 @@ struct Example {
   double rate_hz = 30.0;
   int threads = 1;
   std::uint32_t seed = 7;
+  std::uint64_t bytes = 1u << 20;
   bool enabled = true;
   Mode mode = Mode::fast;
   Inner inner;
@@ -34,6 +35,7 @@ const params::Table<Example>& example_table() {
       params::field("rate_hz", &Example::rate_hz, "Hz", "frame rate").above(0.0).at_most(120.0).live(),
       params::field("threads", &Example::threads, "", "worker threads").range(1, 64),
       params::field("seed", &Example::seed, "", "random seed"),
+      params::field("bytes", &Example::bytes, "", "a 64-bit unsigned size"),
       params::field("enabled", &Example::enabled, "", "on | off switch"),
       params::choice("mode", &Example::mode, {{"fast", Mode::fast}, {"exact", Mode::exact}}, "search mode"),
       params::field("inner.gate_m", &Example::inner, &Inner::gate_m, "m", "gate").at_least(0.0).live(),
@@ -67,6 +69,9 @@ TEST(ParamTable, UnrepresentableValuesAreRefused) {
   EXPECT_THROW(params::find(t, "threads")->set(s, std::int64_t{1} << 40), std::invalid_argument);
   EXPECT_THROW(params::find(t, "seed")->set(s, std::int64_t{-1}), std::invalid_argument);
   EXPECT_THROW(params::find(t, "mode")->set(s, std::string("slow")), std::invalid_argument);
+  EXPECT_THROW(params::find(t, "bytes")->set(s, std::int64_t{-1}), std::invalid_argument);
+  params::find(t, "bytes")->set(s, std::int64_t{1} << 40);  // uint64_t takes every non-negative int64
+  EXPECT_EQ(s.bytes, std::uint64_t{1} << 40);
   EXPECT_EQ(s.threads, 1);
   // An unsigned member gets min 0 without saying so.
   EXPECT_EQ(params::find(t, "seed")->min, 0.0);
@@ -108,7 +113,7 @@ TEST(ParamTable, MarkdownTableHasOneRowPerFieldWithDefaultsAndRules) {
       << md;
   EXPECT_NE(md.find("| `stages_m` | double array | `[0.1, 0.05]` | m |"), std::string::npos) << md;
   EXPECT_NE(md.find("on \\| off switch"), std::string::npos) << "a | in a doc must not split the row";
-  EXPECT_EQ(std::count(md.begin(), md.end(), '\n'), 2 + 8);
+  EXPECT_EQ(std::count(md.begin(), md.end(), '\n'), 2 + 9);
 }
 
 TEST(ParamTable, ReadmeBlockIsFoundAndReplaced) {

@@ -123,8 +123,9 @@ struct Storage<std::vector<T>> {
 template <class T>
 T from_storage(const typename Storage<T>::type& v) {
   if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
-    if (v < static_cast<std::int64_t>(std::numeric_limits<T>::min()) ||
-        v > static_cast<std::int64_t>(std::numeric_limits<T>::max())) {
+    // Compared as long double: the bounds of uint64_t do not fit an int64_t.
+    if (static_cast<long double>(v) < static_cast<long double>(std::numeric_limits<T>::min()) ||
+        static_cast<long double>(v) > static_cast<long double>(std::numeric_limits<T>::max())) {
       throw_not_representable("integer " + std::to_string(v) + " does not fit the setting's type");
     }
     return static_cast<T>(v);
