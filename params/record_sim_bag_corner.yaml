@@ -16,7 +16,6 @@ sim_rig:
 
 apriltag_detector:
   ros__parameters:
-    family: tag36h11
     # Tuned to the simulator's rendered views (every tag >= 22 px, synthetic noise): decimate 2 with
     # blur finds all of them fastest (bench_apriltag_detector_sweep). It misses most small tags in
     # real photographs: real cameras use the detector's defaults (params/robot_planar.yaml).
@@ -24,9 +23,6 @@ apriltag_detector:
     adaptive_decimation: false
     quad_sigma_px: 0.8
     min_white_black_diff: 5
-    nthreads: 1
-    refine_edges: true
-    max_hamming: 2
 
 planar_pose:
   ros__parameters:

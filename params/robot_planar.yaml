@@ -15,18 +15,9 @@ camera_capture:
     report_period_s: 10.0
 
 apriltag_detector:
-  ros__parameters:
-    family: tag36h11
-    # Detector defaults chosen on real photographs and the simulator's views (what each trades:
-    # components/apriltag_detector/README.md, Parameters).
-    quad_decimate: 1.0          # lower bound: full-resolution search finds the small/far tags
-    adaptive_decimation: true   # rise to quad_decimate_max while recent tags keep >= 24 px decimated
-    quad_decimate_max: 2.0
-    quad_sigma_px: 0.0          # no blur: blurring loses tags below ~20 px
-    min_white_black_diff: 20    # flat noisy regions skipped (speed) instead of blurring
-    nthreads: 1
-    refine_edges: true
-    max_hamming: 2
+  # Every parameter at its default: chosen on real photographs (what each trades:
+  # components/apriltag_detector/README.md, Parameters).
+  ros__parameters: {}
 
 planar_pose:
   ros__parameters:
