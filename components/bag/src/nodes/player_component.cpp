@@ -369,7 +369,8 @@ class PlayerComponent : public rt::Node {
     diagnostic_msgs::msg::DiagnosticArray out;
     out.header().stamp(rt::Time{stamp_ns}.to_msg());
     diagnostic_msgs::msg::DiagnosticStatus st;
-    st.level(event == "answer" || event == "done" ? 0 : 1);  // OK, WARN
+    namespace level = diagnostic_msgs::msg::DiagnosticStatus_Constants;
+    st.level(event == "answer" || event == "done" ? level::OK : level::WARN);
     st.name(fully_qualified_name() + ": lock-step");
     st.message(event);
     auto kv = [&](const std::string& key, const std::string& value) {

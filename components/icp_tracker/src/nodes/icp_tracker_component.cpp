@@ -219,7 +219,8 @@ class IcpTrackerComponent : public rt::Node {
     a.header().stamp(stamp);
     diagnostic_msgs::msg::DiagnosticStatus d;
     d.name(fully_qualified_name());
-    d.level(r.outcome.ok() ? kDiagnosticOk : kDiagnosticError);
+    d.level(r.outcome.ok() ? diagnostic_msgs::msg::DiagnosticStatus_Constants::OK
+                           : diagnostic_msgs::msg::DiagnosticStatus_Constants::ERROR);
     d.message(r.outcome.ok() ? to_string(r.state) : r.outcome.detail);
     auto kv = [&](const std::string& k, const std::string& v) {
       diagnostic_msgs::msg::KeyValue x;
@@ -242,10 +243,6 @@ class IcpTrackerComponent : public rt::Node {
     a.status().push_back(d);
     quality_pub_->publish(a);
   }
-
-  // diagnostic_msgs/DiagnosticStatus levels OK and ERROR (the IDL has no constants).
-  static constexpr std::uint8_t kDiagnosticOk = 0;
-  static constexpr std::uint8_t kDiagnosticError = 2;
 
   std::string world_frame_, camera_frame_, depth_frame_, projector_frame_;
   double max_tag_age_s_ = 0.1;
