@@ -1,6 +1,7 @@
 #include "mpar/runtime/timer.hpp"
 
 #include <exception>
+#include <stdexcept>
 
 #include "mpar/runtime/time.hpp"
 
@@ -8,7 +9,7 @@ namespace mpar::rt {
 
 Timer::Timer(std::chrono::nanoseconds period, std::function<void()> callback, Logger logger,
              std::shared_ptr<Notifier> notifier)
-    : period_(period),
+    : period_ns_(period.count()),
       callback_(std::move(callback)),
       logger_(std::move(logger)),
       notifier_(std::move(notifier)),
@@ -24,8 +25,9 @@ bool Timer::ready(std::int64_t now_ns, std::int64_t& next_deadline_ns) {
 
 void Timer::execute() {
   const std::int64_t now = steady_now_ns();
-  std::int64_t next = next_ns_.load() + period_.count();
-  if (next <= now) next = now + period_.count();  // fell behind: skip, don't burst
+  const std::int64_t period_ns = period_ns_.load();
+  std::int64_t next = next_ns_.load() + period_ns;
+  if (next <= now) next = now + period_ns;  // fell behind: skip, don't burst
   next_ns_.store(next);
   try {
     callback_();
@@ -34,6 +36,13 @@ void Timer::execute() {
   } catch (...) {
     logger_.error("timer callback threw a non-standard exception");
   }
+}
+
+void Timer::set_period(std::chrono::nanoseconds period) {
+  if (period.count() <= 0) throw std::invalid_argument("timer period must be > 0 ns");
+  period_ns_.store(period.count());
+  next_ns_.store(steady_now_ns() + period.count());
+  notifier_->notify();  // the executor may be waiting for the old deadline
 }
 
 void Timer::cancel() {

@@ -45,13 +45,39 @@ TEST(Executor, TimerFiresAndCallbacksThatThrowAreContained) {
   EXPECT_EQ(sub->failed_count(), 1u);
 }
 
+TEST(Executor, SetPeriodTakesEffectWhileTheExecutorWaits) {
+  NodeOptions o;
+  o.name = "period_test";
+  auto node = std::make_shared<Node>(o);
+  std::mutex m;
+  std::condition_variable cv;
+  int ticks = 0;
+  // An hour: without set_period no tick can come within the wait below.
+  auto timer = node->create_wall_timer(3600s, [&] {
+    std::lock_guard<std::mutex> l(m);
+    ++ticks;
+    cv.notify_all();
+  });
+  Executor executor(1);
+  executor.add_node(node);
+  executor.start();
+  timer->set_period(5ms);
+  EXPECT_EQ(timer->period(), 5ms);
+  {
+    std::unique_lock<std::mutex> l(m);
+    EXPECT_TRUE(cv.wait_for(l, 10s, [&] { return ticks >= 3; })) << ticks << " ticks";
+  }
+  executor.stop();
+  EXPECT_THROW(timer->set_period(0ns), std::invalid_argument);
+}
+
 TEST(Executor, KeepLastDropsOldestWhenTheCallbackFallsBehind) {
   NodeOptions o;
   o.name = "keep_last";
   auto node = std::make_shared<Node>(o);
   std::vector<std::string> seen;
-  auto sub = node->create_subscription<std_msgs::msg::Header>("k", QoS().keep_last(3),
-                                                              [&](const auto& msg) { seen.push_back(msg->frame_id()); });
+  auto sub = node->create_subscription<std_msgs::msg::Header>(
+      "k", QoS().keep_last(3), [&](const auto& msg) { seen.push_back(msg->frame_id()); });
   auto pub = node->create_publisher<std_msgs::msg::Header>("k", QoS());
   for (int i = 0; i < 10; ++i) {
     std_msgs::msg::Header h;

@@ -86,7 +86,7 @@ class SimRigComponent : public rt::Node {
         [this](const std::shared_ptr<const sensor_msgs::msg::Image>& msg) { on_projector_image(msg); });
     timer_ = make_timer(s);
     // rate_hz, lockstep_timeout_s, max_steps and occlusion_intervals_s apply from the next step;
-    // a new period re-arms the timer (a new one replaces the cancelled old one).
+    // a new period re-arms the timer.
     settings_.on_change([this](const SimRigNodeSettings& next) {
       bool new_period = false;
       {
@@ -100,11 +100,7 @@ class SimRigComponent : public rt::Node {
         live_ = next;
       }
       // Outside mutex_: the executor may hold the node's timer list while on_timer waits for it.
-      if (new_period) {
-        std::shared_ptr<rt::Timer> old = timer_;
-        timer_ = make_timer(next);
-        old->cancel();
-      }
+      if (new_period) timer_->set_period(timer_period(next));
     });
   }
 
@@ -116,16 +112,21 @@ class SimRigComponent : public rt::Node {
     return lockstep_ ? s.lockstep_timeout_s : 1.0 / s.rate_hz;
   }
 
+  std::chrono::nanoseconds timer_period(const SimRigNodeSettings& s) const {
+    return std::chrono::nanoseconds(static_cast<std::int64_t>(timer_period_s(s) * 1e9));
+  }
+
   std::shared_ptr<rt::Timer> make_timer(const SimRigNodeSettings& s) {
-    return create_wall_timer(std::chrono::nanoseconds(static_cast<std::int64_t>(timer_period_s(s) * 1e9)),
-                             [this] { on_timer(); });
+    return create_wall_timer(timer_period(s), [this] { on_timer(); });
   }
 
   void on_projector_image(const std::shared_ptr<const sensor_msgs::msg::Image>& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
     cv::Mat bgr = conv::view(*msg);
-    if (msg->encoding() == "rgb8") cv::cvtColor(bgr, bgr, cv::COLOR_RGB2BGR);
-    else if (msg->encoding() != "bgr8") throw conv::ImageError("projector/image must be bgr8 or rgb8, got '" + msg->encoding() + "'");
+    if (msg->encoding() == "rgb8")
+      cv::cvtColor(bgr, bgr, cv::COLOR_RGB2BGR);
+    else if (msg->encoding() != "bgr8")
+      throw conv::ImageError("projector/image must be bgr8 or rgb8, got '" + msg->encoding() + "'");
     sim_->set_projector_image(bgr);
     // Lock-step: the pipeline answered the frame we are waiting for; take the next step now.
     if (lockstep_ && waiting_ && rt::Time::from_msg(msg->header().stamp()) == last_stamp_) {
@@ -149,7 +150,8 @@ class SimRigComponent : public rt::Node {
 
   void step_locked() {
     if (live_.max_steps > 0 && steps_.load() >= static_cast<std::uint64_t>(live_.max_steps)) return;
-    if (steps_.load() == 0 && image_pub_->subscription_count() < static_cast<std::size_t>(wait_for_subscribers_)) return;
+    if (steps_.load() == 0 && image_pub_->subscription_count() < static_cast<std::size_t>(wait_for_subscribers_))
+      return;
     const double t_s = step_time_s(steps_.load(), base_step_, base_time_s_, live_.rate_hz);
     const SimFrame frame = sim_->step(t_s);
     const rt::Time sim_stamp{static_cast<std::int64_t>(std::llround(t_s * 1e9))};
@@ -221,8 +223,8 @@ class SimRigComponent : public rt::Node {
   std::string world_frame_, camera_frame_, depth_frame_, projector_frame_, gt_suffix_;
   sensor_msgs::msg::CameraInfo camera_info_, projector_info_;
 
-  std::mutex mutex_;  // the sim and its GL context are used from one callback at a time; guards live_
-  SimRigNodeSettings live_;  // the live fields are read per step
+  std::mutex mutex_;             // the sim and its GL context are used from one callback at a time; guards live_
+  SimRigNodeSettings live_;      // the live fields are read per step
   std::uint64_t base_step_ = 0;  // steps from base_step_ on are 1 / rate_hz apart from base_time_s_
   double base_time_s_ = 0.0;
   double last_t_s_ = 0.0;

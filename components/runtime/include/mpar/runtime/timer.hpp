@@ -21,10 +21,13 @@ class Timer : public Executable {
   void execute() override;
   void cancel();
   bool cancelled() const { return cancelled_.load(); }
-  std::chrono::nanoseconds period() const { return period_; }
+  std::chrono::nanoseconds period() const { return std::chrono::nanoseconds(period_ns_.load()); }
+  /// Changes the period from now on: the next call comes one new period after this call (for a
+  /// rate parameter changed at run time). Thread-safe; a non-positive period is refused.
+  void set_period(std::chrono::nanoseconds period);
 
  private:
-  std::chrono::nanoseconds period_;
+  std::atomic<std::int64_t> period_ns_;
   std::function<void()> callback_;
   Logger logger_;
   std::shared_ptr<Notifier> notifier_;
