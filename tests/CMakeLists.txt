@@ -92,7 +92,10 @@ add_dependencies(test_shipped_params mpar_sim_rig_component mpar_apriltag_detect
                  mpar_bag_recorder mpar_icp_tracker mpar_projection_render)
 
 # Run-time parameter changes: live ones apply, the others are refused as read-only.
-mpar_add_gtest(test_parameter_changes SOURCES params/test_parameter_changes.cpp LIBS mpar::runtime)
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+mpar_add_gtest(test_parameter_changes SOURCES params/test_parameter_changes.cpp
+  LIBS mpar::runtime mpar::planar_pose_core opencv_core opencv_imgcodecs)
+target_compile_definitions(test_parameter_changes PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
 add_dependencies(test_parameter_changes mpar_apriltag_detector mpar_projection_evaluator mpar_bag_recorder mpar_bag_player
   mpar_sim_rig_component mpar_camera_capture_component mpar_projector_output mpar_icp_tracker
   mpar_planar_pose mpar_projection_planar mpar_projection_render)
