@@ -1,0 +1,26 @@
+# SPDX-License-Identifier: Apache-2.0
+# Rig calibration by structured light (issue 13), first piece: the middleware-free core with the
+# Gray code patterns, their decoder and local homographies (Moreno & Taubin 2012).
+# Core library target: mpar_calibration_core (alias mpar::calibration_core).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
+
+add_library(mpar_calibration_core SHARED
+  src/gray_code.cpp
+  src/gray_code_decoder.cpp
+  src/local_homography.cpp)
+add_library(mpar::calibration_core ALIAS mpar_calibration_core)
+target_include_directories(mpar_calibration_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(mpar_calibration_core
+  PUBLIC opencv_core mpar::params_core mpar::outcome_core
+  PRIVATE opencv_imgproc opencv_calib3d mpar::defaults)
+install(TARGETS mpar_calibration_core LIBRARY DESTINATION lib)
+
+if(BUILD_TESTING)
+  # Rendered camera frames (OpenCV warps, not the simulator): gamma, ambient, blur, noise.
+  mpar_add_gtest(test_calibration
+    SOURCES test/test_gray_code.cpp test/test_local_homography.cpp test/test_calibration_parameters.cpp
+            test/structured_light_scene.cpp
+    LIBS mpar::calibration_core mpar::testing_readme opencv_imgproc)
+  target_compile_definitions(test_calibration PRIVATE MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")
+endif()
