@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 cmake_minimum_required(VERSION 3.22)
 # C is enabled for PCL's CMake config (MPI C target) and the Cyclone DDS interop peer.
 project(mpar VERSION 0.1.0 LANGUAGES C CXX)

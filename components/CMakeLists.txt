@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Components: the runtime first, then each component (a middleware-free core library, a thin
 # node over it, tests, and a README).
 # Packages several components share are found once here: some exported configs (apriltag)
@@ -18,6 +19,8 @@ add_subdirectory(icp_tracker)
 add_subdirectory(apriltag_detector)
 add_subdirectory(planar_pose)
 add_subdirectory(projection_planar)
+# Rig calibration by structured light (issue 13; the structured-light core so far).
+add_subdirectory(calibration)
 # The node side the component nodes share (runtime + messages); the cores link none of it.
 add_subdirectory(node_common)
 # Test helpers that several components' tests and benchmarks share.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Generates C++ types for every ROS 2-compatible message at build time with fastddsgen
 # (-typeros2 gives the wire names ROS 2 uses, e.g. sensor_msgs::msg::dds_::Image_).
 find_package(fastcdr REQUIRED)

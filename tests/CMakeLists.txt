@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Integration tests: launch files, interop with a second DDS stack, recorded topics.
 # Architecture rule first: middleware-free cores (tests/core_purity/).
 add_subdirectory(core_purity)

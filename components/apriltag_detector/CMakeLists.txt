@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # AprilTag detector core: libapriltag on cv::Mat, no middleware.
 # Core library target: mpar_apriltag_detector_core (alias mpar::apriltag_detector_core); the DDS component wraps it.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)

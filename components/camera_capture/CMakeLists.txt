@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # camera_capture: frames from a real camera (OpenCV VideoCapture over V4L2), a video file or an
 # image sequence, published as camera/image_raw + camera/camera_info with the calibration from a
 # ROS camera_info YAML. Core library mpar_camera_capture_core (no middleware) + the thin node.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Message <-> OpenCV / Eigen conversions (the cv_bridge and tf2_eigen of MPAR).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(Eigen3 REQUIRED)

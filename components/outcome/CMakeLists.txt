@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # outcome: the one per-frame result type of the cores (mpar::Outcome = mpar::Code + detail).
 add_library(mpar_outcome_core SHARED src/outcome.cpp)
 add_library(mpar::outcome_core ALIAS mpar_outcome_core)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # params: one table per settings struct (name, member, unit, rule, doc, run-time change) from which
 # the node declarations, validate() and the README parameter tables are derived. A core: no
 # runtime, no messages.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # projector_output: the projector is a display; frames go to a full-screen window, files or nowhere.
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs highgui)
 add_library(mpar_projector_output_core SHARED src/frame_sink.cpp src/window_sink.cpp)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mpar_renderer: offscreen OpenGL (OSMesa, GL 4.5 core) renderer in the OpenCV camera convention.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The component runtime: nodes, publish/subscribe over Fast DDS with intra-process zero-copy,
 # parameters, executor, component registry, container and launcher.
 find_package(yaml-cpp REQUIRED)

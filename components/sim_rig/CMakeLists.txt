@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mpar_sim_rig: middleware-free core of the simulated camera–projector–depth rig (scene and rig
 # files, ray-cast ground truth, trajectories, noise, closed-loop rendering). The DDS node wraps it.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mpar_testing: test helpers that more than one component's tests or benchmarks use. Only tests and
 # benchmarks link it (STATIC); no CMake file reaches into another component's test/ folder instead
 # (the core_purity test checks that).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mpar_bag end to end: record from live topics (latched ones too), info, play back (rate, remap,
 // topic filter, start offset), and a recorder killed with SIGKILL whose completed chunks
 // `mpar_bag recover` restores. The bags are written by the recorder in another process, the
@@ -20,9 +21,9 @@
 #include <mpar/bag/reader.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
+#include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
 #include <mpar/runtime/node.hpp>
-#include <mpar/runtime/component.hpp>
 
 using namespace mpar;
 using namespace std::chrono_literals;
@@ -73,7 +74,8 @@ class Child {
           return again;
         }
       }
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
       if (left.count() <= 0 || !read_some(left)) return std::nullopt;
     }
   }
@@ -81,7 +83,8 @@ class Child {
   /// Waits for the exit (reading output meanwhile); the exit code, or -1 on timeout / signal.
   int wait_exit(std::chrono::milliseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (read_some(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()))) {
+    while (
+        read_some(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()))) {
     }
     int status = 0;
     // The pipe closed: the process has exited or is about to.
@@ -196,7 +199,8 @@ TEST_F(BagCli, RecordInfoAndPlayBackWithRemapRateFilterAndOffset) {
   Child info({tool(), "info", bag});
   ASSERT_EQ(info.wait_exit(20s), 0) << info.output();
   const std::string text = info.output();
-  EXPECT_NE(text.find("Topic: /bagcli/camera/image_raw | Type: sensor_msgs/msg/Image | Count: 30"), std::string::npos) << text;
+  EXPECT_NE(text.find("Topic: /bagcli/camera/image_raw | Type: sensor_msgs/msg/Image | Count: 30"), std::string::npos)
+      << text;
   EXPECT_NE(text.find("Topic: /bagcli/tf_static | Type: tf2_msgs/msg/TFMessage | Count: 1"), std::string::npos) << text;
 
   // Everything, with the images remapped, at 5x: same bytes, same order; tf_static latched.
@@ -205,7 +209,7 @@ TEST_F(BagCli, RecordInfoAndPlayBackWithRemapRateFilterAndOffset) {
   auto img_sub = node_->create_subscription<sensor_msgs::msg::Image>("replayed/image_raw", rt::QoS().keep_last(100),
                                                                      [&](const auto& m) { images.push(m); });
   auto tf_sub = node_->create_subscription<tf2_msgs::msg::TFMessage>("tf_static", rt::QoS::transient_local(),
-                                                                      [&](const auto& m) { tfs.push(m); });
+                                                                     [&](const auto& m) { tfs.push(m); });
   {
     Child play({tool(), "play", bag, "--rate", "5", "--remap", "/bagcli/camera/image_raw:=/bagcli/replayed/image_raw",
                 "--wait-for-subscribers", "/bagcli/camera/image_raw", "/bagcli/tf_static"});
@@ -285,15 +289,18 @@ TEST_F(BagCli, RecorderKilledWithSigkillLosesNoCompletedChunk) {
   ASSERT_TRUE(reader.open(fixed).ok());
   std::uint64_t n = 0;
   int last = 0;
-  ASSERT_TRUE(reader.read_messages({}, [&](const bag::MessageView& m) {
-                      ++n;
-                      // frame_id "f<seq>" follows the 4-byte encapsulation, stamp (8) and length (4).
-                      const std::string id(reinterpret_cast<const char*>(m.data) + 16);
-                      const int seq = std::stoi(id.substr(1));
-                      EXPECT_GT(seq, last);
-                      last = seq;
-                      return true;
-                    }).ok());
+  ASSERT_TRUE(reader
+                  .read_messages({},
+                                 [&](const bag::MessageView& m) {
+                                   ++n;
+                                   // frame_id "f<seq>" follows the 4-byte encapsulation, stamp (8) and length (4).
+                                   const std::string id(reinterpret_cast<const char*>(m.data) + 16);
+                                   const int seq = std::stoi(id.substr(1));
+                                   EXPECT_GT(seq, last);
+                                   last = seq;
+                                   return true;
+                                 })
+                  .ok());
   EXPECT_GE(n, safe_messages) << "the recorder reported " << safe_messages << " messages on disk before SIGKILL";
   EXPECT_GE(safe_messages, 5U);
 }

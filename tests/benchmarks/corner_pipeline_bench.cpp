@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Non-planar pipeline latency benchmark, composed in one process: depth frame (640x576) ->
 // ICP pose/tracking -> rendered projector/image (1920x1080, textured BIM model), with the tag
 // detector and tag pose on the 1280x720 camera alongside, on the executor with 2 threads.
@@ -27,9 +28,9 @@
 #include <mpar/msgs/sensor_msgs/Image.hpp>
 #include <mpar/msgs/sensor_msgs/PointCloud2.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
+#include <mpar/node_common/sim_calibration_msgs.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
-#include <mpar/node_common/sim_calibration_msgs.hpp>
 #include <mpar/sim_rig/sim_rig.hpp>
 
 using namespace mpar;
@@ -71,9 +72,12 @@ int main(int argc, char** argv) {
   std::string render_scale;  // "" = as params/sim_corner.yaml says
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--frames" && i + 1 < argc) frames = std::stoul(argv[++i]);
-    else if (a == "--rate" && i + 1 < argc) rate = std::stod(argv[++i]);
-    else if (a == "--render-scale" && i + 1 < argc) render_scale = argv[++i];
+    if (a == "--frames" && i + 1 < argc)
+      frames = std::stoul(argv[++i]);
+    else if (a == "--rate" && i + 1 < argc)
+      rate = std::stod(argv[++i]);
+    else if (a == "--render-scale" && i + 1 < argc)
+      render_scale = argv[++i];
     else {
       std::fprintf(stderr, "usage: %s [--frames N] [--rate HZ] [--render-scale S] [--json FILE]\n", argv[0]);
       return 2;
@@ -107,8 +111,10 @@ int main(int argc, char** argv) {
   auto camera = std::make_shared<rt::Node>(cam_options);
   auto image_pub = camera->create_publisher<sensor_msgs::msg::Image>("camera/image_raw", rt::QoS().keep_last(5));
   auto info_pub = camera->create_publisher<sensor_msgs::msg::CameraInfo>("camera/camera_info", rt::QoS().keep_last(5));
-  auto cloud_pub = camera->create_publisher<sensor_msgs::msg::PointCloud2>("camera/depth/points", rt::QoS().keep_last(5));
-  auto projector_info_pub = camera->create_publisher<sensor_msgs::msg::CameraInfo>("projector/camera_info", rt::QoS::transient_local());
+  auto cloud_pub =
+      camera->create_publisher<sensor_msgs::msg::PointCloud2>("camera/depth/points", rt::QoS().keep_last(5));
+  auto projector_info_pub =
+      camera->create_publisher<sensor_msgs::msg::CameraInfo>("projector/camera_info", rt::QoS::transient_local());
   auto tf_static_pub = camera->create_publisher<tf2_msgs::msg::TFMessage>("tf_static", rt::QoS::transient_local());
 
   std::mutex m;
@@ -124,16 +130,17 @@ int main(int argc, char** argv) {
           it->second.tracked_ok = t->state() == mpar_msgs::msg::TrackingStatus_Constants::STATE_OK;
         }
       });
-  auto proj_sub = camera->create_subscription<sensor_msgs::msg::Image>("projector/image", rt::QoS().keep_last(10), [&](const auto& p) {
-    std::lock_guard<std::mutex> l(m);
-    ++answered;
-    auto it = times.find(stamp_ns(p->header().stamp()));
-    if (it != times.end() && it->second.projected == 0) {
-      it->second.projected = rt::steady_now_ns();
-      ++projected;
-    }
-    cv.notify_all();
-  });
+  auto proj_sub = camera->create_subscription<sensor_msgs::msg::Image>(
+      "projector/image", rt::QoS().keep_last(10), [&](const auto& p) {
+        std::lock_guard<std::mutex> l(m);
+        ++answered;
+        auto it = times.find(stamp_ns(p->header().stamp()));
+        if (it != times.end() && it->second.projected == 0) {
+          it->second.projected = rt::steady_now_ns();
+          ++projected;
+        }
+        cv.notify_all();
+      });
 
   std::vector<std::shared_ptr<rt::Node>> nodes{
       camera, load("mpar::apriltag::AprilTagDetectorComponent", "apriltag_detector", params),
@@ -141,13 +148,14 @@ int main(int argc, char** argv) {
            {{"pose/tracking", "tag/pose/tracking"}, {"pose/camera", "tag/pose/camera"}, {"tf", "tag/tf"}}),
       load("mpar::icp::IcpTrackerComponent", "icp_tracker", params),
       load("mpar::projection_render::ProjectionRenderComponent", "projection_render", params, {},
-           render_scale.empty() ? std::vector<std::pair<std::string, std::string>>{}
-                                : std::vector<std::pair<std::string, std::string>>{{"textured_render_scale", render_scale}})};
+           render_scale.empty()
+               ? std::vector<std::pair<std::string, std::string>>{}
+               : std::vector<std::pair<std::string, std::string>>{{"textured_render_scale", render_scale}})};
   rt::Executor executor(2);
   for (auto& n : nodes) executor.add_node(n);
   executor.start();
   tf_static_pub->publish(node_common::calibration_tf_static(given, "camera_optical_frame", "projector_optical_frame",
-                                                        "depth_optical_frame"));
+                                                            "depth_optical_frame"));
   projector_info_pub->publish(node_common::camera_info_msg(given.projector, "projector_optical_frame"));
   const auto cinfo = node_common::camera_info_msg(given.rgb_camera, "camera_optical_frame");
 
@@ -205,15 +213,19 @@ int main(int argc, char** argv) {
     total.push_back((t.projected - t.published) * 1e-6);
     ok += t.tracked_ok ? 1 : 0;
   }
-  std::printf("corner pipeline, composed, 640x576 depth + 1280x720 camera -> 1920x1080 textured render, %zu frames at %.0f Hz, 2 threads\n",
-              frames, rate);
+  std::printf(
+      "corner pipeline, composed, 640x576 depth + 1280x720 camera -> 1920x1080 textured render, %zu frames at %.0f Hz, "
+      "2 threads\n",
+      frames, rate);
   std::printf("%-38s %10s %10s %10s\n", "stage (ms)", "median", "p99", "max");
-  bench::JsonReport report("mpar_corner_pipeline_bench",
-                           "corner pipeline latency, composed: depth frame -> ICP -> textured 1920x1080 render, with the tag "
-                           "detector and tag pose alongside, pre-rendered frames");
+  bench::JsonReport report(
+      "mpar_corner_pipeline_bench",
+      "corner pipeline latency, composed: depth frame -> ICP -> textured 1920x1080 render, with the tag "
+      "detector and tag pose alongside, pre-rendered frames");
   report.setting("frames", frames);
   report.setting("rate_hz", rate);
-  report.setting("textured_render_scale", render_scale.empty() ? std::string("as params/sim_corner.yaml") : render_scale);
+  report.setting("textured_render_scale",
+                 render_scale.empty() ? std::string("as params/sim_corner.yaml") : render_scale);
   report.setting("warmup_frames", warmup);
   report.setting("executor_threads", 2);
   auto& table = report.table("corner pipeline, composed", {"stage", "median ms", "p99 ms", "max ms", "n"});
@@ -225,8 +237,8 @@ int main(int argc, char** argv) {
   row("depth frame -> pose/tracking (ICP)", track);
   row("pose/tracking -> projector/image", render);
   row("depth frame -> projector/image (total)", total);
-  std::printf("frames published %zu, projector frames %zu, tracked ok %zu, lost between components %zu\n", frames, projected, ok,
-              frames - projected);
+  std::printf("frames published %zu, projector frames %zu, tracked ok %zu, lost between components %zu\n", frames,
+              projected, ok, frames - projected);
   report.setting("projector_frames", projected);
   report.setting("tracked_ok", ok);
   report.target("total median", total.empty() ? std::nan("") : pct(total, 0.5), "<=", 50.0, "ms");

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Planar pipeline latency benchmark, composed in one process (zero-copy): camera message ->
 // tags/detections -> pose/tracking -> projector/image, 1280x720 camera, 1920x1080 projector, on
 // the executor with 2 threads. Camera frames are rendered by the simulator beforehand (so
@@ -13,9 +14,9 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -28,9 +29,9 @@
 #include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
+#include <mpar/node_common/sim_calibration_msgs.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
-#include <mpar/node_common/sim_calibration_msgs.hpp>
 #include <mpar/sim_rig/sim_rig.hpp>
 
 using namespace mpar;
@@ -69,9 +70,12 @@ int main(int argc, char** argv) {
   bool processes = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--frames" && i + 1 < argc) frames = std::stoul(argv[++i]);
-    else if (a == "--rate" && i + 1 < argc) rate = std::stod(argv[++i]);
-    else if (a == "--processes") processes = true;
+    if (a == "--frames" && i + 1 < argc)
+      frames = std::stoul(argv[++i]);
+    else if (a == "--rate" && i + 1 < argc)
+      rate = std::stod(argv[++i]);
+    else if (a == "--processes")
+      processes = true;
     else {
       std::fprintf(stderr, "usage: %s [--frames N] [--rate HZ] [--processes] [--json FILE]\n", argv[0]);
       return 2;
@@ -82,7 +86,8 @@ int main(int argc, char** argv) {
 
   // Camera frames of the experiment-3 sweep, rendered up front with the projector dark.
   std::fprintf(stderr, "rendering 54 camera frames...\n");
-  auto sim = sim_rig::SimRig::from_files(share + "/params/scene_planar_wall.yaml", share + "/params/sim_rig_experiment3.yaml");
+  auto sim =
+      sim_rig::SimRig::from_files(share + "/params/scene_planar_wall.yaml", share + "/params/sim_rig_experiment3.yaml");
   std::vector<cv::Mat> images;
   for (int k = 0; k < 54; ++k) images.push_back(sim->step(0.2 * k + 0.1).image_bgr.clone());
   const auto& given = sim->rig().given;
@@ -93,7 +98,8 @@ int main(int argc, char** argv) {
   auto camera = std::make_shared<rt::Node>(cam_options);
   auto image_pub = camera->create_publisher<sensor_msgs::msg::Image>("camera/image_raw", rt::QoS().keep_last(5));
   auto info_pub = camera->create_publisher<sensor_msgs::msg::CameraInfo>("camera/camera_info", rt::QoS().keep_last(5));
-  auto projector_info_pub = camera->create_publisher<sensor_msgs::msg::CameraInfo>("projector/camera_info", rt::QoS::transient_local());
+  auto projector_info_pub =
+      camera->create_publisher<sensor_msgs::msg::CameraInfo>("projector/camera_info", rt::QoS::transient_local());
   auto tf_static_pub = camera->create_publisher<tf2_msgs::msg::TFMessage>("tf_static", rt::QoS::transient_local());
 
   std::mutex m;
@@ -105,23 +111,26 @@ int main(int argc, char** argv) {
   auto det_sub = camera->create_subscription<apriltag_msgs::msg::AprilTagDetectionArray>(
       "tags/detections", rt::QoS().keep_last(10), [&](const auto& d) {
         std::lock_guard<std::mutex> l(m);
-        if (auto it = times.find(stamp_ns(d->header().stamp())); it != times.end()) it->second.detected = rt::steady_now_ns();
+        if (auto it = times.find(stamp_ns(d->header().stamp())); it != times.end())
+          it->second.detected = rt::steady_now_ns();
       });
   auto track_sub = camera->create_subscription<mpar_msgs::msg::TrackingStatus>(
       "pose/tracking", rt::QoS().keep_last(10), [&](const auto& t) {
         std::lock_guard<std::mutex> l(m);
-        if (auto it = times.find(stamp_ns(t->header().stamp())); it != times.end()) it->second.tracked = rt::steady_now_ns();
+        if (auto it = times.find(stamp_ns(t->header().stamp())); it != times.end())
+          it->second.tracked = rt::steady_now_ns();
       });
-  auto proj_sub = camera->create_subscription<sensor_msgs::msg::Image>("projector/image", rt::QoS().keep_last(10), [&](const auto& p) {
-    std::lock_guard<std::mutex> l(m);
-    ++answered;
-    auto it = times.find(stamp_ns(p->header().stamp()));
-    if (it != times.end() && it->second.projected == 0) {
-      it->second.projected = rt::steady_now_ns();
-      ++projected;
-    }
-    cv.notify_all();
-  });
+  auto proj_sub = camera->create_subscription<sensor_msgs::msg::Image>(
+      "projector/image", rt::QoS().keep_last(10), [&](const auto& p) {
+        std::lock_guard<std::mutex> l(m);
+        ++answered;
+        auto it = times.find(stamp_ns(p->header().stamp()));
+        if (it != times.end() && it->second.projected == 0) {
+          it->second.projected = rt::steady_now_ns();
+          ++projected;
+        }
+        cv.notify_all();
+      });
 
   // The pipeline, loaded by class name like a container does, or in processes of its own.
   std::vector<std::shared_ptr<rt::Node>> nodes{camera};
@@ -147,7 +156,7 @@ int main(int argc, char** argv) {
   executor.start();
 
   const auto statics = node_common::calibration_tf_static(given, "camera_optical_frame", "projector_optical_frame",
-                                                      "depth_optical_frame");
+                                                          "depth_optical_frame");
   tf_static_pub->publish(statics);
   projector_info_pub->publish(node_common::camera_info_msg(given.projector, "projector_optical_frame"));
   const auto cinfo = node_common::camera_info_msg(given.rgb_camera, "camera_optical_frame");
@@ -198,7 +207,9 @@ int main(int argc, char** argv) {
     }
     publish_frame(warmup++, false);
   }
-  std::fprintf(stderr, "warm-up: the pipeline answered after %zu frame(s), %zu warm-up frames in all; publishing %zu frames at %.0f Hz...\n",
+  std::fprintf(stderr,
+               "warm-up: the pipeline answered after %zu frame(s), %zu warm-up frames in all; publishing %zu frames at "
+               "%.0f Hz...\n",
                first_answer, warmup, frames, rate);
   for (std::size_t i = 0; i < frames; ++i) publish_frame(i, true);
   {
@@ -222,9 +233,10 @@ int main(int argc, char** argv) {
   std::printf("planar pipeline, %s, 1280x720 camera -> 1920x1080 projector, %zu frames at %.0f Hz, 2 threads\n",
               processes ? "one process per component" : "composed", frames, rate);
   std::printf("%-34s %10s %10s %10s\n", "stage (ms)", "median", "p99", "max");
-  bench::JsonReport report("mpar_planar_pipeline_bench",
-                           std::string("planar pipeline latency, ") + (processes ? "one process per component" : "composed") +
-                               ": camera message -> projector frame, 1280x720 -> 1920x1080, pre-rendered camera frames");
+  bench::JsonReport report(
+      "mpar_planar_pipeline_bench",
+      std::string("planar pipeline latency, ") + (processes ? "one process per component" : "composed") +
+          ": camera message -> projector frame, 1280x720 -> 1920x1080, pre-rendered camera frames");
   report.setting("variant", processes ? "processes" : "composed");
   report.setting("frames", frames);
   report.setting("rate_hz", rate);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Recording benchmark over DDS: a camera process publishes 1280x720 bgr8 images and 640x576 xyz
 // point clouds at 30 Hz each (reliable, keep-last 5, like the sim's camera); this process runs the
 // recorder component writing them with zstd. The camera first publishes 2 s of warm-up frames
@@ -149,9 +150,12 @@ int run_camera(const Options& o, int warmup, int frames, int stamp_fd) {
     }
   }
   const bool acked = image_pub->wait_for_acknowledgments(60s) && cloud_pub->wait_for_acknowledgments(60s);
-  std::printf("camera: published %d images + %d clouds (%d of each warm-up) in %.1f s (%d frames late by more than a period); publish call median %.2f ms, max %.2f ms; %s\n",
-              warmup + frames, warmup + frames, warmup, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), late,
-              pct(publish_ms, 0.5), pct(publish_ms, 1.0), acked ? "every sample acknowledged" : "NOT every sample acknowledged");
+  std::printf(
+      "camera: published %d images + %d clouds (%d of each warm-up) in %.1f s (%d frames late by more than a period); "
+      "publish call median %.2f ms, max %.2f ms; %s\n",
+      warmup + frames, warmup + frames, warmup,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), late, pct(publish_ms, 0.5),
+      pct(publish_ms, 1.0), acked ? "every sample acknowledged" : "NOT every sample acknowledged");
   std::fflush(stdout);
   return acked ? 0 : 4;
 }
@@ -163,7 +167,8 @@ struct TopicStats {
 };
 
 // Lags of the measured frames only (stamps from `measured_from_ns` on).
-std::map<std::string, TopicStats> read_back(const std::string& file, std::size_t& bytes, std::int64_t measured_from_ns) {
+std::map<std::string, TopicStats> read_back(const std::string& file, std::size_t& bytes,
+                                            std::int64_t measured_from_ns) {
   std::map<std::string, TopicStats> out;
   bag::McapReader r;
   if (!r.open(file).ok()) return out;
@@ -206,16 +211,25 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--seconds") o.seconds = std::atoi(value().c_str());
-    else if (a == "--rate") o.rate_hz = std::atof(value().c_str());
-    else if (a == "--compression") o.compression = value();
-    else if (a == "--level") o.level = std::atoi(value().c_str());
-    else if (a == "--compression-threads") o.compression_threads = std::atoi(value().c_str());
-    else if (a == "--out") o.out = value();
-    else if (a == "--keep") o.keep = true;
+    if (a == "--seconds")
+      o.seconds = std::atoi(value().c_str());
+    else if (a == "--rate")
+      o.rate_hz = std::atof(value().c_str());
+    else if (a == "--compression")
+      o.compression = value();
+    else if (a == "--level")
+      o.level = std::atoi(value().c_str());
+    else if (a == "--compression-threads")
+      o.compression_threads = std::atoi(value().c_str());
+    else if (a == "--out")
+      o.out = value();
+    else if (a == "--keep")
+      o.keep = true;
     else {
-      std::fprintf(stderr, "usage: %s [--seconds 60] [--rate 30] [--compression zstd|lz4|none] [--level L] "
-                           "[--compression-threads T] [--out FILE] [--keep] [--json FILE]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--seconds 60] [--rate 30] [--compression zstd|lz4|none] [--level L] "
+                   "[--compression-threads T] [--out FILE] [--keep] [--json FILE]\n",
+                   argv[0]);
       return 2;
     }
   }
@@ -248,16 +262,16 @@ int main(int argc, char** argv) {
     rt::NodeOptions no;
     no.name = "recorder";
     no.namespace_ = kNamespace;
-    no.parameter_overrides = {
-        {"output", "\"" + o.out + "\""},
-        {"topics", "[camera/image_raw, camera/depth/points]"},
-        {"compression", o.compression},
-        {"max_messages", std::to_string(2 * (warmup + frames))},
-        // Ends the run if messages were lost (max_messages is then never reached).
-        {"max_duration_s", std::to_string(o.seconds + 62)},
-        {"progress_interval_s", "10.0"}};
+    no.parameter_overrides = {{"output", "\"" + o.out + "\""},
+                              {"topics", "[camera/image_raw, camera/depth/points]"},
+                              {"compression", o.compression},
+                              {"max_messages", std::to_string(2 * (warmup + frames))},
+                              // Ends the run if messages were lost (max_messages is then never reached).
+                              {"max_duration_s", std::to_string(o.seconds + 62)},
+                              {"progress_interval_s", "10.0"}};
     if (o.level) no.parameter_overrides.emplace_back("compression_level", std::to_string(*o.level));
-    if (o.compression_threads) no.parameter_overrides.emplace_back("compression_threads", std::to_string(*o.compression_threads));
+    if (o.compression_threads)
+      no.parameter_overrides.emplace_back("compression_threads", std::to_string(*o.compression_threads));
     auto recorder = rt::make_component("mpar::bag::RecorderComponent", no);
     level = recorder->get_parameter<int>("compression_level");
     threads = recorder->get_parameter<int>("compression_threads");
@@ -272,7 +286,8 @@ int main(int argc, char** argv) {
   const double camera_cpu_s = cpu_s(RUSAGE_CHILDREN);
   const bool camera_ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
   std::int64_t measured_from_ns = 0;
-  if (::read(stamp_pipe[0], &measured_from_ns, sizeof measured_from_ns) != static_cast<ssize_t>(sizeof measured_from_ns)) {
+  if (::read(stamp_pipe[0], &measured_from_ns, sizeof measured_from_ns) !=
+      static_cast<ssize_t>(sizeof measured_from_ns)) {
     std::fprintf(stderr, "the camera did not report its first measured frame\n");
     return 1;
   }
@@ -286,20 +301,26 @@ int main(int argc, char** argv) {
     file_bytes = std::ftell(f);
     std::fclose(f);
   }
-  std::printf("\nrecording %d s at %.0f Hz: 1280x720 bgr8 images + 640x576 xyz clouds over DDS, %s level %d, %d compression threads\n",
-              o.seconds, o.rate_hz, o.compression.c_str(), level, threads);
-  std::printf("| topic | published | recorded | dropped | warm-up dropped | lag median | lag p99 | lag max |\n|---|---|---|---|---|---|---|---|\n");
-  bench::JsonReport report("mpar_record_bench",
-                           "recording over DDS: a camera process publishes 1280x720 bgr8 images + 640x576 xyz clouds into the "
-                           "recorder component in this process; the bag is read back");
+  std::printf(
+      "\nrecording %d s at %.0f Hz: 1280x720 bgr8 images + 640x576 xyz clouds over DDS, %s level %d, %d compression "
+      "threads\n",
+      o.seconds, o.rate_hz, o.compression.c_str(), level, threads);
+  std::printf(
+      "| topic | published | recorded | dropped | warm-up dropped | lag median | lag p99 | lag max "
+      "|\n|---|---|---|---|---|---|---|---|\n");
+  bench::JsonReport report(
+      "mpar_record_bench",
+      "recording over DDS: a camera process publishes 1280x720 bgr8 images + 640x576 xyz clouds into the "
+      "recorder component in this process; the bag is read back");
   report.setting("seconds", o.seconds);
   report.setting("rate_hz", o.rate_hz);
   report.setting("compression", o.compression);
   report.setting("level", level);
   report.setting("compression_threads", threads);
   report.setting("warmup_frames", warmup);
-  auto& table = report.table("recorded topics (lag = log time - header stamp)",
-                             {"topic", "published", "recorded", "dropped", "warm-up dropped", "lag median ms", "lag p99 ms", "lag max ms"});
+  auto& table = report.table(
+      "recorded topics (lag = log time - header stamp)",
+      {"topic", "published", "recorded", "dropped", "warm-up dropped", "lag median ms", "lag p99 ms", "lag max ms"});
   std::size_t dropped = 0;
   for (const char* name : {"camera/image_raw", "camera/depth/points"}) {
     const std::string topic = std::string(kNamespace) + "/" + name;
@@ -311,8 +332,8 @@ int main(int argc, char** argv) {
     const auto warm = static_cast<std::size_t>(std::distance(t.stamps.begin(), first_measured));
     const std::size_t lost = static_cast<std::size_t>(frames) - std::min<std::size_t>(measured, frames);
     dropped += lost;
-    std::printf("| %s | %d | %zu | %zu | %zu of %d | %.1f ms | %.1f ms | %.1f ms |\n", topic.c_str(), frames, measured, lost,
-                static_cast<std::size_t>(warmup) - std::min<std::size_t>(warm, warmup), warmup,
+    std::printf("| %s | %d | %zu | %zu | %zu of %d | %.1f ms | %.1f ms | %.1f ms |\n", topic.c_str(), frames, measured,
+                lost, static_cast<std::size_t>(warmup) - std::min<std::size_t>(warm, warmup), warmup,
                 pct(t.lag_ms, 0.5), pct(t.lag_ms, 0.99), pct(t.lag_ms, 1.0));
     table.row({topic, frames, measured, lost, static_cast<std::size_t>(warmup) - std::min<std::size_t>(warm, warmup),
                pct(t.lag_ms, 0.5), pct(t.lag_ms, 0.99), pct(t.lag_ms, 1.0)});
@@ -343,7 +364,9 @@ int main(int argc, char** argv) {
   std::printf("CPU per second of data: recorder %.2f cores, camera %.2f cores (the machine has %u)\n",
               recorder_cpu_s / o.seconds, camera_cpu_s / o.seconds, std::thread::hardware_concurrency());
   std::printf("%s\n", dropped == 0 && camera_ok ? "nothing dropped" : "DROPPED MESSAGES or the camera failed");
-  report.table("recording cost", {"file MB", "MB of messages", "ratio", "wall s", "recorder CPU cores", "camera CPU cores"})
+  report
+      .table("recording cost",
+             {"file MB", "MB of messages", "ratio", "wall s", "recorder CPU cores", "camera CPU cores"})
       .row({file_bytes / 1e6, raw_bytes / 1e6,
             file_bytes > 0 ? static_cast<double>(raw_bytes) / static_cast<double>(file_bytes) : std::nan(""), wall_s,
             recorder_cpu_s / o.seconds, camera_cpu_s / o.seconds});

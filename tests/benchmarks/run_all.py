@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Runs every MPAR benchmark with modest defaults, collects their JSON and writes BENCHMARK.md.
 
     tests/benchmarks/run_all.py [--build-dir build/mpar] [--out BENCHMARK.md] [--only ID ...] [--list] [--render]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Core purity (components/node_common/README.md): no core library or core header reaches the
 # runtime, the generated messages or Fast DDS, and no CMake file reaches into another component's
 # test/ folder. The manifest of the cores is written here, after every component is defined.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # cmake -DMANIFEST=<file> -P check_core_purity.cmake
 #
 # Fails (exit code 1, one line per violation) when

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Which library targets are middleware-free cores, and the manifest the core_purity check reads.
 # The rule (components/node_common/README.md): every library target under components/ whose name
 # ends in `_core`, plus the middleware-free libraries below that were named before the rule.

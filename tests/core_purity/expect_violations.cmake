@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # cmake -DCHECK=<check_core_purity.cmake> -DFIXTURE=<fixture dir> -P expect_violations.cmake
 #
 # Runs the core-purity check on the fixture's deliberate violations and passes only if the check

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Closed-loop accuracy of non-planar MPAR on the simulated corner (the paper's experiment 4
 // ranges): tag pose -> ICP tracking of every depth frame against the BIM model -> rendered
 // projection, composed under mpar_launch in lock-step; the evaluator measures where the BIM
@@ -53,9 +54,10 @@ TEST(CornerClosedLoop, ModelLeavingTheDepthViewDarkensAndTheTagReinitialises) {
   const std::string dir = ::testing::TempDir() + "corner_loss_" + std::to_string(getpid());
   const std::string log = dir + ".log";
   // 15 Hz: frames 0-29 on the corner, 30-59 turned away, 60-89 back.
-  const int code = run_launch({std::string(MPAR_BRINGUP_DIR) + "/sim_corner.launch.yaml", "frames:=90",
-                               "output_dir:=" + dir, "ns:=/corner_loss_test", "rig_file:=params/sim_rig_corner_loss.yaml"},
-                              log, 600);
+  const int code =
+      run_launch({std::string(MPAR_BRINGUP_DIR) + "/sim_corner.launch.yaml", "frames:=90", "output_dir:=" + dir,
+                  "ns:=/corner_loss_test", "rig_file:=params/sim_rig_corner_loss.yaml"},
+                 log, 600);
   ASSERT_EQ(code, 0) << slurp(log);
   const std::string out = slurp(log);
   const auto table = read_csv(dir + "/projection_error.csv");
@@ -70,7 +72,8 @@ TEST(CornerClosedLoop, ModelLeavingTheDepthViewDarkensAndTheTagReinitialises) {
   EXPECT_TRUE(std::regex_search(out, lost)) << out;
   const auto first_init = out.find("tracking (initialised from the tag)");
   ASSERT_NE(first_init, std::string::npos) << out;
-  EXPECT_NE(out.find("tracking (initialised from the tag)", out.find("tracking lost", first_init)), std::string::npos) << out;
+  EXPECT_NE(out.find("tracking (initialised from the tag)", out.find("tracking lost", first_init)), std::string::npos)
+      << out;
   // Accuracy after the re-initialisation is as good as before (3x the measured p95, as above).
   EXPECT_LE(table.at("pose/tracking").at("all/all").p95_mm, 0.65);  // measured 0.207
 }

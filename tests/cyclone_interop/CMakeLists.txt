@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Cyclone DDS interop peer: a C program built with Cyclone's idlc from ROS 2-style IDL.
 find_package(CycloneDDS QUIET)
 find_program(CYCLONE_IDLC idlc)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* Cyclone DDS peer for the interop test, built from ROS 2-style IDL with idlc.
  * Reads sensor_msgs/Image and tf2_msgs/TFMessage that mpar publishes on <ns>/image and <ns>/tf
  * and prints one line per first sample of each; publishes std_msgs/Header on <ns>/from_cyclone

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # cmake -DIN=<our idl> -DOUT=<file> -P ros2_style_idl.cmake
 # Rewrites one of our IDL files into the layout rosidl generates for DDS vendors:
 # module pkg { module msg { module dds_ { struct Type_ { ... }; }; }; };

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Wire compatibility with a second DDS stack as ROS 2 uses it: a Cyclone DDS peer (C, idlc,
 // ROS 2-style IDL) receives our Image and TFMessage and publishes a Header we receive.
 #include <gtest/gtest.h>
@@ -143,7 +144,8 @@ TEST(CycloneInterop, ImageAndTfReachCycloneAndCycloneReachesUs) {
     if (!peer.read_some(200ms)) break;
   }
   char expected_image[128];
-  std::snprintf(expected_image, sizeof expected_image, "image 1280 720 bgr8 2764800 %08x camera_optical_frame", checksum);
+  std::snprintf(expected_image, sizeof expected_image, "image 1280 720 bgr8 2764800 %08x camera_optical_frame",
+                checksum);
   EXPECT_EQ(peer.line_starting("image"), expected_image) << peer.buffer;
   EXPECT_EQ(peer.line_starting("tf"), "tf 1 world camera_optical_frame 0.500 -1.250 2.000 1.000") << peer.buffer;
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # A downstream package of MPAR, as a user would write it: only the installed mpar config, no
 # path into MPAR's source or build tree.
 cmake_minimum_required(VERSION 3.22)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // pose_listener <topic> <count> <timeout_s>: a program of a downstream package. Subscribes to
 // geometry_msgs/PoseStamped on <topic> through the installed MPAR runtime and exits 0 once it has
 // received <count> poses numbered 0, 1, ... in order (frame_id "seq<i>", stamp.sec i, x = i m,
@@ -29,8 +30,8 @@ struct Progress {
 std::string check_pose(const geometry_msgs::msg::PoseStamped& m, int index) {
   const std::string expected_frame = "seq" + std::to_string(index);
   if (m.header().frame_id() != expected_frame) {
-    return "pose " + std::to_string(index) + ": frame_id '" + m.header().frame_id() + "', expected '" +
-           expected_frame + "' (poses must arrive once each, in order)";
+    return "pose " + std::to_string(index) + ": frame_id '" + m.header().frame_id() + "', expected '" + expected_frame +
+           "' (poses must arrive once each, in order)";
   }
   if (m.header().stamp().sec() != index) {
     return "pose " + std::to_string(index) + ": stamp.sec " + std::to_string(m.header().stamp().sec());
@@ -77,9 +78,8 @@ int main(int argc, char** argv) {
     executor.add_node(node);
     executor.start();
     std::unique_lock<std::mutex> lock(progress.mutex);
-    const bool done = progress.changed.wait_for(lock, std::chrono::seconds(timeout_s), [&] {
-      return !progress.error.empty() || progress.received >= count;
-    });
+    const bool done = progress.changed.wait_for(lock, std::chrono::seconds(timeout_s),
+                                                [&] { return !progress.error.empty() || progress.received >= count; });
     const int received = progress.received;
     const std::string error = progress.error;
     lock.unlock();

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # run_test.sh <mpar install prefix> <work dir>
 # Builds tests/downstream (a package that uses the installed MPAR: find_package(mpar),
 # mpar::runtime, the messages, mpar::conversions) with colcon against <prefix> only, then runs

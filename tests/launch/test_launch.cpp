@@ -1,10 +1,11 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
 #include <poll.h>
+#include <signal.h>
 #include <sys/inotify.h>
 #include <sys/syscall.h>
-#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -80,7 +81,8 @@ struct Launch {
     bool ok = pred(output());
     while (!ok && std::chrono::steady_clock::now() < deadline) {
       pollfd p{fd, POLLIN, 0};
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
       poll(&p, 1, static_cast<int>(std::max<long>(1, left.count())));
       char buf[4096];
       while (read(fd, buf, sizeof buf) > 0) {
@@ -94,7 +96,8 @@ struct Launch {
     std::vector<pid_t> out;
     const std::string text = output();
     std::regex re("started \\S+ pid (\\d+)");
-    for (std::sregex_iterator it(text.begin(), text.end(), re), end; it != end; ++it) out.push_back(std::stoi((*it)[1]));
+    for (std::sregex_iterator it(text.begin(), text.end(), re), end; it != end; ++it)
+      out.push_back(std::stoi((*it)[1]));
     return out;
   }
   ~Launch() {
@@ -203,11 +206,14 @@ TEST(Launch, BadFilesAndArgumentsAreClearErrors) {
 
 TEST(Launch, RespawnRestartsAFailingProcessUntilStopped) {
   Launch launch(here() + "/respawn.launch.yaml");
-  const bool restarted = launch.wait_for_output([](const std::string& out) {
-    std::size_t n = 0;
-    for (auto pos = out.find("started faulty"); pos != std::string::npos; pos = out.find("started faulty", pos + 1)) ++n;
-    return n >= 3;
-  }, std::chrono::seconds(30));
+  const bool restarted = launch.wait_for_output(
+      [](const std::string& out) {
+        std::size_t n = 0;
+        for (auto pos = out.find("started faulty"); pos != std::string::npos; pos = out.find("started faulty", pos + 1))
+          ++n;
+        return n >= 3;
+      },
+      std::chrono::seconds(30));
   EXPECT_TRUE(restarted) << launch.output();
   EXPECT_NE(launch.output().find("respawning faulty in 0.1 s"), std::string::npos) << launch.output();
   kill(launch.pid, SIGINT);
@@ -227,9 +233,11 @@ TEST(Launch, StringValuesReachTheNodesAsTheTypesYamlGivesThem) {
       "[typed_strings/echo_composed]: param_echo: ratio=0.75 (double) count=-3 (integer) enabled=false (bool) "
       "label=\"key: value\" (string) names=[x, 1, 2] (string array) weights=[1, 2.5] (double array) "
       "ids=[] (integer array) flags=[true, false] (bool array)";
-  const bool both = launch.wait_for_output([&](const std::string& out) {
-    return out.find(node_line) != std::string::npos && out.find(composed_line) != std::string::npos;
-  }, 30s);
+  const bool both = launch.wait_for_output(
+      [&](const std::string& out) {
+        return out.find(node_line) != std::string::npos && out.find(composed_line) != std::string::npos;
+      },
+      30s);
   EXPECT_TRUE(both) << launch.output();
   kill(launch.pid, SIGINT);
   EXPECT_EQ(launch.wait(20s), 0) << launch.output();

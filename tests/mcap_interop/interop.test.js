@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Interop between MPAR's MCAP code (components/bag) and the reference TypeScript MCAP stack.
 //   MPAR_BAG_INTEROP_TOOL=<build>/bin/mpar_bag_interop_tool node --test tests/mcap_interop/
 // (a) bags written by our writer are read by @mcap/core (stream + indexed readers, CRCs checked),

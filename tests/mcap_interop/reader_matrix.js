@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Writes the foreign-writer corpus for MPAR's MCAP reader test (components/bag/test/
 // foreign_matrix_test.cpp, ctest fixture mcap_reader_matrix):
 //   node reader_matrix.js <out dir>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // MPAR's MCAP reader against files written by @mcap/core (tests/mcap_interop/reader_matrix.js,
 // ctest fixture mcap_reader_matrix): every layout the MCAP specification allows — with and
 // without chunks, message indexes, chunk indexes, statistics, repeated schemas/channels in the
@@ -65,10 +66,11 @@ struct Got {
 Status read(McapReader& r, const ReadFilter& f, Got& got, const std::map<std::string, YAML::Node>& topics) {
   got = {};
   return r.read_messages(f, [&](const MessageView& v) {
-    got.messages.push_back({v.channel->topic, v.sequence, v.log_time_ns, v.publish_time_ns, v.size,
-                            crc32(v.data, v.size)});
+    got.messages.push_back(
+        {v.channel->topic, v.sequence, v.log_time_ns, v.publish_time_ns, v.size, crc32(v.data, v.size)});
     const std::string type = topics.at(v.channel->topic)["type"].as<std::string>();
-    got.schemas_ok = got.schemas_ok && (type.empty() ? v.schema == nullptr : v.schema != nullptr && v.schema->name == type);
+    got.schemas_ok =
+        got.schemas_ok && (type.empty() ? v.schema == nullptr : v.schema != nullptr && v.schema->name == type);
     return true;
   });
 }
@@ -111,7 +113,8 @@ void check_good_file(McapReader& r, const YAML::Node& entry, bool use_summary) {
   if (!use_summary) {
     // Both writers put a channel into the data section with its first message: a channel
     // without messages is only in the summary, which a linear scan does not read.
-    for (auto it = want_topics.begin(); it != want_topics.end();) it = it->second == 0 ? want_topics.erase(it) : std::next(it);
+    for (auto it = want_topics.begin(); it != want_topics.end();)
+      it = it->second == 0 ? want_topics.erase(it) : std::next(it);
   }
   for (const auto& t : info.topics) {
     got_topics[t.topic] = t.message_count;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Rewrites a recorded bag with the reference TypeScript MCAP stack only, in rosbag2's layout, so
 // that our player can be tested on a bag our writer never touched (test_foreign_bag):
 //   node rewrite_foreign.js <in.mcap> <out.mcap>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What rosbag2 (Jazzy) readers expect in a bag recorded by MPAR (components/bag Recording):
 // the `rosbag2` Metadata record with `serialized_metadata` (BagMetadata YAML, version 9), its
 // MetadataIndex in the summary, and `offered_qos_profiles` + `topic_type_hash` channel metadata.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Runs the MCAP interop tests: our writer/reader against @mcap/core + @foxglove/rosmsg2-serialization.
 #   tests/mcap_interop/run.sh <path to mpar_bag_interop_tool>
 # or rewrites a bag with the reference stack only (the foreign bag test_foreign_bag plays):

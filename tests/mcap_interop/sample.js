@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The deterministic sample content shared with components/bag/test/sample_bag.cpp: both sides
 // compute every field from the frame number, so each can check what the other wrote.
 "use strict";

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What every interop test file needs: the interop tool's path (from MPAR_BAG_INTEROP_TOOL) and a
 // scratch folder of its own, removed after the file's tests.
 "use strict";

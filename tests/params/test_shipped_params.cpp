@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Every file shipped in params/ is loaded by the code that reads it, so code and files agree
 // (unknown keys, wrong types and broken references fail here, not on a robot).
 #include <gtest/gtest.h>
@@ -10,14 +11,14 @@
 #include <set>
 #include <sstream>
 
-#include <opencv2/imgcodecs.hpp>
 #include <yaml-cpp/yaml.h>
+#include <opencv2/imgcodecs.hpp>
 
+#include <mpar/bim_model/bim_model_file.hpp>
 #include <mpar/planar_pose/camera_info.hpp>
 #include <mpar/planar_pose/rig_extrinsics.hpp>
 #include <mpar/planar_pose/tag_map.hpp>
 #include <mpar/projection_planar/content.hpp>
-#include <mpar/bim_model/bim_model_file.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/sim_rig/rig.hpp>
 #include <mpar/sim_rig/scene.hpp>
@@ -92,13 +93,15 @@ TEST(ShippedParams, EveryFileLoads) {
         // The window sink needs a display and the capture a device: the rest of their
         // parameters are still checked against the code.
         if (node == "projector_output") o.parameter_overrides = {{"sink", "null"}};
-        if (node == "recorder") o.parameter_overrides = {{"output", "\"" + ::testing::TempDir() + "shipped_params.mcap\""}};
+        if (node == "recorder")
+          o.parameter_overrides = {{"output", "\"" + ::testing::TempDir() + "shipped_params.mcap\""}};
         if (node == "camera_capture") {
           // No camera here: one frame of the calibration's size stands in for the device.
           const auto info = planar_pose::load_camera_info(kParams + "/calibration/camera.yaml");
           const std::string dir = ::testing::TempDir() + "shipped_params_frames";
           mkdir(dir.c_str(), 0755);
-          cv::imwrite(dir + "/frame_0000.png", cv::Mat(info.height_px, info.width_px, CV_8UC3, cv::Scalar(128, 128, 128)));
+          cv::imwrite(dir + "/frame_0000.png",
+                      cv::Mat(info.height_px, info.width_px, CV_8UC3, cv::Scalar(128, 128, 128)));
           o.parameter_overrides = {{"source", "images"}, {"path", dir}};
         }
         try {
@@ -149,7 +152,9 @@ TEST_P(SimulatedTagsAgreeWithTheTagMap, CornerByCorner) {
   for (const auto& tag : map.tags) {
     ASSERT_TRUE(truth.count(tag.id)) << "tag " << tag.id;
     for (int c = 0; c < 4; ++c) {
-      EXPECT_LT((truth.at(tag.id)[static_cast<std::size_t>(c)] - tag.corners_world_m[static_cast<std::size_t>(c)]).norm(), 1e-9)
+      EXPECT_LT(
+          (truth.at(tag.id)[static_cast<std::size_t>(c)] - tag.corners_world_m[static_cast<std::size_t>(c)]).norm(),
+          1e-9)
           << "tag " << tag.id << " corner " << c;
     }
   }

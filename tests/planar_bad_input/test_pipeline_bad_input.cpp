@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Bad input to the running planar pipeline (detector, pose, projection composed in this
 // process): a frame of the wrong encoding, a camera_info with zero focal length, and
 // components given a tag map with duplicate ids or non-planar / self-intersecting content.
@@ -16,9 +17,9 @@
 #include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
+#include <mpar/node_common/sim_calibration_msgs.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
-#include <mpar/node_common/sim_calibration_msgs.hpp>
 #include <mpar/sim_rig/sim_rig.hpp>
 
 using namespace mpar;
@@ -73,7 +74,8 @@ TEST(PipelineBadInput, ClearErrorsAndThePipelineKeepsRunning) {
   auto probe = std::make_shared<rt::Node>(o);
   auto image_pub = probe->create_publisher<sensor_msgs::msg::Image>("camera/image_raw", rt::QoS().keep_last(5));
   auto info_pub = probe->create_publisher<sensor_msgs::msg::CameraInfo>("camera/camera_info", rt::QoS().keep_last(5));
-  auto pinfo_pub = probe->create_publisher<sensor_msgs::msg::CameraInfo>("projector/camera_info", rt::QoS::transient_local());
+  auto pinfo_pub =
+      probe->create_publisher<sensor_msgs::msg::CameraInfo>("projector/camera_info", rt::QoS::transient_local());
   auto static_pub = probe->create_publisher<tf2_msgs::msg::TFMessage>("tf_static", rt::QoS::transient_local());
   Seen seen;
   auto det_sub = probe->create_subscription<apriltag_msgs::msg::AprilTagDetectionArray>(
@@ -82,28 +84,30 @@ TEST(PipelineBadInput, ClearErrorsAndThePipelineKeepsRunning) {
         seen.detections[rt::Time::from_msg(d->header().stamp()).ns] = d->detections().size();
         seen.cv.notify_all();
       });
-  auto track_sub = probe->create_subscription<mpar_msgs::msg::TrackingStatus>("pose/tracking", rt::QoS().keep_last(10),
-                                                                              [&](const auto& t) {
-                                                                                std::lock_guard<std::mutex> l(seen.m);
-                                                                                seen.tracking[rt::Time::from_msg(t->header().stamp()).ns] = t->state();
-                                                                                seen.cv.notify_all();
-                                                                              });
-  auto proj_sub = probe->create_subscription<sensor_msgs::msg::Image>("projector/image", rt::QoS().keep_last(10), [&](const auto& p) {
-    const bool lit = cv::countNonZero(conv::to_mono8(*p)) > 0;
-    std::lock_guard<std::mutex> l(seen.m);
-    seen.projected[rt::Time::from_msg(p->header().stamp()).ns] = lit;
-    seen.cv.notify_all();
-  });
+  auto track_sub = probe->create_subscription<mpar_msgs::msg::TrackingStatus>(
+      "pose/tracking", rt::QoS().keep_last(10), [&](const auto& t) {
+        std::lock_guard<std::mutex> l(seen.m);
+        seen.tracking[rt::Time::from_msg(t->header().stamp()).ns] = t->state();
+        seen.cv.notify_all();
+      });
+  auto proj_sub = probe->create_subscription<sensor_msgs::msg::Image>(
+      "projector/image", rt::QoS().keep_last(10), [&](const auto& p) {
+        const bool lit = cv::countNonZero(conv::to_mono8(*p)) > 0;
+        std::lock_guard<std::mutex> l(seen.m);
+        seen.projected[rt::Time::from_msg(p->header().stamp()).ns] = lit;
+        seen.cv.notify_all();
+      });
 
-  std::vector<std::shared_ptr<rt::Node>> nodes{probe, make("mpar::apriltag::AprilTagDetectorComponent", "apriltag_detector"),
-                                               make("mpar::planar_pose::PlanarPoseComponent", "planar_pose"),
-                                               make("mpar::projection_planar::ProjectionPlanarComponent", "projection_planar")};
+  std::vector<std::shared_ptr<rt::Node>> nodes{
+      probe, make("mpar::apriltag::AprilTagDetectorComponent", "apriltag_detector"),
+      make("mpar::planar_pose::PlanarPoseComponent", "planar_pose"),
+      make("mpar::projection_planar::ProjectionPlanarComponent", "projection_planar")};
   rt::Executor executor(2);
   for (auto& n : nodes) executor.add_node(n);
   executor.start();
 
   const auto statics = node_common::calibration_tf_static(given, "camera_optical_frame", "projector_optical_frame",
-                                                      "depth_optical_frame");
+                                                          "depth_optical_frame");
   static_pub->publish(statics);
   pinfo_pub->publish(node_common::camera_info_msg(given.projector, "projector_optical_frame"));
   auto camera_info = node_common::camera_info_msg(given.rgb_camera, "camera_optical_frame");
@@ -124,7 +128,8 @@ TEST(PipelineBadInput, ClearErrorsAndThePipelineKeepsRunning) {
   info_pub->publish(bad_info);
   const auto s1 = publish_frame("bgr8");
   ASSERT_TRUE(seen.wait([&] { return seen.tracking.count(s1) > 0; }));
-  EXPECT_EQ(seen.tracking[s1], mpar_msgs::msg::TrackingStatus_Constants::STATE_LOST) << "a pose from a camera with zero focal length";
+  EXPECT_EQ(seen.tracking[s1], mpar_msgs::msg::TrackingStatus_Constants::STATE_LOST)
+      << "a pose from a camera with zero focal length";
   EXPECT_EQ(seen.detections[s1], 14u);
 
   // 2. A frame of an encoding the detector does not take is dropped; the next frame is fine.
@@ -133,7 +138,8 @@ TEST(PipelineBadInput, ClearErrorsAndThePipelineKeepsRunning) {
   const auto s3 = publish_frame("bgr8");
   ASSERT_TRUE(seen.wait([&] { return seen.projected.count(s3) > 0; }));
   EXPECT_EQ(seen.detections.count(s2), 0u) << "the yuv422 frame produced detections";
-  EXPECT_EQ(seen.tracking[s3], mpar_msgs::msg::TrackingStatus_Constants::STATE_OK) << "tracking did not recover with a valid camera_info";
+  EXPECT_EQ(seen.tracking[s3], mpar_msgs::msg::TrackingStatus_Constants::STATE_OK)
+      << "tracking did not recover with a valid camera_info";
   EXPECT_TRUE(seen.projected[s3]) << "no content projected for a good frame";
 
   // 3. Components given broken files fail at construction with the file and the rule named.

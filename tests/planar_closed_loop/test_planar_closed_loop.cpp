@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Closed-loop accuracy of planar MPAR on the simulated rig (the paper's experiment 3 ranges):
 // the composed pipeline runs under mpar_launch in lock-step; the evaluator measures where the
 // content corners truly land and writes a CSV, which this test checks against the targets.

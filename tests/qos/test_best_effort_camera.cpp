@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The planar pipeline (detector, planar pose) fed by a camera that publishes the way many ROS 2
 // camera drivers do: image_raw and camera_info best effort (sensor-data QoS), from another DDS
 // participant. The frames are those of tests/data/planar_wall.mcap; the robot's tf_static is
@@ -25,11 +26,15 @@ std::vector<Recorded> read_bag(const std::string& path, const std::set<std::stri
   EXPECT_TRUE(reader.open(path).ok()) << path;
   bag::ReadFilter f;
   f.topics.assign(topics.begin(), topics.end());
-  EXPECT_TRUE(reader.read_messages(f, [&](const bag::MessageView& m) {
-                      const std::string type = m.schema ? m.schema->name : "";
-                      out.push_back({m.channel->topic, type, std::vector<std::uint8_t>(m.data, m.data + m.size)});
-                      return true;
-                    }).ok());
+  EXPECT_TRUE(
+      reader
+          .read_messages(f,
+                         [&](const bag::MessageView& m) {
+                           const std::string type = m.schema ? m.schema->name : "";
+                           out.push_back({m.channel->topic, type, std::vector<std::uint8_t>(m.data, m.data + m.size)});
+                           return true;
+                         })
+          .ok());
   return out;
 }
 
@@ -46,12 +51,15 @@ TEST(BestEffortCamera, EveryFrameGetsAPose) {
   mpar_test::ReplaySetup setup;
   setup.namespace_ = ns;
   setup.params_file = std::string(MPAR_PARAMS_DIR) + "/sim_planar.yaml";
-  const mpar_test::ReplayNode detector{"mpar::apriltag::AprilTagDetectorComponent", "apriltag_detector",
-                                       {{"use_sim_time", "false"}}, {}};
+  const mpar_test::ReplayNode detector{
+      "mpar::apriltag::AprilTagDetectorComponent", "apriltag_detector", {{"use_sim_time", "false"}}, {}};
   // 0.2 s between the recorded frames: steps up to 0.32 m.
-  const mpar_test::ReplayNode pose{"mpar::planar_pose::PlanarPoseComponent", "planar_pose",
-                                   {{"use_sim_time", "false"}, {"max_jump_m", "0.5"}, {"max_jump_rad", "0.5"}}, {}};
-  std::vector<std::shared_ptr<rt::Node>> nodes{mpar_test::make_node(setup, detector), mpar_test::make_node(setup, pose)};
+  const mpar_test::ReplayNode pose{"mpar::planar_pose::PlanarPoseComponent",
+                                   "planar_pose",
+                                   {{"use_sim_time", "false"}, {"max_jump_m", "0.5"}, {"max_jump_rad", "0.5"}},
+                                   {}};
+  std::vector<std::shared_ptr<rt::Node>> nodes{mpar_test::make_node(setup, detector),
+                                               mpar_test::make_node(setup, pose)};
 
   rt::NodeOptions o;
   o.name = "be_camera_probe";

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Every row of docs/qos.md: the component, built from its shipped parameters, subscribes to the
 // topic with that type and request, and a best-effort and a reliable publisher in another DDS
 // participant both reach it. A component subscription missing from the table fails too.
@@ -98,7 +99,8 @@ std::map<std::string, std::shared_ptr<rt::SubscriptionBase>> subscriptions_of(co
 std::string resolved(const std::string& topic) { return topic[0] == '/' ? topic : kNamespace + "/" + topic; }
 
 // Publishes default messages of `type` on `topic` with `qos` from `node`, one per call.
-std::function<void()> publisher_for(rt::Node& node, const std::string& type, const std::string& topic, const rt::QoS& qos) {
+std::function<void()> publisher_for(rt::Node& node, const std::string& type, const std::string& topic,
+                                    const rt::QoS& qos) {
   auto make = [&](auto tag) -> std::function<void()> {
     using T = decltype(tag);
     auto pub = node.create_publisher<T>(topic, qos);
@@ -205,10 +207,10 @@ TEST_F(SubscriptionQos, StrictRequestIsNotReachedByBestEffort) {
   o.name = "strict_probe";
   o.namespace_ = kNamespace;
   auto node = std::make_shared<rt::Node>(o);
-  auto strict = node->create_subscription<sensor_msgs::msg::CameraInfo>("strict/camera_info", rt::QoS().keep_last(5).strict(),
-                                                                       [](const auto&) {});
+  auto strict = node->create_subscription<sensor_msgs::msg::CameraInfo>(
+      "strict/camera_info", rt::QoS().keep_last(5).strict(), [](const auto&) {});
   auto accepting = node->create_subscription<sensor_msgs::msg::CameraInfo>("strict/camera_info", rt::QoS().keep_last(5),
-                                                                          [](const auto&) {});
+                                                                           [](const auto&) {});
   auto peer = std::make_shared<rt::Context>(rt::ContextConfig::from_environment());
   const Row row{"probe", "strict/camera_info", "sensor_msgs/msg/CameraInfo", ""};
   ASSERT_TRUE(reaches(peer, row, *accepting, rt::QoS::sensor_data(), *node->context()->notifier()));

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The planar pipeline (detector, planar pose, projection) as the recorded-topic tests replay a
 // planar-wall bag into it: tests/data/planar_wall.mcap, or the same recording rewritten by an
@@ -10,11 +11,12 @@ inline ReplaySetup planar_replay_setup(const std::string& bag) {
   ReplaySetup s;
   s.bag = bag;
   s.params_file = std::string(MPAR_PARAMS_DIR) + "/sim_planar.yaml";
-  s.pipeline = {{"mpar::apriltag::AprilTagDetectorComponent", "apriltag_detector", {}, {}},
-                // 0.2 s between frames of the sweep: steps up to 0.32 m.
-                {"mpar::planar_pose::PlanarPoseComponent", "planar_pose", {{"max_jump_m", "0.5"}, {"max_jump_rad", "0.5"}}, {}},
-                // The bag has a frame every 0.2 s of sim time (as params/record_sim_bag.yaml).
-                {"mpar::projection_planar::ProjectionPlanarComponent", "projection_planar", {{"max_pose_age_s", "0.3"}}, {}}};
+  s.pipeline = {
+      {"mpar::apriltag::AprilTagDetectorComponent", "apriltag_detector", {}, {}},
+      // 0.2 s between frames of the sweep: steps up to 0.32 m.
+      {"mpar::planar_pose::PlanarPoseComponent", "planar_pose", {{"max_jump_m", "0.5"}, {"max_jump_rad", "0.5"}}, {}},
+      // The bag has a frame every 0.2 s of sim time (as params/record_sim_bag.yaml).
+      {"mpar::projection_planar::ProjectionPlanarComponent", "projection_planar", {{"max_pose_age_s", "0.3"}}, {}}};
   s.topics = {"camera/image_raw", "camera/camera_info", "projector/camera_info", "tf_static", "/clock"};
   s.wait_for = {"camera/image_raw", "camera/camera_info", "projector/camera_info", "tf_static"};
   return s;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Recorded-topic test: tests/data/corner.mcap (simulated corner rig with depth, ground truth
 // included) is played in lock-step into the non-planar pipeline composed in this process:
 // detector -> planar pose on the corner's tag (remapped to tag/pose/*) -> ICP tracker on the depth
@@ -19,7 +20,8 @@ mpar_test::ReplaySetup corner_setup() {
                  {{"pose/tracking", "tag/pose/tracking"}, {"pose/camera", "tag/pose/camera"}, {"tf", "tag/tf"}}},
                 {"mpar::icp::IcpTrackerComponent", "icp_tracker", {}, {}},
                 {"mpar::projection_render::ProjectionRenderComponent", "projection_render", {}, {}}};
-  s.topics = {"camera/image_raw", "camera/camera_info", "camera/depth/points", "projector/camera_info", "tf_static", "/clock"};
+  s.topics = {"camera/image_raw",      "camera/camera_info", "camera/depth/points",
+              "projector/camera_info", "tf_static",          "/clock"};
   s.wait_for = {"camera/image_raw", "camera/camera_info", "camera/depth/points", "projector/camera_info", "tf_static"};
   // One ICP pose, hence one projector frame, per depth frame.
   s.trigger_topic = "camera/depth/points";

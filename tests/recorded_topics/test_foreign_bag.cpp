@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Interop, foreign bag: tests/data/planar_wall.mcap rewritten by the reference TypeScript stack
 // alone (tests/mcap_interop/rewrite_foreign.js: @mcap/core McapWriter + rosmsg2-serialization,
 // rosbag2's layout) is played by our player into the planar pipeline, which must track and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Recorded-topic test: tests/data/planar_wall.mcap (simulated rig, ground truth included) is
 // played in lock-step into the planar pipeline (detector, pose, projection) composed in this
 // process, with the sim's /clock as recorded. Every frame's T_world_camera is checked against the

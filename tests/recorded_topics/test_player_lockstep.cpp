@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Player lock-step with a frame that times out (issue 11, item 6). A hand-written MCAP file (bytes
 // laid out here from the MCAP specification, not by MPAR's writer; Image payloads from the
 // hand-written test CDR) is played in lock-step into a small "pipeline" node of this test, which
@@ -125,9 +126,9 @@ std::vector<std::uint8_t> image_cdr(std::int64_t stamp_ns) {
 }
 
 constexpr int kFrames = 9;
-constexpr int kWithheld = 2;            // its answer comes late
-constexpr int kUnknownBefore = 4;       // an unknown-stamp answer precedes this frame's answer
-constexpr int kDuplicateBefore = 6;     // a second answer of the previous frame precedes this one's
+constexpr int kWithheld = 2;         // its answer comes late
+constexpr int kUnknownBefore = 4;    // an unknown-stamp answer precedes this frame's answer
+constexpr int kDuplicateBefore = 6;  // a second answer of the previous frame precedes this one's
 constexpr std::int64_t kUnknownStamp = 42;
 // Every other frame is answered within milliseconds; 2 s leaves room for a loaded 2-core machine
 // and costs one such wait for the withheld frame.
@@ -146,9 +147,11 @@ void write_bag(const std::string& path, const std::string& type, const std::stri
   m.header("ros2", "hand-written test bytes");
   m.schema(1, type, "ros2msg", msg_text);
   m.channel(1, 1, topic);
-  for (std::size_t i = 0; i < log_times.size(); ++i) m.message(1, static_cast<std::uint32_t>(i), log_times[i], payloads[i]);
+  for (std::size_t i = 0; i < log_times.size(); ++i)
+    m.message(1, static_cast<std::uint32_t>(i), log_times[i], payloads[i]);
   const auto bytes = m.finish();
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
 }
 
 struct Event {
@@ -181,9 +184,9 @@ TEST(PlayerLockstep, AFrameThatTimesOutDoesNotLetLateAnswersAcknowledgeLaterFram
 
   std::mutex m;
   std::condition_variable cv;
-  std::vector<std::int64_t> triggers;      // stamps, in arrival order
-  std::set<std::int64_t> answered_sent;    // stamps this node has answered
-  std::vector<Event> events;               // the player's lock-step status events
+  std::vector<std::int64_t> triggers;    // stamps, in arrival order
+  std::set<std::int64_t> answered_sent;  // stamps this node has answered
+  std::vector<Event> events;             // the player's lock-step status events
   std::vector<std::string> violations;
   bool done = false;
   auto send = [&](std::int64_t stamp) {  // called with m held
@@ -213,9 +216,12 @@ TEST(PlayerLockstep, AFrameThatTimesOutDoesNotLetLateAnswersAcknowledgeLaterFram
         if (j > 0) {
           const std::int64_t previous = triggers[j - 1];
           if (j - 1 == kWithheld) {
-            if (!seen("timed_out", previous)) violations.push_back("frame " + std::to_string(j) + " came before the player timed out on the withheld frame");
+            if (!seen("timed_out", previous))
+              violations.push_back("frame " + std::to_string(j) +
+                                   " came before the player timed out on the withheld frame");
           } else if (!answered_sent.count(previous)) {
-            violations.push_back("frame " + std::to_string(j) + " came before frame " + std::to_string(j - 1) + " was answered");
+            violations.push_back("frame " + std::to_string(j) + " came before frame " + std::to_string(j - 1) +
+                                 " was answered");
           }
         }
         if (j == kWithheld) return;  // withheld until after the timeout
@@ -231,7 +237,8 @@ TEST(PlayerLockstep, AFrameThatTimesOutDoesNotLetLateAnswersAcknowledgeLaterFram
         }
       });
   auto status_sub = node->create_subscription<diagnostic_msgs::msg::DiagnosticArray>(
-      "lockstep_status", rt::QoS().keep_last(100), [&](const std::shared_ptr<const diagnostic_msgs::msg::DiagnosticArray>& s) {
+      "lockstep_status", rt::QoS().keep_last(100),
+      [&](const std::shared_ptr<const diagnostic_msgs::msg::DiagnosticArray>& s) {
         std::lock_guard<std::mutex> l(m);
         Event e;
         e.stamp = rt::Time::from_msg(s->header().stamp()).ns;
@@ -269,7 +276,8 @@ TEST(PlayerLockstep, AFrameThatTimesOutDoesNotLetLateAnswersAcknowledgeLaterFram
   executor.add_node(player);
   {
     std::unique_lock<std::mutex> l(m);
-    EXPECT_TRUE(cv.wait_for(l, 120s, [&] { return done; })) << "the player did not finish; " << events.size() << " events";
+    EXPECT_TRUE(cv.wait_for(l, 120s, [&] { return done; }))
+        << "the player did not finish; " << events.size() << " events";
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   executor.stop();
@@ -279,7 +287,8 @@ TEST(PlayerLockstep, AFrameThatTimesOutDoesNotLetLateAnswersAcknowledgeLaterFram
   std::lock_guard<std::mutex> l(m);
   EXPECT_TRUE(violations.empty()) << violations.front();
   ASSERT_EQ(triggers.size(), static_cast<std::size_t>(kFrames));
-  for (int i = 0; i < kFrames; ++i) EXPECT_EQ(triggers[i], frame_stamp(i)) << "frame " << i << " carries its header stamp";
+  for (int i = 0; i < kFrames; ++i)
+    EXPECT_EQ(triggers[i], frame_stamp(i)) << "frame " << i << " carries its header stamp";
 
   // Every frame but the withheld one was acknowledged by its own stamp, in order.
   std::vector<std::int64_t> answers, expected;
@@ -346,9 +355,10 @@ TEST(PlayerLockstep, TypesWithoutAHeaderFirstAreRefusedAtStart) {
     return "no error";
   };
   const std::string trigger_error = start("/lockstep_bad/clock", "sensor_msgs/msg/Image");
-  EXPECT_NE(trigger_error.find("lockstep_trigger_topic '/lockstep_bad/clock' has type 'rosgraph_msgs/msg/Clock': its first "
-                               "field must be a std_msgs/Header"),
-            std::string::npos)
+  EXPECT_NE(
+      trigger_error.find("lockstep_trigger_topic '/lockstep_bad/clock' has type 'rosgraph_msgs/msg/Clock': its first "
+                         "field must be a std_msgs/Header"),
+      std::string::npos)
       << trigger_error;
   const std::string ack_error = start("/lockstep_bad/image", "tf2_msgs/msg/TFMessage");
   EXPECT_NE(ack_error.find("lockstep_ack_type 'tf2_msgs/msg/TFMessage': its first field must be a std_msgs/Header"),

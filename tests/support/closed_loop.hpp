@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Closed-loop test helpers: run a bringup under mpar_launch with a deadline, and read the
 // evaluator's projection_error.csv.
@@ -81,6 +82,5 @@ inline std::string slurp(const std::string& path) {
   s << in.rdbuf();
   return s.str();
 }
-
 
 }  // namespace mpar_test

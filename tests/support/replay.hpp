@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Recorded-topic test helpers: play a bag in lock-step into pipeline components composed in this
 // process, collect the pipeline's poses and projector frames, and read the recorded ground truth.
@@ -17,6 +18,7 @@
 
 #include <mpar_test/inbox.hpp>
 
+#include <tf2_msgs/msg/TFMessagePubSubTypes.h>
 #include <mpar/bag/reader.hpp>
 #include <mpar/conversions/geometry.hpp>
 #include <mpar/conversions/image.hpp>
@@ -26,7 +28,6 @@
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
 #include <mpar/runtime/names.hpp>
-#include <tf2_msgs/msg/TFMessagePubSubTypes.h>
 
 namespace mpar_test {
 
@@ -45,19 +46,19 @@ struct ReplaySetup {
   std::string namespace_ = "/mpar";
   std::string params_file;  ///< the pipeline's parameter file (e.g. params/sim_planar.yaml)
   std::vector<ReplayNode> pipeline;
-  std::vector<std::string> topics;        ///< played topics (the recorded inputs, not the outputs)
-  std::vector<std::string> wait_for;      ///< topics whose subscribers the player waits for
+  std::vector<std::string> topics;                 ///< played topics (the recorded inputs, not the outputs)
+  std::vector<std::string> wait_for;               ///< topics whose subscribers the player waits for
   std::string trigger_topic = "camera/image_raw";  ///< lock-step: one frame of this topic...
   std::string ack_topic = "projector/image";       ///< ...then wait for this output
   std::chrono::seconds timeout{120};
 };
 
 struct ReplayRun {
-  std::map<std::int64_t, Eigen::Isometry3d> poses;  ///< T_world_camera per frame stamp (state ok)
+  std::map<std::int64_t, Eigen::Isometry3d> poses;            ///< T_world_camera per frame stamp (state ok)
   std::map<std::int64_t, Eigen::Isometry3d> projector_poses;  ///< T_world_projector, likewise
-  std::map<std::int64_t, int> states;               ///< pose/tracking state per frame stamp
-  std::map<std::int64_t, bool> lit;                 ///< projector frame has content
-  std::size_t frames = 0;                           ///< recorded trigger-topic frames
+  std::map<std::int64_t, int> states;                         ///< pose/tracking state per frame stamp
+  std::map<std::int64_t, bool> lit;                           ///< projector frame has content
+  std::size_t frames = 0;                                     ///< recorded trigger-topic frames
 };
 
 inline std::string yaml_list(const std::vector<std::string>& items) {
@@ -91,7 +92,8 @@ inline std::size_t recorded_count(const std::string& bag, const std::string& top
 }
 
 /// T_world_<child> of the recorded tf per stamp (e.g. child "camera_optical_frame_gt": ground truth).
-inline std::map<std::int64_t, Eigen::Isometry3d> recorded_transforms(const std::string& bag, const std::string& tf_topic,
+inline std::map<std::int64_t, Eigen::Isometry3d> recorded_transforms(const std::string& bag,
+                                                                     const std::string& tf_topic,
                                                                      const std::string& child) {
   std::map<std::int64_t, Eigen::Isometry3d> out;
   mpar::bag::McapReader reader;
@@ -99,19 +101,23 @@ inline std::map<std::int64_t, Eigen::Isometry3d> recorded_transforms(const std::
   mpar::bag::ReadFilter f;
   f.topics = {tf_topic};
   tf2_msgs::msg::TFMessagePubSubType type;
-  EXPECT_TRUE(reader.read_messages(f, [&](const mpar::bag::MessageView& m) {
-                      eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(m.size));
-                      std::memcpy(payload.data, m.data, m.size);
-                      payload.length = static_cast<uint32_t>(m.size);
-                      tf2_msgs::msg::TFMessage tf;
-                      EXPECT_TRUE(type.deserialize(&payload, &tf));
-                      for (const auto& t : tf.transforms()) {
-                        if (t.child_frame_id() == child) {
-                          out[mpar::rt::Time::from_msg(t.header().stamp()).ns] = mpar::conv::from_transform_msg(t.transform());
-                        }
-                      }
-                      return true;
-                    }).ok());
+  EXPECT_TRUE(reader
+                  .read_messages(f,
+                                 [&](const mpar::bag::MessageView& m) {
+                                   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(m.size));
+                                   std::memcpy(payload.data, m.data, m.size);
+                                   payload.length = static_cast<uint32_t>(m.size);
+                                   tf2_msgs::msg::TFMessage tf;
+                                   EXPECT_TRUE(type.deserialize(&payload, &tf));
+                                   for (const auto& t : tf.transforms()) {
+                                     if (t.child_frame_id() == child) {
+                                       out[mpar::rt::Time::from_msg(t.header().stamp()).ns] =
+                                           mpar::conv::from_transform_msg(t.transform());
+                                     }
+                                   }
+                                   return true;
+                                 })
+                  .ok());
   return out;
 }
 
@@ -138,8 +144,8 @@ inline ReplayRun replay(const ReplaySetup& s) {
         }
       });
   Inbox<sensor_msgs::msg::Image> projected;
-  auto proj_sub = probe->create_subscription<sensor_msgs::msg::Image>(
-      s.ack_topic, rt::QoS().keep_last(100), [&](const auto& p) {
+  auto proj_sub =
+      probe->create_subscription<sensor_msgs::msg::Image>(s.ack_topic, rt::QoS().keep_last(100), [&](const auto& p) {
         {
           std::lock_guard<std::mutex> l(m);
           run.lit[rt::Time::from_msg(p->header().stamp()).ns] = cv::countNonZero(mpar::conv::to_mono8(*p)) > 0;
@@ -165,7 +171,8 @@ inline ReplayRun replay(const ReplaySetup& s) {
                                {"shutdown_when_done", "false"}},
                               {}});
   executor.add_node(player);
-  EXPECT_TRUE(projected.wait_for(run.frames, s.timeout)) << projected.size() << " of " << run.frames << " projector frames";
+  EXPECT_TRUE(projected.wait_for(run.frames, s.timeout))
+      << projected.size() << " of " << run.frames << " projector frames";
   executor.stop();
   player.reset();
   std::lock_guard<std::mutex> l(m);
@@ -186,7 +193,8 @@ inline PoseErrors compare_poses(const std::map<std::int64_t, Eigen::Isometry3d>&
     if (gt == truth.end()) continue;
     ++e.compared;
     e.worst_mm = std::max(e.worst_mm, (T.translation() - gt->second.translation()).norm() * 1e3);
-    e.worst_deg = std::max(e.worst_deg, Eigen::AngleAxisd(T.linear().transpose() * gt->second.linear()).angle() * 180.0 / M_PI);
+    e.worst_deg =
+        std::max(e.worst_deg, Eigen::AngleAxisd(T.linear().transpose() * gt->second.linear()).angle() * 180.0 / M_PI);
   }
   return e;
 }
@@ -196,7 +204,8 @@ inline void expect_identical(const ReplayRun& first, const ReplayRun& second) {
   ASSERT_EQ(second.poses.size(), first.poses.size());
   for (const auto& [stamp, T] : first.poses) {
     ASSERT_TRUE(second.poses.count(stamp)) << "rerun has no pose at " << stamp;
-    EXPECT_EQ((second.poses.at(stamp).matrix() - T.matrix()).cwiseAbs().maxCoeff(), 0.0) << "rerun differs at " << stamp;
+    EXPECT_EQ((second.poses.at(stamp).matrix() - T.matrix()).cwiseAbs().maxCoeff(), 0.0)
+        << "rerun differs at " << stamp;
   }
 }
 

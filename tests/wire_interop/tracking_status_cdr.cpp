@@ -42,9 +42,11 @@ TrackingStatus sample() {
 }
 
 void print_pose(const geometry_msgs::msg::Pose& p) {
-  std::printf("{\"position\":{\"x\":%.17g,\"y\":%.17g,\"z\":%.17g},\"orientation\":{\"x\":%.17g,\"y\":%.17g,\"z\":%.17g,\"w\":%.17g}}",
-              p.position().x(), p.position().y(), p.position().z(), p.orientation().x(), p.orientation().y(),
-              p.orientation().z(), p.orientation().w());
+  std::printf(
+      "{\"position\":{\"x\":%.17g,\"y\":%.17g,\"z\":%.17g},\"orientation\":{\"x\":%.17g,\"y\":%.17g,\"z\":%.17g,\"w\":%"
+      ".17g}}",
+      p.position().x(), p.position().y(), p.position().z(), p.orientation().x(), p.orientation().y(),
+      p.orientation().z(), p.orientation().w());
 }
 
 int write_file(const std::string& path) {
@@ -76,9 +78,10 @@ int read_file(const std::string& path) {
     std::fprintf(stderr, "%s: not a CDR TrackingStatus\n", path.c_str());
     return 1;
   }
-  std::printf("{\"stamp_sec\":%d,\"stamp_nanosec\":%u,\"frame_id\":\"%s\",\"state\":%u,\"reason\":\"%s\",\"method\":\"%s\",",
-              s.header().stamp().sec(), s.header().stamp().nanosec(), s.header().frame_id().c_str(),
-              static_cast<unsigned>(s.state()), s.reason().c_str(), s.method().c_str());
+  std::printf(
+      "{\"stamp_sec\":%d,\"stamp_nanosec\":%u,\"frame_id\":\"%s\",\"state\":%u,\"reason\":\"%s\",\"method\":\"%s\",",
+      s.header().stamp().sec(), s.header().stamp().nanosec(), s.header().frame_id().c_str(),
+      static_cast<unsigned>(s.state()), s.reason().c_str(), s.method().c_str());
   std::printf("\"features_used\":%u,\"reprojection_rms_px\":%.17g,\"processing_time_ms\":%.17g,\"world_camera\":",
               s.features_used(), s.reprojection_rms_px(), s.processing_time_ms());
   print_pose(s.world_camera());
@@ -86,9 +89,10 @@ int read_file(const std::string& path) {
   print_pose(s.world_projector());
   std::printf(",\"covariance\":[");
   for (std::size_t i = 0; i < 36; ++i) std::printf("%s%.17g", i ? "," : "", s.covariance()[i]);
-  std::printf("],\"registration_rmse_m\":%.17g,\"constants\":{\"STATE_OK\":%u,\"STATE_DEGRADED\":%u,\"STATE_LOST\":%u}}\n",
-              s.registration_rmse_m(), static_cast<unsigned>(C::STATE_OK), static_cast<unsigned>(C::STATE_DEGRADED),
-              static_cast<unsigned>(C::STATE_LOST));
+  std::printf(
+      "],\"registration_rmse_m\":%.17g,\"constants\":{\"STATE_OK\":%u,\"STATE_DEGRADED\":%u,\"STATE_LOST\":%u}}\n",
+      s.registration_rmse_m(), static_cast<unsigned>(C::STATE_OK), static_cast<unsigned>(C::STATE_DEGRADED),
+      static_cast<unsigned>(C::STATE_LOST));
   return 0;
 }
 

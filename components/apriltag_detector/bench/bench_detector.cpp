@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Detection time on a 1280x720 frame with the 14-tag wall poster, as the camera sees it at ~1.2 m.
 // Usage: bench_apriltag_detector [--json FILE]
 #include <algorithm>
@@ -44,9 +45,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: %s [--json FILE]\n", argv[0]);
     return 2;
   }
-  mpar::bench::JsonReport report("bench_apriltag_detector",
-                                 "AprilTag detection of the 14-tag poster on a 1280x720 frame (grey noise sigma 3), fixed decimation");
-  auto& table = report.table("detect 1280x720, 14 tags", {"case", "runs", "median ms", "p95 ms", "max ms", "tags found"});
+  mpar::bench::JsonReport report(
+      "bench_apriltag_detector",
+      "AprilTag detection of the 14-tag poster on a 1280x720 frame (grey noise sigma 3), fixed decimation");
+  auto& table =
+      report.table("detect 1280x720, 14 tags", {"case", "runs", "median ms", "p95 ms", "max ms", "tags found"});
   const cv::Mat frame = poster_frame();
   std::printf("%-36s %10s %10s %10s %6s\n", "case (1280x720, 14 tags)", "median ms", "p95 ms", "max ms", "tags");
   for (double decimate : {2.0, 1.0}) {
@@ -68,8 +71,8 @@ int main(int argc, char** argv) {
       std::sort(ms.begin(), ms.end());
       char name[64];
       std::snprintf(name, sizeof name, "detect decimate=%.0f threads=%d", decimate, threads);
-      std::printf("%-36s %10.2f %10.2f %10.2f %6zu\n", name, ms[ms.size() / 2], ms[ms.size() * 95 / 100],
-                  ms.back(), found);
+      std::printf("%-36s %10.2f %10.2f %10.2f %6zu\n", name, ms[ms.size() / 2], ms[ms.size() * 95 / 100], ms.back(),
+                  found);
       table.row({name, runs, ms[ms.size() / 2], ms[ms.size() * 95 / 100], ms.back(), found});
     }
   }

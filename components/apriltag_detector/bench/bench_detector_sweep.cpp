@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Detector settings sweep on real photographs (test/data/, reference corners) and on the
 // simulator's experiment-3 views (projected true corners): tags found, corner error, time.
 // Writes JSON (--out or --json, default stdout) and a summary table on stderr. This is how the defaults of
@@ -49,7 +50,8 @@ std::string label_of(const DetectorSettings& s) {
                 s.refine_edges ? 1 : 0, s.decode_sharpening, s.min_white_black_diff);
   if (s.adaptive_decimation) {
     const std::size_t n = std::strlen(buf);
-    std::snprintf(buf + n, sizeof buf - n, " adaptive ..%.0f edge %.0f", s.quad_decimate_max, s.adaptive_min_tag_edge_px);
+    std::snprintf(buf + n, sizeof buf - n, " adaptive ..%.0f edge %.0f", s.quad_decimate_max,
+                  s.adaptive_min_tag_edge_px);
   }
   return buf;
 }
@@ -79,8 +81,8 @@ struct SimView {
 
 std::vector<SimView> sim_views(const std::string& params_dir, int frames) {
   auto sim = mpar::sim_rig::SimRig::from_files(params_dir + "/scene_planar_wall.yaml",
-                                              params_dir + "/sim_rig_experiment3.yaml",
-                                              mpar::sim_rig::SimRigOptions{{}, false});
+                                               params_dir + "/sim_rig_experiment3.yaml",
+                                               mpar::sim_rig::SimRigOptions{{}, false});
   const auto map = sim->tag_map();
   const auto& K = sim->rig().truth.rgb_camera;
   std::vector<SimView> views;
@@ -142,11 +144,13 @@ Stats run(const Config& config, const std::vector<cv::Mat>& images, const std::v
 void json_stats(std::FILE* out, const Stats& st, bool config_adaptive) {
   std::fprintf(out, "\"expected\": %d, \"found\": %d, \"extra\": %d, \"found_per_image\": [", st.expected, st.found,
                st.extra);
-  for (std::size_t i = 0; i < st.found_per_image.size(); ++i) std::fprintf(out, "%s%d", i ? ", " : "", st.found_per_image[i]);
+  for (std::size_t i = 0; i < st.found_per_image.size(); ++i)
+    std::fprintf(out, "%s%d", i ? ", " : "", st.found_per_image[i]);
   std::fprintf(out, "]");
   if (st.found_mask.size() <= 3) {  // per-tag flags for the photos only (the sim has 54 views)
     std::fprintf(out, ", \"found_mask\": [");
-    for (std::size_t i = 0; i < st.found_mask.size(); ++i) std::fprintf(out, "%s\"%s\"", i ? ", " : "", st.found_mask[i].c_str());
+    for (std::size_t i = 0; i < st.found_mask.size(); ++i)
+      std::fprintf(out, "%s\"%s\"", i ? ", " : "", st.found_mask[i].c_str());
     std::fprintf(out, "]");
   }
   if (config_adaptive) {
@@ -179,14 +183,20 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--out" || a == "--json") out_path = value("--out");
-    else if (a == "--repeats") repeats = std::max(1, std::atoi(value("--repeats").c_str()));
-    else if (a == "--sim-frames") sim_frames = std::clamp(std::atoi(value("--sim-frames").c_str()), 0, 54);
-    else if (a == "--data") data_dir = value("--data");
-    else if (a == "--params") params_dir = value("--params");
+    if (a == "--out" || a == "--json")
+      out_path = value("--out");
+    else if (a == "--repeats")
+      repeats = std::max(1, std::atoi(value("--repeats").c_str()));
+    else if (a == "--sim-frames")
+      sim_frames = std::clamp(std::atoi(value("--sim-frames").c_str()), 0, 54);
+    else if (a == "--data")
+      data_dir = value("--data");
+    else if (a == "--params")
+      params_dir = value("--params");
     else {
-      std::fprintf(stderr, "usage: %s [--out|--json FILE.json] [--repeats N] [--sim-frames 0..54] [--data DIR] [--params DIR]\n",
-                   argv[0]);
+      std::fprintf(
+          stderr, "usage: %s [--out|--json FILE.json] [--repeats N] [--sim-frames 0..54] [--data DIR] [--params DIR]\n",
+          argv[0]);
       return 2;
     }
   }
@@ -274,13 +284,18 @@ int main(int argc, char** argv) {
   }
   std::fprintf(out, "{\n\"bench\": \"bench_apriltag_detector_sweep\", \"repeats\": %d,\n\"photos\": [", repeats);
   for (std::size_t i = 0; i < photo_names.size(); ++i) {
-    std::fprintf(out, "%s{\"name\": \"%s\", \"width\": %d, \"height\": %d, \"reference_tags\": %zu, \"edge_fitted_tags\": %d, \"tag_edge_px\": [",
-                 i ? ", " : "", photo_names[i].c_str(), photos[i].cols, photos[i].rows, photo_refs[i].size(), edge_fitted[i]);
+    std::fprintf(out,
+                 "%s{\"name\": \"%s\", \"width\": %d, \"height\": %d, \"reference_tags\": %zu, \"edge_fitted_tags\": "
+                 "%d, \"tag_edge_px\": [",
+                 i ? ", " : "", photo_names[i].c_str(), photos[i].cols, photos[i].rows, photo_refs[i].size(),
+                 edge_fitted[i]);
     for (std::size_t t = 0; t < photo_refs[i].size(); ++t)
       std::fprintf(out, "%s%.1f", t ? ", " : "", shortest_edge_px(photo_refs[i][t].corners_px));
     std::fprintf(out, "]}");
   }
-  std::fprintf(out, "],\n\"sim\": {\"views\": %zu, \"image\": \"1280x720 experiment-3 sweep, projector dark\", \"smallest_tag_edge_px\": [",
+  std::fprintf(out,
+               "],\n\"sim\": {\"views\": %zu, \"image\": \"1280x720 experiment-3 sweep, projector dark\", "
+               "\"smallest_tag_edge_px\": [",
                views.size());
   for (std::size_t i = 0; i < views.size(); ++i) {
     double smallest = 1e9;
@@ -288,7 +303,8 @@ int main(int argc, char** argv) {
     std::fprintf(out, "%s%.1f", i ? ", " : "", smallest);
   }
   std::fprintf(out, "]},\n\"configs\": [\n");
-  std::fprintf(stderr, "%-44s | %-28s | %-28s\n", "", "photos: found/ref err med/max ms", "sim: found/exp err med/p95 ms");
+  std::fprintf(stderr, "%-44s | %-28s | %-28s\n", "", "photos: found/ref err med/max ms",
+               "sim: found/exp err med/p95 ms");
   for (std::size_t c = 0; c < configs.size(); ++c) {
     const Config& cfg = configs[c];
     const Stats ph = run(cfg, photos, photo_refs, &photo_fit, repeats);
@@ -297,7 +313,8 @@ int main(int argc, char** argv) {
     std::fprintf(out,
                  "%s{\"name\": \"%s\", \"quad_decimate\": %.2f, \"quad_sigma_px\": %.2f, \"refine_edges\": %s, "
                  "\"decode_sharpening\": %.2f, \"min_white_black_diff\": %d, \"max_hamming\": %d, \"nthreads\": %d, "
-                 "\"adaptive_decimation\": %s, \"quad_decimate_max\": %.1f, \"adaptive_min_tag_edge_px\": %.1f,\n  \"photos\": {",
+                 "\"adaptive_decimation\": %s, \"quad_decimate_max\": %.1f, \"adaptive_min_tag_edge_px\": %.1f,\n  "
+                 "\"photos\": {",
                  c ? ",\n" : "", cfg.label.c_str(), s.quad_decimate, s.quad_sigma_px, s.refine_edges ? "true" : "false",
                  s.decode_sharpening, s.min_white_black_diff, s.max_hamming, s.nthreads,
                  s.adaptive_decimation ? "true" : "false", s.quad_decimate_max, s.adaptive_min_tag_edge_px);
@@ -306,9 +323,13 @@ int main(int argc, char** argv) {
     json_stats(out, sm, s.adaptive_decimation);
     std::fprintf(out, "}}");
     std::fprintf(stderr, "%-44s | %2d/%2d +%d %.2f/%.2f %5.2f | %4d/%4d %.3f/%.3f %5.2f\n",
-                 (cfg.label == "sweep" || cfg.label == "contrast" || cfg.label == "adaptive" ? label_of(s) : cfg.label + " (" + label_of(s) + ")").c_str(), ph.found,
-                 ph.expected, ph.extra, percentile(ph.err_ref, 0.5), percentile(ph.err_ref, 1.0), percentile(ph.ms, 0.5),
-                 sm.found, sm.expected, percentile(sm.err_ref, 0.5), percentile(sm.err_ref, 0.95), percentile(sm.ms, 0.5));
+                 (cfg.label == "sweep" || cfg.label == "contrast" || cfg.label == "adaptive"
+                      ? label_of(s)
+                      : cfg.label + " (" + label_of(s) + ")")
+                     .c_str(),
+                 ph.found, ph.expected, ph.extra, percentile(ph.err_ref, 0.5), percentile(ph.err_ref, 1.0),
+                 percentile(ph.ms, 0.5), sm.found, sm.expected, percentile(sm.err_ref, 0.5),
+                 percentile(sm.err_ref, 0.95), percentile(sm.ms, 0.5));
   }
   std::fprintf(out, "\n]\n}\n");
   if (out != stdout) std::fclose(out);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/apriltag_detector/adaptive_decimation.hpp"
 
 #include <algorithm>

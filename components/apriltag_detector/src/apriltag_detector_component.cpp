@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // apriltag_detector component: AprilTag 3 on camera/image_raw -> tags/detections.
 #include <atomic>
 #include <mutex>
@@ -5,9 +6,9 @@
 #include <mpar/apriltag_detector/detector.hpp>
 #include <mpar/apriltag_detector/overlay.hpp>
 #include <mpar/conversions/image.hpp>
-#include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/msgs/apriltag_msgs/AprilTagDetectionArray.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
+#include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/runtime/component.hpp>
 
 namespace mpar::apriltag {
@@ -21,7 +22,8 @@ class AprilTagDetectorComponent : public rt::Node {
       std::lock_guard<std::mutex> lock(detector_mutex_);
       detector_.update_live_settings(s);
     });
-    detections_pub_ = create_publisher<apriltag_msgs::msg::AprilTagDetectionArray>("tags/detections", rt::QoS().keep_last(10));
+    detections_pub_ =
+        create_publisher<apriltag_msgs::msg::AprilTagDetectionArray>("tags/detections", rt::QoS().keep_last(10));
     overlay_pub_ = create_publisher<sensor_msgs::msg::Image>("tags/overlay", rt::QoS().keep_last(2));
     image_sub_ = create_subscription<sensor_msgs::msg::Image>(
         "camera/image_raw", rt::QoS::sensor_data(),

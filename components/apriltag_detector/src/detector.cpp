@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/apriltag_detector/detector.hpp"
 
 #include <algorithm>
@@ -15,7 +16,7 @@ namespace mpar::apriltag {
 struct Detector::Impl {
   detail::FamilyPtr family;
   apriltag_detector_t* detector = nullptr;
-  cv::Mat gray;  // reused conversion buffer
+  cv::Mat gray;                                // reused conversion buffer
   std::unique_ptr<DecimationChooser> chooser;  // only with adaptive_decimation
 
   // The detector references the family: it goes first (the body runs before members die).
@@ -78,7 +79,8 @@ std::string check_input(const cv::Mat& image, const std::string& encoding) {
     return {};
   }
   if (encoding == "bgr8" || encoding == "rgb8") {
-    if (image.channels() != 3) return "encoding " + encoding + " but image has " + std::to_string(image.channels()) + " channels";
+    if (image.channels() != 3)
+      return "encoding " + encoding + " but image has " + std::to_string(image.channels()) + " channels";
     return {};
   }
   return "unsupported encoding '" + encoding + "' (expected mono8, bgr8 or rgb8)";

@@ -22,18 +22,22 @@ const params::Table<DetectorSettings>& detector_parameters() {
                     "blur of the quad-search image (< 0.5 = off): less noise, fewer small tags")
           .at_least(0.0)
           .live(),
-      params::field("refine_edges", &S::refine_edges, "", "re-fit quad edges on the full image: accurate corners when decimating")
+      params::field("refine_edges", &S::refine_edges, "",
+                    "re-fit quad edges on the full image: accurate corners when decimating")
           .live(),
-      params::field("min_white_black_diff", &S::min_white_black_diff, "",
-                    "grey-level contrast below which the quad search ignores a region: faster on noise, loses faint tags")
+      params::field(
+          "min_white_black_diff", &S::min_white_black_diff, "",
+          "grey-level contrast below which the quad search ignores a region: faster on noise, loses faint tags")
           .range(0, 255)
           .live(),
       params::field("max_hamming", &S::max_hamming, "", "bits corrected: range on blurry tags against false ids")
           .range(0, 3),
-      params::field("decode_sharpening", &S::decode_sharpening, "", "sharpening of the bit samples: helps small, blurred tags")
+      params::field("decode_sharpening", &S::decode_sharpening, "",
+                    "sharpening of the bit samples: helps small, blurred tags")
           .at_least(0.0)
           .live(),
-      params::field("min_decision_margin", &S::min_decision_margin, "", "detections with a lower decision margin are dropped")
+      params::field("min_decision_margin", &S::min_decision_margin, "",
+                    "detections with a lower decision margin are dropped")
           .at_least(0.0)
           .live(),
       params::field("adaptive_decimation", &S::adaptive_decimation, "",
@@ -43,7 +47,8 @@ const params::Table<DetectorSettings>& detector_parameters() {
       params::field("adaptive_min_tag_edge_px", &S::adaptive_min_tag_edge_px, "px",
                     "adaptive: smallest recent tag's edge kept on the decimated image")
           .above(0.0),
-      params::field("adaptive_window_frames", &S::adaptive_window_frames, "", "adaptive: frames whose smallest tag counts")
+      params::field("adaptive_window_frames", &S::adaptive_window_frames, "",
+                    "adaptive: frames whose smallest tag counts")
           .range(1, 1000),
       params::field("adaptive_full_search_every", &S::adaptive_full_search_every, "",
                     "adaptive: every n-th frame searched at quad_decimate to find new far tags (0 = never)")

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/apriltag_detector/tag_image.hpp"
 
 #include <stdexcept>
@@ -28,8 +29,8 @@ TagLayout tag_layout(const std::string& family) {
 cv::Mat tag_cells(const std::string& family, int id) {
   auto fam = family_or_throw(family);
   if (id < 0 || id >= static_cast<int>(fam->ncodes)) {
-    throw std::invalid_argument("tag id " + std::to_string(id) + " out of range for " + family +
-                                " (0.." + std::to_string(fam->ncodes - 1) + ")");
+    throw std::invalid_argument("tag id " + std::to_string(id) + " out of range for " + family + " (0.." +
+                                std::to_string(fam->ncodes - 1) + ")");
   }
   const int total = fam->total_width;
   cv::Mat cells(total, total, CV_8UC1, cv::Scalar(0));

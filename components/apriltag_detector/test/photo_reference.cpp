@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "photo_reference.hpp"
 
 #include <algorithm>
@@ -119,7 +120,8 @@ bool intersect(const Line& l1, const Line& l2, cv::Point2d& out) {
 
 }  // namespace
 
-bool edge_fit_corners(const cv::Mat& grey, const std::array<cv::Point2d, 4>& approx, std::array<cv::Point2d, 4>& fitted) {
+bool edge_fit_corners(const cv::Mat& grey, const std::array<cv::Point2d, 4>& approx,
+                      std::array<cv::Point2d, 4>& fitted) {
   std::array<cv::Point2d, 4> corners = approx;
   fitted = approx;
   for (int iteration = 0; iteration < 3; ++iteration) {
@@ -154,7 +156,8 @@ MatchResult match_to_reference(const std::vector<Detection>& detections, const s
   std::vector<bool> used(detections.size(), false);
   for (std::size_t r = 0; r < reference.size(); ++r) {
     const auto& ref = reference[r];
-    const cv::Point2d ref_centre = (ref.corners_px[0] + ref.corners_px[1] + ref.corners_px[2] + ref.corners_px[3]) * 0.25;
+    const cv::Point2d ref_centre =
+        (ref.corners_px[0] + ref.corners_px[1] + ref.corners_px[2] + ref.corners_px[3]) * 0.25;
     const double gate = 0.5 * shortest_edge_px(ref.corners_px);
     int best = -1;
     double best_d = gate;
@@ -172,7 +175,8 @@ MatchResult match_to_reference(const std::vector<Detection>& detections, const s
     out.reference_found[r] = true;
     ++out.matched;
     for (int k = 0; k < 4; ++k) {
-      out.corner_err_px.push_back(cv::norm(detections[static_cast<std::size_t>(best)].corners_px[k] - ref.corners_px[k]));
+      out.corner_err_px.push_back(
+          cv::norm(detections[static_cast<std::size_t>(best)].corners_px[k] - ref.corners_px[k]));
     }
   }
   out.unmatched_detections = static_cast<int>(std::count(used.begin(), used.end(), false));

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Real photographs with reference corners (test/data/, see test/data/README.md) and the measures
@@ -38,7 +39,8 @@ ReferencePhoto load_reference_photo(const std::string& dir, const std::string& n
 /// maxima of the dark-to-bright gradient across it, corners = intersections of adjacent lines.
 /// Keeps (and returns false for) the approximate corners when an edge has too few gradient
 /// samples or a corner moves more than 3 px.
-bool edge_fit_corners(const cv::Mat& grey, const std::array<cv::Point2d, 4>& approx, std::array<cv::Point2d, 4>& fitted);
+bool edge_fit_corners(const cv::Mat& grey, const std::array<cv::Point2d, 4>& approx,
+                      std::array<cv::Point2d, 4>& fitted);
 
 /// Shortest side of a quad, px.
 double shortest_edge_px(const std::array<cv::Point2d, 4>& corners);
@@ -48,7 +50,7 @@ double shortest_edge_px(const std::array<cv::Point2d, 4>& corners);
 struct MatchResult {
   int reference_tags = 0;
   int matched = 0;
-  int unmatched_detections = 0;     ///< detections no reference tag claims
+  int unmatched_detections = 0;       ///< detections no reference tag claims
   std::vector<double> corner_err_px;  ///< 4 per matched tag, same corner index
   std::vector<bool> reference_found;  ///< per reference tag
 };

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <stdexcept>
@@ -22,7 +23,7 @@ TEST(AdaptiveDecimation, SmallestRecentTagSetsTheStep) {
   EXPECT_EQ(chooser.next(), 1.0);  // nothing seen yet
   chooser.observe({80.0, 75.0});   // 75 / 24 = 3.1
   EXPECT_EQ(chooser.next(), 3.0);
-  chooser.observe({80.0, 40.0});   // 40 / 24 = 1.67 -> 1.5
+  chooser.observe({80.0, 40.0});  // 40 / 24 = 1.67 -> 1.5
   EXPECT_EQ(chooser.next(), 1.5);
   // The 40 px tag stays in the window: the big tags alone do not raise the step again.
   for (int i = 0; i < 7; ++i) {
@@ -65,9 +66,9 @@ TEST(AdaptiveDecimation, SettingsAreValidated) {
     FAIL() << "expected invalid_argument";
   } catch (const std::invalid_argument& e) {
     const std::string msg = e.what();
-    for (const char* key : {"node '/apriltag_detector'", "quad_decimate = 2.5: must be 1.5 or a whole number",
-                            "quad_decimate_max", "adaptive_min_tag_edge_px", "adaptive_window_frames",
-                            "adaptive_full_search_every", "min_white_black_diff"}) {
+    for (const char* key :
+         {"node '/apriltag_detector'", "quad_decimate = 2.5: must be 1.5 or a whole number", "quad_decimate_max",
+          "adaptive_min_tag_edge_px", "adaptive_window_frames", "adaptive_full_search_every", "min_white_black_diff"}) {
       EXPECT_NE(msg.find(key), std::string::npos) << key << " missing in: " << msg;
     }
   }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -170,8 +171,12 @@ TEST(Detector, WrongEncodingIsAnErrorResultNotACrash) {
   const cv::Mat mono16(480, 640, CV_16UC1, cv::Scalar(1000));
 
   // Each bad frame is invalid_input; the detail names the rule (e.g. "unsupported encoding 'mono16'").
-  for (const auto& [image, encoding] : std::vector<std::pair<cv::Mat, std::string>>{
-           {mono, "mono16"}, {mono, "yuv422"}, {bgr, "mono8"}, {mono, "bgr8"}, {mono16, "mono8"}, {cv::Mat(), "mono8"}}) {
+  for (const auto& [image, encoding] : std::vector<std::pair<cv::Mat, std::string>>{{mono, "mono16"},
+                                                                                    {mono, "yuv422"},
+                                                                                    {bgr, "mono8"},
+                                                                                    {mono, "bgr8"},
+                                                                                    {mono16, "mono8"},
+                                                                                    {cv::Mat(), "mono8"}}) {
     const DetectResult bad = detector.detect(image, encoding);
     EXPECT_EQ(bad.outcome.code, Code::invalid_input) << encoding << ": " << bad.outcome.to_string();
     EXPECT_FALSE(bad.outcome.detail.empty());
@@ -212,8 +217,8 @@ TEST(DetectorSettings, ValidateCollectsEveryViolation) {
     FAIL() << "expected invalid_argument";
   } catch (const std::invalid_argument& e) {
     const std::string msg = e.what();
-    for (const char* key : {"params/apriltag.yaml", "family", "quad_decimate", "nthreads",
-                            "quad_sigma_px", "max_hamming", "decode_sharpening"}) {
+    for (const char* key : {"params/apriltag.yaml", "family", "quad_decimate", "nthreads", "quad_sigma_px",
+                            "max_hamming", "decode_sharpening"}) {
       EXPECT_NE(msg.find(key), std::string::npos) << key << " missing in: " << msg;
     }
   }

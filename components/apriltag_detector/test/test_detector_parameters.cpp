@@ -13,7 +13,7 @@ namespace {
 
 TEST(DetectorParameters, ReadmeTableIsTheTable) {
   EXPECT_TRUE(mpar::testing::readme_has_parameter_table(MPAR_COMPONENT_README, "apriltag_detector",
-                                                  params::markdown_table(detector_parameters())));
+                                                        params::markdown_table(detector_parameters())));
 }
 
 TEST(DetectorParameters, EveryTableRuleHoldsForTheDefaults) {

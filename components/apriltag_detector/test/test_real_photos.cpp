@@ -1,15 +1,16 @@
+// SPDX-License-Identifier: Apache-2.0
 // The detector on real photographs (test/data/, NASA KSC Swarmathon, CC BY-SA 2.0) against the
 // reference corners shipped with them and against an independent edge fit.
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
-#include <unistd.h>
 
 #include <mpar/testing/synthetic_tag.hpp>
 
@@ -23,7 +24,8 @@ using testing::ReferencePhoto;
 
 std::vector<ReferencePhoto> photos() {
   std::vector<ReferencePhoto> out;
-  for (const auto& name : testing::reference_photo_names()) out.push_back(testing::load_reference_photo(MPAR_APRILTAG_DATA_DIR, name));
+  for (const auto& name : testing::reference_photo_names())
+    out.push_back(testing::load_reference_photo(MPAR_APRILTAG_DATA_DIR, name));
   return out;
 }
 
@@ -74,7 +76,8 @@ TEST(ReferencePhotos, EdgeFitRecoversRenderedCornersFromOffsetGuess) {
   for (int k = 0; k < 4; ++k) guess[k] += push[k];
   std::array<cv::Point2d, 4> fitted;
   ASSERT_TRUE(testing::edge_fit_corners(image, guess, fitted));
-  for (int k = 0; k < 4; ++k) EXPECT_LT(cv::norm(fitted[k] - quad[k]), 0.1) << k << " fitted " << fitted[k] << " truth " << quad[k];
+  for (int k = 0; k < 4; ++k)
+    EXPECT_LT(cv::norm(fitted[k] - quad[k]), 0.1) << k << " fitted " << fitted[k] << " truth " << quad[k];
 }
 
 }  // namespace mpar::apriltag
@@ -124,10 +127,11 @@ DetectorSettings previous_defaults() {
 TEST(RealPhotos, DefaultsFindTheReferenceTagsWithAccurateCorners) {
   const auto all = photos();
   const PhotoFigures f = measure(DetectorSettings{}, all);
-  std::printf("defaults: %d/%d reference tags, %d extra; corner error vs reference median %.3f max %.3f px; vs edge fit "
-              "(%zu corners) median %.3f p95 %.3f max %.3f px\n",
-              f.found, f.reference, f.extra, percentile(f.err_ref_px, 0.5), percentile(f.err_ref_px, 1.0),
-              f.err_fit_px.size(), percentile(f.err_fit_px, 0.5), percentile(f.err_fit_px, 0.95), percentile(f.err_fit_px, 1.0));
+  std::printf(
+      "defaults: %d/%d reference tags, %d extra; corner error vs reference median %.3f max %.3f px; vs edge fit "
+      "(%zu corners) median %.3f p95 %.3f max %.3f px\n",
+      f.found, f.reference, f.extra, percentile(f.err_ref_px, 0.5), percentile(f.err_ref_px, 1.0), f.err_fit_px.size(),
+      percentile(f.err_fit_px, 0.5), percentile(f.err_fit_px, 0.95), percentile(f.err_fit_px, 1.0));
   // Measured 46 of 47 (the one missed is an 11.6 px tag that decodes only without refine_edges).
   EXPECT_GE(f.found, 46);
   EXPECT_EQ(f.extra, 0);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/bag/msg_definitions.hpp"
 
 #include <functional>
@@ -38,8 +39,7 @@ const std::map<std::string, std::string>& table() {
       {"geometry_msgs/msg/PoseWithCovariance", "Pose pose\nfloat64[36] covariance\n"},
       {"geometry_msgs/msg/PoseWithCovarianceStamped", "std_msgs/Header header\nPoseWithCovariance pose\n"},
       {"geometry_msgs/msg/Transform", "Vector3 translation\nQuaternion rotation\n"},
-      {"geometry_msgs/msg/TransformStamped",
-       "std_msgs/Header header\nstring child_frame_id\nTransform transform\n"},
+      {"geometry_msgs/msg/TransformStamped", "std_msgs/Header header\nstring child_frame_id\nTransform transform\n"},
       {"tf2_msgs/msg/TFMessage", "geometry_msgs/TransformStamped[] transforms\n"},
       {"rosgraph_msgs/msg/Clock", "builtin_interfaces/Time clock\n"},
       {"diagnostic_msgs/msg/KeyValue", "string key\nstring value\n"},
@@ -51,8 +51,7 @@ const std::map<std::string, std::string>& table() {
       {"apriltag_msgs/msg/AprilTagDetection",
        "string family\nint32 id\nint32 hamming\nfloat32 goodness\nfloat32 decision_margin\n"
        "Point centre\nPoint[4] corners\nfloat64[9] homography\n"},
-      {"apriltag_msgs/msg/AprilTagDetectionArray",
-       "std_msgs/Header header\nAprilTagDetection[] detections\n"},
+      {"apriltag_msgs/msg/AprilTagDetectionArray", "std_msgs/Header header\nAprilTagDetection[] detections\n"},
       // MPAR's own messages (idl/mpar_msgs), in .msg form.
       {"mpar_msgs/msg/TrackingStatus",
        "uint8 STATE_OK=0\nuint8 STATE_DEGRADED=1\nuint8 STATE_LOST=2\n"
@@ -69,9 +68,9 @@ const std::map<std::string, std::string>& table() {
 }
 
 const std::set<std::string>& primitives() {
-  static const std::set<std::string> p = {"bool",   "byte",   "char",   "float32", "float64",
-                                          "int8",   "uint8",  "int16",  "uint16",  "int32",
-                                          "uint32", "int64",  "uint64", "string",  "wstring"};
+  static const std::set<std::string> p = {"bool",   "byte",  "char",   "float32", "float64",
+                                          "int8",   "uint8", "int16",  "uint16",  "int32",
+                                          "uint32", "int64", "uint64", "string",  "wstring"};
   return p;
 }
 

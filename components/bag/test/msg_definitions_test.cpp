@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -10,18 +11,34 @@ namespace {
 const std::string kSep = "\n" + std::string(80, '=') + "\n";
 
 TEST(MsgDefinitions, EveryDesignTypeIsPresentAndComplete) {
-  const std::vector<std::string> design = {
-      "builtin_interfaces/msg/Time", "std_msgs/msg/Header", "sensor_msgs/msg/Image",
-      "sensor_msgs/msg/CompressedImage", "sensor_msgs/msg/CameraInfo", "sensor_msgs/msg/RegionOfInterest",
-      "sensor_msgs/msg/PointCloud2", "sensor_msgs/msg/PointField", "geometry_msgs/msg/Point",
-      "geometry_msgs/msg/Quaternion", "geometry_msgs/msg/Vector3", "geometry_msgs/msg/Pose",
-      "geometry_msgs/msg/PoseStamped", "geometry_msgs/msg/PoseWithCovariance",
-      "geometry_msgs/msg/PoseWithCovarianceStamped", "geometry_msgs/msg/Transform",
-      "geometry_msgs/msg/TransformStamped", "tf2_msgs/msg/TFMessage", "rosgraph_msgs/msg/Clock",
-      "diagnostic_msgs/msg/DiagnosticArray", "diagnostic_msgs/msg/DiagnosticStatus",
-      "diagnostic_msgs/msg/KeyValue", "apriltag_msgs/msg/Point", "apriltag_msgs/msg/AprilTagDetection",
-      "apriltag_msgs/msg/AprilTagDetectionArray", "mpar_msgs/msg/TrackingStatus", "mpar_msgs/msg/ProjectionStatus",
-      "mpar_msgs/msg/ProjectionError"};
+  const std::vector<std::string> design = {"builtin_interfaces/msg/Time",
+                                           "std_msgs/msg/Header",
+                                           "sensor_msgs/msg/Image",
+                                           "sensor_msgs/msg/CompressedImage",
+                                           "sensor_msgs/msg/CameraInfo",
+                                           "sensor_msgs/msg/RegionOfInterest",
+                                           "sensor_msgs/msg/PointCloud2",
+                                           "sensor_msgs/msg/PointField",
+                                           "geometry_msgs/msg/Point",
+                                           "geometry_msgs/msg/Quaternion",
+                                           "geometry_msgs/msg/Vector3",
+                                           "geometry_msgs/msg/Pose",
+                                           "geometry_msgs/msg/PoseStamped",
+                                           "geometry_msgs/msg/PoseWithCovariance",
+                                           "geometry_msgs/msg/PoseWithCovarianceStamped",
+                                           "geometry_msgs/msg/Transform",
+                                           "geometry_msgs/msg/TransformStamped",
+                                           "tf2_msgs/msg/TFMessage",
+                                           "rosgraph_msgs/msg/Clock",
+                                           "diagnostic_msgs/msg/DiagnosticArray",
+                                           "diagnostic_msgs/msg/DiagnosticStatus",
+                                           "diagnostic_msgs/msg/KeyValue",
+                                           "apriltag_msgs/msg/Point",
+                                           "apriltag_msgs/msg/AprilTagDetection",
+                                           "apriltag_msgs/msg/AprilTagDetectionArray",
+                                           "mpar_msgs/msg/TrackingStatus",
+                                           "mpar_msgs/msg/ProjectionStatus",
+                                           "mpar_msgs/msg/ProjectionError"};
   EXPECT_EQ(known_msg_types().size(), design.size());
   for (const auto& t : design) {
     ASSERT_TRUE(msg_text(t).has_value()) << t;
@@ -60,9 +77,9 @@ TEST(MsgDefinitions, DependenciesDepthFirstSortedEachOnce) {
   for (size_t p = t.find("MSG: "); p != std::string::npos; p = t.find("MSG: ", p + 1)) {
     order.push_back(t.substr(p + 5, t.find('\n', p) - p - 5));
   }
-  const std::vector<std::string> want = {"geometry_msgs/TransformStamped", "geometry_msgs/Transform",
-                                         "geometry_msgs/Quaternion",       "geometry_msgs/Vector3",
-                                         "std_msgs/Header",                "builtin_interfaces/Time"};
+  const std::vector<std::string> want = {
+      "geometry_msgs/TransformStamped", "geometry_msgs/Transform", "geometry_msgs/Quaternion",
+      "geometry_msgs/Vector3",          "std_msgs/Header",         "builtin_interfaces/Time"};
   EXPECT_EQ(order, want);
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // camera_capture component: frames from a V4L2 camera, a video file or an image sequence, published
 // on camera/image_raw with the camera's calibration on camera/camera_info (same stamp), like the
 // simulated rig does. Capture runs on a thread of its own because device reads block.
@@ -29,8 +30,8 @@ std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_s
 sensor_msgs::msg::CameraInfo to_msg(const planar_pose::CameraInfo& c, const std::string& frame_id) {
   Eigen::VectorXd d(static_cast<Eigen::Index>(c.D.size()));
   for (std::size_t i = 0; i < c.D.size(); ++i) d(static_cast<Eigen::Index>(i)) = c.D[i];
-  sensor_msgs::msg::CameraInfo info = conv::to_camera_info(c.K, d, static_cast<std::uint32_t>(c.width_px),
-                                                           static_cast<std::uint32_t>(c.height_px));
+  sensor_msgs::msg::CameraInfo info =
+      conv::to_camera_info(c.K, d, static_cast<std::uint32_t>(c.width_px), static_cast<std::uint32_t>(c.height_px));
   info.distortion_model(c.distortion_model);
   for (int r = 0; r < 3; ++r) {
     for (int k = 0; k < 3; ++k) info.r()[static_cast<std::size_t>(r * 3 + k)] = c.R(r, k);
@@ -193,8 +194,8 @@ class CameraCaptureComponent : public rt::Node {
     if (dt < report_period_s) return;
     const double n = static_cast<double>(std::max<std::uint64_t>(interval_frames_, 1));
     logger().info("%llu frames, %.1f fps, read %.2f ms, convert+publish %.2f ms (mean), %llu errors",
-                  static_cast<unsigned long long>(frames_), static_cast<double>(interval_frames_) / dt, read_ms_sum_ / n,
-                  publish_ms_sum_ / n, static_cast<unsigned long long>(errors_));
+                  static_cast<unsigned long long>(frames_), static_cast<double>(interval_frames_) / dt,
+                  read_ms_sum_ / n, publish_ms_sum_ / n, static_cast<unsigned long long>(errors_));
     report_ns_ = t;
     interval_frames_ = 0;
     read_ms_sum_ = publish_ms_sum_ = 0.0;
@@ -224,7 +225,7 @@ class CameraCaptureComponent : public rt::Node {
   bool stop_ = false;
   double rate_hz_ = 0.0;       // live: playback rate of a file source, Hz (0: unpaced)
   bool rate_changed_ = false;  // the capture thread re-plans its next frame
-  std::thread thread_;  // last member: started last in the constructor, joined first
+  std::thread thread_;         // last member: started last in the constructor, joined first
 };
 
 }  // namespace mpar::camera_capture

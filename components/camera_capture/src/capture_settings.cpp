@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/camera_capture/capture_settings.hpp"
 
 #include <cmath>

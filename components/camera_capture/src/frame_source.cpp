@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/camera_capture/frame_source.hpp"
 
 #include <glob.h>
@@ -17,7 +18,8 @@ namespace {
 
 bool is_image_file(const fs::path& p) {
   std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext == ".png" || ext == ".jpg" || ext == ".jpeg";
 }
 
@@ -33,20 +35,26 @@ cv::Mat convert_to_encoding(const cv::Mat& image, const std::string& encoding) {
   if (image.depth() == CV_16U) {
     image.convertTo(eight, CV_8U, 1.0 / 257.0);  // full 16-bit range onto full 8-bit range
   } else if (image.depth() != CV_8U) {
-    throw std::invalid_argument("frame depth must be 8 or 16 bit unsigned (OpenCV depth " + std::to_string(image.depth()) + ")");
+    throw std::invalid_argument("frame depth must be 8 or 16 bit unsigned (OpenCV depth " +
+                                std::to_string(image.depth()) + ")");
   }
   const int channels = eight.channels();
   cv::Mat out;
   if (encoding == "bgr8") {
     if (channels == 3) return eight;
-    if (channels == 1) cv::cvtColor(eight, out, cv::COLOR_GRAY2BGR);
-    else if (channels == 4) cv::cvtColor(eight, out, cv::COLOR_BGRA2BGR);
+    if (channels == 1)
+      cv::cvtColor(eight, out, cv::COLOR_GRAY2BGR);
+    else if (channels == 4)
+      cv::cvtColor(eight, out, cv::COLOR_BGRA2BGR);
   } else {
     if (channels == 1) return eight;
-    if (channels == 3) cv::cvtColor(eight, out, cv::COLOR_BGR2GRAY);
-    else if (channels == 4) cv::cvtColor(eight, out, cv::COLOR_BGRA2GRAY);
+    if (channels == 3)
+      cv::cvtColor(eight, out, cv::COLOR_BGR2GRAY);
+    else if (channels == 4)
+      cv::cvtColor(eight, out, cv::COLOR_BGRA2GRAY);
   }
-  if (out.empty()) throw std::invalid_argument("frame has " + std::to_string(channels) + " channels; expected 1, 3 or 4");
+  if (out.empty())
+    throw std::invalid_argument("frame has " + std::to_string(channels) + " channels; expected 1, 3 or 4");
   return out;
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -19,7 +20,8 @@ std::string size_text(const cv::Size& s) { return std::to_string(s.width) + "x" 
 
 }  // namespace
 
-ImageSequenceSource::ImageSequenceSource(const std::string& path, const std::string& encoding, double rate_hz, bool loop)
+ImageSequenceSource::ImageSequenceSource(const std::string& path, const std::string& encoding, double rate_hz,
+                                         bool loop)
     : path_(path), encoding_(encoding), rate_hz_(rate_hz), loop_(loop) {
   if (encoding_ != "bgr8" && encoding_ != "mono8") {
     throw std::invalid_argument("image sequence '" + path + "': encoding '" + encoding + "' must be bgr8 or mono8");
@@ -76,9 +78,12 @@ Frame ImageSequenceSource::read() {
 
 std::string ImageSequenceSource::description() const {
   std::ostringstream s;
-  s << "image sequence " << path_ << " (" << files_.size() << " files, " << size_text(size_) << ", " << encoding_ << ", ";
-  if (rate_hz_ > 0.0) s << rate_hz_ << " Hz";
-  else s << "unpaced";
+  s << "image sequence " << path_ << " (" << files_.size() << " files, " << size_text(size_) << ", " << encoding_
+    << ", ";
+  if (rate_hz_ > 0.0)
+    s << rate_hz_ << " Hz";
+  else
+    s << "unpaced";
   s << (loop_ ? ", loop)" : ")");
   return s.str();
 }

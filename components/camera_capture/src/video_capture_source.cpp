@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -37,8 +38,9 @@ struct VideoCaptureSource::Impl {
 VideoCaptureSource::VideoCaptureSource() : impl_(std::make_unique<Impl>()) {}
 VideoCaptureSource::~VideoCaptureSource() = default;
 
-std::unique_ptr<VideoCaptureSource> VideoCaptureSource::open_device(const std::string& device, cv::Size size, double fps,
-                                                                    const std::string& fourcc, const std::string& encoding) {
+std::unique_ptr<VideoCaptureSource> VideoCaptureSource::open_device(const std::string& device, cv::Size size,
+                                                                    double fps, const std::string& fourcc,
+                                                                    const std::string& encoding) {
   if (encoding != "bgr8" && encoding != "mono8") {
     throw std::invalid_argument("V4L2 device '" + device + "': encoding '" + encoding + "' must be bgr8 or mono8");
   }
@@ -58,10 +60,12 @@ std::unique_ptr<VideoCaptureSource> VideoCaptureSource::open_device(const std::s
   auto& cap = s->impl_->cap;
   const bool opened = by_index ? cap.open(std::stoi(device), cv::CAP_V4L2) : cap.open(device, cv::CAP_V4L2);
   if (!opened || !cap.isOpened()) {
-    throw std::runtime_error("V4L2 device '" + device + "' cannot be opened (permissions? in use? not a capture device?)");
+    throw std::runtime_error("V4L2 device '" + device +
+                             "' cannot be opened (permissions? in use? not a capture device?)");
   }
   // Format before size before rate: drivers offer sizes per format and rates per size.
-  if (!fourcc.empty()) cap.set(cv::CAP_PROP_FOURCC, cv::VideoWriter::fourcc(fourcc[0], fourcc[1], fourcc[2], fourcc[3]));
+  if (!fourcc.empty())
+    cap.set(cv::CAP_PROP_FOURCC, cv::VideoWriter::fourcc(fourcc[0], fourcc[1], fourcc[2], fourcc[3]));
   if (size.width > 0 && size.height > 0) {
     cap.set(cv::CAP_PROP_FRAME_WIDTH, size.width);
     cap.set(cv::CAP_PROP_FRAME_HEIGHT, size.height);
@@ -77,7 +81,8 @@ std::unique_ptr<VideoCaptureSource> VideoCaptureSource::open_device(const std::s
                              size_text(s->size_) + ")");
   }
   std::ostringstream d;
-  d << "V4L2 device " << device << " (" << size_text(s->size_) << ", " << cap.get(cv::CAP_PROP_FPS) << " fps, " << encoding << ")";
+  d << "V4L2 device " << device << " (" << size_text(s->size_) << ", " << cap.get(cv::CAP_PROP_FPS) << " fps, "
+    << encoding << ")";
   s->description_ = d.str();
   return s;
 }
@@ -87,7 +92,8 @@ std::unique_ptr<VideoCaptureSource> VideoCaptureSource::open_file(const std::str
   if (encoding != "bgr8" && encoding != "mono8") {
     throw std::invalid_argument("video file '" + path + "': encoding '" + encoding + "' must be bgr8 or mono8");
   }
-  if (!std::isfinite(rate_hz) || rate_hz < 0.0) throw std::invalid_argument("video file '" + path + "': rate_hz must be >= 0");
+  if (!std::isfinite(rate_hz) || rate_hz < 0.0)
+    throw std::invalid_argument("video file '" + path + "': rate_hz must be >= 0");
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw std::runtime_error("video file '" + path + "' does not exist");
   std::unique_ptr<VideoCaptureSource> s(new VideoCaptureSource());
@@ -110,8 +116,10 @@ std::unique_ptr<VideoCaptureSource> VideoCaptureSource::open_file(const std::str
   }
   std::ostringstream d;
   d << "video file " << path << " (" << size_text(s->size_) << ", " << encoding << ", ";
-  if (rate_hz > 0.0) d << rate_hz << " Hz";
-  else d << "unpaced";
+  if (rate_hz > 0.0)
+    d << rate_hz << " Hz";
+  else
+    d << "unpaced";
   d << (loop ? ", loop)" : ")");
   s->description_ = d.str();
   return s;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The camera_capture component composed in-process: a listener node receives what it publishes.
 // Also checks that params/robot_planar.yaml and bringup/robot_planar.launch.yaml agree with the code.
 #include <gtest/gtest.h>
@@ -73,7 +74,8 @@ void expect_construction_error(const rt::NodeOptions& o, const std::vector<std::
     make_capture(o);
     ADD_FAILURE() << "construction succeeded";
   } catch (const std::exception& e) {
-    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << " lacks " << p;
+    for (const auto& p : parts)
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << " lacks " << p;
   }
 }
 
@@ -90,8 +92,8 @@ TEST(CameraCaptureNode, PublishesEveryFrameWithItsCalibration) {
   Inbox<sensor_msgs::msg::Image> images;
   Inbox<sensor_msgs::msg::CameraInfo> infos;
   // Reliable and deep enough for the whole sequence: this test counts frames, it must not lose any.
-  auto image_sub = listener->create_subscription<sensor_msgs::msg::Image>(
-      "camera/image_raw", rt::QoS().keep_last(50), [&](const auto& m) { images.push(m); });
+  auto image_sub = listener->create_subscription<sensor_msgs::msg::Image>("camera/image_raw", rt::QoS().keep_last(50),
+                                                                          [&](const auto& m) { images.push(m); });
   auto info_sub = listener->create_subscription<sensor_msgs::msg::CameraInfo>(
       "camera/camera_info", rt::QoS().keep_last(50), [&](const auto& m) { infos.push(m); });
   rt::Executor executor(2);
@@ -100,7 +102,8 @@ TEST(CameraCaptureNode, PublishesEveryFrameWithItsCalibration) {
 
   // Subscriptions exist before the component starts capturing, so no frame goes unseen.
   auto capture = make_capture(capture_options(
-      "/cc_frames", {{"source", "images"}, {"path", rec.images}, {"camera_info_file", rec.camera_yaml}, {"rate_hz", "200.0"}}));
+      "/cc_frames",
+      {{"source", "images"}, {"path", rec.images}, {"camera_info_file", rec.camera_yaml}, {"rate_hz", "200.0"}}));
   executor.add_node(capture);
   ASSERT_TRUE(images.wait_for(kFrames, 20s)) << images.snapshot().size() << " images";
   ASSERT_TRUE(infos.wait_for(kFrames, 20s)) << infos.snapshot().size() << " camera_infos";
@@ -123,7 +126,8 @@ TEST(CameraCaptureNode, PublishesEveryFrameWithItsCalibration) {
     image_stamps.insert({m.header().stamp().sec(), m.header().stamp().nanosec()});
     if (i > 0) {
       const auto& p = got[static_cast<std::size_t>(i - 1)]->header().stamp();
-      EXPECT_LT(std::make_pair(p.sec(), p.nanosec()), std::make_pair(m.header().stamp().sec(), m.header().stamp().nanosec()));
+      EXPECT_LT(std::make_pair(p.sec(), p.nanosec()),
+                std::make_pair(m.header().stamp().sec(), m.header().stamp().nanosec()));
     }
   }
   for (const auto& i : got_info) info_stamps.insert({i->header().stamp().sec(), i->header().stamp().nanosec()});
@@ -239,15 +243,18 @@ TEST(CameraCaptureNode, ConstructionErrorsNameTheCause) {
   Recording rec(2, 64, 48, 80, 60);
   const std::string ns = "/cc_errors";
   // Image size against calibration: both sizes and the calibration file are named.
-  expect_construction_error(capture_options(ns, {{"source", "images"}, {"path", rec.images}, {"camera_info_file", rec.camera_yaml}}),
-                            {"64x48", "80x60", rec.camera_yaml});
+  expect_construction_error(
+      capture_options(ns, {{"source", "images"}, {"path", rec.images}, {"camera_info_file", rec.camera_yaml}}),
+      {"64x48", "80x60", rec.camera_yaml});
   const std::string missing = rec.dir.file("nothing_here");
-  expect_construction_error(capture_options(ns, {{"source", "images"}, {"path", missing}, {"camera_info_file", rec.camera_yaml}}),
-                            {missing, "does not exist"});
+  expect_construction_error(
+      capture_options(ns, {{"source", "images"}, {"path", missing}, {"camera_info_file", rec.camera_yaml}}),
+      {missing, "does not exist"});
   const std::string empty = rec.dir.file("empty");
   std::filesystem::create_directory(empty);
-  expect_construction_error(capture_options(ns, {{"source", "images"}, {"path", empty}, {"camera_info_file", rec.camera_yaml}}),
-                            {empty, "no PNG or JPG"});
+  expect_construction_error(
+      capture_options(ns, {{"source", "images"}, {"path", empty}, {"camera_info_file", rec.camera_yaml}}),
+      {empty, "no PNG or JPG"});
   expect_construction_error(
       capture_options(ns, {{"source", "v4l2"}, {"device", "/dev/video99"}, {"camera_info_file", rec.camera_yaml}}),
       {"V4L2 device '/dev/video99'"});
@@ -259,14 +266,16 @@ TEST(CameraCaptureNode, ConstructionErrorsNameTheCause) {
                                                  {"camera_info_file", rec.camera_yaml}}),
                             {"640x480", "80x60"});
   const std::string no_yaml = rec.dir.file("missing.yaml");
-  expect_construction_error(capture_options(ns, {{"source", "images"}, {"path", rec.images}, {"camera_info_file", no_yaml}}),
-                            {no_yaml});
+  expect_construction_error(
+      capture_options(ns, {{"source", "images"}, {"path", rec.images}, {"camera_info_file", no_yaml}}), {no_yaml});
   expect_construction_error(capture_options(ns, {{"source", "images"}, {"path", rec.images}}), {"camera_info_file"});
-  expect_construction_error(capture_options(ns, {{"source", "usb"}, {"camera_info_file", rec.camera_yaml}}), {"source", "usb"});
+  expect_construction_error(capture_options(ns, {{"source", "usb"}, {"camera_info_file", rec.camera_yaml}}),
+                            {"source", "usb"});
   // A key the node does not declare (a typo of rate_hz) fails finalize_parameters().
   Recording good(2, 32, 24);
   expect_construction_error(
-      capture_options(ns, {{"source", "images"}, {"path", good.images}, {"camera_info_file", good.camera_yaml}, {"rate", "5.0"}}),
+      capture_options(
+          ns, {{"source", "images"}, {"path", good.images}, {"camera_info_file", good.camera_yaml}, {"rate", "5.0"}}),
       {"'rate'"});
 }
 
@@ -296,7 +305,8 @@ TEST(RobotPlanarParams, LaunchFileComposesTheHardwarePipelineFromThatFile) {
       params_arg = entry["arg"]["default"].as<std::string>().find("params/robot_planar.yaml") != std::string::npos;
     }
     if (!entry["node_container"]) continue;
-    for (const auto& c : entry["node_container"]["composable_node"]) plugin_of[c["name"].as<std::string>()] = c["plugin"].as<std::string>();
+    for (const auto& c : entry["node_container"]["composable_node"])
+      plugin_of[c["name"].as<std::string>()] = c["plugin"].as<std::string>();
   }
   EXPECT_TRUE(params_arg) << "the params argument defaults to params/robot_planar.yaml";
   const std::map<std::string, std::string> expected = {
@@ -309,19 +319,22 @@ TEST(RobotPlanarParams, LaunchFileComposesTheHardwarePipelineFromThatFile) {
   for (const auto& [name, plugin] : expected) EXPECT_TRUE(params[name]["ros__parameters"]) << name << " has no section";
   EXPECT_EQ(params["projector_output"]["ros__parameters"]["sink"].as<std::string>(), "window");
   // Every calibration file the hardware pipeline names exists and is a valid camera_info where it is one.
-  for (const auto& [node, key] : std::vector<std::pair<std::string, std::string>>{{"camera_capture", "camera_info_file"},
-                                                                                  {"projection_planar", "projector_info_file"},
-                                                                                  {"planar_pose", "extrinsics_file"},
-                                                                                  {"planar_pose", "tag_map_file"},
-                                                                                  {"projection_planar", "content_file"}}) {
+  for (const auto& [node, key] :
+       std::vector<std::pair<std::string, std::string>>{{"camera_capture", "camera_info_file"},
+                                                        {"projection_planar", "projector_info_file"},
+                                                        {"planar_pose", "extrinsics_file"},
+                                                        {"planar_pose", "tag_map_file"},
+                                                        {"projection_planar", "content_file"}}) {
     // A key the file leaves out takes the node's default (checked by that component's tests).
     const YAML::Node value = params[node]["ros__parameters"][key];
     if (!value) continue;
     const std::string rel = value.as<std::string>();
-    EXPECT_TRUE(std::filesystem::exists(std::string(MPAR_SOURCE_DIR) + "/" + rel)) << node << "." << key << " = " << rel;
+    EXPECT_TRUE(std::filesystem::exists(std::string(MPAR_SOURCE_DIR) + "/" + rel))
+        << node << "." << key << " = " << rel;
   }
-  EXPECT_NO_THROW(planar_pose::load_camera_info(std::string(MPAR_SOURCE_DIR) + "/" +
-                                                params["projection_planar"]["ros__parameters"]["projector_info_file"].as<std::string>()));
+  EXPECT_NO_THROW(planar_pose::load_camera_info(
+      std::string(MPAR_SOURCE_DIR) + "/" +
+      params["projection_planar"]["ros__parameters"]["projector_info_file"].as<std::string>()));
 }
 
 TEST(RobotPlanarParams, LauncherReadsTheLaunchFile) {
@@ -330,13 +343,14 @@ TEST(RobotPlanarParams, LauncherReadsTheLaunchFile) {
   env.bin_dir = scratch.file("bin");
   env.share_dir = MPAR_SOURCE_DIR;
   env.scratch_dir = scratch.path();
-  const launch::LaunchPlan plan = launch::load_launch_file(std::string(MPAR_SOURCE_DIR) + "/bringup/robot_planar.launch.yaml",
-                                                           {{"device", "/dev/video4"}}, env);
+  const launch::LaunchPlan plan = launch::load_launch_file(
+      std::string(MPAR_SOURCE_DIR) + "/bringup/robot_planar.launch.yaml", {{"device", "/dev/video4"}}, env);
   ASSERT_EQ(plan.processes.size(), 1u) << "one container";
   const std::string& spec = plan.processes[0].spec_content;
-  for (const char* plugin : {"mpar::camera_capture::CameraCaptureComponent", "mpar::apriltag::AprilTagDetectorComponent",
-                             "mpar::planar_pose::PlanarPoseComponent", "mpar::projection_planar::ProjectionPlanarComponent",
-                             "mpar::projector_output::ProjectorOutputComponent"}) {
+  for (const char* plugin :
+       {"mpar::camera_capture::CameraCaptureComponent", "mpar::apriltag::AprilTagDetectorComponent",
+        "mpar::planar_pose::PlanarPoseComponent", "mpar::projection_planar::ProjectionPlanarComponent",
+        "mpar::projector_output::ProjectorOutputComponent"}) {
     EXPECT_NE(spec.find(plugin), std::string::npos) << plugin << " missing from\n" << spec;
   }
   EXPECT_NE(spec.find("/dev/video4"), std::string::npos) << "device:= reaches camera_capture\n" << spec;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,10 +7,10 @@
 #include <mpar/camera_capture/capture_settings.hpp>
 #include <mpar/testing/readme_parameters.hpp>
 
-using mpar::camera_capture::CaptureNodeSettings;
-using mpar::camera_capture::CaptureSettings;
 using mpar::camera_capture::capture_node_parameters;
 using mpar::camera_capture::capture_parameters;
+using mpar::camera_capture::CaptureNodeSettings;
+using mpar::camera_capture::CaptureSettings;
 
 namespace {
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <opencv2/imgcodecs.hpp>
@@ -29,7 +30,8 @@ void expect_error_naming(F&& f, const std::vector<std::string>& parts) {
     f();
     ADD_FAILURE() << "no exception";
   } catch (const std::exception& e) {
-    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << " lacks " << p;
+    for (const auto& p : parts)
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << " lacks " << p;
   }
 }
 
@@ -153,10 +155,16 @@ TEST(ImageSequence, BadInputsThrowNamingThePath) {
 }
 
 TEST(VideoCapture, MissingV4l2DeviceIsAClearError) {
-  expect_error_naming([] { VideoCaptureSource::open_device("/dev/video99", {640, 480}, 30.0, "", "bgr8"); },
-                      {"V4L2 device '/dev/video99'", "does not exist"});
-  expect_error_naming([] { VideoCaptureSource::open_device("99", {640, 480}, 30.0, "", "bgr8"); },
-                      {"V4L2 device '99'", "/dev/video99"});
+  expect_error_naming(
+      [] {
+        VideoCaptureSource::open_device("/dev/video99", {640, 480}, 30.0, "", "bgr8");
+      },
+      {"V4L2 device '/dev/video99'", "does not exist"});
+  expect_error_naming(
+      [] {
+        VideoCaptureSource::open_device("99", {640, 480}, 30.0, "", "bgr8");
+      },
+      {"V4L2 device '99'", "/dev/video99"});
   CaptureSettings s;
   s.source = "v4l2";
   s.device = "/dev/video99";

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "test_support.hpp"
 
 #include <stdlib.h>
@@ -21,9 +22,7 @@ TempDir::~TempDir() {
   std::filesystem::remove_all(path_, ec);
 }
 
-cv::Mat numbered_frame(int index, int w, int h) {
-  return cv::Mat(h, w, CV_8UC3, cv::Scalar(index, 255 - index, 7));
-}
+cv::Mat numbered_frame(int index, int w, int h) { return cv::Mat(h, w, CV_8UC3, cv::Scalar(index, 255 - index, 7)); }
 
 int frame_index(const cv::Mat& image) {
   if (image.channels() == 3) return image.at<cv::Vec3b>(0, 0)[0];
@@ -41,16 +40,18 @@ void write_text(const std::string& path, const std::string& text) {
 }
 
 std::string camera_info_yaml(int w, int h) {
-  const std::string fx = std::to_string(0.9 * w), cx = std::to_string(0.5 * w - 0.5), cy = std::to_string(0.5 * h - 0.5);
+  const std::string fx = std::to_string(0.9 * w), cx = std::to_string(0.5 * w - 0.5),
+                    cy = std::to_string(0.5 * h - 0.5);
   return "image_width: " + std::to_string(w) + "\nimage_height: " + std::to_string(h) +
          "\ncamera_name: test_camera\n"
-         "camera_matrix:\n  rows: 3\n  cols: 3\n  data: [" + fx + ", 0.0, " + cx + ", 0.0, " + fx + ", " + cy +
+         "camera_matrix:\n  rows: 3\n  cols: 3\n  data: [" +
+         fx + ", 0.0, " + cx + ", 0.0, " + fx + ", " + cy +
          ", 0.0, 0.0, 1.0]\n"
          "distortion_model: plumb_bob\n"
          "distortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [-0.1, 0.02, 0.001, -0.002, 0.0]\n"
          "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]\n"
-         "projection_matrix:\n  rows: 3\n  cols: 4\n  data: [" + fx + ", 0.0, " + cx + ", 0.0, 0.0, " + fx + ", " + cy +
-         ", 0.0, 0.0, 0.0, 1.0, 0.0]\n";
+         "projection_matrix:\n  rows: 3\n  cols: 4\n  data: [" +
+         fx + ", 0.0, " + cx + ", 0.0, 0.0, " + fx + ", " + cy + ", 0.0, 0.0, 0.0, 1.0, 0.0]\n";
 }
 
 }  // namespace mpar::camera_capture::test

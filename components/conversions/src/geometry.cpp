@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/conversions/geometry.hpp"
 
 #include <cmath>
@@ -21,7 +22,9 @@ geometry_msgs::msg::Transform to_transform_msg(const Eigen::Isometry3d& T) {
 
 Eigen::Isometry3d from_transform_msg(const geometry_msgs::msg::Transform& m) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::Quaterniond(m.rotation().w(), m.rotation().x(), m.rotation().y(), m.rotation().z()).normalized().toRotationMatrix();
+  T.linear() = Eigen::Quaterniond(m.rotation().w(), m.rotation().x(), m.rotation().y(), m.rotation().z())
+                   .normalized()
+                   .toRotationMatrix();
   T.translation() = Eigen::Vector3d(m.translation().x(), m.translation().y(), m.translation().z());
   return T;
 }
@@ -75,7 +78,8 @@ Eigen::Matrix3d camera_matrix(const sensor_msgs::msg::CameraInfo& info) {
     throw std::invalid_argument("camera_info.k: focal lengths must be positive (fx=" + std::to_string(K(0, 0)) +
                                 ", fy=" + std::to_string(K(1, 1)) + ")");
   }
-  if (info.width() == 0 || info.height() == 0) throw std::invalid_argument("camera_info: width and height must be positive");
+  if (info.width() == 0 || info.height() == 0)
+    throw std::invalid_argument("camera_info: width and height must be positive");
   return K;
 }
 

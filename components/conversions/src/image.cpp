@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/conversions/image.hpp"
 
 #include <cstring>
@@ -41,7 +42,8 @@ cv::Mat view(const sensor_msgs::msg::Image& msg) {
   const std::size_t min_step = static_cast<std::size_t>(msg.width()) * CV_ELEM_SIZE(type);
   if (msg.width() == 0 || msg.height() == 0) throw ImageError("image is empty (width or height is 0)");
   if (msg.step() < min_step) {
-    throw ImageError("image step " + std::to_string(msg.step()) + " is less than width * pixel size " + std::to_string(min_step));
+    throw ImageError("image step " + std::to_string(msg.step()) + " is less than width * pixel size " +
+                     std::to_string(min_step));
   }
   if (msg.data().size() < static_cast<std::size_t>(msg.step()) * msg.height()) {
     throw ImageError("image data has " + std::to_string(msg.data().size()) + " bytes, height * step needs " +

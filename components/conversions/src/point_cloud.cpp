@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/conversions/point_cloud.hpp"
 
 #include <cmath>
@@ -33,7 +34,8 @@ std::unique_ptr<sensor_msgs::msg::PointCloud2> to_cloud_msg(const cv::Mat& xyz) 
   for (int r = 0; r < xyz.rows; ++r) {
     const auto* p = xyz.ptr<cv::Vec3f>(r);
     std::memcpy(msg->data().data() + static_cast<std::size_t>(msg->row_step()) * r, p, msg->row_step());
-    for (int c = 0; c < xyz.cols && dense; ++c) dense = std::isfinite(p[c][0]) && std::isfinite(p[c][1]) && std::isfinite(p[c][2]);
+    for (int c = 0; c < xyz.cols && dense; ++c)
+      dense = std::isfinite(p[c][0]) && std::isfinite(p[c][1]) && std::isfinite(p[c][2]);
   }
   msg->is_dense(dense);
   return msg;
@@ -51,7 +53,8 @@ cv::Mat from_cloud_msg(const sensor_msgs::msg::PointCloud2& msg) {
   }
   for (int i = 0; i < 3; ++i) {
     if (offsets[i] < 0) throw std::invalid_argument(std::string("PointCloud2 has no float32 field '") + "xyz"[i] + "'");
-    if (static_cast<std::uint32_t>(offsets[i]) + 4 > msg.point_step()) throw std::invalid_argument("PointCloud2 field offset beyond point_step");
+    if (static_cast<std::uint32_t>(offsets[i]) + 4 > msg.point_step())
+      throw std::invalid_argument("PointCloud2 field offset beyond point_step");
   }
   if (msg.is_bigendian()) throw std::invalid_argument("big-endian PointCloud2 is not supported");
   if (msg.width() == 0 || msg.height() == 0) throw std::invalid_argument("PointCloud2 is empty");

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/projector_output/frame_sink.hpp"
 
 #include <sys/stat.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // projector_output component: shows projector/image on the projector (a display), writes it to
 // files, or drops it; reports frame timing.
 #include <atomic>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Full-screen borderless window on the projector's screen (OpenCV highgui).
 // highgui's Qt backend binds its application object and X connection to the thread that first
 // calls it, so every highgui call of the process runs on one GUI thread that lives until exit;
@@ -140,6 +141,8 @@ class WindowSink : public FrameSink {
 
 }  // namespace
 
-std::unique_ptr<FrameSink> make_window_sink(const SinkSettings& settings) { return std::make_unique<WindowSink>(settings); }
+std::unique_ptr<FrameSink> make_window_sink(const SinkSettings& settings) {
+  return std::make_unique<WindowSink>(settings);
+}
 
 }  // namespace mpar::projector_output

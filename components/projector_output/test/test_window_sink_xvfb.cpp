@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The full-screen window sink on a virtual X server (Xvfb + openbox, see docs/stack_notes.md), in the
 // same process as the OSMesa renderer: what the window shows is read back from the X server and
 // compared with the frame, and a render made after highgui (Qt, which pulls in libGL) has loaded
@@ -30,9 +31,7 @@ using namespace std::chrono_literals;
 
 namespace {
 
-bool on_path(const std::string& exe) {
-  return std::system(("command -v " + exe + " > /dev/null 2>&1").c_str()) == 0;
-}
+bool on_path(const std::string& exe) { return std::system(("command -v " + exe + " > /dev/null 2>&1").c_str()) == 0; }
 
 pid_t spawn(const std::vector<std::string>& argv, int keep_fd = -1) {
   const pid_t pid = fork();
@@ -78,8 +77,9 @@ cv::Mat grab(Display* d, int width, int height) {
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
       const unsigned long px = XGetPixel(img, x, y);
-      bgr.at<cv::Vec3b>(y, x) = cv::Vec3b(static_cast<std::uint8_t>(px & 0xff), static_cast<std::uint8_t>((px >> 8) & 0xff),
-                                          static_cast<std::uint8_t>((px >> 16) & 0xff));
+      bgr.at<cv::Vec3b>(y, x) =
+          cv::Vec3b(static_cast<std::uint8_t>(px & 0xff), static_cast<std::uint8_t>((px >> 8) & 0xff),
+                    static_cast<std::uint8_t>((px >> 16) & 0xff));
     }
   }
   XDestroyImage(img);
@@ -128,7 +128,8 @@ class VirtualScreen : public ::testing::Test {
       int format = 0;
       unsigned long n = 0, after = 0;
       unsigned char* data = nullptr;
-      XGetWindowProperty(display_, DefaultRootWindow(display_), check, 0, 1, False, XA_WINDOW, &type, &format, &n, &after, &data);
+      XGetWindowProperty(display_, DefaultRootWindow(display_), check, 0, 1, False, XA_WINDOW, &type, &format, &n,
+                         &after, &data);
       if (data) XFree(data);
       return n == 1;
     })) << "openbox did not start within 10 s";
@@ -185,7 +186,8 @@ TEST_F(VirtualScreen, RendererWorksInTheSameProcessAsTheWindow) {
   // A second sink in the process (the first test's is gone): highgui must still work.
   auto sink = projector_output::make_sink(s);  // highgui (Qt) and its libGL are loaded from here on
   render::Renderer renderer;
-  renderer.add_mesh(render::make_box("box", Eigen::Vector3d(0, 0, 2), Eigen::Matrix3d::Identity(), Eigen::Vector3d(1, 1, 1)));
+  renderer.add_mesh(
+      render::make_box("box", Eigen::Vector3d(0, 0, 2), Eigen::Matrix3d::Identity(), Eigen::Vector3d(1, 1, 1)));
   render::PinholeIntrinsics k;
   k.width = 1920;
   k.height = 1080;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Prints render times of the renderer alone (no noise, no point cloud) for typical sizes.
 #include <mpar/bench/json_report.hpp>
 #include <mpar/renderer/renderer.hpp>
@@ -25,8 +26,8 @@ int main(int argc, char** argv) {
   cv::Mat frame(1080, 1920, CV_8UC3, cv::Scalar(40, 200, 90));
   Lighting light;
   std::printf("backend: %s\n", r.backend_description().c_str());
-  mpar::bench::JsonReport report("bench_renderer",
-                                 "renderer alone (no noise, no cloud): 1024^2-textured wall + 20 cylinders, 60 frames per case");
+  mpar::bench::JsonReport report(
+      "bench_renderer", "renderer alone (no noise, no cloud): 1024^2-textured wall + 20 cylinders, 60 frames per case");
   report.setting("max_anisotropy", settings.max_anisotropy);
   report.setting("projector_mipmaps", settings.projector_mipmaps);
   report.setting("backend", r.backend_description());

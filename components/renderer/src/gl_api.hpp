@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Only typedefs and enums: no gl* prototypes are declared, so no call can bind to a libGL that
@@ -8,6 +9,8 @@ namespace mpar::render {
 
 class GlContext;
 
+// One X(Name, NAME) per GL entry point, laid out by hand (clang-format cannot keep it stable).
+// clang-format off
 #define MPAR_GL_FUNCTIONS(X)                                                                    \
   X(ActiveTexture, ACTIVETEXTURE) X(AttachShader, ATTACHSHADER) X(BindBuffer, BINDBUFFER)         \
   X(BindFramebuffer, BINDFRAMEBUFFER) X(BindRenderbuffer, BINDRENDERBUFFER)                       \
@@ -33,6 +36,7 @@ class GlContext;
   X(TexSubImage2D, TEXSUBIMAGE2D) X(Uniform1f, UNIFORM1F) X(Uniform1i, UNIFORM1I)                 \
   X(Uniform3f, UNIFORM3F) X(UniformMatrix4fv, UNIFORMMATRIX4FV) X(UseProgram, USEPROGRAM)         \
   X(VertexAttribPointer, VERTEXATTRIBPOINTER) X(Viewport, VIEWPORT)
+// clang-format on
 
 /// The GL entry points the renderer uses, resolved once per context.
 struct GlApi {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/renderer/mesh.hpp>
 
 #include <Eigen/Geometry>
@@ -6,8 +7,7 @@
 namespace mpar::render {
 namespace {
 
-void add_quad(Mesh& mesh, const Eigen::Vector3d& top_left, const Eigen::Vector3d& right,
-              const Eigen::Vector3d& down) {
+void add_quad(Mesh& mesh, const Eigen::Vector3d& top_left, const Eigen::Vector3d& right, const Eigen::Vector3d& down) {
   const auto base = static_cast<std::uint32_t>(mesh.positions_m.size());
   const Eigen::Vector3d corners[4] = {top_left, top_left + right, top_left + right + down, top_left + down};
   const Eigen::Vector2f uvs[4] = {{0.0F, 0.0F}, {1.0F, 0.0F}, {1.0F, 1.0F}, {0.0F, 1.0F}};

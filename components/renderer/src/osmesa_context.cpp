@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/renderer/gl_context.hpp>
 
 #include <GL/osmesa.h>
@@ -17,13 +18,22 @@ class OsmesaContext final : public GlContext {
     if (llvmpipe_threads > 0) {
       // llvmpipe reads LP_NUM_THREADS when the first screen is created, so set it before that.
       static std::once_flag once;
-      std::call_once(once, [llvmpipe_threads] {
-        setenv("LP_NUM_THREADS", std::to_string(llvmpipe_threads).c_str(), 1);
-      });
+      std::call_once(once,
+                     [llvmpipe_threads] { setenv("LP_NUM_THREADS", std::to_string(llvmpipe_threads).c_str(), 1); });
     }
-    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
-                           OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 4,
-                           OSMESA_CONTEXT_MINOR_VERSION, 5, 0};
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           24,
+                           OSMESA_STENCIL_BITS,
+                           0,
+                           OSMESA_PROFILE,
+                           OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION,
+                           4,
+                           OSMESA_CONTEXT_MINOR_VERSION,
+                           5,
+                           0};
     context_ = OSMesaCreateContextAttribs(attribs, nullptr);
     if (context_ == nullptr) {
       throw std::runtime_error("renderer: OSMesaCreateContextAttribs failed to create a GL 4.5 core context");

@@ -1,8 +1,8 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/renderer/renderer.hpp>
 
 #include "gl_api.hpp"
 #include "shaders.hpp"
-
 
 #include <algorithm>
 #include <cmath>
@@ -111,7 +111,8 @@ struct Renderer::Impl {
 
   GLuint link_colour_variant(bool textured, bool projector) {
     const std::string fragment = std::string("#version 450 core\n#define MPAR_TEXTURED ") + (textured ? "1" : "0") +
-                                 "\n#define MPAR_PROJECTOR " + (projector ? "1" : "0") + "\n" + shaders::kColourFragment;
+                                 "\n#define MPAR_PROJECTOR " + (projector ? "1" : "0") + "\n" +
+                                 shaders::kColourFragment;
     const GLuint vs = compile(GL_VERTEX_SHADER, shaders::kSceneVertex, "colour");
     const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment.c_str(), "colour");
     const GLuint program = link_shaders(vs, fs, "colour");
@@ -281,7 +282,8 @@ struct Renderer::Impl {
         if (colour) {
           gl.ActiveTexture(GL_TEXTURE0);
           gl.BindTexture(GL_TEXTURE_2D, m.texture);
-          gl.Uniform3f(gl.GetUniformLocation(program, "u_albedo"), m.albedo_rgb.x(), m.albedo_rgb.y(), m.albedo_rgb.z());
+          gl.Uniform3f(gl.GetUniformLocation(program, "u_albedo"), m.albedo_rgb.x(), m.albedo_rgb.y(),
+                       m.albedo_rgb.z());
         }
         gl.BindVertexArray(m.vao);
         gl.DrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
@@ -290,8 +292,8 @@ struct Renderer::Impl {
     gl.Disable(GL_POLYGON_OFFSET_FILL);
   }
 
-  void set_frame_uniforms(GLuint program, const Eigen::Matrix4d& clip_from_world, const Eigen::Isometry3d& T_camera_world,
-                          const Lighting& lighting) {
+  void set_frame_uniforms(GLuint program, const Eigen::Matrix4d& clip_from_world,
+                          const Eigen::Isometry3d& T_camera_world, const Lighting& lighting) {
     gl.UseProgram(program);
     set_uniform(program, "u_clip_from_world", clip_from_world);
     set_uniform(program, "u_camera_from_world", T_camera_world.matrix());
@@ -432,7 +434,9 @@ void Renderer::set_projector_image(const cv::Mat& image_bgr) {
   if (allocate) {
     const bool nearest = d.settings.projector_nearest && !d.settings.projector_mipmaps;
     d.gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
-                       d.settings.projector_mipmaps ? GL_LINEAR_MIPMAP_LINEAR : nearest ? GL_NEAREST : GL_LINEAR);
+                       d.settings.projector_mipmaps ? GL_LINEAR_MIPMAP_LINEAR
+                       : nearest                    ? GL_NEAREST
+                                                    : GL_LINEAR);
     d.gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, nearest ? GL_NEAREST : GL_LINEAR);
     if (d.settings.projector_mipmaps && d.max_anisotropy > 1.0F) {
       d.gl.TexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY, d.max_anisotropy);
@@ -484,7 +488,8 @@ void Renderer::render_into(const PinholeIntrinsics& intrinsics, const Eigen::Iso
 
   const Eigen::Matrix4d clip_from_world = gl_clip_from_camera(intrinsics) * T_camera_world.matrix();
   if (want_colour) {
-    for (auto& row : d.colour_programs) d.set_frame_uniforms(row[projector_on ? 1 : 0], clip_from_world, T_camera_world, lighting);
+    for (auto& row : d.colour_programs)
+      d.set_frame_uniforms(row[projector_on ? 1 : 0], clip_from_world, T_camera_world, lighting);
     gl.ActiveTexture(GL_TEXTURE1);
     gl.BindTexture(GL_TEXTURE_2D, d.projector_texture);
     gl.ActiveTexture(GL_TEXTURE2);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/renderer/camera_model.hpp>
 
 #include <gtest/gtest.h>
@@ -31,7 +32,8 @@ TEST(CameraModel, ProjectAndRayAreInverse) {
 TEST(CameraModel, ClipMatrixMapsOpenCvPixelCentresToGlWindowCentres) {
   const PinholeIntrinsics k = rgb();
   const Eigen::Matrix4d clip = gl_clip_from_camera(k);
-  for (const Eigen::Vector2d& uv : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(1279.0, 719.0), Eigen::Vector2d(10.5, 3.25)}) {
+  for (const Eigen::Vector2d& uv :
+       {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(1279.0, 719.0), Eigen::Vector2d(10.5, 3.25)}) {
     const Eigen::Vector3d p = 3.0 * pixel_ray(k, uv);
     const Eigen::Vector4d c = clip * p.homogeneous();
     const double window_x = (c.x() / c.w() * 0.5 + 0.5) * k.width;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/renderer/renderer.hpp>
 
 #include "render_test_support.hpp"
@@ -45,8 +46,8 @@ TEST_F(ProjectiveTexture, WhiteSquareLightsTheWallWherePredicted) {
   Lighting light;
   light.ambient = 0.0;
   light.projector_brightness = 1.0;
-  for (const Eigen::Vector2d& square_centre : {Eigen::Vector2d(960.0, 540.0), Eigen::Vector2d(420.0, 560.0),
-                                              Eigen::Vector2d(1500.0, 850.0)}) {
+  for (const Eigen::Vector2d& square_centre :
+       {Eigen::Vector2d(960.0, 540.0), Eigen::Vector2d(420.0, 560.0), Eigen::Vector2d(1500.0, 850.0)}) {
     cv::Mat frame(kp_.height, kp_.width, CV_8UC3, cv::Scalar::all(0));
     const int half = 6;
     frame(cv::Rect(static_cast<int>(square_centre.x()) - half, static_cast<int>(square_centre.y()) - half, 2 * half + 1,
@@ -81,7 +82,8 @@ TEST_F(ProjectiveTexture, LightingModelIsAlbedoTimesAmbientPlusProjector) {
   const Eigen::Vector3d lit = on_wall(T_world_projector_, kp_, {960.0, 540.0});
   const auto uv = project(kc_, T_world_camera_.inverse() * lit);
   ASSERT_TRUE(uv.has_value());
-  const cv::Vec3b px = out.colour_bgr.at<cv::Vec3b>(static_cast<int>(std::lround(uv->y())), static_cast<int>(std::lround(uv->x())));
+  const cv::Vec3b px =
+      out.colour_bgr.at<cv::Vec3b>(static_cast<int>(std::lround(uv->y())), static_cast<int>(std::lround(uv->x())));
   EXPECT_NEAR(px[2], 255.0 * 0.5 * (0.2 + 0.6 * 1.0), 1.5);
   EXPECT_NEAR(px[1], 255.0 * 0.5 * (0.2 + 0.6 * 128.0 / 255.0), 1.5);
   EXPECT_NEAR(px[0], 255.0 * 0.5 * 0.2, 1.5);
@@ -92,13 +94,17 @@ TEST_F(ProjectiveTexture, LightingModelIsAlbedoTimesAmbientPlusProjector) {
   const auto uv_dark = project(kc_, T_world_camera_.inverse() * dark);
   ASSERT_TRUE(uv_dark.has_value());
   ASSERT_TRUE(uv_dark->x() >= 0 && uv_dark->y() >= 0 && uv_dark->x() < kc_.width && uv_dark->y() < kc_.height)
-      << "test geometry: point must be seen by the camera, at " << uv_dark->transpose() << " projector " << in_projector->transpose();
-  const cv::Vec3b pd = out.colour_bgr.at<cv::Vec3b>(static_cast<int>(std::lround(uv_dark->y())), static_cast<int>(std::lround(uv_dark->x())));
+      << "test geometry: point must be seen by the camera, at " << uv_dark->transpose() << " projector "
+      << in_projector->transpose();
+  const cv::Vec3b pd = out.colour_bgr.at<cv::Vec3b>(static_cast<int>(std::lround(uv_dark->y())),
+                                                    static_cast<int>(std::lround(uv_dark->x())));
   EXPECT_NEAR(pd[2], 255.0 * 0.5 * 0.2, 1.5);
   // Exposure scales and the result clamps at white.
   light.exposure = 4.0;
   const RenderOutput bright = renderer_.render(kc_, T_world_camera_.inverse(), light, true, false);
-  EXPECT_EQ(bright.colour_bgr.at<cv::Vec3b>(static_cast<int>(std::lround(uv->y())), static_cast<int>(std::lround(uv->x())))[2], 255);
+  EXPECT_EQ(bright.colour_bgr.at<cv::Vec3b>(static_cast<int>(std::lround(uv->y())),
+                                            static_cast<int>(std::lround(uv->x())))[2],
+            255);
 }
 
 TEST_F(ProjectiveTexture, OccluderCastsShadowOnTheWall) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/renderer/renderer.hpp>
 
 #include "render_test_support.hpp"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The JSON report every bench writes with --json (header-only, no runtime dependency).
 add_library(mpar_bench_report INTERFACE)
 add_library(mpar::bench_report ALIAS mpar_bench_report)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Transport benchmark: latency and loss of bgr8 images at a fixed rate, intra-process, between
 // processes over shared memory, and between processes over UDP loopback. Prints a table.
 //
@@ -149,11 +150,12 @@ Stats inter_process(const char* self, const char* transport, int w, int h, std::
     std::mutex m;
     std::condition_variable cv;
     bool ready = false;
-    auto ready_sub = node->create_subscription<std_msgs::msg::Header>("ready", QoS::transient_local(), [&](const auto&) {
-      std::lock_guard<std::mutex> l(m);
-      ready = true;
-      cv.notify_all();
-    });
+    auto ready_sub =
+        node->create_subscription<std_msgs::msg::Header>("ready", QoS::transient_local(), [&](const auto&) {
+          std::lock_guard<std::mutex> l(m);
+          ready = true;
+          cv.notify_all();
+        });
     Executor executor(1);
     executor.add_node(node);
     executor.start();
@@ -185,18 +187,21 @@ int main(int argc, char** argv) {
     if (a == "--subscribe" && i + 1 < argc) {
       // Child role: report "received median p99 max" on stdout.
       std::shared_ptr<Publisher<std_msgs::msg::Header>> ready;
-      const Stats s = receive(Context::default_context(), std::stoul(argv[i + 1]), [&](Node& node, SubscriptionBase& sub) {
-        // Tell the publisher once this reader has matched its writer, so that no frame is sent
-        // into a half-discovered connection.
-        sub.wait_for_publishers(1, 30s);
-        ready = node.create_publisher<std_msgs::msg::Header>("ready", QoS::transient_local());
-        ready->publish(std_msgs::msg::Header());
-      });
+      const Stats s =
+          receive(Context::default_context(), std::stoul(argv[i + 1]), [&](Node& node, SubscriptionBase& sub) {
+            // Tell the publisher once this reader has matched its writer, so that no frame is sent
+            // into a half-discovered connection.
+            sub.wait_for_publishers(1, 30s);
+            ready = node.create_publisher<std_msgs::msg::Header>("ready", QoS::transient_local());
+            ready->publish(std_msgs::msg::Header());
+          });
       std::printf("%zu %.4f %.4f %.4f\n", s.received, s.median_ms, s.p99_ms, s.max_ms);
       return 0;
     }
-    if (a == "--frames" && i + 1 < argc) frames = std::stoul(argv[++i]);
-    else if (a == "--rate" && i + 1 < argc) rate = std::stod(argv[++i]);
+    if (a == "--frames" && i + 1 < argc)
+      frames = std::stoul(argv[++i]);
+    else if (a == "--rate" && i + 1 < argc)
+      rate = std::stod(argv[++i]);
     else {
       std::fprintf(stderr, "usage: %s [--frames N] [--rate HZ] [--json FILE]\n", argv[0]);
       return 2;
@@ -208,8 +213,9 @@ int main(int argc, char** argv) {
   } sizes[] = {{640, 480}, {1920, 1080}};
   std::printf("transport benchmark: bgr8 images, %zu frames at %.0f Hz, reliable, keep last 5\n", frames, rate);
   std::printf("%-26s %-10s %8s %8s %10s %10s %10s\n", "path", "image", "sent", "lost", "median_ms", "p99_ms", "max_ms");
-  mpar::bench::JsonReport report("mpar_transport_bench",
-                                 "bgr8 image latency and loss, reliable keep-last 5: intra-process, shared memory, UDP loopback");
+  mpar::bench::JsonReport report(
+      "mpar_transport_bench",
+      "bgr8 image latency and loss, reliable keep-last 5: intra-process, shared memory, UDP loopback");
   report.setting("frames", frames);
   report.setting("rate_hz", rate);
   auto& table = report.table("transport", {"path", "image", "sent", "lost", "median ms", "p99 ms", "max ms"});

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mpar_add_component(<target> CLASS <ns::Class> EXECUTABLE <name> SOURCES ... [LIBS ...])
 #
 # Builds a component as a shared library that registers <ns::Class> when loaded (for

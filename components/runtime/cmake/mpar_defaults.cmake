@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Project-wide build defaults: language level, warnings, sanitizers and test helpers.
 # Included once from the top-level CMakeLists.txt; every MPAR target links mpar::defaults.
 include_guard(GLOBAL)

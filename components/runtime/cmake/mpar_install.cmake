@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The installed package that other CMake / colcon packages use: public headers of every component,
 # the generated message headers, and an exported CMake config with mpar::interfaces (the messages),
 # mpar::runtime and mpar::conversions. A downstream package does

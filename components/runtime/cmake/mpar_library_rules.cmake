@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Configure-time check of the library rules in components/runtime/cmake/mpar_defaults.cmake:
 # no library passes mpar::defaults on to its users (PUBLIC / INTERFACE), and no SHARED library
 # links a STATIC one (that would put a private copy of the static code and its state into every

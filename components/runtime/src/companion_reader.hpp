@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <cstdint>
@@ -36,7 +37,8 @@ inline std::optional<std::int16_t> companion_entity_id(const eprosima::fastrtps:
 }
 
 /// For a matched reader that is a companion, the GUID of the requested reader it belongs to.
-inline std::optional<eprosima::fastrtps::rtps::GUID_t> companion_sibling(const eprosima::fastrtps::rtps::GUID_t& reader) {
+inline std::optional<eprosima::fastrtps::rtps::GUID_t> companion_sibling(
+    const eprosima::fastrtps::rtps::GUID_t& reader) {
   const std::uint32_t key = entity_key(reader);
   if (key < kCompanionKeyOffset || key >= kCompanionKeyEnd) return std::nullopt;
   eprosima::fastrtps::rtps::GUID_t sibling = reader;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/runtime/component.hpp"
 
 #include <dlfcn.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/runtime/component_runner.hpp"
 
 #include <cstdio>
@@ -43,12 +44,14 @@ int run_components(const std::vector<ComponentSpec>& specs, std::size_t threads,
   install_signal_handlers();
   std::vector<std::shared_ptr<Node>> nodes;
   for (const auto& spec : specs) {
-    const std::string label = "'" + (spec.options.name.empty() ? spec.plugin : spec.options.name) + "' (" + spec.plugin + ")";
+    const std::string label =
+        "'" + (spec.options.name.empty() ? spec.plugin : spec.options.name) + "' (" + spec.plugin + ")";
     try {
       NodeOptions options = spec.options;
       if (options.name.empty()) {
         // Default node name: the class name without namespaces, in snake case.
-        std::string base = spec.plugin.substr(spec.plugin.rfind(':') == std::string::npos ? 0 : spec.plugin.rfind(':') + 1);
+        std::string base =
+            spec.plugin.substr(spec.plugin.rfind(':') == std::string::npos ? 0 : spec.plugin.rfind(':') + 1);
         std::string snake;
         for (char ch : base) {
           if (std::isupper(static_cast<unsigned char>(ch)) && !snake.empty()) snake += '_';

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/runtime/context.hpp"
 
 #include "deferred_work.hpp"
@@ -10,11 +11,11 @@
 
 #include "mpar/runtime/serialized_message.hpp"
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
 namespace mpar::rt {
 namespace dds = eprosima::fastdds::dds;
@@ -79,10 +80,11 @@ class Context::DiscoveryListener : public dds::DomainParticipantListener {
     Writer w;
     w.dds_topic = d.topicName().to_string();
     w.dds_type = d.typeName().to_string();
-    w.offered.reliability = d.m_qos.m_reliability.kind == dds::BEST_EFFORT_RELIABILITY_QOS ? QoS::Reliability::kBestEffort
-                                                                                         : QoS::Reliability::kReliable;
+    w.offered.reliability = d.m_qos.m_reliability.kind == dds::BEST_EFFORT_RELIABILITY_QOS
+                                ? QoS::Reliability::kBestEffort
+                                : QoS::Reliability::kReliable;
     w.offered.durability = d.m_qos.m_durability.kind == dds::VOLATILE_DURABILITY_QOS ? QoS::Durability::kVolatile
-                                                                                   : QoS::Durability::kTransientLocal;
+                                                                                     : QoS::Durability::kTransientLocal;
     writers_[d.guid()] = w;
   }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "dds_qos.hpp"
 
 #include <sstream>
@@ -9,10 +10,10 @@ namespace {
 
 template <class Q>
 void apply_common(const QoS& qos, Q& q) {
-  q.reliability().kind = qos.reliability == QoS::Reliability::kReliable ? dds::RELIABLE_RELIABILITY_QOS
-                                                                       : dds::BEST_EFFORT_RELIABILITY_QOS;
+  q.reliability().kind =
+      qos.reliability == QoS::Reliability::kReliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
   q.durability().kind = qos.durability == QoS::Durability::kTransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
-                                                                          : dds::VOLATILE_DURABILITY_QOS;
+                                                                           : dds::VOLATILE_DURABILITY_QOS;
   q.history().kind = qos.history == QoS::History::kKeepLast ? dds::KEEP_LAST_HISTORY_QOS : dds::KEEP_ALL_HISTORY_QOS;
   q.history().depth = static_cast<int32_t>(qos.depth);
   // Samples are unbounded (images, clouds): allocate per sample and reuse, as rmw_fastrtps does.

@@ -1,8 +1,9 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/runtime/executor.hpp"
 
 #include <csignal>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 
 #include <pthread.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/runtime/intra_process.hpp"
 
 #include <algorithm>
@@ -61,8 +62,8 @@ std::size_t IntraProcess::sink_count(const std::string& topic) {
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = sinks_.find(topic);
   if (it == sinks_.end()) return 0;
-  return static_cast<std::size_t>(std::count_if(it->second.begin(), it->second.end(),
-                                                [](const auto& w) { return !w.expired(); }));
+  return static_cast<std::size_t>(
+      std::count_if(it->second.begin(), it->second.end(), [](const auto& w) { return !w.expired(); }));
 }
 
 std::size_t IntraProcess::source_count(const std::string& topic, const std::string& type, const QoS& requested) {

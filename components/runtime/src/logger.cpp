@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/runtime/logger.hpp"
 
 #include <cstdarg>
@@ -50,11 +51,11 @@ Logger::Logger(std::string name) : name_(std::move(name)) {}
 
 bool Logger::enabled(LogLevel level) const { return level >= threshold(); }
 
-#define MPAR_LOG_BODY(LEVEL)      \
-  if (!enabled(LEVEL)) return;    \
-  va_list args;                   \
-  va_start(args, fmt);            \
-  vlog(name_, LEVEL, fmt, args);  \
+#define MPAR_LOG_BODY(LEVEL)     \
+  if (!enabled(LEVEL)) return;   \
+  va_list args;                  \
+  va_start(args, fmt);           \
+  vlog(name_, LEVEL, fmt, args); \
   va_end(args)
 
 void Logger::log(LogLevel level, const char* fmt, ...) const { MPAR_LOG_BODY(level); }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/runtime/names.hpp"
 
 #include <cctype>
@@ -53,7 +54,8 @@ std::string expand_topic_name(const std::string& name, const std::string& ns, co
   if (name[0] == '/') {
     out = name;
   } else if (name[0] == '~') {
-    if (name.size() > 1 && name[1] != '/') throw std::invalid_argument("topic '" + name + "': '~' must be followed by '/'");
+    if (name.size() > 1 && name[1] != '/')
+      throw std::invalid_argument("topic '" + name + "': '~' must be followed by '/'");
     out = fully_qualified_node_name(ns, node_name) + name.substr(1);
   } else {
     out = (ns == "/" ? "" : ns) + "/" + name;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/runtime/node.hpp"
 
 #include <cmath>
@@ -15,12 +16,16 @@ namespace {
 // An override may be an integer where a double is declared (YAML "2" for 2.0), and an empty
 // list fits any list type.
 bool convert(const ParameterValue& given, const ParameterValue& declared, ParameterValue& out) {
-  if (given.index() == declared.index()) { out = given; return true; }
+  if (given.index() == declared.index()) {
+    out = given;
+    return true;
+  }
   if (std::holds_alternative<double>(declared) && std::holds_alternative<std::int64_t>(given)) {
     out = static_cast<double>(std::get<std::int64_t>(given));
     return true;
   }
-  if (std::holds_alternative<std::vector<double>>(declared) && std::holds_alternative<std::vector<std::int64_t>>(given)) {
+  if (std::holds_alternative<std::vector<double>>(declared) &&
+      std::holds_alternative<std::vector<std::int64_t>>(given)) {
     const auto& v = std::get<std::vector<std::int64_t>>(given);
     out = std::vector<double>(v.begin(), v.end());
     return true;
@@ -28,9 +33,13 @@ bool convert(const ParameterValue& given, const ParameterValue& declared, Parame
   if (declared.index() >= 4 && std::holds_alternative<std::vector<std::string>>(given) &&
       std::get<std::vector<std::string>>(given).empty()) {
     out = declared;
-    std::visit([](auto& x) {
-      if constexpr (!std::is_arithmetic_v<std::decay_t<decltype(x)>> && !std::is_same_v<std::decay_t<decltype(x)>, std::string>) x.clear();
-    }, out);
+    std::visit(
+        [](auto& x) {
+          if constexpr (!std::is_arithmetic_v<std::decay_t<decltype(x)>> &&
+                        !std::is_same_v<std::decay_t<decltype(x)>, std::string>)
+            x.clear();
+        },
+        out);
     return true;
   }
   return false;
@@ -61,7 +70,10 @@ NodeOptions NodeOptions::from_arguments(int argc, const char* const* argv, const
       }
       continue;
     }
-    if (a == "--") { in_ros_args = false; continue; }
+    if (a == "--") {
+      in_ros_args = false;
+      continue;
+    }
     auto need = [&](const char* what) -> std::string {
       if (i + 1 >= argc) throw std::invalid_argument(std::string("--ros-args: '") + a + "' needs " + what);
       return argv[++i];
@@ -88,8 +100,9 @@ NodeOptions NodeOptions::from_arguments(int argc, const char* const* argv, const
     } else if (a == "--log-level") {
       need("a level");  // MPAR_LOG_LEVEL sets the threshold; accepted for ROS 2 compatibility
     } else {
-      throw std::invalid_argument("--ros-args: unknown argument '" + a +
-                                  "' (known: -r from:=to, -r __node:=name, -r __ns:=/ns, --params-file F, -p name:=value)");
+      throw std::invalid_argument(
+          "--ros-args: unknown argument '" + a +
+          "' (known: -r from:=to, -r __node:=name, -r __ns:=/ns, --params-file F, -p name:=value)");
     }
   }
   return o;
@@ -104,7 +117,8 @@ class ClockSubscription : public Subscription<rosgraph_msgs::msg::Clock> {
  public:
   ClockSubscription(std::shared_ptr<Context> context, std::string topic, const QoS& qos, std::shared_ptr<Clock> clock,
                     Logger logger)
-      : Subscription(std::move(context), std::move(topic), qos, [](const auto&) {}, std::move(logger)),
+      : Subscription(
+            std::move(context), std::move(topic), qos, [](const auto&) {}, std::move(logger)),
         clock_(std::move(clock)) {}
   void deliver(const std::shared_ptr<const void>& msg) override {
     clock_->set_sim_time(Time::from_msg(static_cast<const rosgraph_msgs::msg::Clock*>(msg.get())->clock()));
@@ -146,8 +160,8 @@ Node::Node(const NodeOptions& options)
   clock_ = std::make_shared<Clock>(sim);
   if (sim) {
     // ROS 2's ClockQoS: best effort, keep last 1 (a reliable publisher matches it too).
-    auto sub = std::make_shared<ClockSubscription>(context_, resolve_topic("/clock"), QoS::sensor_data().keep_last(1), clock_,
-                                                   logger_);
+    auto sub = std::make_shared<ClockSubscription>(context_, resolve_topic("/clock"), QoS::sensor_data().keep_last(1),
+                                                   clock_, logger_);
     sub->start();
     clock_subscription_ = sub;
   }
@@ -159,15 +173,15 @@ std::string Node::resolve_topic(const std::string& name) const {
   return resolve_topic_name(name, namespace_, name_, remaps_);
 }
 
-std::shared_ptr<SerializedPublisher> Node::create_serialized_publisher(const std::string& topic, const std::string& ros_type,
-                                                                       const QoS& qos) {
+std::shared_ptr<SerializedPublisher> Node::create_serialized_publisher(const std::string& topic,
+                                                                       const std::string& ros_type, const QoS& qos) {
   return std::make_shared<SerializedPublisher>(context_, resolve_topic(topic), ros_type, qos);
 }
 
-std::shared_ptr<SerializedSubscription> Node::create_serialized_subscription(const std::string& topic,
-                                                                             const std::string& ros_type, const QoS& qos,
-                                                                             SerializedSubscription::Callback callback) {
-  auto sub = std::make_shared<SerializedSubscription>(context_, resolve_topic(topic), ros_type, qos, std::move(callback), logger_);
+std::shared_ptr<SerializedSubscription> Node::create_serialized_subscription(
+    const std::string& topic, const std::string& ros_type, const QoS& qos, SerializedSubscription::Callback callback) {
+  auto sub = std::make_shared<SerializedSubscription>(context_, resolve_topic(topic), ros_type, qos,
+                                                      std::move(callback), logger_);
   sub->start();
   add_executable(sub);
   return sub;
@@ -202,8 +216,8 @@ void Node::check_rule(const std::string& name, const ParameterValue& value, cons
     if (std::isnan(x)) throw ParameterError(where + ": value is NaN");
     if ((d.min && x < *d.min) || (d.max && x > *d.max)) {
       std::ostringstream s;
-      s << where << ": value " << parameter_value_to_string(value) << " is out of range [" << (d.min ? *d.min : -HUGE_VAL)
-        << ", " << (d.max ? *d.max : HUGE_VAL) << "]";
+      s << where << ": value " << parameter_value_to_string(value) << " is out of range ["
+        << (d.min ? *d.min : -HUGE_VAL) << ", " << (d.max ? *d.max : HUGE_VAL) << "]";
       throw ParameterError(s.str());
     }
   }
@@ -265,12 +279,13 @@ Node::SetParameterResult Node::try_set_parameter(const std::string& name, const 
     auto it = parameters_.find(name);
     if (it == parameters_.end()) return {false, where + " is not declared"};
     if (it->second.descriptor.read_only) {
-      return {false, where + " is read-only: it is applied at start-up only (set it in the parameter file and "
-                             "restart the node)"};
+      return {false, where +
+                         " is read-only: it is applied at start-up only (set it in the parameter file and "
+                         "restart the node)"};
     }
     if (!convert(value, it->second.value, converted)) {
-      return {false, where + ": expected " + parameter_type_name(it->second.value) + ", got " +
-                         parameter_type_name(value)};
+      return {false,
+              where + ": expected " + parameter_type_name(it->second.value) + ", got " + parameter_type_name(value)};
     }
     try {
       check_rule(name, converted, it->second.descriptor, "set");

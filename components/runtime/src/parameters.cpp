@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/runtime/parameters.hpp"
 
 #include <algorithm>
@@ -12,10 +13,15 @@ namespace mpar::rt {
 
 namespace {
 
-
 bool parse_bool(const std::string& s, bool& out) {
-  if (s == "true" || s == "True" || s == "TRUE") { out = true; return true; }
-  if (s == "false" || s == "False" || s == "FALSE") { out = false; return true; }
+  if (s == "true" || s == "True" || s == "TRUE") {
+    out = true;
+    return true;
+  }
+  if (s == "false" || s == "False" || s == "FALSE") {
+    out = false;
+    return true;
+  }
   return false;
 }
 
@@ -32,9 +38,18 @@ bool parse_int(const std::string& s, std::int64_t& out) {
 
 bool parse_double(const std::string& s, double& out) {
   if (s.empty()) return false;
-  if (s == ".inf" || s == ".Inf") { out = HUGE_VAL; return true; }
-  if (s == "-.inf" || s == "-.Inf") { out = -HUGE_VAL; return true; }
-  if (s == ".nan" || s == ".NaN") { out = std::numeric_limits<double>::quiet_NaN(); return true; }
+  if (s == ".inf" || s == ".Inf") {
+    out = HUGE_VAL;
+    return true;
+  }
+  if (s == "-.inf" || s == "-.Inf") {
+    out = -HUGE_VAL;
+    return true;
+  }
+  if (s == ".nan" || s == ".NaN") {
+    out = std::numeric_limits<double>::quiet_NaN();
+    return true;
+  }
   std::size_t pos = 0;
   try {
     out = std::stod(s, &pos);
@@ -183,8 +198,8 @@ ParameterValue parse_parameter_value(const std::string& text, const std::string&
 }
 
 std::string parameter_type_name(const ParameterValue& v) {
-  static const char* names[] = {"bool", "integer", "double", "string", "bool array", "integer array", "double array",
-                                "string array"};
+  static const char* names[] = {"bool",       "integer",       "double",       "string",
+                                "bool array", "integer array", "double array", "string array"};
   return names[v.index()];
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/runtime/publisher.hpp"
 
 #include <stdexcept>
@@ -13,10 +14,14 @@ namespace dds = eprosima::fastdds::dds;
 
 PublisherBase::PublisherBase(std::shared_ptr<Context> context, std::string topic, std::string ros_type,
                              dds::TypeSupport type, const QoS& qos, Endpoints endpoints)
-    : context_(std::move(context)), topic_(std::move(topic)), ros_type_(std::move(ros_type)), qos_(qos), endpoints_(endpoints) {
+    : context_(std::move(context)),
+      topic_(std::move(topic)),
+      ros_type_(std::move(ros_type)),
+      qos_(qos),
+      endpoints_(endpoints) {
   dds::Topic* t = context_->topic(dds_topic_name(topic_), type, endpoints_);
-  writer_ = context_->dds_publisher(endpoints_)->create_datawriter(t, to_writer_qos(qos_), this,
-                                                                   dds::StatusMask::publication_matched());
+  writer_ = context_->dds_publisher(endpoints_)
+                ->create_datawriter(t, to_writer_qos(qos_), this, dds::StatusMask::publication_matched());
   if (!writer_) throw std::runtime_error("DDS: cannot create a writer for '" + topic_ + "' (" + qos_.to_string() + ")");
   if (endpoints_ == Endpoints::kTyped) context_->intra_process().add_source(topic_, this);
 }

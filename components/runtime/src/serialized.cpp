@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/runtime/serialized.hpp"
 
 #include "serialized_type.hpp"
@@ -5,13 +6,14 @@
 namespace mpar::rt {
 namespace dds = eprosima::fastdds::dds;
 
-SerializedPublisher::SerializedPublisher(std::shared_ptr<Context> context, std::string topic, const std::string& ros_type,
-                                         const QoS& qos)
+SerializedPublisher::SerializedPublisher(std::shared_ptr<Context> context, std::string topic,
+                                         const std::string& ros_type, const QoS& qos)
     : PublisherBase(std::move(context), std::move(topic), ros_type,
                     dds::TypeSupport(new SerializedPubSubType(dds_type_name(ros_type))), qos, Endpoints::kSerialized) {}
 
 SerializedSubscription::SerializedSubscription(std::shared_ptr<Context> context, std::string topic,
-                                               const std::string& ros_type, const QoS& qos, Callback callback, Logger logger)
+                                               const std::string& ros_type, const QoS& qos, Callback callback,
+                                               Logger logger)
     : SubscriptionBase(std::move(context), std::move(topic), ros_type,
                        dds::TypeSupport(new SerializedPubSubType(dds_type_name(ros_type))), qos, std::move(logger),
                        Endpoints::kSerialized),

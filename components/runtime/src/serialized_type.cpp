@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "serialized_type.hpp"
 
 #include "mpar/runtime/discard.hpp"

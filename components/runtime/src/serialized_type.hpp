@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A DDS type that carries SerializedMessage bytes under another type's name, so generic
 // publishers and subscriptions match the typed endpoints of that type.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/runtime/subscription.hpp"
 
 #include <exception>
@@ -77,8 +78,10 @@ void SubscriptionBase::create_companion() {
   companion_qos.durability = QoS::Durability::kVolatile;
   dds::DataReaderQos q = to_reader_qos(companion_qos);
   q.endpoint().entity_id = *entity_id;
-  dds::DataReader* companion = context_->dds_subscriber(endpoints_)->create_datareader(
-      topic_entity_, q, &companion_listener_, dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
+  dds::DataReader* companion =
+      context_->dds_subscriber(endpoints_)
+          ->create_datareader(topic_entity_, q, &companion_listener_,
+                              dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
   if (!companion) {
     logger_.error("'%s': cannot create the best-effort companion reader; best-effort writers are not taken",
                   topic_.c_str());

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 mpar_add_component(mpar_rt_test_talker CLASS mpar::rt_test::Talker EXECUTABLE rt_test_talker SOURCES components/talker.cpp)
 mpar_add_component(mpar_rt_test_relay CLASS mpar::rt_test::Relay EXECUTABLE rt_test_relay SOURCES components/relay.cpp)
 mpar_add_component(mpar_rt_test_faulty CLASS mpar::rt_test::Faulty EXECUTABLE rt_test_faulty SOURCES components/faulty.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Test peer process: echoes every Image it receives on `image` as a Header on `echo`.
 #include <cstdio>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // QoS::accept_best_effort: a reliable (or transient-local) subscription also takes best-effort
 // writers through its companion reader, each sample exactly once, and writers count the pair as
 // one subscription. The peer is a second Context: a DDS participant of its own, so every sample
@@ -193,7 +194,8 @@ TEST(AcceptBestEffort, IntraProcessFollowsTheSameRule) {
   auto node = node_in(nullptr, "intra");
   int accepted = 0;
   int strict_calls = 0;
-  auto sub = node->create_subscription<std_msgs::msg::Header>("intra", QoS().reliable(), [&](const auto&) { ++accepted; });
+  auto sub =
+      node->create_subscription<std_msgs::msg::Header>("intra", QoS().reliable(), [&](const auto&) { ++accepted; });
   auto strict = node->create_subscription<std_msgs::msg::Header>("intra", QoS().reliable().strict(),
                                                                  [&](const auto&) { ++strict_calls; });
   auto pub = node->create_publisher<std_msgs::msg::Header>("intra", QoS::sensor_data());

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Golden CDR bytes worked out by hand from the OMG CDR rules (little endian, XCDR1 as ROS 2
 // uses): a 4-byte encapsulation header {0x00, 0x01, 0x00, 0x00}, then every primitive aligned
 // to its own size counted from the end of that header, strings as uint32 length (with the NUL)
@@ -50,8 +51,8 @@ TEST(CdrGolden, Header) {
   h.stamp().nanosec(2);
   h.frame_id("cam");
   const auto expected = cat({kEncapsulation,
-                             {0x01, 0x00, 0x00, 0x00},                          // stamp.sec
-                             {0x02, 0x00, 0x00, 0x00},                          // stamp.nanosec
+                             {0x01, 0x00, 0x00, 0x00},                         // stamp.sec
+                             {0x02, 0x00, 0x00, 0x00},                         // stamp.nanosec
                              {0x04, 0x00, 0x00, 0x00, 'c', 'a', 'm', 0x00}});  // frame_id
   EXPECT_EQ(serialize(h), expected);
   EXPECT_EQ(deserialize<std_msgs::msg::Header>(expected).frame_id(), "cam");
@@ -69,15 +70,15 @@ TEST(CdrGolden, SmallImage) {
   img.step(3);
   img.data({1, 2, 3, 4, 5, 6});
   const auto expected = cat({kEncapsulation,
-                             {0x0a, 0, 0, 0, 0x14, 0, 0, 0},                 // offsets 0..7: stamp
-                             {0x04, 0, 0, 0, 'c', 'a', 'm', 0},              // 8..15: frame_id
-                             {0x02, 0, 0, 0},                                // 16: height
-                             {0x03, 0, 0, 0},                                // 20: width
-                             {0x06, 0, 0, 0, 'm', 'o', 'n', 'o', '8', 0},    // 24..33: encoding
-                             {0x00},                                         // 34: is_bigendian
-                             {0x00},                                         // 35: pad to 4
-                             {0x03, 0, 0, 0},                                // 36: step
-                             {0x06, 0, 0, 0, 1, 2, 3, 4, 5, 6}});            // 40: data
+                             {0x0a, 0, 0, 0, 0x14, 0, 0, 0},               // offsets 0..7: stamp
+                             {0x04, 0, 0, 0, 'c', 'a', 'm', 0},            // 8..15: frame_id
+                             {0x02, 0, 0, 0},                              // 16: height
+                             {0x03, 0, 0, 0},                              // 20: width
+                             {0x06, 0, 0, 0, 'm', 'o', 'n', 'o', '8', 0},  // 24..33: encoding
+                             {0x00},                                       // 34: is_bigendian
+                             {0x00},                                       // 35: pad to 4
+                             {0x03, 0, 0, 0},                              // 36: step
+                             {0x06, 0, 0, 0, 1, 2, 3, 4, 5, 6}});          // 40: data
   EXPECT_EQ(serialize(img), expected);
   const auto back = deserialize<sensor_msgs::msg::Image>(expected);
   EXPECT_EQ(back.encoding(), "mono8");
@@ -97,17 +98,19 @@ TEST(CdrGolden, TfMessage) {
   tf.transforms().push_back(t);
   const std::vector<std::uint8_t> zero8(8, 0);
   const auto expected = cat({kEncapsulation,
-                             {0x01, 0, 0, 0},                                     // 0: transforms count
-                             {0x01, 0, 0, 0, 0, 0, 0, 0},                         // 4: stamp
-                             {0x06, 0, 0, 0, 'w', 'o', 'r', 'l', 'd', 0},         // 12..21: frame_id
-                             {0x00, 0x00},                                        // 22: pad to 4
-                             {0x07, 0, 0, 0, 'c', 'a', 'm', 'e', 'r', 'a', 0},    // 24..34: child_frame_id
-                             {0, 0, 0, 0, 0},                                     // 35: pad to 8
-                             {0, 0, 0, 0, 0, 0, 0xf0, 0x3f},                      // 40: x = 1.0
-                             {0, 0, 0, 0, 0, 0, 0x00, 0x40},                      // 48: y = 2.0
-                             {0, 0, 0, 0, 0, 0, 0x08, 0x40},                      // 56: z = 3.0
-                             zero8, zero8, zero8,                                 // 64..87: qx qy qz
-                             {0, 0, 0, 0, 0, 0, 0xf0, 0x3f}});                    // 88: qw = 1.0
+                             {0x01, 0, 0, 0},                                   // 0: transforms count
+                             {0x01, 0, 0, 0, 0, 0, 0, 0},                       // 4: stamp
+                             {0x06, 0, 0, 0, 'w', 'o', 'r', 'l', 'd', 0},       // 12..21: frame_id
+                             {0x00, 0x00},                                      // 22: pad to 4
+                             {0x07, 0, 0, 0, 'c', 'a', 'm', 'e', 'r', 'a', 0},  // 24..34: child_frame_id
+                             {0, 0, 0, 0, 0},                                   // 35: pad to 8
+                             {0, 0, 0, 0, 0, 0, 0xf0, 0x3f},                    // 40: x = 1.0
+                             {0, 0, 0, 0, 0, 0, 0x00, 0x40},                    // 48: y = 2.0
+                             {0, 0, 0, 0, 0, 0, 0x08, 0x40},                    // 56: z = 3.0
+                             zero8,
+                             zero8,
+                             zero8,                             // 64..87: qx qy qz
+                             {0, 0, 0, 0, 0, 0, 0xf0, 0x3f}});  // 88: qw = 1.0
   EXPECT_EQ(serialize(tf), expected);
   const auto back = deserialize<tf2_msgs::msg::TFMessage>(expected);
   ASSERT_EQ(back.transforms().size(), 1u);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <mpar_test/inbox.hpp>
@@ -48,8 +49,8 @@ TEST(IntraProcess, SubscriberGetsThePublishedObjectItself) {
   auto pub_node = std::make_shared<Node>(named("camera"));
   auto sub_node = std::make_shared<Node>(named("detector"));
   Inbox<sensor_msgs::msg::Image> inbox;
-  auto sub = sub_node->create_subscription<sensor_msgs::msg::Image>(
-      "image", QoS().keep_last(10), [&](const auto& m) { inbox.push(m); });
+  auto sub = sub_node->create_subscription<sensor_msgs::msg::Image>("image", QoS().keep_last(10),
+                                                                    [&](const auto& m) { inbox.push(m); });
   auto pub = pub_node->create_publisher<sensor_msgs::msg::Image>("image", QoS());
   Executor executor(2);
   executor.add_node(pub_node);
@@ -75,10 +76,12 @@ TEST(IntraProcess, SubscriberGetsThePublishedObjectItself) {
 TEST(IntraProcess, BestEffortOfferDoesNotReachStrictReliableRequest) {
   auto node = std::make_shared<Node>(named("qos"));
   int calls = 0;
-  auto sub = node->create_subscription<std_msgs::msg::Header>("qos_topic", QoS().reliable().strict(), [&](const auto&) { ++calls; });
+  auto sub = node->create_subscription<std_msgs::msg::Header>("qos_topic", QoS().reliable().strict(),
+                                                              [&](const auto&) { ++calls; });
   auto pub = node->create_publisher<std_msgs::msg::Header>("qos_topic", QoS::sensor_data());
   EXPECT_EQ(pub->local_subscription_count(), 0u);
-  auto sensor_sub = node->create_subscription<std_msgs::msg::Header>("qos_topic", QoS::sensor_data(), [&](const auto&) {});
+  auto sensor_sub =
+      node->create_subscription<std_msgs::msg::Header>("qos_topic", QoS::sensor_data(), [&](const auto&) {});
   EXPECT_EQ(pub->local_subscription_count(), 1u);
   // Without strict(), a reliable request takes best-effort writers too (docs/qos.md).
   auto accepting = node->create_subscription<std_msgs::msg::Header>("qos_topic", QoS().reliable(), [&](const auto&) {});

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mpar_launch's parameter values (issue 11, item 12): values written as strings in a launch file
 // are read as YAML, as ROS 2 launch reads them, for standalone processes (-p name:=text) and for
 // composed nodes (the container spec). Hand-written launch files (tests/launch/) and inline ones.
@@ -43,7 +44,8 @@ std::map<std::string, std::string> cli_params(const mpar::launch::ProcessSpec& p
 std::map<std::string, std::string> spec_params(const mpar::launch::ProcessSpec& p) {
   std::map<std::string, std::string> out;
   const YAML::Node spec = YAML::Load(p.spec_content);
-  for (const auto& kv : spec["components"][0]["parameters"]) out[kv.first.as<std::string>()] = kv.second.as<std::string>();
+  for (const auto& kv : spec["components"][0]["parameters"])
+    out[kv.first.as<std::string>()] = kv.second.as<std::string>();
   return out;
 }
 
@@ -54,7 +56,8 @@ rt::ParameterValue parsed(const std::map<std::string, std::string>& params, cons
 
 std::string write_launch(const std::string& name, const std::string& param_lines) {
   const std::string path = ::testing::TempDir() + name + "_" + std::to_string(getpid()) + ".launch.yaml";
-  std::ofstream(path) << "launch:\n  - node:\n      pkg: mpar\n      exec: rt_test_param_echo\n      param:\n" << param_lines;
+  std::ofstream(path) << "launch:\n  - node:\n      pkg: mpar\n      exec: rt_test_param_echo\n      param:\n"
+                      << param_lines;
   return path;
 }
 
@@ -107,14 +110,16 @@ TEST(LaunchParams, ValuesNoParameterCanHoldAreRefusedNamingFileEntryAndRule) {
   {
     const std::string path = write_launch("malformed", "        - {name: names, value: \"[a, b\"}\n");
     const std::string e = load_error(path);
-    EXPECT_NE(e.find(path + ": launch[0].node.param[0].value: value '[a, b' is not valid YAML"), std::string::npos) << e;
+    EXPECT_NE(e.find(path + ": launch[0].node.param[0].value: value '[a, b' is not valid YAML"), std::string::npos)
+        << e;
   }
   {
     const std::string path = write_launch("map", "        - {name: ratio, value: \"{a: 1}\"}\n");
     const std::string e = load_error(path);
-    EXPECT_NE(e.find(path + ": launch[0].node.param[0].value: value '{a: 1}' reads as a YAML map; a parameter value is a "
-                            "scalar or a list of scalars"),
-              std::string::npos)
+    EXPECT_NE(
+        e.find(path + ": launch[0].node.param[0].value: value '{a: 1}' reads as a YAML map; a parameter value is a "
+                      "scalar or a list of scalars"),
+        std::string::npos)
         << e;
   }
   {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // With ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST (set for every test by CMake) the participant
 // must announce loopback and shared-memory locators only. An observer participant discovers
 // ours and inspects what it announced.
@@ -6,11 +7,11 @@
 #include <condition_variable>
 #include <mutex>
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 
 #include <mpar/runtime/context.hpp>
 
@@ -49,7 +50,8 @@ std::string describe(const rtps::Locator_t& l) {
 
 void expect_loopback_unicast(const std::vector<rtps::Locator_t>& list, const char* what) {
   for (const auto& l : list) {
-    const bool ok = l.kind == LOCATOR_KIND_SHM || (l.kind == LOCATOR_KIND_UDPv4 && rtps::IPLocator::toIPv4string(l) == "127.0.0.1");
+    const bool ok =
+        l.kind == LOCATOR_KIND_SHM || (l.kind == LOCATOR_KIND_UDPv4 && rtps::IPLocator::toIPv4string(l) == "127.0.0.1");
     EXPECT_TRUE(ok) << what << " announces " << describe(l);
   }
 }
@@ -73,7 +75,8 @@ TEST(Localhost, ParticipantAnnouncesOnlyLoopbackAndSharedMemory) {
   udp->interfaceWhiteList.emplace_back("127.0.0.1");
   qos.transport().user_transports.push_back(udp);
   Observer observer;
-  auto* participant = factory->create_participant(static_cast<fdds::DomainId_t>(context->config().domain_id), qos, &observer);
+  auto* participant =
+      factory->create_participant(static_cast<fdds::DomainId_t>(context->config().domain_id), qos, &observer);
   ASSERT_NE(participant, nullptr);
 
   Observer::Announced ours;

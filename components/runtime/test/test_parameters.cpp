@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -57,7 +58,8 @@ void expect_error(const NodeOptions& o, std::vector<std::string> fragments) {
     Configured c(o);
     FAIL() << "construction succeeded";
   } catch (const ParameterError& e) {
-    for (const auto& f : fragments) EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << e.what() << "\nlacks: " << f;
+    for (const auto& f : fragments)
+      EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << e.what() << "\nlacks: " << f;
   }
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Serialized (type-erased) endpoints: the bytes a recorder gets are the CDR of the typed message,
 // a typed subscription in the same process gets a player's bytes as a message (once), and
 // discovery reports the topics and types on the domain.
@@ -7,9 +8,9 @@
 
 #include <fastdds/rtps/common/SerializedPayload.h>
 
-#include <mpar/msgs/sensor_msgs/Image.hpp>
-#include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
 #include <sensor_msgs/msg/ImagePubSubTypes.h>
+#include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
+#include <mpar/msgs/sensor_msgs/Image.hpp>
 #include <mpar/runtime/context.hpp>
 #include <mpar/runtime/executor.hpp>
 #include <mpar/runtime/node.hpp>
@@ -164,7 +165,8 @@ TEST(MatchBook, AnEndpointOfThisProcessHasMatchedOnlyWhatItReported) {
 TEST(SerializedEndpoints, DiscoveryListsTopicsTypesAndOfferedQos) {
   auto node = std::make_shared<Node>(named("disc"));
   auto image_pub = node->create_publisher<sensor_msgs::msg::Image>("camera/image_raw", QoS::sensor_data());
-  auto latched_pub = node->create_publisher<sensor_msgs::msg::CameraInfo>("projector/camera_info", QoS::transient_local());
+  auto latched_pub =
+      node->create_publisher<sensor_msgs::msg::CameraInfo>("projector/camera_info", QoS::transient_local());
   auto context = Context::default_context();
   std::vector<DiscoveredTopic> topics;
   auto find = [&](const std::string& name) -> const DiscoveredTopic* {

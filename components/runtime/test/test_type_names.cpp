@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
 #include <mpar/msgs/apriltag_msgs/AprilTagDetection.hpp>
@@ -38,7 +39,8 @@ void expect_wire_name(const std::string& expected_ros_name) {
   // ROS 2's mangling: pkg/msg/Type -> pkg::msg::dds_::Type_
   const auto slash1 = expected_ros_name.find('/');
   const auto slash2 = expected_ros_name.rfind('/');
-  const std::string wire = expected_ros_name.substr(0, slash1) + "::msg::dds_::" + expected_ros_name.substr(slash2 + 1) + "_";
+  const std::string wire =
+      expected_ros_name.substr(0, slash1) + "::msg::dds_::" + expected_ros_name.substr(slash2 + 1) + "_";
   EXPECT_EQ(std::string(type.getName()), wire);
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The standalone executable of one component: the same library a container loads, run alone.
 // Built once per component with MPAR_COMPONENT_CLASS and MPAR_COMPONENT_DEFAULT_NAME defined.
 #include <cstdio>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mpar_container: loads component libraries by class name and runs them in one process with
 // intra-process delivery, like a ROS 2 component container.
 #include <cstdio>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mpar_launch FILE [name:=value ...]: runs a bringup YAML (processes, containers, components).
 #include <sys/stat.h>
 #include <unistd.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Frames per second of SimRig::step (1280x720 RGB + 640x576 depth, projective texturing on, a new
 // projector frame every step, moving rig, noise on) with the shipped scene and rig files.
 // Usage: bench_sim_rig [frames] [scene file] [moving|static] [linear|nearest] [shadow_map_scale]
@@ -10,11 +11,11 @@
 
 #include <sys/resource.h>
 
+#include <unistd.h>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
-#include <unistd.h>
 
 namespace {
 
@@ -91,15 +92,18 @@ int main(int argc, char** argv) {
   std::printf("%-46s %10.2f %8s\n", "  depth render + read-back", sum.depth_render_ms / frames, "-");
   std::printf("%-46s %10.2f %8s\n", "  depth noise", sum.depth_noise_ms / frames, "-");
   std::printf("%-46s %10.2f %8s\n", "  point cloud", sum.points_ms / frames, "-");
-  std::printf("%-46s %10.2f %8.1f\n", "step: rgb 1280x720 + depth 640x576 + noise", step_ms / frames, 1000.0 * frames / step_ms);
+  std::printf("%-46s %10.2f %8.1f\n", "step: rgb 1280x720 + depth 640x576 + noise", step_ms / frames,
+              1000.0 * frames / step_ms);
   std::printf("%-46s %10.2f %8.1f\n", "closed loop (set image + step)", (set_ms + step_ms) / frames,
               1000.0 * frames / (set_ms + step_ms));
   std::printf("%-46s %10.2f %8s\n", "process CPU time per closed-loop frame", cpu_ms, "-");
   double load[3] = {0, 0, 0};
-  if (getloadavg(load, 3) == 3) std::printf("machine load average (1 min): %.2f on %ld cores\n", load[0], sysconf(_SC_NPROCESSORS_ONLN));
-  mpar::bench::JsonReport report("bench_sim_rig",
-                                 "SimRig::step: 1280x720 RGB + 640x576 depth with noise, projective texturing, new 1920x1080 "
-                                 "projector frame every step");
+  if (getloadavg(load, 3) == 3)
+    std::printf("machine load average (1 min): %.2f on %ld cores\n", load[0], sysconf(_SC_NPROCESSORS_ONLN));
+  mpar::bench::JsonReport report(
+      "bench_sim_rig",
+      "SimRig::step: 1280x720 RGB + 640x576 depth with noise, projective texturing, new 1920x1080 "
+      "projector frame every step");
   report.setting("scene", scene_file.substr(scene_file.find_last_of('/') + 1));
   report.setting("frames", frames);
   report.setting("rig", static_pose ? "static" : "moving");

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/sim_rig/scene_geometry.hpp>
 #include <mpar/sim_rig/tag_family.hpp>
 
@@ -81,9 +82,12 @@ RayCaster::RayCaster(const SceneDescription& scene) : primitives_(std::make_uniq
       rect(scene.tags.family + ":" + std::to_string(t.id), t.centre_m, t.x_axis, t.y_axis, {quad, quad});
     }
   }
-  for (const CheckerboardItem& b : scene.checkerboards) rect(b.name, b.centre_m, b.x_axis, b.y_axis, checkerboard_extent_m(b));
-  for (const BoxItem& b : scene.boxes) p.boxes.push_back({b.name, b.centre_m, rotation_from_rpy_deg(b.rotation_rpy_deg), 0.5 * b.size_m});
-  for (const CylinderItem& c : scene.cylinders) p.cylinders.push_back({c.name, c.base_centre_m, c.axis.normalized(), c.radius_m, c.height_m});
+  for (const CheckerboardItem& b : scene.checkerboards)
+    rect(b.name, b.centre_m, b.x_axis, b.y_axis, checkerboard_extent_m(b));
+  for (const BoxItem& b : scene.boxes)
+    p.boxes.push_back({b.name, b.centre_m, rotation_from_rpy_deg(b.rotation_rpy_deg), 0.5 * b.size_m});
+  for (const CylinderItem& c : scene.cylinders)
+    p.cylinders.push_back({c.name, c.base_centre_m, c.axis.normalized(), c.radius_m, c.height_m});
   for (const MeshItem& item : scene.meshes) {
     const render::Mesh mesh = load_mesh_file(item);
     Primitives::Triangles tri;

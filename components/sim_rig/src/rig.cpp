@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/sim_rig/rig.hpp>
 #include <mpar/sim_rig/scene.hpp>
 
@@ -189,11 +190,13 @@ std::vector<std::string> RigDescription::violations() const {
   rule(lighting.projector_brightness >= 0.0 && lighting.projector_brightness <= 10.0,
        "lighting.projector_brightness: must be in [0, 10]");
   rule(image_noise.exposure > 0.0 && image_noise.exposure <= 100.0, "image_noise.exposure: must be in (0, 100]");
-  rule(image_noise.blur_sigma_px >= 0.0 && image_noise.blur_sigma_px <= 20.0, "image_noise.blur_sigma_px: must be in [0, 20]");
+  rule(image_noise.blur_sigma_px >= 0.0 && image_noise.blur_sigma_px <= 20.0,
+       "image_noise.blur_sigma_px: must be in [0, 20]");
   rule(image_noise.gaussian_sigma >= 0.0 && image_noise.gaussian_sigma <= 100.0,
        "image_noise.gaussian_sigma: must be in [0, 100] grey levels");
   rule(depth_noise.sigma_a_m >= 0.0 && depth_noise.sigma_a_m <= 1.0, "depth_noise.sigma_a_m: must be in [0, 1]");
-  rule(depth_noise.sigma_b_per_m >= 0.0 && depth_noise.sigma_b_per_m <= 1.0, "depth_noise.sigma_b_per_m: must be in [0, 1]");
+  rule(depth_noise.sigma_b_per_m >= 0.0 && depth_noise.sigma_b_per_m <= 1.0,
+       "depth_noise.sigma_b_per_m: must be in [0, 1]");
   if (projector_focal_change.enabled) {
     rule(projector_focal_change.reference_distance_m > 0.0, "projector_focal_change.reference_distance_m: must be > 0");
     rule(std::abs(projector_focal_change.relative_change_per_m) < 0.5,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/sim_rig/scene.hpp>
 #include <mpar/sim_rig/tag_family.hpp>
 
@@ -20,8 +21,10 @@ std::string str(const Eigen::Vector3d& v) {
 
 void check_axes(std::vector<std::string>& out, const std::string& key, const Eigen::Vector3d& x,
                 const Eigen::Vector3d& y) {
-  if (std::abs(x.norm() - 1.0) > kAxisTolerance) out.push_back(key + ".x_axis: must be a unit vector (got " + str(x) + ")");
-  if (std::abs(y.norm() - 1.0) > kAxisTolerance) out.push_back(key + ".y_axis: must be a unit vector (got " + str(y) + ")");
+  if (std::abs(x.norm() - 1.0) > kAxisTolerance)
+    out.push_back(key + ".x_axis: must be a unit vector (got " + str(x) + ")");
+  if (std::abs(y.norm() - 1.0) > kAxisTolerance)
+    out.push_back(key + ".y_axis: must be a unit vector (got " + str(y) + ")");
   if (std::abs(x.dot(y)) > kAxisTolerance) out.push_back(key + ".y_axis: must be perpendicular to x_axis");
 }
 
@@ -86,8 +89,8 @@ std::vector<std::string> SceneDescription::violations() const {
     const TagItem& t = tags.items[i];
     const std::string key = idx("tags.items", i);
     if (family_ok && (t.id < 0 || t.id >= info.ncodes)) {
-      out.push_back(key + ".id: must be in [0, " + std::to_string(info.ncodes - 1) + "] for " + tags.family +
-                    " (got " + std::to_string(t.id) + ")");
+      out.push_back(key + ".id: must be in [0, " + std::to_string(info.ncodes - 1) + "] for " + tags.family + " (got " +
+                    std::to_string(t.id) + ")");
     }
     if (!ids.insert(t.id).second) out.push_back(key + ".id: duplicate tag id " + std::to_string(t.id));
     if (!(t.size_m > 0.0)) out.push_back(key + ".size_m: must be > 0");

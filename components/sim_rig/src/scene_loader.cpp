@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/sim_rig/scene.hpp>
 
 #include "yaml_params.hpp"
@@ -87,7 +88,8 @@ SceneDescription load_scene(const std::string& file) {
     MeshItem m;
     r.read("name", m.name, true);
     r.read("file", m.file, true);
-    if (!m.file.empty() && std::filesystem::path(m.file).is_relative()) m.file = (base / m.file).lexically_normal().string();
+    if (!m.file.empty() && std::filesystem::path(m.file).is_relative())
+      m.file = (base / m.file).lexically_normal().string();
     r.read("translation_m", m.translation_m, false);
     r.read("rotation_rpy_deg", m.rotation_rpy_deg, false);
     r.read("scale", m.scale, false);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/sim_rig/scene_geometry.hpp>
 #include <mpar/sim_rig/tag_family.hpp>
 
@@ -36,8 +37,8 @@ Eigen::Vector2d checkerboard_extent_m(const CheckerboardItem& b) {
 }
 
 render::Mesh load_mesh_file(const MeshItem& item) {
-  const aiScene* scene = aiImportFile(item.file.c_str(), aiProcess_Triangulate | aiProcess_PreTransformVertices |
-                                                             aiProcess_JoinIdenticalVertices);
+  const aiScene* scene = aiImportFile(
+      item.file.c_str(), aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_JoinIdenticalVertices);
   if (scene == nullptr) {
     throw std::runtime_error("mesh '" + item.name + "': cannot read " + item.file + ": " + aiGetErrorString());
   }

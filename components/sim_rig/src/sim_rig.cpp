@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/sim_rig/sim_rig.hpp>
 
 #include <chrono>
@@ -11,7 +12,8 @@ namespace {
 SceneDescription validated(SceneDescription scene) {
   const auto v = scene.violations();
   if (!v.empty()) {
-    std::string text = "invalid scene '" + scene.name + "'" + (scene.source_file.empty() ? "" : " (" + scene.source_file + ")") + ":";
+    std::string text =
+        "invalid scene '" + scene.name + "'" + (scene.source_file.empty() ? "" : " (" + scene.source_file + ")") + ":";
     for (const auto& s : v) text += "\n  " + s;
     throw std::invalid_argument(text);
   }
@@ -132,7 +134,8 @@ SimFrame SimRig::step(double t_s) {
   return f;
 }
 
-std::optional<Eigen::Vector3d> SimRig::projector_pixel_to_world(const Eigen::Vector2d& uv, const SimFrame& frame) const {
+std::optional<Eigen::Vector3d> SimRig::projector_pixel_to_world(const Eigen::Vector2d& uv,
+                                                                const SimFrame& frame) const {
   return sim_rig::projector_pixel_to_world(caster_, frame.projector_intrinsics_true, frame.T_world_projector, uv);
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // sim_rig component: the simulated camera–projector–depth rig as a node speaking the same
 // topics as hardware. Closed loop: the camera sees the scene lit by the latest projector/image.
 #include <atomic>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/sim_rig/scene.hpp>
 #include <mpar/sim_rig/trajectory.hpp>
 
@@ -41,7 +42,8 @@ Trajectory::Trajectory(const TrajectorySettings& settings, std::uint32_t seed) :
         for (double w : weights) {
           const double period = r.period_min_s + (r.period_max_s - r.period_min_s) * unit(rng);
           // Half weights: sin(.) - sin(phase) spans up to 2, so the sum stays within the amplitude.
-          waves_[static_cast<std::size_t>(dof)].push_back({0.5 * amplitude * w / sum, 1.0 / period, 2.0 * M_PI * unit(rng)});
+          waves_[static_cast<std::size_t>(dof)].push_back(
+              {0.5 * amplitude * w / sum, 1.0 / period, 2.0 * M_PI * unit(rng)});
         }
       }
       break;

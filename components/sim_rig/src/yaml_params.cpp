@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "yaml_params.hpp"
 
 #include <cmath>
@@ -8,8 +9,8 @@ namespace mpar::sim_rig {
 
 void ErrorList::throw_if_any(const std::string& what) const {
   if (errors_.empty()) return;
-  std::string text = "invalid " + what + " (" + std::to_string(errors_.size()) + " problem" +
-                     (errors_.size() == 1 ? "" : "s") + "):";
+  std::string text =
+      "invalid " + what + " (" + std::to_string(errors_.size()) + " problem" + (errors_.size() == 1 ? "" : "s") + "):";
   for (const auto& e : errors_) text += "\n  " + e;
   throw std::invalid_argument(text);
 }

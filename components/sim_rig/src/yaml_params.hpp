@@ -1,10 +1,11 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Strict YAML reading: every problem (missing key, wrong type, unknown key) is collected with the
 // file and the full key path, so one exception can report all of them at once.
 
-#include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Core>
 
 #include <memory>
 #include <optional>

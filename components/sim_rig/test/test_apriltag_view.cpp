@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/sim_rig/sim_rig.hpp>
 
 #include "test_support.hpp"
@@ -49,8 +50,8 @@ std::vector<Detection> detect_tag36h11(const cv::Mat& bgr) {
 TEST(AprilTagView, DetectedCornersMatchProjectedGroundTruth) {
   const std::vector<Eigen::Isometry3d> poses = {
       render::look_at({0.0, 0.0, 1.0}, {0.0, 0.0, 0.0}, {0, 1, 0}),
-      render::look_at({0.55, 0.1, 1.05}, {0.02, -0.01, 0.0}, {0, 1, 0}),                 // ~28° oblique
-      render::look_at({-0.45, -0.25, 1.2}, {0.0, 0.0, 0.0}, {0.26, 0.97, 0.0}),        // rolled
+      render::look_at({0.55, 0.1, 1.05}, {0.02, -0.01, 0.0}, {0, 1, 0}),         // ~28° oblique
+      render::look_at({-0.45, -0.25, 1.2}, {0.0, 0.0, 0.0}, {0.26, 0.97, 0.0}),  // rolled
       render::look_at({0.1, 0.3, 0.75}, {0.0, 0.0, 0.0}, {0, 1, 0}),
   };
   RigDescription rig = test::with_fixed_poses(test::noise_free_rig(), TrajectoryAnchor::camera, poses);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/sim_rig/scene.hpp>
 #include <mpar/sim_rig/scene_geometry.hpp>
 
@@ -63,7 +64,8 @@ TEST(RayCaster, ProjectorPixelGroundTruthProjectsBackToThePixel) {
   const RayCaster caster(primitives_scene());
   render::PinholeIntrinsics kp{1536.0, 1536.0, 960.0, 880.0, 1920, 1080, 0.1, 10.0};
   const Eigen::Isometry3d T_world_projector = render::look_at({0.2, -0.5, 1.6}, {0.0, 0.2, 0.0}, {0, 0, 1});
-  for (const Eigen::Vector2d& uv : {Eigen::Vector2d(960.0, 880.0), Eigen::Vector2d(12.5, 40.25), Eigen::Vector2d(1900.0, 1070.0)}) {
+  for (const Eigen::Vector2d& uv :
+       {Eigen::Vector2d(960.0, 880.0), Eigen::Vector2d(12.5, 40.25), Eigen::Vector2d(1900.0, 1070.0)}) {
     const auto p = projector_pixel_to_world(caster, kp, T_world_projector, uv);
     ASSERT_TRUE(p.has_value());
     const auto back = render::project(kp, T_world_projector.inverse() * *p);

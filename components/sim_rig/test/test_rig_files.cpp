@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/sim_rig/rig.hpp>
 
 #include "test_support.hpp"
@@ -52,7 +53,8 @@ TEST(RigFiles, BadFilesFailNamingFileAndKey) {
       {"missing intrinsic", "fy: 504.4, ", "", "depth_camera.fy", "missing required key"},
       {"unknown key", "blur_sigma_px: 0.5,", "blur_sigma_px: 0.5, vignetting: 0.2,", "image_noise.vignetting",
        "unknown key"},
-      {"bad trajectory type", "type: sweep ", "type: teleport ", "trajectory.type", "must be one of fixed, sweep, random"},
+      {"bad trajectory type", "type: sweep ", "type: teleport ", "trajectory.type",
+       "must be one of fixed, sweep, random"},
       {"non-rigid pose", "up: [0.0, 1.0, 0.0]\n    distances_m", "up: [0.0, 2.0, 0.0]\n    distances_m",
        "trajectory.sweep.up", "unit vector"},
       {"not a number", "ambient: 0.35", "ambient: .nan", "lighting.ambient", "must be finite"},

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/sim_rig/scene.hpp>
 #include <mpar/sim_rig/scene_geometry.hpp>
 #include <mpar/sim_rig/tag_family.hpp>
@@ -87,9 +88,8 @@ TEST(SceneFiles, BadFilesFailNamingFileAndKey) {
       {"duplicate id", "{id: 13,", "{id: 12,", "tags.items[13].id", "duplicate tag id 12"},
       {"id out of range", "{id: 13,", "{id: 600,", "tags.items[13].id", "must be in [0, 586]"},
       {"wrong type", "size_m: 0.10 ", "size_m: big ", "tags.size_m", "expected a number"},
-      {"missing mesh file", "tags:\n",
-       "meshes:\n  - {name: statue, file: meshes/statue_missing.obj}\ntags:\n", "meshes[0].file",
-       "mesh file does not exist"},
+      {"missing mesh file", "tags:\n", "meshes:\n  - {name: statue, file: meshes/statue_missing.obj}\ntags:\n",
+       "meshes[0].file", "mesh file does not exist"},
   };
   TempDir dir;
   for (const BadScene& c : cases) {
@@ -103,7 +103,8 @@ TEST(SceneFiles, BadFilesFailNamingFileAndKey) {
 
 TEST(SceneFiles, AllProblemsAreReportedAtOnce) {
   TempDir dir;
-  const std::string file = dir.write("scene.yaml", "name: x\nplanes:\n  - {name: w, centre_m: [0, 0], size_m: [1, -1], shiny: 1}\n");
+  const std::string file =
+      dir.write("scene.yaml", "name: x\nplanes:\n  - {name: w, centre_m: [0, 0], size_m: [1, -1], shiny: 1}\n");
   const std::string msg = invalid_argument_message([&] { load_scene(file); });
   EXPECT_NE(msg.find("planes[0].centre_m: expected 3 numbers"), std::string::npos) << msg;
   EXPECT_NE(msg.find("planes[0].shiny: unknown key"), std::string::npos) << msg;
@@ -139,7 +140,6 @@ TEST(SceneFiles, MeshFileIsLoadedRelativeToTheSceneAndRayCast) {
   EXPECT_FALSE(caster.cast({0.15, 0.0, 2.0}, {0, 0, -1}).has_value());
 }
 
-
 // The pose estimator is given params/tag_map_wall.yaml; the rendered poster must be exactly that
 // map (its tag frames are x right, y up, z out of the wall; corners in apriltag order).
 TEST(SceneFiles, PlanarWallMatchesTheTagMapThePipelineIsGiven) {
@@ -158,7 +158,8 @@ TEST(SceneFiles, PlanarWallMatchesTheTagMapThePipelineIsGiven) {
     const Eigen::Vector3d expected[4] = {c + R * Eigen::Vector3d(-h, -h, 0), c + R * Eigen::Vector3d(h, -h, 0),
                                          c + R * Eigen::Vector3d(h, h, 0), c + R * Eigen::Vector3d(-h, h, 0)};
     for (int k = 0; k < 4; ++k) {
-      EXPECT_NEAR((scene_map.at(id)[static_cast<std::size_t>(k)] - expected[k]).norm(), 0.0, 1e-9) << "id " << id << " corner " << k;
+      EXPECT_NEAR((scene_map.at(id)[static_cast<std::size_t>(k)] - expected[k]).norm(), 0.0, 1e-9)
+          << "id " << id << " corner " << k;
     }
   }
 }

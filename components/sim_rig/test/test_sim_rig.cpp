@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/sim_rig/sim_rig.hpp>
 
 #include "test_support.hpp"
@@ -38,15 +39,16 @@ TEST(SimRig, ProjectedSquareAppearsWhereRayCastingPredicts) {
     const SimFrame dark = sim.step(t);
     // Squares aimed at the plain white poster band above the tag rows (uniform albedo around
     // them); the ground truth below comes from ray casting the chosen pixel, not from the aim.
-    for (const Eigen::Vector3d& aim : {Eigen::Vector3d(-0.2, 0.25, 0.0), Eigen::Vector3d(0.15, 0.3, 0.0),
-                                       Eigen::Vector3d(0.35, 0.22, 0.0)}) {
+    for (const Eigen::Vector3d& aim :
+         {Eigen::Vector3d(-0.2, 0.25, 0.0), Eigen::Vector3d(0.15, 0.3, 0.0), Eigen::Vector3d(0.35, 0.22, 0.0)}) {
       const auto aim_px = render::project(dark.projector_intrinsics_true, dark.T_world_projector.inverse() * aim);
       ASSERT_TRUE(aim_px.has_value());
       const Eigen::Vector2d centre(std::round(aim_px->x()), std::round(aim_px->y()));
       ASSERT_TRUE(centre.x() > 10 && centre.y() > 10 && centre.x() < kp.width - 10 && centre.y() < kp.height - 10)
           << "test geometry: aim outside the projector frame";
       cv::Mat frame = black.clone();
-      frame(cv::Rect(static_cast<int>(centre.x()) - 4, static_cast<int>(centre.y()) - 4, 9, 9)).setTo(cv::Scalar::all(255));
+      frame(cv::Rect(static_cast<int>(centre.x()) - 4, static_cast<int>(centre.y()) - 4, 9, 9))
+          .setTo(cv::Scalar::all(255));
       sim.set_projector_image(frame);
       const SimFrame lit = sim.step(t);
       const auto truth_world = sim.projector_pixel_to_world(centre, lit);
@@ -72,7 +74,8 @@ TEST(SimRig, ProjectorFocalLengthChangesWithDistance) {
   const SimFrame f = sim.step(0.0);
   EXPECT_NEAR(f.projector_distance_m, 1.3, 1e-9);
   const auto& fc = sim.rig().projector_focal_change;
-  const double expected = sim.rig().truth.projector.fx * (1.0 + fc.relative_change_per_m * (1.3 - fc.reference_distance_m));
+  const double expected =
+      sim.rig().truth.projector.fx * (1.0 + fc.relative_change_per_m * (1.3 - fc.reference_distance_m));
   EXPECT_NEAR(f.projector_intrinsics_true.fx, expected, 1e-9);
   EXPECT_NE(f.projector_intrinsics_true.fx, sim.rig().truth.projector.fx);
 }
@@ -80,7 +83,8 @@ TEST(SimRig, ProjectorFocalLengthChangesWithDistance) {
 // Depth points of the wall lie on the plane z = 0 within the configured noise.
 TEST(SimRig, DepthPointsLieOnTheWallWithinConfiguredNoise) {
   const std::vector<Eigen::Isometry3d> poses = {render::look_at({0.3, 0.1, 1.6}, {0.0, 0.0, 0.0}, {0, 1, 0})};
-  RigDescription rig = test::with_fixed_poses(load_rig(test::params_file("sim_rig.yaml")), TrajectoryAnchor::camera, poses);
+  RigDescription rig =
+      test::with_fixed_poses(load_rig(test::params_file("sim_rig.yaml")), TrajectoryAnchor::camera, poses);
   SimRig sim(planar_scene(), rig);
   const SimFrame f = sim.step(0.0);
   ASSERT_EQ(f.depth_points_xyz.type(), CV_32FC3);
@@ -111,8 +115,8 @@ TEST(SimRig, DepthPointsLieOnTheWallWithinConfiguredNoise) {
   ASSERT_GT(count, 300000);
   const double mean = sum / count;
   const double rms = std::sqrt(sum_sq / count);
-  std::printf("wall depth residuals: %d points, mean %.4f sigma, rms %.4f sigma, %.3f%% beyond 3 sigma\n", count, mean, rms,
-              100.0 * outside_3sigma / count);
+  std::printf("wall depth residuals: %d points, mean %.4f sigma, rms %.4f sigma, %.3f%% beyond 3 sigma\n", count, mean,
+              rms, 100.0 * outside_3sigma / count);
   EXPECT_NEAR(mean, 0.0, 0.01);
   EXPECT_NEAR(rms, 1.0, 0.03);
   EXPECT_LT(static_cast<double>(outside_3sigma) / count, 0.004);  // Gaussian: 0.27 %
@@ -121,7 +125,8 @@ TEST(SimRig, DepthPointsLieOnTheWallWithinConfiguredNoise) {
 TEST(SimRig, SameSeedIsBitIdenticalDifferentSeedDiffers) {
   const std::vector<Eigen::Isometry3d> poses = {render::look_at({0.2, 0.0, 1.1}, {0.0, 0.0, 0.0}, {0, 1, 0}),
                                                 render::look_at({-0.2, 0.1, 1.0}, {0.0, 0.0, 0.0}, {0, 1, 0})};
-  RigDescription rig = test::with_fixed_poses(load_rig(test::params_file("sim_rig.yaml")), TrajectoryAnchor::camera, poses);
+  RigDescription rig =
+      test::with_fixed_poses(load_rig(test::params_file("sim_rig.yaml")), TrajectoryAnchor::camera, poses);
   const auto run = [&](std::uint32_t seed) {
     rig.seed = seed;
     SimRig sim(planar_scene(), rig);
@@ -170,7 +175,6 @@ TEST(SimRig, FromFilesAndTruePosesFollowTheExtrinsics) {
   EXPECT_TRUE(T_wp.isApprox(sim->trajectory().T_world_anchor(3.5), 1e-12));
   EXPECT_EQ(sim->tag_map().size(), 1U);
 }
-
 
 // The rendered depth of the corner scene (planes, boxes, cylinders) agrees with the exact ray
 // caster that provides the ground truth, away from depth discontinuities.
@@ -226,7 +230,6 @@ TEST(SimRig, RenderedDepthAgreesWithRayCasterOnTheCornerScene) {
     EXPECT_GT(surfaces_seen[s], 20) << s << " not compared";
   }
 }
-
 
 // The checkerboard scene (calibration target): OpenCV's sub-pixel corners in a noise-free view
 // match the projected inner corners (OpenCV and the renderer share the pixel convention). A

@@ -1,7 +1,8 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
-#include <mpar_test/error_message.hpp>
 #include <mpar/sim_rig/rig.hpp>
+#include <mpar_test/error_message.hpp>
 
 #include <gtest/gtest.h>
 
@@ -29,9 +30,8 @@ class TempDir {
  public:
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = std::filesystem::temp_directory_path() /
-            ("mpar_sim_rig_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-             std::to_string(::getpid()));
+    path_ = std::filesystem::temp_directory_path() / ("mpar_sim_rig_" + std::string(info->test_suite_name()) + "_" +
+                                                      info->name() + "_" + std::to_string(::getpid()));
     std::filesystem::create_directories(path_);
   }
   ~TempDir() {
@@ -57,7 +57,6 @@ inline std::string replaced(std::string text, const std::string& from, const std
 }
 
 using mpar_test::invalid_argument_message;
-
 
 /// The shipped rig with image noise, blur and depth noise switched off.
 inline RigDescription noise_free_rig() {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <mpar/sim_rig/trajectory.hpp>
 
 #include "test_support.hpp"

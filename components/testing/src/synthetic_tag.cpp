@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "mpar/testing/synthetic_tag.hpp"
 
 #include <opencv2/imgproc.hpp>
@@ -31,8 +32,7 @@ cv::Mat render_tags(cv::Size size, const std::vector<SyntheticTag>& tags, int su
   for (const auto& tag : tags) {
     const cv::Mat cells = tag_cells(tag.family, tag.id);
     const cv::Matx33d h = hi_from_px * tag.H_px_cells * cells_from_src;
-    cv::warpPerspective(cells, canvas, cv::Mat(h), canvas.size(), cv::INTER_NEAREST,
-                        cv::BORDER_TRANSPARENT);
+    cv::warpPerspective(cells, canvas, cv::Mat(h), canvas.size(), cv::INTER_NEAREST, cv::BORDER_TRANSPARENT);
   }
   cv::Mat out;
   cv::resize(canvas, out, size, 0, 0, cv::INTER_AREA);

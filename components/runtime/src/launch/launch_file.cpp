@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "launch/launch_file.hpp"
 
 #include <cstdlib>
@@ -23,7 +24,10 @@ std::string substitute(const std::string& in, const Ctx& c, const std::string& w
   std::size_t i = 0;
   while (i < in.size()) {
     const auto start = in.find("$(", i);
-    if (start == std::string::npos) { out += in.substr(i); break; }
+    if (start == std::string::npos) {
+      out += in.substr(i);
+      break;
+    }
     out += in.substr(i, start - i);
     const auto end = in.find(')', start);
     if (end == std::string::npos) throw LaunchError(where + ": unterminated substitution in '" + in + "'");
@@ -52,7 +56,8 @@ std::string substitute(const std::string& in, const Ctx& c, const std::string& w
     } else if (verb == "dirname") {
       out += c.dir;
     } else {
-      throw LaunchError(where + ": unknown substitution '$(" + verb + " ...)' (known: var, env, find-pkg-share, dirname)");
+      throw LaunchError(where + ": unknown substitution '$(" + verb +
+                        " ...)' (known: var, env, find-pkg-share, dirname)");
     }
     i = end + 1;
   }
@@ -132,11 +137,26 @@ Wiring read_wiring(const YAML::Node& n, const Ctx& c, const std::string& where) 
 
 std::vector<std::string> ros_args(const Wiring& w) {
   std::vector<std::string> a{"--ros-args"};
-  if (!w.name.empty()) { a.push_back("-r"); a.push_back("__node:=" + w.name); }
-  if (!w.ns.empty()) { a.push_back("-r"); a.push_back("__ns:=" + w.ns); }
-  for (const auto& f : w.param_files) { a.push_back("--params-file"); a.push_back(f); }
-  for (const auto& [k, v] : w.params) { a.push_back("-p"); a.push_back(k + ":=" + v); }
-  for (const auto& [f, t] : w.remaps) { a.push_back("-r"); a.push_back(f + ":=" + t); }
+  if (!w.name.empty()) {
+    a.push_back("-r");
+    a.push_back("__node:=" + w.name);
+  }
+  if (!w.ns.empty()) {
+    a.push_back("-r");
+    a.push_back("__ns:=" + w.ns);
+  }
+  for (const auto& f : w.param_files) {
+    a.push_back("--params-file");
+    a.push_back(f);
+  }
+  for (const auto& [k, v] : w.params) {
+    a.push_back("-p");
+    a.push_back(k + ":=" + v);
+  }
+  for (const auto& [f, t] : w.remaps) {
+    a.push_back("-r");
+    a.push_back(f + ":=" + t);
+  }
   return a;
 }
 
@@ -191,7 +211,8 @@ LaunchPlan load_launch_file(const std::string& path, const std::map<std::string,
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YAML::Node e = list[i];
     const std::string where = path + ": launch[" + std::to_string(i) + "]";
-    if (!e.IsMap() || e.size() != 1) throw LaunchError(where + ": each entry is a map with one key (arg, node, node_container)");
+    if (!e.IsMap() || e.size() != 1)
+      throw LaunchError(where + ": each entry is a map with one key (arg, node, node_container)");
     const std::string kind = e.begin()->first.as<std::string>();
     const YAML::Node n = e.begin()->second;
     const std::string w = where + "." + kind;
@@ -209,7 +230,10 @@ LaunchPlan load_launch_file(const std::string& path, const std::map<std::string,
         throw LaunchError(path + ": launch argument '" + name + "' is required (give " + name + ":=value)");
       }
     } else if (kind == "node") {
-      check_keys(n, {"pkg", "exec", "name", "namespace", "param", "remap", "respawn", "respawn_delay", "on_exit", "output", "args"}, w);
+      check_keys(n,
+                 {"pkg", "exec", "name", "namespace", "param", "remap", "respawn", "respawn_delay", "on_exit", "output",
+                  "args"},
+                 w);
       ProcessSpec p;
       p.argv.push_back(executable(n, c, w));
       if (n["args"]) {
@@ -230,7 +254,10 @@ LaunchPlan load_launch_file(const std::string& path, const std::map<std::string,
       read_respawn(n, c, w, p);
       plan.processes.push_back(std::move(p));
     } else if (kind == "node_container") {
-      check_keys(n, {"pkg", "exec", "name", "namespace", "composable_node", "respawn", "respawn_delay", "on_exit", "output", "threads"}, w);
+      check_keys(n,
+                 {"pkg", "exec", "name", "namespace", "composable_node", "respawn", "respawn_delay", "on_exit",
+                  "output", "threads"},
+                 w);
       ProcessSpec p;
       p.argv.push_back(executable(n, c, w));
       const Wiring wiring = read_wiring(n, c, w);
@@ -239,11 +266,15 @@ LaunchPlan load_launch_file(const std::string& path, const std::map<std::string,
       p.spec_path = env.scratch_dir + "/" + p.label + "_" + std::to_string(containers++) + ".components.yaml";
       p.argv.push_back("--components");
       p.argv.push_back(p.spec_path);
-      if (n["threads"]) { p.argv.push_back("--threads"); p.argv.push_back(str(n["threads"], c, w + ".threads")); }
+      if (n["threads"]) {
+        p.argv.push_back("--threads");
+        p.argv.push_back(str(n["threads"], c, w + ".threads"));
+      }
       for (auto& a : ros_args(wiring)) p.argv.push_back(a);
       read_respawn(n, c, w, p);
       const YAML::Node comps = n["composable_node"];
-      if (!comps || !comps.IsSequence() || comps.size() == 0) throw LaunchError(w + ": 'composable_node' must be a non-empty list");
+      if (!comps || !comps.IsSequence() || comps.size() == 0)
+        throw LaunchError(w + ": 'composable_node' must be a non-empty list");
       std::string spec = "components:\n";
       for (std::size_t k = 0; k < comps.size(); ++k) {
         const std::string cw = w + ".composable_node[" + std::to_string(k) + "]";
@@ -257,9 +288,11 @@ LaunchPlan load_launch_file(const std::string& path, const std::map<std::string,
         spec += "    parameter_files: [";
         for (std::size_t f = 0; f < cwr.param_files.size(); ++f) spec += (f ? ", " : "") + q(cwr.param_files[f]);
         spec += "]\n    parameters: {";
-        for (std::size_t f = 0; f < cwr.params.size(); ++f) spec += (f ? ", " : "") + q(cwr.params[f].first) + ": " + q(cwr.params[f].second);
+        for (std::size_t f = 0; f < cwr.params.size(); ++f)
+          spec += (f ? ", " : "") + q(cwr.params[f].first) + ": " + q(cwr.params[f].second);
         spec += "}\n    remaps: {";
-        for (std::size_t f = 0; f < cwr.remaps.size(); ++f) spec += (f ? ", " : "") + q(cwr.remaps[f].first) + ": " + q(cwr.remaps[f].second);
+        for (std::size_t f = 0; f < cwr.remaps.size(); ++f)
+          spec += (f ? ", " : "") + q(cwr.remaps[f].first) + ": " + q(cwr.remaps[f].second);
         spec += "}\n";
       }
       p.spec_content = spec;
@@ -272,7 +305,8 @@ LaunchPlan load_launch_file(const std::string& path, const std::map<std::string,
     if (!declared.count(k)) {
       std::string list;
       for (const auto& d : declared) list += (list.empty() ? "" : ", ") + d;
-      throw LaunchError(path + ": argument '" + k + "' is not declared (declared: " + (list.empty() ? "none" : list) + ")");
+      throw LaunchError(path + ": argument '" + k + "' is not declared (declared: " + (list.empty() ? "none" : list) +
+                        ")");
     }
   }
   plan.args = c.vars;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <map>
@@ -36,8 +37,8 @@ struct LaunchPlan {
 };
 
 struct LaunchEnvironment {
-  std::string bin_dir;    ///< where executables of package 'mpar' live
-  std::string share_dir;  ///< $(find-pkg-share mpar)
+  std::string bin_dir;      ///< where executables of package 'mpar' live
+  std::string share_dir;    ///< $(find-pkg-share mpar)
   std::string scratch_dir;  ///< where container spec files are written
 };
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Launch-file `param` values as the YAML text a node parses (`-p name:=text`, or the container
 // spec), typed as ROS 2 launch types them: launch_ros reads every string value (quoted in the
@@ -31,7 +32,8 @@ inline std::string scalar_value_text(const std::string& text, const std::string&
   if (n.IsMap()) throw LaunchError(where + ": value '" + text + "' reads as a YAML map; " + rule);
   if (n.IsSequence()) {
     for (const auto& e : n) {
-      if (!e.IsScalar()) throw LaunchError(where + ": value '" + text + "' is a list with a nested list or map; " + rule);
+      if (!e.IsScalar())
+        throw LaunchError(where + ": value '" + text + "' is a list with a nested list or map; " + rule);
     }
   }
   return text;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "launch/process_supervisor.hpp"
 
 #include <signal.h>
@@ -21,9 +22,7 @@ struct Child {
   double respawn_at = -1.0;  ///< steady seconds, < 0 if not pending
 };
 
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 pid_t start(const ProcessSpec& p, const sigset_t& original_mask) {
   if (!p.spec_path.empty()) {
@@ -79,7 +78,11 @@ int supervise(const LaunchPlan& plan, double stop_timeout_s) {
   for (auto& c : children) {
     c.pid = start(*c.spec, original);
     c.running = c.pid > 0;
-    if (!c.running) { exit_code = 1; stopping = true; break; }
+    if (!c.running) {
+      exit_code = 1;
+      stopping = true;
+      break;
+    }
   }
 
   double stop_deadline = -1.0;
@@ -131,9 +134,11 @@ int supervise(const LaunchPlan& plan, double stop_timeout_s) {
         c.running = false;
         const bool failed = !WIFEXITED(status) || WEXITSTATUS(status) != 0;
         if (WIFEXITED(status)) {
-          std::fprintf(stderr, "[launch] %s (pid %d) exited with code %d\n", c.spec->label.c_str(), pid, WEXITSTATUS(status));
+          std::fprintf(stderr, "[launch] %s (pid %d) exited with code %d\n", c.spec->label.c_str(), pid,
+                       WEXITSTATUS(status));
         } else {
-          std::fprintf(stderr, "[launch] %s (pid %d) died of signal %d\n", c.spec->label.c_str(), pid, WTERMSIG(status));
+          std::fprintf(stderr, "[launch] %s (pid %d) died of signal %d\n", c.spec->label.c_str(), pid,
+                       WTERMSIG(status));
         }
         if (stopping) break;
         if (c.spec->shutdown_on_exit) {
@@ -162,7 +167,8 @@ int supervise(const LaunchPlan& plan, double stop_timeout_s) {
       killed = true;
       for (auto& c : children) {
         if (c.running) {
-          std::fprintf(stderr, "[launch] %s did not stop within %.1f s: SIGKILL\n", c.spec->label.c_str(), stop_timeout_s);
+          std::fprintf(stderr, "[launch] %s did not stop within %.1f s: SIGKILL\n", c.spec->label.c_str(),
+                       stop_timeout_s);
           kill(c.pid, SIGKILL);
         }
       }

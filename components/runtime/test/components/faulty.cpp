@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Test component: fails at construction when `fail` is true, as a misconfigured component does.
 #include <stdexcept>
 

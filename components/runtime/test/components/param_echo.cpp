@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Test component: declares one parameter of each type and logs the values it got, with their
 // types, in one line ("param_echo: name=value (type) ..."), for the launch tests.
 #include <string>

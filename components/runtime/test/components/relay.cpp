@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Test component: relays `chatter` to `relayed` with x := gain * x + offset.
 #include <mpar/msgs/geometry_msgs/PoseStamped.hpp>
 #include <mpar/runtime/component.hpp>

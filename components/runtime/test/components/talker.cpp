@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Test component: once someone listens, publishes `count` numbered poses on `chatter`.
 #include <mpar/msgs/geometry_msgs/PoseStamped.hpp>
 #include <mpar/runtime/component.hpp>

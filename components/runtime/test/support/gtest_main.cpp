@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // main() of every MPAR GoogleTest executable. ctest sets loopback-only discovery and a domain per
 // test; a test binary started by hand gets loopback-only discovery too, so no test ever sends
 // DDS traffic to another interface.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <cstdint>
@@ -8,11 +9,11 @@ namespace mpar::apriltag {
 
 /// Bounds and target of the per-frame choice of quad_decimate (DetectorSettings::adaptive_*).
 struct AdaptiveDecimationSettings {
-  double min_decimate = 1.0;         ///< lower bound (DetectorSettings::quad_decimate)
-  double max_decimate = 2.0;         ///< upper bound
-  double min_tag_edge_px = 24.0;     ///< smallest tag's shortest edge kept on the decimated image
-  int window_frames = 10;            ///< recent frames whose smallest tag counts
-  int full_search_every_frames = 10; ///< every n-th frame at min_decimate (new far tags); 0 = never
+  double min_decimate = 1.0;          ///< lower bound (DetectorSettings::quad_decimate)
+  double max_decimate = 2.0;          ///< upper bound
+  double min_tag_edge_px = 24.0;      ///< smallest tag's shortest edge kept on the decimated image
+  int window_frames = 10;             ///< recent frames whose smallest tag counts
+  int full_search_every_frames = 10;  ///< every n-th frame at min_decimate (new far tags); 0 = never
 };
 
 /// libapriltag decimates by 1.5 or by a whole factor (it truncates 2.5 to 2): the decimations it

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <array>
@@ -22,7 +23,7 @@ struct DetectorSettings {
   /// whose edge is below ~10 px x d are lost (range). Corners are refined at full resolution
   /// when refine_edges is on. With adaptive_decimation this is the lower bound.
   double quad_decimate = 1.0;
-  int nthreads = 1;                 ///< 1..64; a second thread does not pay on 2 shared cores
+  int nthreads = 1;  ///< 1..64; a second thread does not pay on 2 shared cores
   /// Gaussian blur of the (decimated) quad-search image, px. Below 0.5 it does nothing (kernel
   /// of 1 px). More: suppresses sensor noise in the search, but merges small tags' borders
   /// (range) and biases corners when refine_edges is off.
@@ -34,17 +35,18 @@ struct DetectorSettings {
   /// Higher: noise in flat areas stops producing candidate segments (speed on noisy, dark
   /// images), but faint tags (low contrast, in shadow, far) are lost. libapriltag's default is 5.
   int min_white_black_diff = 20;
-  int max_hamming = 2;              ///< bits corrected, 0..3 (more: more range on blurry tags, more false ids; 3 costs a large table)
-  double decode_sharpening = 0.25;  ///< >= 0; sharpens the bit samples: helps small/blurred tags decode
-  double min_decision_margin = 0.0; ///< detections below are dropped, >= 0
+  int max_hamming =
+      2;  ///< bits corrected, 0..3 (more: more range on blurry tags, more false ids; 3 costs a large table)
+  double decode_sharpening = 0.25;   ///< >= 0; sharpens the bit samples: helps small/blurred tags decode
+  double min_decision_margin = 0.0;  ///< detections below are dropped, >= 0
   /// Choose quad_decimate per frame in [quad_decimate, quad_decimate_max] from the smallest tag
   /// of recent frames (adaptive_decimation.hpp): speed when tags are large, full range when one
   /// is small; a tag appearing far away is found at the next full-search frame.
   bool adaptive_decimation = true;
-  double quad_decimate_max = 2.0;         ///< upper bound, 1.5 or whole, >= quad_decimate
-  double adaptive_min_tag_edge_px = 24.0; ///< smallest tag's edge kept on the decimated image, > 0
-  int adaptive_window_frames = 10;        ///< 1..1000 frames whose smallest tag counts
-  int adaptive_full_search_every = 10;    ///< every n-th frame at quad_decimate, 0..1000 (0 = never)
+  double quad_decimate_max = 2.0;          ///< upper bound, 1.5 or whole, >= quad_decimate
+  double adaptive_min_tag_edge_px = 24.0;  ///< smallest tag's edge kept on the decimated image, > 0
+  int adaptive_window_frames = 10;         ///< 1..1000 frames whose smallest tag counts
+  int adaptive_full_search_every = 10;     ///< every n-th frame at quad_decimate, 0..1000 (0 = never)
 
   /// Throws std::invalid_argument listing every violation, prefixed by `source` (file or node).
   void validate(const std::string& source = "") const;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <string>
@@ -13,7 +14,6 @@ namespace mpar::apriltag {
 void draw_detections(cv::Mat& bgr, const std::vector<Detection>& detections);
 
 /// A bgr8 copy of `image` (mono8/bgr8/rgb8) with the detections drawn; empty Mat on bad input.
-cv::Mat make_overlay(const cv::Mat& image, const std::string& encoding,
-                     const std::vector<Detection>& detections);
+cv::Mat make_overlay(const cv::Mat& image, const std::string& encoding, const std::vector<Detection>& detections);
 
 }  // namespace mpar::apriltag

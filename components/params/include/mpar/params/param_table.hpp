@@ -40,11 +40,11 @@ enum class Change {
 /// Everything about a parameter but how to reach it in the struct.
 struct Rule {
   std::string name;
-  std::string unit;  ///< "m", "px", "s", "deg", "Hz", ... ; empty for counts, flags and names
-  std::string doc;   ///< one line: what the setting trades
-  std::optional<double> min;  ///< inclusive, applies to numbers and to every element of number lists
-  std::optional<double> max;  ///< inclusive
-  bool min_exclusive = false;  ///< min is a strict bound (a value must be > min)
+  std::string unit;                  ///< "m", "px", "s", "deg", "Hz", ... ; empty for counts, flags and names
+  std::string doc;                   ///< one line: what the setting trades
+  std::optional<double> min;         ///< inclusive, applies to numbers and to every element of number lists
+  std::optional<double> max;         ///< inclusive
+  bool min_exclusive = false;        ///< min is a strict bound (a value must be > min)
   std::vector<std::string> choices;  ///< allowed strings; empty = any
   Change change = Change::at_start;
 };
@@ -178,7 +178,8 @@ Field<S> field(std::string name, T S::*m, std::string unit, std::string doc) {
 template <class S, class M, class T>
 Field<S> field(std::string name, M S::*outer, T M::*inner, std::string unit, std::string doc) {
   return detail::make_field<S, T>(
-      std::move(name), std::move(unit), std::move(doc), [outer, inner](const S& s) -> const T& { return (s.*outer).*inner; },
+      std::move(name), std::move(unit), std::move(doc),
+      [outer, inner](const S& s) -> const T& { return (s.*outer).*inner; },
       [outer, inner](S& s) -> T& { return (s.*outer).*inner; });
 }
 

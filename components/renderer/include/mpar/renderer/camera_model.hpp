@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <Eigen/Geometry>
@@ -25,8 +26,7 @@ struct PinholeIntrinsics {
 };
 
 /// Projects a point of the camera frame; nullopt if it is not in front of the camera (z <= 0).
-std::optional<Eigen::Vector2d> project(const PinholeIntrinsics& intrinsics,
-                                       const Eigen::Vector3d& p_camera);
+std::optional<Eigen::Vector2d> project(const PinholeIntrinsics& intrinsics, const Eigen::Vector3d& p_camera);
 
 /// Unit ray direction in the camera frame through pixel (u, v) (OpenCV convention).
 Eigen::Vector3d pixel_ray(const PinholeIntrinsics& intrinsics, const Eigen::Vector2d& uv);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <Eigen/Core>
@@ -26,9 +27,8 @@ struct Mesh {
 /// Rectangle centred at `centre` spanned by unit `x_axis` (texture right) and `y_axis` (texture
 /// up), size (width along x, height along y). Texel (i, j) centre maps to
 /// centre + ((i + 0.5) / W - 0.5) * width * x_axis + (0.5 - (j + 0.5) / H) * height * y_axis.
-Mesh make_rectangle(const std::string& name, const Eigen::Vector3d& centre,
-                    const Eigen::Vector3d& x_axis, const Eigen::Vector3d& y_axis,
-                    const Eigen::Vector2d& size_m);
+Mesh make_rectangle(const std::string& name, const Eigen::Vector3d& centre, const Eigen::Vector3d& x_axis,
+                    const Eigen::Vector3d& y_axis, const Eigen::Vector2d& size_m);
 
 /// Box with edges `size_m` along the columns of R_world_box, centred at `centre`.
 Mesh make_box(const std::string& name, const Eigen::Vector3d& centre, const Eigen::Matrix3d& R_world_box,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <mpar/renderer/camera_model.hpp>
@@ -16,7 +17,7 @@ namespace mpar::render {
 
 /// How the renderer is set up (all read at construction; renderer_parameters() has the rules).
 struct RendererSettings {
-  int llvmpipe_threads = 2;       ///< LP_NUM_THREADS for the first context; 0 = leave environment
+  int llvmpipe_threads = 2;  ///< LP_NUM_THREADS for the first context; 0 = leave environment
   /// Anisotropic filtering of mesh textures (1 = off). 4 makes llvmpipe filter printed targets
   /// noticeably better (checkerboard corners 0.12 -> 0.08 px); costs ~2x only on textured pixels.
   int max_anisotropy = 4;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <functional>
@@ -47,7 +48,7 @@ std::string resolve_share_path(const std::string& path);
 
 /// Registers a component class (a Node subclass with a `(const NodeOptions&)` constructor)
 /// under its fully qualified name. Put it once at the end of the component's .cpp.
-#define MPAR_REGISTER_COMPONENT(CLASS) \
-  namespace {                          \
+#define MPAR_REGISTER_COMPONENT(CLASS)                                                   \
+  namespace {                                                                            \
   const ::mpar::rt::ComponentRegistrar<CLASS> mpar_component_registrar_instance(#CLASS); \
   }

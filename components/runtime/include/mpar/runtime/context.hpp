@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <chrono>
@@ -10,12 +11,12 @@
 #include <string>
 #include <vector>
 
+#include <fastdds/rtps/common/Guid.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/common/Guid.h>
 
 #include "mpar/runtime/intra_process.hpp"
 #include "mpar/runtime/notifier.hpp"
@@ -29,10 +30,10 @@ class DeferredWork;
 struct ContextConfig {
   enum class Transport { kShmAndUdp, kUdpOnly };
 
-  int domain_id = 0;                               ///< ROS_DOMAIN_ID, 0..232
-  bool localhost_only = false;                     ///< loopback + shared memory only
-  Transport transport = Transport::kShmAndUdp;     ///< MPAR_TRANSPORT=default|udp
-  std::uint32_t shm_segment_bytes = 32u << 20;     ///< one 1080p bgr8 image is 6.2 MB
+  int domain_id = 0;                            ///< ROS_DOMAIN_ID, 0..232
+  bool localhost_only = false;                  ///< loopback + shared memory only
+  Transport transport = Transport::kShmAndUdp;  ///< MPAR_TRANSPORT=default|udp
+  std::uint32_t shm_segment_bytes = 32u << 20;  ///< one 1080p bgr8 image is 6.2 MB
   std::uint32_t udp_buffer_bytes = 4u << 20;
   std::string participant_name = "mpar";
 
@@ -71,7 +72,9 @@ class Context {
   eprosima::fastdds::dds::DomainParticipant* participant() const { return typed_.participant; }
   eprosima::fastdds::dds::Publisher* dds_publisher(Endpoints e = Endpoints::kTyped) { return side(e).publisher; }
   eprosima::fastdds::dds::Subscriber* dds_subscriber(Endpoints e = Endpoints::kTyped) { return side(e).subscriber; }
-  const eprosima::fastrtps::rtps::GuidPrefix_t& guid_prefix(Endpoints e = Endpoints::kTyped) { return side(e).guid_prefix; }
+  const eprosima::fastrtps::rtps::GuidPrefix_t& guid_prefix(Endpoints e = Endpoints::kTyped) {
+    return side(e).guid_prefix;
+  }
   IntraProcess& intra_process() { return intra_process_; }
   /// Woken whenever any subscription or timer of this context may have work.
   const std::shared_ptr<Notifier>& notifier() const { return notifier_; }
@@ -89,7 +92,8 @@ class Context {
   /// for endpoints of other processes. Discovery is asymmetric: a writer can match a reader
   /// before the reader accepts its samples (best-effort samples sent in that gap are lost), and a
   /// reader can match a writer that does not write to it yet.
-  bool endpoint_has_matched(const eprosima::fastrtps::rtps::GUID_t& endpoint, const eprosima::fastrtps::rtps::GUID_t& peer);
+  bool endpoint_has_matched(const eprosima::fastrtps::rtps::GUID_t& endpoint,
+                            const eprosima::fastrtps::rtps::GUID_t& peer);
 
   /// Runs `task` on this context's worker thread (started on first use): DDS entities must not
   /// be created inside a DDS listener callback. Tasks still queued at destruction are dropped.

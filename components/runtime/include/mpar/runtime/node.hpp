@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <chrono>
@@ -29,10 +30,10 @@ namespace mpar::rt {
 struct NodeOptions {
   std::string name;
   std::string namespace_ = "/";
-  std::map<std::string, std::string> remaps;      ///< from -> to, both expanded in the node's namespace
-  std::vector<std::string> parameter_files;       ///< ROS 2 parameter YAML files, in order
+  std::map<std::string, std::string> remaps;  ///< from -> to, both expanded in the node's namespace
+  std::vector<std::string> parameter_files;   ///< ROS 2 parameter YAML files, in order
   std::vector<std::pair<std::string, std::string>> parameter_overrides;  ///< name, YAML value text
-  std::shared_ptr<Context> context;               ///< null: the process-wide context
+  std::shared_ptr<Context> context;                                      ///< null: the process-wide context
 
   /// Parses ROS 2 style arguments after `--ros-args` (until `--`): `-r __node:=n`,
   /// `-r __ns:=/ns`, `-r from:=to`, `--params-file f`, `-p name:=value`. Throws
@@ -76,8 +77,8 @@ class Node {
   }
 
   /// Serialized endpoints for a type known only by name (recorder, player).
-  std::shared_ptr<SerializedPublisher> create_serialized_publisher(const std::string& topic, const std::string& ros_type,
-                                                                   const QoS& qos);
+  std::shared_ptr<SerializedPublisher> create_serialized_publisher(const std::string& topic,
+                                                                   const std::string& ros_type, const QoS& qos);
   std::shared_ptr<SerializedSubscription> create_serialized_subscription(const std::string& topic,
                                                                          const std::string& ros_type, const QoS& qos,
                                                                          SerializedSubscription::Callback callback);
@@ -109,7 +110,8 @@ class Node {
   };
   /// Asked before a run-time change of a writable parameter is stored: return successful = false
   /// with a reason to refuse it (the value stays), true to accept (the component has applied it).
-  using ParameterChangeCallback = std::function<SetParameterResult(const std::string& name, const ParameterValue& value)>;
+  using ParameterChangeCallback =
+      std::function<SetParameterResult(const std::string& name, const ParameterValue& value)>;
   /// Adds a callback for run-time changes; every callback must accept for a change to be stored.
   void add_parameter_change_callback(ParameterChangeCallback callback);
   /// Changes a declared parameter at run time: refused (with the reason) when it is not

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <cstdint>
@@ -52,7 +53,7 @@ struct ParameterDescriptor {
 /// A value given from outside the node, with where it came from for error messages.
 struct ParameterOverride {
   ParameterValue value;
-  std::string source;  ///< file path, or "command line"
+  std::string source;     ///< file path, or "command line"
   bool wildcard = false;  ///< came from a "/**" section: unknown keys there are not errors
 };
 

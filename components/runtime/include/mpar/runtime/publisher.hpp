@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <atomic>
@@ -83,8 +84,10 @@ template <class T>
 class Publisher : public PublisherBase {
  public:
   Publisher(std::shared_ptr<Context> context, std::string topic, const QoS& qos)
-      : PublisherBase(std::move(context), std::move(topic), TypeSupport<T>::ros_name(),
-                      eprosima::fastdds::dds::TypeSupport(new DiscardablePubSubType<typename TypeSupport<T>::PubSubType>()), qos) {}
+      : PublisherBase(
+            std::move(context), std::move(topic), TypeSupport<T>::ros_name(),
+            eprosima::fastdds::dds::TypeSupport(new DiscardablePubSubType<typename TypeSupport<T>::PubSubType>()),
+            qos) {}
 
   void publish(std::shared_ptr<const T> msg) { publish_erased(msg, msg.get()); }
   void publish(std::unique_ptr<T> msg) { publish(std::shared_ptr<const T>(std::move(msg))); }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <cstddef>
@@ -29,17 +30,32 @@ struct QoS {
   /// tf_static / latched calibration: reliable, transient local, keep last 1.
   static QoS transient_local() { return {Reliability::kReliable, Durability::kTransientLocal, History::kKeepLast, 1}; }
 
-  QoS& keep_last(std::size_t n) { history = History::kKeepLast; depth = n; return *this; }
-  QoS& best_effort() { reliability = Reliability::kBestEffort; return *this; }
-  QoS& reliable() { reliability = Reliability::kReliable; return *this; }
+  QoS& keep_last(std::size_t n) {
+    history = History::kKeepLast;
+    depth = n;
+    return *this;
+  }
+  QoS& best_effort() {
+    reliability = Reliability::kBestEffort;
+    return *this;
+  }
+  QoS& reliable() {
+    reliability = Reliability::kReliable;
+    return *this;
+  }
   /// Strict DDS matching for a reader: writers that offer less than requested are not taken.
-  QoS& strict() { accept_best_effort = false; return *this; }
+  QoS& strict() {
+    accept_best_effort = false;
+    return *this;
+  }
 
   /// DDS request/offer rule: a best-effort offer never satisfies a reliable request, and a
   /// volatile offer never satisfies a transient-local request.
   static bool compatible(const QoS& offered, const QoS& requested) {
-    if (offered.reliability == Reliability::kBestEffort && requested.reliability == Reliability::kReliable) return false;
-    if (offered.durability == Durability::kVolatile && requested.durability == Durability::kTransientLocal) return false;
+    if (offered.reliability == Reliability::kBestEffort && requested.reliability == Reliability::kReliable)
+      return false;
+    if (offered.durability == Durability::kVolatile && requested.durability == Durability::kTransientLocal)
+      return false;
     return true;
   }
 

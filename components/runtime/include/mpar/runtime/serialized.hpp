@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Publishers and subscriptions of serialized messages for any ROS 2 type, known at run time by
 // name: what a recorder and a player need. They live on the context's serialized participant.
@@ -25,8 +26,8 @@ class SerializedSubscription : public SubscriptionBase {
  public:
   using Callback = std::function<void(const std::shared_ptr<const SerializedMessage>&)>;
 
-  SerializedSubscription(std::shared_ptr<Context> context, std::string topic, const std::string& ros_type, const QoS& qos,
-                         Callback callback, Logger logger);
+  SerializedSubscription(std::shared_ptr<Context> context, std::string topic, const std::string& ros_type,
+                         const QoS& qos, Callback callback, Logger logger);
   ~SerializedSubscription() override { stop(); }
 
  protected:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <atomic>
@@ -96,8 +97,8 @@ class SubscriptionBase : public Executable,
   };
 
   void take_all(eprosima::fastdds::dds::DataReader* reader, bool companion);
-  void matched(eprosima::fastdds::dds::DataReader* reader, const eprosima::fastdds::dds::SubscriptionMatchedStatus& info,
-               bool companion);
+  void matched(eprosima::fastdds::dds::DataReader* reader,
+               const eprosima::fastdds::dds::SubscriptionMatchedStatus& info, bool companion);
   /// Whether a sample taken by one of the two readers is delivered (the other one has or will).
   bool first_delivery(const eprosima::fastrtps::rtps::SampleIdentity& id, bool companion);
   void on_requested_incompatible_qos(eprosima::fastdds::dds::DataReader* reader,
@@ -157,9 +158,10 @@ class Subscription : public SubscriptionBase {
   using Callback = std::function<void(const std::shared_ptr<const T>&)>;
 
   Subscription(std::shared_ptr<Context> context, std::string topic, const QoS& qos, Callback callback, Logger logger)
-      : SubscriptionBase(std::move(context), std::move(topic), TypeSupport<T>::ros_name(),
-                         eprosima::fastdds::dds::TypeSupport(new DiscardablePubSubType<typename TypeSupport<T>::PubSubType>()), qos,
-                         std::move(logger)),
+      : SubscriptionBase(
+            std::move(context), std::move(topic), TypeSupport<T>::ros_name(),
+            eprosima::fastdds::dds::TypeSupport(new DiscardablePubSubType<typename TypeSupport<T>::PubSubType>()), qos,
+            std::move(logger)),
         callback_(std::move(callback)) {}
   ~Subscription() override { stop(); }
 
@@ -167,7 +169,8 @@ class Subscription : public SubscriptionBase {
   std::shared_ptr<void> take_one(eprosima::fastdds::dds::DataReader* reader,
                                  eprosima::fastdds::dds::SampleInfo& info) override {
     auto msg = std::make_shared<T>();
-    if (reader->take_next_sample(msg.get(), &info) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) return nullptr;
+    if (reader->take_next_sample(msg.get(), &info) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+      return nullptr;
     return msg;
   }
   void invoke(const std::shared_ptr<const void>& msg) override { callback_(std::static_pointer_cast<const T>(msg)); }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <cstdint>
@@ -17,7 +18,10 @@ struct Time {
     builtin_interfaces::msg::Time t;
     std::int64_t sec = ns / 1000000000LL;
     std::int64_t rem = ns % 1000000000LL;
-    if (rem < 0) { rem += 1000000000LL; --sec; }
+    if (rem < 0) {
+      rem += 1000000000LL;
+      --sec;
+    }
     t.sec(static_cast<std::int32_t>(sec));
     t.nanosec(static_cast<std::uint32_t>(rem));
     return t;

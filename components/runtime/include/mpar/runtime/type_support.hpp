@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 namespace mpar::rt {
@@ -9,11 +10,11 @@ struct TypeSupport;
 
 }  // namespace mpar::rt
 
-#define MPAR_DECLARE_TYPE_SUPPORT(PKG, TYPE)                          \
-  namespace mpar::rt {                                               \
-  template <>                                                        \
-  struct TypeSupport<::PKG::msg::TYPE> {                             \
-    using PubSubType = ::PKG::msg::TYPE##PubSubType;                 \
+#define MPAR_DECLARE_TYPE_SUPPORT(PKG, TYPE)                               \
+  namespace mpar::rt {                                                     \
+  template <>                                                              \
+  struct TypeSupport<::PKG::msg::TYPE> {                                   \
+    using PubSubType = ::PKG::msg::TYPE##PubSubType;                       \
     static constexpr const char* ros_name() { return #PKG "/msg/" #TYPE; } \
-  };                                                                 \
+  };                                                                       \
   }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Test helper: runs `fn`, expects std::invalid_argument, returns its message (for checking that
 // an error names the key and the rule).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Test helper: collects what a subscription callback saw and lets a test wait for a count.
 #include <chrono>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <mpar/params/param_table.hpp>
@@ -23,7 +24,7 @@ struct RigCalibration {
 };
 
 struct RigLighting {
-  double ambient = 0.35;               ///< ambient irradiance relative to white
+  double ambient = 0.35;              ///< ambient irradiance relative to white
   double projector_brightness = 0.8;  ///< projector white irradiance relative to white
 };
 
@@ -56,7 +57,7 @@ enum class TrajectoryAnchor { camera, projector };
 
 struct FixedTrajectory {
   std::vector<Eigen::Isometry3d> T_world_anchor;  ///< visited in order
-  double dwell_s = 1.0;                            ///< time spent at each pose
+  double dwell_s = 1.0;                           ///< time spent at each pose
 };
 
 /// Poses looking at `target_m` from `distances_m` (optical centre to target) and `angles_deg`

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <mpar/renderer/renderer.hpp>
@@ -31,15 +32,15 @@ struct SimStepTimings {
 
 /// Everything one simulation step produces; plain data for conversion to messages.
 struct SimFrame {
-  std::uint64_t index = 0;  ///< 0 for the first step
-  double stamp_s = 0.0;     ///< the simulation time passed to step()
+  std::uint64_t index = 0;   ///< 0 for the first step
+  double stamp_s = 0.0;      ///< the simulation time passed to step()
   cv::Mat image_bgr;         ///< RGB camera, CV_8UC3 BGR, true intrinsics, noise applied
   cv::Mat depth_m;           ///< depth camera z in metres, CV_32F, NaN = no return, noise applied
   cv::Mat depth_points_xyz;  ///< organized CV_32FC3 (x, y, z float32) in depth optical frame, NaN = no return
   Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();     ///< true
   Eigen::Isometry3d T_world_depth = Eigen::Isometry3d::Identity();      ///< true
   Eigen::Isometry3d T_world_projector = Eigen::Isometry3d::Identity();  ///< true
-  render::PinholeIntrinsics projector_intrinsics_true;  ///< in effect this step (focal change applied)
+  render::PinholeIntrinsics projector_intrinsics_true;                  ///< in effect this step (focal change applied)
   double projector_distance_m = 0.0;  ///< along the projector's principal ray to the scene; NaN if none
   SimStepTimings timings;
 };

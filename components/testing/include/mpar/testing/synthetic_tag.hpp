@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Synthetic AprilTag images with exactly known corners, for the detector's tests and the
 // detection benchmarks. The namespace stays mpar::apriltag::testing: a namespace mpar::testing

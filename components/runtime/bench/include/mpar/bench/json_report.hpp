@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Machine-readable benchmark output: every bench fills one JsonReport (settings, tables, targets)
 // and writes it with `--json FILE`; tests/benchmarks/run_all.py turns the files into BENCHMARK.md.
 // Header-only and free of the runtime, so core-only benches can use it.
@@ -52,10 +53,10 @@ class Cell {
     json_ = buf;
   }
   template <typename T, std::enable_if_t<std::is_integral_v<T> && !std::is_same_v<T, bool>, int> = 0>
-  Cell(T v) : json_(std::to_string(v)) {}  // NOLINT
-  Cell(bool v) : json_(v ? "true" : "false") {}                  // NOLINT
-  Cell(const char* s) : json_(json_string(s)) {}                  // NOLINT
-  Cell(const std::string& s) : json_(json_string(s)) {}           // NOLINT
+  Cell(T v) : json_(std::to_string(v)) {}                // NOLINT
+  Cell(bool v) : json_(v ? "true" : "false") {}          // NOLINT
+  Cell(const char* s) : json_(json_string(s)) {}         // NOLINT
+  Cell(const std::string& s) : json_(json_string(s)) {}  // NOLINT
 
   /// The serialised value.
   const std::string& json() const { return json_; }
@@ -119,11 +120,15 @@ class JsonReport {
   /// is met. A NaN measurement (nothing measured) does not meet any target.
   bool target(const std::string& name, double measured, const std::string& op, double limit, const std::string& unit) {
     bool met = false;
-    if (op == "<=") met = measured <= limit;
-    else if (op == ">=") met = measured >= limit;
-    else if (op == "==") met = measured == limit;
+    if (op == "<=")
+      met = measured <= limit;
+    else if (op == ">=")
+      met = measured >= limit;
+    else if (op == "==")
+      met = measured == limit;
     else {
-      std::fprintf(stderr, "bench target \"%s\": unknown comparison \"%s\" (use <=, >= or ==)\n", name.c_str(), op.c_str());
+      std::fprintf(stderr, "bench target \"%s\": unknown comparison \"%s\" (use <=, >= or ==)\n", name.c_str(),
+                   op.c_str());
       std::abort();
     }
     targets_.push_back("{\"name\": " + json_string(name) + ", \"measured\": " + Cell(measured).json() +
@@ -155,7 +160,8 @@ class JsonReport {
     if (path.empty()) return true;
     std::FILE* f = std::fopen(path.c_str(), "w");
     if (f == nullptr) {
-      std::fprintf(stderr, "%s: cannot write the JSON report %s: %s\n", bench_.c_str(), path.c_str(), std::strerror(errno));
+      std::fprintf(stderr, "%s: cannot write the JSON report %s: %s\n", bench_.c_str(), path.c_str(),
+                   std::strerror(errno));
       return false;
     }
     const std::string text = to_json();
