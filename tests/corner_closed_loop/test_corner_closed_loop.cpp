@@ -9,7 +9,13 @@
 
 #include <unistd.h>
 
-#include <regex>
+#include <algorithm>
+
+#include <mutex>
+#include <vector>
+
+#include <mpar/msgs/mpar_msgs/TrackingStatus.hpp>
+#include <mpar/runtime/executor.hpp>
 
 #include "../support/closed_loop.hpp"
 
@@ -53,27 +59,51 @@ TEST(CornerClosedLoop, Experiment4AccuracyOnEveryPlane) {
 TEST(CornerClosedLoop, ModelLeavingTheDepthViewDarkensAndTheTagReinitialises) {
   const std::string dir = ::testing::TempDir() + "corner_loss_" + std::to_string(getpid());
   const std::string log = dir + ".log";
+  // The tracker's verdicts as the pipeline publishes them (not its log): every pose/tracking
+  // state in order. Lock-step waits for the pipeline, so the subscription matches long before
+  // frame 30 turns the rig away.
+  mpar::rt::NodeOptions o;
+  o.name = "corner_loss_observer";
+  o.namespace_ = "/corner_loss_test";
+  auto observer = std::make_shared<mpar::rt::Node>(o);
+  std::mutex m;
+  std::vector<std::uint8_t> states;
+  auto sub = observer->create_subscription<mpar_msgs::msg::TrackingStatus>(
+      "pose/tracking", mpar::rt::QoS().keep_last(200), [&](const auto& msg) {
+        std::lock_guard<std::mutex> l(m);
+        states.push_back(msg->state());
+      });
+  mpar::rt::Executor executor(1);
+  executor.add_node(observer);
+  executor.start();
   // 15 Hz: frames 0-29 on the corner, 30-59 turned away, 60-89 back.
   const int code =
       run_launch({std::string(MPAR_BRINGUP_DIR) + "/sim_corner.launch.yaml", "frames:=90", "output_dir:=" + dir,
                   "ns:=/corner_loss_test", "rig_file:=params/sim_rig_corner_loss.yaml"},
                  log, 600);
+  executor.stop();
   ASSERT_EQ(code, 0) << slurp(log);
-  const std::string out = slurp(log);
   const auto table = read_csv(dir + "/projection_error.csv");
   const auto& projector = table.at("projector");
   // Turned away: 30 frames without the model; each answered dark.
-  EXPECT_GE(projector.at("frames/fail_safe").points, 30u) << out;
-  EXPECT_LE(projector.at("frames/fail_safe").points, 34u) << out;
-  EXPECT_GE(projector.at("frames/content").points, 55u) << out;
-  EXPECT_NE(out.find("fail-safe (dark frame)"), std::string::npos) << out;
-  // Lost with a reason, then initialised from the tag again.
-  const std::regex lost(R"(icp_tracker\]: tracking lost: )");
-  EXPECT_TRUE(std::regex_search(out, lost)) << out;
-  const auto first_init = out.find("tracking (initialised from the tag)");
-  ASSERT_NE(first_init, std::string::npos) << out;
-  EXPECT_NE(out.find("tracking (initialised from the tag)", out.find("tracking lost", first_init)), std::string::npos)
-      << out;
+  EXPECT_GE(projector.at("frames/fail_safe").points, 30u) << slurp(log);
+  EXPECT_LE(projector.at("frames/fail_safe").points, 34u) << slurp(log);
+  EXPECT_GE(projector.at("frames/content").points, 55u) << slurp(log);
+  // Tracked, lost while turned away, tracked again after the tag re-initialised it.
+  namespace C = mpar_msgs::msg::TrackingStatus_Constants;
+  std::lock_guard<std::mutex> l(m);
+  const auto first_ok = std::find(states.begin(), states.end(), C::STATE_OK);
+  ASSERT_NE(first_ok, states.end()) << states.size() << " states";
+  const auto lost = std::find(first_ok, states.end(), C::STATE_LOST);
+  ASSERT_NE(lost, states.end()) << "never lost";
+  const auto again = std::find(lost, states.end(), C::STATE_OK);
+  EXPECT_NE(again, states.end()) << "not re-initialised";
+  // Lost for the 30 frames turned away (measured: 90 states, 30 lost, lock-step makes it exact;
+  // the upper bound allows the re-initialisation frames as the fail-safe count above does).
+  const auto lost_frames = std::count(states.begin(), states.end(), C::STATE_LOST);
+  std::printf("pose/tracking: %zu states, %td lost\n", states.size(), lost_frames);
+  EXPECT_GE(lost_frames, 30) << lost_frames;
+  EXPECT_LE(lost_frames, 34) << lost_frames;
   // Accuracy after the re-initialisation is as good as before (3x the measured p95, as above).
   EXPECT_LE(table.at("pose/tracking").at("all/all").p95_mm, 0.65);  // measured 0.207
 }
