@@ -6,6 +6,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <mutex>
+#include <vector>
+
+#include <mpar/msgs/mpar_msgs/TrackingStatus.hpp>
+#include <mpar/runtime/executor.hpp>
+
 #include "../support/closed_loop.hpp"
 
 using mpar_test::read_csv;
@@ -55,10 +62,27 @@ TEST(PlanarClosedLoop, Experiment3AccuracyBothMethods) {
 TEST(PlanarClosedLoop, OccludedTagsDarkenTheProjectorAndTrackingRecovers) {
   const std::string dir = ::testing::TempDir() + "planar_occlusion_" + std::to_string(getpid());
   const std::string log = dir + ".log";
+  // The tracker's verdicts as published (not its log), in order; lock-step waits for the
+  // pipeline, so the subscription matches long before the occlusion.
+  mpar::rt::NodeOptions o;
+  o.name = "occlusion_observer";
+  o.namespace_ = "/occlusion_test";
+  auto observer = std::make_shared<mpar::rt::Node>(o);
+  std::mutex m;
+  std::vector<std::uint8_t> states;
+  auto sub = observer->create_subscription<mpar_msgs::msg::TrackingStatus>(
+      "pose/tracking", mpar::rt::QoS().keep_last(300), [&](const auto& msg) {
+        std::lock_guard<std::mutex> l(m);
+        states.push_back(msg->state());
+      });
+  mpar::rt::Executor executor(1);
+  executor.add_node(observer);
+  executor.start();
   // Sim time 4..5 s is frames 120..149 of the 30 Hz sweep.
   const int code = run_launch({std::string(MPAR_BRINGUP_DIR) + "/sim_planar.launch.yaml", "frames:=240",
                                "output_dir:=" + dir, "ns:=/occlusion_test", "occlusion_intervals_s:=[4.0, 5.0]"},
                               log, 600);
+  executor.stop();
   ASSERT_EQ(code, 0) << slurp(log);
   const auto table = read_csv(dir + "/projection_error.csv");
   const auto& projector = table.at("projector");
@@ -67,9 +91,15 @@ TEST(PlanarClosedLoop, OccludedTagsDarkenTheProjectorAndTrackingRecovers) {
   EXPECT_GE(projector.at("frames/fail_safe").points, 28u);
   EXPECT_LE(projector.at("frames/fail_safe").points, 34u);
   EXPECT_GE(projector.at("frames/content").points, 200u);
-  const std::string out = slurp(log);
-  EXPECT_NE(out.find("fail-safe (dark frame)"), std::string::npos) << out;
-  EXPECT_NE(out.find("pose/tracking: 240 frames evaluated, 30 lost"), std::string::npos) << out;
+  // Tracked, lost for exactly the 30 occluded frames (lock-step), tracked again.
+  namespace C = mpar_msgs::msg::TrackingStatus_Constants;
+  std::lock_guard<std::mutex> l(m);
+  EXPECT_EQ(states.size(), 240u);
+  EXPECT_EQ(std::count(states.begin(), states.end(), C::STATE_LOST), 30);
+  const auto lost = std::find(states.begin(), states.end(), C::STATE_LOST);
+  ASSERT_NE(lost, states.end());
+  EXPECT_NE(std::find(states.begin(), lost, C::STATE_OK), lost) << "not tracked before the occlusion";
+  EXPECT_NE(std::find(lost, states.end(), C::STATE_OK), states.end()) << "not tracked again after it";
   // Accuracy after recovery is as good as before (3x the measured p95, as above).
   EXPECT_LE(table.at("pose/tracking").at("all/all").p95_mm, 0.80);  // measured 0.269
 }
