@@ -1,18 +1,23 @@
 # SPDX-License-Identifier: Apache-2.0
 # Rig calibration by structured light (issue 13), first piece: the middleware-free core with the
-# Gray code patterns, their decoder and local homographies (Moreno & Taubin 2012).
+# Gray code patterns, their decoder and local homographies (Moreno & Taubin 2012); second piece: the
+# rig solver (per-device cv::calibrateCamera, then a joint Levenberg-Marquardt refinement) and the
+# atomic writers of the calibration files (planar_pose_core's CameraInfo and loaders, a core).
 # Core library target: mpar_calibration_core (alias mpar::calibration_core).
+find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
 
 add_library(mpar_calibration_core SHARED
   src/gray_code.cpp
   src/gray_code_decoder.cpp
-  src/local_homography.cpp)
+  src/local_homography.cpp
+  src/rig_solver.cpp
+  src/calibration_files.cpp)
 add_library(mpar::calibration_core ALIAS mpar_calibration_core)
 target_include_directories(mpar_calibration_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(mpar_calibration_core
-  PUBLIC opencv_core mpar::params_core mpar::outcome_core
+  PUBLIC opencv_core Eigen3::Eigen mpar::params_core mpar::outcome_core mpar::planar_pose_core
   PRIVATE opencv_imgproc opencv_calib3d mpar::defaults)
 install(TARGETS mpar_calibration_core LIBRARY DESTINATION lib)
 
@@ -20,7 +25,9 @@ if(BUILD_TESTING)
   # Rendered camera frames (OpenCV warps, not the simulator): gamma, ambient, blur, noise.
   mpar_add_gtest(test_calibration
     SOURCES test/test_gray_code.cpp test/test_local_homography.cpp test/test_calibration_parameters.cpp
-            test/structured_light_scene.cpp
+            test/structured_light_scene.cpp test/test_rig_solver.cpp test/test_calibration_files.cpp
     LIBS mpar::calibration_core mpar::testing_readme opencv_imgproc)
-  target_compile_definitions(test_calibration PRIVATE MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")
+  # The solver test takes the shipped calibration (params/calibration) as the truth it must recover.
+  target_compile_definitions(test_calibration PRIVATE MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md"
+    MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
 endif()
