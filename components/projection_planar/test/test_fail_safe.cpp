@@ -4,22 +4,12 @@
 #include <cmath>
 
 #include "mpar/projection_planar/generator.hpp"
+#include "pose_fixture.hpp"
 
 namespace mpar::projection_planar {
 namespace {
 
 const std::string kParams = MPAR_PARAMS_DIR;
-
-PoseInput good_pose(double stamp_s) {
-  PoseInput p;
-  p.valid = true;
-  p.stamp_s = stamp_s;
-  p.outcome = Outcome::success();
-  // 1.2 m in front of the wall, looking at it (optical z = -world z, y down = -world y).
-  p.T_world_projector.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
-  p.T_world_projector.translation() = Eigen::Vector3d(0, 0, 1.2);
-  return p;
-}
 
 int lit_pixels(const cv::Mat& frame) { return cv::countNonZero(frame.reshape(1)); }
 
@@ -47,20 +37,20 @@ struct Generator : ::testing::Test {
 TEST_F(Generator, FreshPoseShowsContentStalePoseGoesDarkAndRecovers) {
   auto gen = make(settings);
   cv::Mat frame;
-  GeneratedFrame out = gen.generate(good_pose(10.0), 10.03, frame);
+  GeneratedFrame out = gen.generate(test::pose_facing_wall(10.0), 10.03, frame);
   EXPECT_EQ(out.outcome.code, Code::ok) << out.outcome.to_string();
   EXPECT_EQ(out.stats.items_drawn, 4);
   EXPECT_GT(lit_pixels(frame), 10000);
 
   // Pose older than max_pose_age_s (0.15 s): completely dark, with the reason.
-  out = gen.generate(good_pose(10.0), 10.0 + settings.max_pose_age_s + 0.01, frame);
+  out = gen.generate(test::pose_facing_wall(10.0), 10.0 + settings.max_pose_age_s + 0.01, frame);
   EXPECT_EQ(out.outcome.code, Code::stale) << out.outcome.to_string();
   EXPECT_FALSE(out.content_shown());
   EXPECT_EQ(frame.size(), cv::Size(1920, 1080));
   EXPECT_EQ(lit_pixels(frame), 0);
 
   // A new pose brings the content back.
-  out = gen.generate(good_pose(11.0), 11.01, frame);
+  out = gen.generate(test::pose_facing_wall(11.0), 11.01, frame);
   EXPECT_EQ(out.outcome.code, Code::ok) << out.outcome.to_string();
   EXPECT_GT(lit_pixels(frame), 10000);
 }
@@ -68,7 +58,7 @@ TEST_F(Generator, FreshPoseShowsContentStalePoseGoesDarkAndRecovers) {
 TEST_F(Generator, LostDegradedMissingAndInvalidPoses) {
   auto gen = make(settings);
   cv::Mat frame;
-  PoseInput lost = good_pose(5.0);
+  PoseInput lost = test::pose_facing_wall(5.0);
   // The tracker's own code comes through.
   lost.outcome = Outcome::failure(Code::insufficient_data, "no tags of the map visible");
   GeneratedFrame out = gen.generate(lost, 5.0, frame);
@@ -80,7 +70,7 @@ TEST_F(Generator, LostDegradedMissingAndInvalidPoses) {
   EXPECT_EQ(lit_pixels(frame), 0);
 
   // A degraded pose is shown, as degraded; with allow_degraded off it is withheld.
-  PoseInput degraded = good_pose(5.0);
+  PoseInput degraded = test::pose_facing_wall(5.0);
   degraded.outcome = Outcome::failure(Code::degraded, "pose jump");
   out = gen.generate(degraded, 5.0, frame);
   EXPECT_EQ(out.outcome.code, Code::degraded) << out.outcome.to_string();
@@ -93,27 +83,27 @@ TEST_F(Generator, LostDegradedMissingAndInvalidPoses) {
   EXPECT_EQ(out.outcome.code, Code::quality_gate) << out.outcome.to_string();
   EXPECT_EQ(lit_pixels(frame), 0);
 
-  PoseInput future = good_pose(6.0);
+  PoseInput future = test::pose_facing_wall(6.0);
   EXPECT_EQ(gen.generate(future, 5.0, frame).outcome.code, Code::stale);
 
-  PoseInput nan = good_pose(5.0);
+  PoseInput nan = test::pose_facing_wall(5.0);
   nan.T_world_projector.translation().x() = std::nan("");
   EXPECT_EQ(gen.generate(nan, 5.0, frame).outcome.code, Code::invalid_input);
 
-  PoseInput nan_stamp = good_pose(std::nan(""));
+  PoseInput nan_stamp = test::pose_facing_wall(std::nan(""));
   EXPECT_EQ(gen.generate(nan_stamp, 5.0, frame).outcome.code, Code::invalid_input);
 
-  PoseInput skewed = good_pose(5.0);
+  PoseInput skewed = test::pose_facing_wall(5.0);
   skewed.T_world_projector.linear()(0, 1) = 0.2;
   EXPECT_EQ(gen.generate(skewed, 5.0, frame).outcome.code, Code::invalid_input);
 
-  PoseInput too_far = good_pose(5.0);
+  PoseInput too_far = test::pose_facing_wall(5.0);
   too_far.T_world_projector.translation().z() = 9.0;
   out = gen.generate(too_far, 5.0, frame);
   EXPECT_EQ(out.outcome.code, Code::quality_gate) << out.outcome.to_string();
   EXPECT_GT(out.stats.max_depth_m, settings.max_content_depth_m);
 
-  PoseInput behind = good_pose(5.0);
+  PoseInput behind = test::pose_facing_wall(5.0);
   behind.T_world_projector.translation().z() = -1.2;  // behind the wall, facing away from it
   out = gen.generate(behind, 5.0, frame);
   EXPECT_FALSE(out.content_shown()) << out.outcome.to_string();
@@ -125,7 +115,7 @@ TEST_F(Generator, MarkerFallbackShowsRedTrackingLostOnly) {
   marker.fallback = "marker";
   auto gen = make(marker);
   cv::Mat frame;
-  const GeneratedFrame out = gen.generate(good_pose(1.0), 3.0, frame);
+  const GeneratedFrame out = gen.generate(test::pose_facing_wall(1.0), 3.0, frame);
   EXPECT_EQ(out.outcome.code, Code::stale);
   const int red = red_pixels(frame);
   EXPECT_GT(red, 20000);            // border and text

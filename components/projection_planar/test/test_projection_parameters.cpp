@@ -10,6 +10,7 @@
 
 #include "mpar/projection_planar/generator.hpp"
 #include "mpar/projection_planar/node_settings.hpp"
+#include "pose_fixture.hpp"
 
 namespace mpar::projection_planar {
 namespace {
@@ -53,35 +54,24 @@ TEST(ProjectionPlanarParameters, CrossFieldRuleOfTheDepthLimits) {
   EXPECT_EQ(v[0].rfind("max_content_depth_m = 2.0", 0), 0u) << v[0];
 }
 
-PoseInput pose_at(double stamp_s) {
-  PoseInput p;
-  p.valid = true;
-  p.stamp_s = stamp_s;
-  p.outcome = Outcome::success();
-  // 1.2 m in front of the wall, looking at it (optical z = -world z, y down = -world y).
-  p.T_world_projector.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
-  p.T_world_projector.translation() = Eigen::Vector3d(0, 0, 1.2);
-  return p;
-}
-
 TEST(ProjectionPlanarParameters, LivePoseAgeTakesEffectOnTheNextFrameAndInvalidIsRefused) {
   PlanarProjectionGenerator gen(load_content(kParams + "/content_planar.yaml"),
                                 planar_pose::load_camera_info(kParams + "/calibration/projector.yaml"), WarpSettings{},
                                 FailSafeSettings{});
   cv::Mat frame;
   // 0.2 s old: stale with the default 0.15 s.
-  EXPECT_EQ(gen.generate(pose_at(10.0), 10.2, frame).outcome.code, Code::stale);
+  EXPECT_EQ(gen.generate(test::pose_facing_wall(10.0), 10.2, frame).outcome.code, Code::stale);
   FailSafeSettings relaxed;
   relaxed.max_pose_age_s = 0.3;
   gen.update_fail_safe(relaxed);
-  EXPECT_EQ(gen.generate(pose_at(10.0), 10.2, frame).outcome.code, Code::ok);
+  EXPECT_EQ(gen.generate(test::pose_facing_wall(10.0), 10.2, frame).outcome.code, Code::ok);
   EXPECT_GT(cv::countNonZero(frame.reshape(1)), 10000);
 
   FailSafeSettings bad = relaxed;
   bad.max_pose_age_s = -1.0;
   EXPECT_THROW(gen.update_fail_safe(bad), std::invalid_argument);
   EXPECT_EQ(gen.policy().settings().max_pose_age_s, 0.3);
-  EXPECT_EQ(gen.generate(pose_at(10.0), 10.2, frame).outcome.code, Code::ok);
+  EXPECT_EQ(gen.generate(test::pose_facing_wall(10.0), 10.2, frame).outcome.code, Code::ok);
 }
 
 }  // namespace
