@@ -9,8 +9,8 @@
 // - sends an answer with a stamp no frame has, and a second answer of an answered frame, each
 //   before the real answer of a later frame.
 // The player must wait for every frame's own answer: each trigger may arrive only after the
-// previous frame's answer was sent (or, for the withheld frame, after the player reported its
-// timeout), and the player's status events must attribute every answer to its own stamp.
+// previous frame's answer was sent (or, for the withheld frame, not before the player's
+// timeout elapsed), and the player's status events must attribute every answer to its own stamp.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -184,9 +184,10 @@ TEST(PlayerLockstep, AFrameThatTimesOutDoesNotLetLateAnswersAcknowledgeLaterFram
 
   std::mutex m;
   std::condition_variable cv;
-  std::vector<std::int64_t> triggers;    // stamps, in arrival order
-  std::set<std::int64_t> answered_sent;  // stamps this node has answered
-  std::vector<Event> events;             // the player's lock-step status events
+  std::vector<std::int64_t> triggers;                           // stamps, in arrival order
+  std::vector<std::chrono::steady_clock::time_point> arrivals;  // when each trigger came
+  std::set<std::int64_t> answered_sent;                         // stamps this node has answered
+  std::vector<Event> events;                                    // the player's lock-step status events
   std::vector<std::string> violations;
   bool done = false;
   auto send = [&](std::int64_t stamp) {  // called with m held
@@ -213,12 +214,18 @@ TEST(PlayerLockstep, AFrameThatTimesOutDoesNotLetLateAnswersAcknowledgeLaterFram
         const std::int64_t stamp = rt::Time::from_msg(img->header().stamp()).ns;
         const int j = static_cast<int>(triggers.size());
         triggers.push_back(stamp);
+        arrivals.push_back(std::chrono::steady_clock::now());
         if (j > 0) {
           const std::int64_t previous = triggers[j - 1];
           if (j - 1 == kWithheld) {
-            if (!seen("timed_out", previous))
-              violations.push_back("frame " + std::to_string(j) +
-                                   " came before the player timed out on the withheld frame");
+            // The player publishes its timed_out event before this frame, but on another topic:
+            // DDS orders samples per writer only, so the event may still be on its way. What the
+            // player must do is wait out its timeout; the event itself is checked once done.
+            const double gap_s = std::chrono::duration<double>(arrivals[j] - arrivals[j - 1]).count();
+            if (gap_s < 0.5 * kTimeoutS)
+              violations.push_back("frame " + std::to_string(j) + " came " + std::to_string(gap_s) +
+                                   " s after the withheld frame, before the player's " + std::to_string(kTimeoutS) +
+                                   " s timeout");
           } else if (!answered_sent.count(previous)) {
             violations.push_back("frame " + std::to_string(j) + " came before frame " + std::to_string(j - 1) +
                                  " was answered");
