@@ -127,3 +127,40 @@ TEST(ParamTable, ReadmeBlockIsFoundAndReplaced) {
 }
 
 }  // namespace
+
+namespace {
+
+struct Outer {
+  Inner first;
+  Inner second;
+};
+
+const params::Table<Inner>& inner_table() {
+  static const params::Table<Inner> t = {
+      params::field("gate_m", &Inner::gate_m, "m", "association gate").above(0.0).at_most(1.0).live()};
+  return t;
+}
+
+}  // namespace
+
+// A struct holding another component's settings reuses that table: names are prefixed, rules,
+// units, docs and run-time change carried over, and each row reaches its own nested member.
+TEST(ParamTable, NestedTablesArePrefixedAndReachTheirMember) {
+  params::Table<Outer> t = params::nested("first", &Outer::first, inner_table());
+  for (auto& row : params::nested("second", &Outer::second, inner_table())) t.push_back(std::move(row));
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t[0].name, "first.gate_m");
+  EXPECT_EQ(t[1].name, "second.gate_m");
+  EXPECT_EQ(t[1].unit, "m");
+  EXPECT_EQ(t[1].doc, "association gate");
+  EXPECT_EQ(t[1].change, params::Change::live);
+  Outer o;
+  t[1].set(o, params::Value(0.2));
+  EXPECT_DOUBLE_EQ(o.second.gate_m, 0.2);
+  EXPECT_DOUBLE_EQ(o.first.gate_m, 0.05);
+  EXPECT_DOUBLE_EQ(std::get<double>(t[0].get(o)), 0.05);
+  o.first.gate_m = 3.0;
+  const auto v = params::violations(t, o);
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_NE(v[0].find("first.gate_m = 3"), std::string::npos) << v[0];
+}

@@ -224,6 +224,23 @@ Field<S> computed(std::string name, std::string unit, std::string doc, std::func
   return f;
 }
 
+/// The rows of another struct's table as rows of S, for its nested member `outer`, each named
+/// "<prefix>.<name>" with the inner row's unit, doc, rules and run-time change: a settings struct
+/// that holds a component's settings struct reuses that table instead of restating it.
+template <class S, class M>
+Table<S> nested(const std::string& prefix, M S::*outer, const Table<M>& inner) {
+  Table<S> out;
+  for (const Field<M>& f : inner) {
+    Field<S> g;
+    static_cast<Rule&>(g) = static_cast<const Rule&>(f);
+    g.name = prefix + "." + f.name;
+    g.get = [outer, get = f.get](const S& s) { return get(s.*outer); };
+    g.set = [outer, set = f.set](S& s, const Value& v) { set(s.*outer, v); };
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
 /// Every rule of `table` that `s` breaks, each prefixed with `prefix` (e.g. "tracking.").
 template <class S>
 std::vector<std::string> violations(const Table<S>& table, const S& s, const std::string& prefix = "") {
