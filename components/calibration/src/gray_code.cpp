@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "mpar/calibration/gray_code.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -19,7 +20,7 @@ int bits_for(int count) {
 // One bit plane of the Gray code along columns (`columns` true) or rows, with its inverse.
 void append_bit_planes(const GrayCodeSettings& s, bool columns, std::vector<cv::Mat>& out) {
   const int bits = columns ? gray_code_column_bits(s) : gray_code_row_bits(s);
-  for (int k = bits - 1; k >= 0; --k) {
+  for (int k = bits - 1; k >= s.skipped_low_bits; --k) {
     cv::Mat pattern(s.height_px, s.width_px, CV_8UC1);
     for (int r = 0; r < s.height_px; ++r) {
       auto* row = pattern.ptr<std::uint8_t>(r);
@@ -55,6 +56,10 @@ const params::Table<GrayCodeSettings>& gray_code_parameters() {
       params::field("decode_stripe_edges", &S::decode_stripe_edges, "",
                     "a pixel whose one unreadable bit separates neighbouring columns (rows) gets their edge, c + 0.5; "
                     "off: invalid"),
+      params::field("skipped_low_bits", &S::skipped_low_bits, "",
+                    "lowest Gray code bits left out: decodes get the centre of blocks of 2^skipped_low_bits projector "
+                    "px; make the finest stripe, 2^(skipped_low_bits + 1) px, >= ~1.5 camera px")
+          .range(0, 6),
   };
   return table;
 }
@@ -67,6 +72,14 @@ void GrayCodeSettings::validate(const std::string& source) const {
     errors.push_back("min_contrast = " + params::to_string(min_contrast) + ": must be <= min_direct_range (" +
                      params::to_string(min_direct_range) + ")");
   }
+  // Each axis needs at least one coded bit, or every pixel would decode to the same block.
+  if (width_px >= 2 && height_px >= 2 && skipped_low_bits >= 0) {
+    const int fewest_bits = std::min(gray_code_column_bits(*this), gray_code_row_bits(*this));
+    if (skipped_low_bits >= fewest_bits) {
+      errors.push_back("skipped_low_bits = " + std::to_string(skipped_low_bits) + ": must be < " +
+                       std::to_string(fewest_bits) + " (the bits of the shorter projector axis)");
+    }
+  }
   params::throw_if_any(source.empty() ? "gray code settings" : source, errors);
 }
 
@@ -74,7 +87,7 @@ int gray_code_column_bits(const GrayCodeSettings& settings) { return bits_for(se
 int gray_code_row_bits(const GrayCodeSettings& settings) { return bits_for(settings.height_px); }
 
 int gray_code_pattern_count(const GrayCodeSettings& settings) {
-  return 2 + 2 * (gray_code_column_bits(settings) + gray_code_row_bits(settings));
+  return 2 + 2 * (gray_code_column_bits(settings) + gray_code_row_bits(settings) - 2 * settings.skipped_low_bits);
 }
 
 unsigned gray_encode(unsigned value) { return value ^ (value >> 1); }

@@ -38,10 +38,20 @@ std::string frame_problem(const GrayCodeSettings& s, const std::vector<cv::Mat>&
 
 enum class AxisResult { decoded, edge, ambiguous, out_of_range };
 
+// Projector coordinate of block b of 2^skip pixels along an axis of `extent` pixels: the centre
+// of its pixels inside the projector (b itself when skip is 0).
+float block_centre(unsigned b, int skip, int extent) {
+  const unsigned first = b << skip;
+  const unsigned last = std::min(((b + 1u) << skip), static_cast<unsigned>(extent)) - 1u;
+  return 0.5f * static_cast<float>(first + last);
+}
+
 // Reads the `bits` bit planes (pattern, inverse) of one axis starting at frame `first` at column c
-// of the current rows, most significant bit first, into a projector coordinate.
-AxisResult read_axis(const std::vector<const std::uint8_t*>& rows, int first, int bits, int c, int min_contrast,
-                     int extent, bool edges, float& coordinate) {
+// of the current rows, most significant bit first, into a projector coordinate. The planes code
+// the block index b = coordinate >> skip (the Gray code of b is the Gray code of the coordinate
+// shifted by skip).
+AxisResult read_axis(const std::vector<const std::uint8_t*>& rows, int first, int bits, int skip, int c,
+                     int min_contrast, int extent, bool edges, float& coordinate) {
   unsigned gray = 0;
   int unreadable = 0;
   int unreadable_bit = -1;
@@ -56,10 +66,12 @@ AxisResult read_axis(const std::vector<const std::uint8_t*>& rows, int first, in
       gray |= 1u;
     }
   }
+  // Blocks that start inside the projector; the last may be partial.
+  const unsigned blocks = (static_cast<unsigned>(extent) + (1u << skip) - 1u) >> skip;
   if (unreadable == 0) {
     const unsigned v = gray_decode(gray);
-    if (v >= static_cast<unsigned>(extent)) return AxisResult::out_of_range;
-    coordinate = static_cast<float>(v);
+    if (v >= blocks) return AxisResult::out_of_range;
+    coordinate = block_centre(v, skip, extent);
     return AxisResult::decoded;
   }
   if (unreadable > 1 || !edges) return AxisResult::ambiguous;
@@ -69,8 +81,9 @@ AxisResult read_axis(const std::vector<const std::uint8_t*>& rows, int first, in
   const unsigned v1 = gray_decode(gray | (1u << unreadable_bit));
   const unsigned lo = std::min(v0, v1);
   if (std::max(v0, v1) - lo != 1) return AxisResult::ambiguous;
-  if (lo + 1 >= static_cast<unsigned>(extent)) return AxisResult::out_of_range;
-  coordinate = static_cast<float>(lo) + 0.5f;
+  if (lo + 1 >= blocks) return AxisResult::out_of_range;
+  // The edge between blocks lo and lo + 1: x = (lo + 1) 2^skip - 0.5 (lo + 0.5 when skip is 0).
+  coordinate = static_cast<float>((lo + 1u) << skip) - 0.5f;
   return AxisResult::edge;
 }
 
@@ -90,8 +103,10 @@ GrayCodeDecode decode_gray_code(const GrayCodeSettings& settings, const std::vec
   out.projector_y_px = cv::Mat(size, CV_32F, cv::Scalar(nan));
   out.valid = cv::Mat::zeros(size, CV_8U);
 
-  const int column_bits = gray_code_column_bits(settings);
-  const int row_bits = gray_code_row_bits(settings);
+  // Coded bits per axis: the skipped low bits have no frames.
+  const int skip = settings.skipped_low_bits;
+  const int column_bits = gray_code_column_bits(settings) - skip;
+  const int row_bits = gray_code_row_bits(settings) - skip;
   // Frames hold whole grey levels: a difference passes when it reaches ceil(threshold).
   const int min_contrast = static_cast<int>(std::ceil(settings.min_contrast));
   const int min_direct = static_cast<int>(std::ceil(settings.min_direct_range));
@@ -109,8 +124,8 @@ GrayCodeDecode decode_gray_code(const GrayCodeSettings& settings, const std::vec
       float x = 0.0f;
       float y = 0.0f;
       const AxisResult column =
-          read_axis(rows, 2, column_bits, c, min_contrast, settings.width_px, settings.decode_stripe_edges, x);
-      const AxisResult row = read_axis(rows, 2 + 2 * column_bits, row_bits, c, min_contrast, settings.height_px,
+          read_axis(rows, 2, column_bits, skip, c, min_contrast, settings.width_px, settings.decode_stripe_edges, x);
+      const AxisResult row = read_axis(rows, 2 + 2 * column_bits, row_bits, skip, c, min_contrast, settings.height_px,
                                        settings.decode_stripe_edges, y);
       if (column == AxisResult::ambiguous || row == AxisResult::ambiguous) {
         ++out.ambiguous_pixels;

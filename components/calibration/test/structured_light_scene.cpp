@@ -2,6 +2,9 @@
 #include "structured_light_scene.hpp"
 
 #include <cmath>
+#include <map>
+#include <memory>
+#include <utility>
 
 #include <opencv2/imgproc.hpp>
 
@@ -81,6 +84,31 @@ const StandardScene& standard_scene() {
     return s;
   }();
   return scene;
+}
+
+const StandardScene& coarse_scene(int skipped_low_bits, double blur_sigma_px) {
+  static std::map<std::pair<int, double>, std::unique_ptr<StandardScene>> scenes;
+  auto& slot = scenes[{skipped_low_bits, blur_sigma_px}];
+  if (!slot) {
+    slot = std::make_unique<StandardScene>();
+    StandardScene& s = *slot;
+    s.gray.width_px = 960;
+    s.gray.height_px = 600;
+    s.gray.skipped_low_bits = skipped_low_bits;
+    // ~370 x 245 camera px for 960 x 600 projector px: 2.6 and 2.45 projector px per camera px,
+    // turned by ~3.5 deg with a keystone (not aligned with the camera grid, like a real rig).
+    const cv::Point2f projector_corners[4] = {{-0.5f, -0.5f}, {959.5f, -0.5f}, {959.5f, 599.5f}, {-0.5f, 599.5f}};
+    const cv::Point2f camera_corners[4] = {{22.3f, 18.9f}, {392.1f, 41.7f}, {379.6f, 280.2f}, {9.4f, 262.8f}};
+    s.scene.projector_to_camera = cv::Matx33d(cv::getPerspectiveTransform(projector_corners, camera_corners));
+    s.scene.shadow = cv::Rect(240, 130, 40, 40);
+    s.scene.blur_sigma_px = blur_sigma_px;
+    s.scene.noise_sigma_grey = 2.0;
+    s.scene.ambient_grey = 60.0;
+    s.scene.supersample = 6;  // 0.43 projector px per sub-sample: the finest stripes are integrated
+    s.frames = render_sequence(s.scene, gray_code_patterns(s.gray));
+    s.decode = decode_gray_code(s.gray, s.frames);
+  }
+  return *slot;
 }
 
 bool fully_lit(const StandardScene& s, cv::Point2d camera_px, double margin_px, int shadow_margin_px) {

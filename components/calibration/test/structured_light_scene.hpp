@@ -50,6 +50,12 @@ struct StandardScene {
 };
 const StandardScene& standard_scene();
 
+/// The sim rig's sampling (params/sim_rig.yaml: ~2.5 projector px per camera px at every distance):
+/// a 960x600 projector on a tilted plane filling most of a 400x300 camera, with a 40x40 px shadow,
+/// lens blur `blur_sigma_px` (the sim rig's 0.5 by default) and noise 2 grey levels; decoded with
+/// `skipped_low_bits` (rendered once per pair of values).
+const StandardScene& coarse_scene(int skipped_low_bits, double blur_sigma_px = 0.5);
+
 /// True when the camera pixel sees the projected area at least `margin_px` projector pixels inside
 /// its edge and lies at least `shadow_margin_px` camera pixels outside the shadow.
 bool fully_lit(const StandardScene& s, cv::Point2d camera_px, double margin_px, int shadow_margin_px);

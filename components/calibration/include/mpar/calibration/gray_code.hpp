@@ -35,6 +35,14 @@ struct GrayCodeSettings {
   /// an unreadable bit is invalid, which at about one camera pixel per projector pixel drops ~20 %
   /// of the lit pixels (measured, README). Any other unreadable bit always makes the pixel invalid.
   bool decode_stripe_edges = true;
+  /// Lowest Gray code bits left out of the sequence, [0, 6]: a decoded pixel gets the centre of its
+  /// block of 2^skipped_low_bits projector columns (rows), and the finest pattern (Gray bit s)
+  /// has stripes of 2^(s + 1) projector pixels (the first 2^s). Set it so the finest stripe covers
+  /// >= ~1.5 camera pixels: a camera pixel that averages a stripe and its neighbour reads that bit
+  /// below min_contrast, so bits finer than the camera resolves only lose pixels (README). The
+  /// local homography recovers sub-pixel coordinates from the blocks. At least one bit per axis
+  /// must remain.
+  int skipped_low_bits = 0;
 
   /// Throws std::invalid_argument listing every violation, prefixed by `source` (file or node).
   void validate(const std::string& source = "") const;
@@ -47,7 +55,7 @@ const params::Table<GrayCodeSettings>& gray_code_parameters();
 int gray_code_column_bits(const GrayCodeSettings& settings);
 int gray_code_row_bits(const GrayCodeSettings& settings);
 
-/// Number of projector images in the sequence: 2 + 2 x (column bits + row bits).
+/// Number of projector images in the sequence: 2 + 2 x (column bits + row bits - 2 x skipped_low_bits).
 int gray_code_pattern_count(const GrayCodeSettings& settings);
 
 /// The binary-reflected Gray code of `value`, and back.
@@ -56,24 +64,28 @@ unsigned gray_decode(unsigned gray);
 
 /// The projector images, mono8 (CV_8UC1, width_px x height_px, 0 or 255), in the order the
 /// decoder expects the camera frames: all-white, all-black, then for each column bit from the most
-/// significant down the pattern (255 where the Gray code of the column has the bit set) and its
-/// inverse, then likewise for each row bit. Throws std::invalid_argument for invalid settings.
+/// significant down to bit skipped_low_bits the pattern (255 where the Gray code of the column has
+/// the bit set) and its inverse, then likewise for each row bit. Throws std::invalid_argument for
+/// invalid settings.
 std::vector<cv::Mat> gray_code_patterns(const GrayCodeSettings& settings);
 
 /// What the decoder made of the camera frames. Projector coordinates follow OpenCV's pixel
 /// convention: projector column c covers x in [c - 0.5, c + 0.5), so a decoded pixel gets the
 /// centre of the projector pixel it sees, x = c and y = r, or, on a stripe edge
-/// (decode_stripe_edges), the edge between two pixels, x = c + 0.5.
+/// (decode_stripe_edges), the edge between two pixels, x = c + 0.5. With s = skipped_low_bits > 0
+/// the decoder reads block b = column >> s and gives the block's centre, x = b 2^s + (2^s - 1) / 2
+/// (the centre of its columns inside the projector for a last, partial block), or on a stripe
+/// edge the blocks' shared edge, x = (b + 1) 2^s - 0.5.
 struct GrayCodeDecode {
   /// invalid_input: wrong number of frames, empty frame, frames of different sizes or types, a type
   /// other than CV_8UC1; insufficient_data: no camera pixel decodes (projector off, covered, all in
   /// shadow or over-exposed). ok otherwise, however few pixels decode (see the counts).
   Outcome outcome;
-  cv::Mat projector_x_px;  ///< CV_32F, camera size: projector column centre, NaN where not decoded
-  cv::Mat projector_y_px;  ///< CV_32F, camera size: projector row centre, NaN where not decoded
+  cv::Mat projector_x_px;  ///< CV_32F, camera size: projector column (block) centre, NaN where not decoded
+  cv::Mat projector_y_px;  ///< CV_32F, camera size: projector row (block) centre, NaN where not decoded
   cv::Mat valid;           ///< CV_8U, camera size: 255 where decoded, 0 elsewhere
   int decoded_pixels = 0;
-  int edge_pixels = 0;          ///< of the decoded, those on a stripe edge (x or y = c + 0.5)
+  int edge_pixels = 0;          ///< of the decoded, those on a stripe edge (between two blocks)
   int shadow_pixels = 0;        ///< white - black below min_direct_range
   int ambiguous_pixels = 0;     ///< lit, but a bit's |pattern - inverse| below min_contrast (not an edge)
   int out_of_range_pixels = 0;  ///< all bits read, but the code is beyond the projector size
