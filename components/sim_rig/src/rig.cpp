@@ -189,6 +189,8 @@ std::vector<std::string> RigDescription::violations() const {
   rule(lighting.ambient >= 0.0 && lighting.ambient <= 10.0, "lighting.ambient: must be in [0, 10]");
   rule(lighting.projector_brightness >= 0.0 && lighting.projector_brightness <= 10.0,
        "lighting.projector_brightness: must be in [0, 10]");
+  rule(lighting.projector_gamma > 0.0 && lighting.projector_gamma <= 5.0,
+       "lighting.projector_gamma: must be in (0, 5]");
   rule(image_noise.exposure > 0.0 && image_noise.exposure <= 100.0, "image_noise.exposure: must be in (0, 100]");
   rule(image_noise.blur_sigma_px >= 0.0 && image_noise.blur_sigma_px <= 20.0,
        "image_noise.blur_sigma_px: must be in [0, 20]");

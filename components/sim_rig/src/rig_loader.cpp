@@ -93,6 +93,7 @@ RigDescription load_rig(const std::string& file) {
   if (auto l = root.map("lighting", true)) {
     l->read("ambient", rig.lighting.ambient, true);
     l->read("projector_brightness", rig.lighting.projector_brightness, true);
+    l->read("projector_gamma", rig.lighting.projector_gamma, false);
     l->finish();
   }
   if (auto n = root.map("image_noise", false)) {

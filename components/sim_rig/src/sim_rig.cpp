@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <mpar/sim_rig/sim_rig.hpp>
 
+#include <opencv2/core.hpp>
+
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 
@@ -48,6 +51,13 @@ SimRig::SimRig(SceneDescription scene, RigDescription rig, const SimRigOptions& 
       noise_table_(rig_.seed),
       rng_(rig_.seed) {
   for (const render::Mesh& m : build_scene_meshes(scene_)) renderer_->add_mesh(m);
+  const double gamma = rig_.lighting.projector_gamma;
+  if (gamma != 1.0) {
+    gamma_lut_.create(1, 256, CV_8U);
+    for (int g = 0; g < 256; ++g) {
+      gamma_lut_.at<std::uint8_t>(g) = cv::saturate_cast<std::uint8_t>(255.0 * std::pow(g / 255.0, gamma));
+    }
+  }
 }
 
 SimRig::~SimRig() = default;
@@ -64,7 +74,12 @@ void SimRig::set_projector_image(const cv::Mat& image_bgr) {
                                 std::to_string(k.height) + " (got " + std::to_string(image_bgr.cols) + "x" +
                                 std::to_string(image_bgr.rows) + ", type " + std::to_string(image_bgr.type()) + ")");
   }
-  renderer_->set_projector_image(image_bgr);
+  if (gamma_lut_.empty()) {
+    renderer_->set_projector_image(image_bgr);
+    return;
+  }
+  cv::LUT(image_bgr, gamma_lut_, gamma_frame_);
+  renderer_->set_projector_image(gamma_frame_);
 }
 
 void SimRig::true_poses(double t_s, Eigen::Isometry3d& T_world_camera, Eigen::Isometry3d& T_world_depth,

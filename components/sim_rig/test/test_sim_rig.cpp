@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -65,6 +66,50 @@ TEST(SimRig, ProjectedSquareAppearsWhereRayCastingPredicts) {
                   seen.x() - truth_px->x(), seen.y() - truth_px->y());
       EXPECT_LT((seen - *truth_px).norm(), 1.0);
     }
+  }
+}
+
+// lighting.projector_gamma: a mid-grey projector frame adds (128 / 255)^gamma of the light a white
+// frame adds (the renderer is linear in the frame it is given; the 8-bit table gives 56 / 255 at
+// 2.2). Measured on the wall poster's white band, noise free, ambient lowered so white does not clip.
+TEST(SimRig, ProjectorGammaLightsTheWallByThePowerLaw) {
+  const std::vector<Eigen::Isometry3d> poses = {render::look_at({0.0, 0.0, 1.0}, {0.0, 0.0, 0.0}, {0, 1, 0})};
+  for (const double gamma : {1.0, 2.2}) {
+    RigDescription rig = test::with_fixed_poses(test::noise_free_rig(), TrajectoryAnchor::projector, poses);
+    rig.lighting.ambient = 0.1;
+    rig.lighting.projector_gamma = gamma;
+    SimRig sim(planar_scene(), rig);
+    const auto& kp = sim.rig().truth.projector;
+    const auto grey_of = [&](int level) {
+      sim.set_projector_image(cv::Mat(kp.height, kp.width, CV_8UC3, cv::Scalar::all(level)));
+      cv::Mat grey;
+      cv::cvtColor(sim.step(0.5).image_bgr, grey, cv::COLOR_BGR2GRAY);
+      cv::Mat out;
+      grey.convertTo(out, CV_32F);
+      return out;
+    };
+    const cv::Mat black = grey_of(0);
+    const cv::Mat mid = grey_of(128);
+    const cv::Mat white = grey_of(255);
+    std::vector<float> ratios;
+    for (int v = 0; v < white.rows; ++v) {
+      for (int u = 0; u < white.cols; ++u) {
+        const float full = white.at<float>(v, u) - black.at<float>(v, u);
+        // Bright surfaces well inside the projected area (not the dark tag bits, not clipped).
+        if (full > 150.0f && white.at<float>(v, u) < 250.0f) {
+          ratios.push_back((mid.at<float>(v, u) - black.at<float>(v, u)) / full);
+        }
+      }
+    }
+    ASSERT_GT(ratios.size(), 100000U) << gamma;
+    std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+    const double median = ratios[ratios.size() / 2];
+    const double expected = std::pow(128.0 / 255.0, gamma);
+    std::printf("projector_gamma %.1f: %zu pixels, median mid-grey / white light %.4f (law %.4f)\n", gamma,
+                ratios.size(), median, expected);
+    // Measured: 0.5052 at 1.0 (law 0.5020), 0.2216 at 2.2 (law 0.2195), 270 867 pixels: the camera's 8-bit
+    // rounding biases it by ~0.003; tolerance ~3x. Either law is ~0.28 from the other.
+    EXPECT_NEAR(median, expected, 0.01) << gamma;
   }
 }
 

@@ -26,6 +26,11 @@ struct RigCalibration {
 struct RigLighting {
   double ambient = 0.35;              ///< ambient irradiance relative to white
   double projector_brightness = 0.8;  ///< projector white irradiance relative to white
+  /// Projector response: a frame's grey g lights the scene with (g / 255)^projector_gamma of
+  /// white, (0, 5]. 1 = linear (the frame is passed on unchanged); real projectors are ~2.2.
+  /// Applied per channel to the 8-bit frame by a lookup table, so the light stays 8-bit: greys
+  /// below ~15 give no light at 2.2.
+  double projector_gamma = 1.0;
 };
 
 /// Camera image formation after rendering: exposure scales irradiance (in the shader, before the

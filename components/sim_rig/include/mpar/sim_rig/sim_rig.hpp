@@ -66,6 +66,7 @@ class SimRig {
 
   /// The frame the projector shows from now on. Must be CV_8UC3 of the projector's resolution;
   /// throws std::invalid_argument otherwise. Until the first call the projector shows black.
+  /// The rig's lighting.projector_gamma is applied to it before it lights the scene.
   void set_projector_image(const cv::Mat& image_bgr);
 
   /// Advances to time t_s (seconds) and renders all sensors.
@@ -98,6 +99,8 @@ class SimRig {
   std::uint64_t next_index_ = 0;
   // Output buffers recycled once the caller has dropped the frame that used them.
   cv::Mat image_pool_, depth_pool_, points_pool_;
+  // lighting.projector_gamma as a 256-entry table (empty when the gamma is 1) and its output.
+  cv::Mat gamma_lut_, gamma_frame_;
 };
 
 }  // namespace mpar::sim_rig
