@@ -131,8 +131,14 @@ const char* coverage_need_name(CoverageNeed need) {
 }
 
 cv::Vec3b coverage_view_colour(int view_index) {
-  // Hue steps of 47 (of OpenCV's 180) keep consecutive views far apart on the colour wheel.
-  const int hue = ((view_index % 180 + 180) % 180) * 47 % 180;
+  // Hue by the bit-reversed index (van der Corput: 0, 1/2, 1/4, 3/4, 1/8, ...) of OpenCV's 180:
+  // each new view halves the largest gap between the hues used so far.
+  double fraction = 0.0;
+  double bit = 0.5;
+  for (unsigned i = static_cast<unsigned>(view_index < 0 ? -view_index : view_index); i != 0; i >>= 1, bit /= 2) {
+    if (i & 1u) fraction += bit;
+  }
+  const int hue = static_cast<int>(180.0 * fraction) % 180;
   cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(hue, 255, 255));
   cv::Mat bgr;
   cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);

@@ -172,8 +172,9 @@ class Coverage {
   std::vector<ViewRecord> views_;
 };
 
-/// The colour (BGR, fully saturated) view `view_index` is drawn in: hues spread around the colour
-/// wheel so neighbouring views differ. Never grey, so drawn points stand out from the grid.
+/// The colour (BGR, fully saturated) view `view_index` is drawn in: each view's hue halves the
+/// largest gap between the earlier ones (0, 1/2, 1/4, 3/4, 1/8 ... of the wheel), so early views
+/// differ most. Never grey, so drawn points stand out from the grid.
 cv::Vec3b coverage_view_colour(int view_index);
 
 }  // namespace mpar::calibration
