@@ -161,6 +161,11 @@ Coverage::Coverage(CoverageSettings settings, int camera_width_px, int camera_he
 
 void Coverage::set_camera_model(const Eigen::Matrix3d& K) { camera_K_ = K; }
 
+void Coverage::set_projector_model(const Eigen::Matrix3d& K_projector, const Eigen::Isometry3d& T_camera_projector) {
+  projector_K_ = K_projector;
+  T_camera_projector_ = T_camera_projector;
+}
+
 int Coverage::cell_of(const Grid& grid, const Eigen::Vector2d& px) const {
   if (!inside(px, grid.width_px, grid.height_px)) return -1;
   const int col = std::min(settings_.grid_cols - 1,
@@ -190,35 +195,41 @@ int Coverage::new_cells(const Grid& grid, const std::vector<Eigen::Vector2d>& po
   return added;
 }
 
-std::optional<Eigen::Vector3d> Coverage::normal_of(const CalibrationView& view, const Eigen::Isometry3d* T) const {
-  Eigen::Vector3d n;
-  if (T != nullptr) {
-    n = T->linear().col(2);
-  } else {
-    if (!camera_K_) return std::nullopt;
-    std::vector<cv::Point3d> board;
-    std::vector<cv::Point2d> image;
-    for (const auto& o : view.points) {
-      if (!o.camera_px || !inside(*o.camera_px, camera_.width_px, camera_.height_px)) continue;
-      if (!std::isfinite(o.board_m.x()) || !std::isfinite(o.board_m.y())) continue;
-      board.emplace_back(o.board_m.x(), o.board_m.y(), 0.0);
-      image.emplace_back(o.camera_px->x(), o.camera_px->y());
-    }
-    if (board.size() < 4) return std::nullopt;
-    cv::Mat K(3, 3, CV_64F);
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) K.at<double>(r, c) = (*camera_K_)(r, c);
-    cv::Mat rvec, tvec;
-    try {
-      // IPPE: the planar-target PnP, no initial guess needed.
-      if (!cv::solvePnP(board, image, K, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_IPPE)) return std::nullopt;
-    } catch (const cv::Exception&) {
-      return std::nullopt;  // collinear points and the like: tilt unknown, not an error
-    }
-    cv::Mat R;
-    cv::Rodrigues(rvec, R);
-    n = Eigen::Vector3d(R.at<double>(0, 2), R.at<double>(1, 2), R.at<double>(2, 2));
+std::optional<Eigen::Isometry3d> Coverage::pose_of(const CalibrationView& view, const Eigen::Isometry3d* T) const {
+  if (T != nullptr) return *T;
+  if (!camera_K_) return std::nullopt;
+  std::vector<cv::Point3d> board;
+  std::vector<cv::Point2d> image;
+  for (const auto& o : view.points) {
+    if (!o.camera_px || !inside(*o.camera_px, camera_.width_px, camera_.height_px)) continue;
+    if (!std::isfinite(o.board_m.x()) || !std::isfinite(o.board_m.y())) continue;
+    board.emplace_back(o.board_m.x(), o.board_m.y(), 0.0);
+    image.emplace_back(o.camera_px->x(), o.camera_px->y());
   }
+  if (board.size() < 4) return std::nullopt;
+  cv::Mat K(3, 3, CV_64F);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) K.at<double>(r, c) = (*camera_K_)(r, c);
+  cv::Mat rvec, tvec;
+  try {
+    // IPPE: the planar-target PnP, no initial guess needed.
+    if (!cv::solvePnP(board, image, K, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_IPPE)) return std::nullopt;
+  } catch (const cv::Exception&) {
+    return std::nullopt;  // collinear board points (e.g. board_m left unset) and the like: pose unknown
+  }
+  cv::Mat R;
+  cv::Rodrigues(rvec, R);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) pose.linear()(r, c) = R.at<double>(r, c);
+    pose.translation()[r] = tvec.at<double>(r);
+  }
+  return pose;
+}
+
+std::optional<Eigen::Vector3d> Coverage::normal_of(const std::optional<Eigen::Isometry3d>& pose) {
+  if (!pose) return std::nullopt;
+  Eigen::Vector3d n = pose->linear().col(2);
   if (!std::isfinite(n.x()) || !std::isfinite(n.y()) || !std::isfinite(n.z()) || n.norm() < 1e-9) {
     return std::nullopt;
   }
@@ -227,24 +238,44 @@ std::optional<Eigen::Vector3d> Coverage::normal_of(const CalibrationView& view, 
   return n;
 }
 
+std::vector<Eigen::Vector2d> Coverage::predicted_projector_px(const CalibrationView& view,
+                                                              const Eigen::Isometry3d& T_camera_board) const {
+  std::vector<Eigen::Vector2d> out;
+  const Eigen::Isometry3d T_projector_board = T_camera_projector_.inverse() * T_camera_board;
+  for (const auto& o : view.points) {
+    if (!o.camera_px) continue;  // only what the camera sees can be decoded
+    const Eigen::Vector3d X = T_projector_board * o.board_m;
+    if (!(X.z() > 0.0)) continue;
+    const Eigen::Vector3d p = *projector_K_ * (X / X.z());
+    const Eigen::Vector2d px(p.x(), p.y());
+    if (inside(px, projector_.width_px, projector_.height_px)) out.push_back(px);
+  }
+  return out;
+}
+
 ViewNovelty Coverage::novelty(const CalibrationView& view, const Eigen::Isometry3d* T_camera_board_or_null) const {
   ViewNovelty v;
-  const ViewPoints points =
-      points_of(view, camera_.width_px, camera_.height_px, projector_.width_px, projector_.height_px);
-  v.camera_points = static_cast<int>(points.camera_px.size());
-  v.projector_points = static_cast<int>(points.projector_px.size());
-  // A candidate before its patterns are shown has no projector points yet: it is judged by its
-  // camera points and tilt alone (add() still needs both).
+  ViewPoints points = points_of(view, camera_.width_px, camera_.height_px, projector_.width_px, projector_.height_px);
+  const std::optional<Eigen::Isometry3d> pose = pose_of(view, T_camera_board_or_null);
+  // A candidate before its patterns are shown has no projector points yet: they are predicted
+  // through the projector model when there is one and the pose is known; otherwise it is judged by
+  // its camera points and tilt alone (add() needs measured points in both).
   const bool projector_known = std::any_of(view.points.begin(), view.points.end(),
                                            [](const BoardObservation& o) { return o.projector_px.has_value(); });
+  if (!projector_known && projector_K_ && pose) {
+    points.projector_px = predicted_projector_px(view, *pose);
+    v.projector_predicted = true;
+  }
+  v.camera_points = static_cast<int>(points.camera_px.size());
+  v.projector_points = static_cast<int>(points.projector_px.size());
   v.usable = v.camera_points >= settings_.min_points_per_view &&
-             (!projector_known || v.projector_points >= settings_.min_points_per_view);
+             (!(projector_known || v.projector_predicted) || v.projector_points >= settings_.min_points_per_view);
   v.new_camera_cells = new_cells(camera_, points.camera_px);
   v.new_projector_cells = new_cells(projector_, points.projector_px);
   v.tilt_from_nearest_deg = kNaN;
   v.tilt_about_vertical_deg = kNaN;
   v.tilt_about_horizontal_deg = kNaN;
-  const std::optional<Eigen::Vector3d> n = normal_of(view, T_camera_board_or_null);
+  const std::optional<Eigen::Vector3d> n = normal_of(pose);
   if (n) {
     v.tilt_about_vertical_deg = tilt_deg(*n, true);
     v.tilt_about_horizontal_deg = tilt_deg(*n, false);
@@ -264,7 +295,9 @@ ViewNovelty Coverage::novelty(const CalibrationView& view, const Eigen::Isometry
     std::snprintf(buffer, sizeof(buffer), "not usable: %d camera and %d projector points of %d needed in each (%s)",
                   v.camera_points, v.projector_points, settings_.min_points_per_view,
                   camera_short ? "bring the board into the camera's view"
-                               : "bring the board into the projected area, or check that the patterns decode");
+                  : v.projector_predicted
+                      ? "predicted: the board is outside the projected area"
+                      : "bring the board into the projected area, or check that the patterns decode");
   } else if (!v.adds_coverage) {
     std::snprintf(buffer, sizeof(buffer),
                   "adds nothing: %d new cells (%d needed) and %s from the nearest view (%s needed); choose another "
@@ -292,7 +325,7 @@ void Coverage::add(const CalibrationView& view, const Eigen::Isometry3d* T_camer
   ViewRecord record;
   record.camera_px = std::move(points.camera_px);
   record.projector_px = std::move(points.projector_px);
-  record.normal = normal_of(view, T_camera_board_or_null);
+  record.normal = normal_of(pose_of(view, T_camera_board_or_null));
   views_.push_back(std::move(record));
 }
 

@@ -141,6 +141,43 @@ TEST(Coverage, ViewsWithTooFewPointsAreNotUsable) {
   EXPECT_EQ(coverage.projector_coverage(), 0.0);
 }
 
+TEST(Coverage, CandidateProjectorPointsArePredictedWithAProjectorModel) {
+  const SyntheticRig rig = synthetic_rig();
+  Coverage coverage = make_coverage(rig);
+  coverage.set_camera_model(rig.camera.K);
+  coverage.set_projector_model(rig.projector.K, rig.T_camera_projector);
+  const Eigen::Isometry3d first = pose_in_projection(rig, 1.0, 0.0, 0.0, 0, 10);
+  coverage.add(board_view(rig, first), &first);
+  // A candidate further down and left, camera points only (before its patterns): its predicted
+  // projector cells are those the measured view then reaches (exact model, no noise), with the
+  // pose given and with the pose from the camera points.
+  const Eigen::Isometry3d next = pose_in_projection(rig, 1.1, -0.25, 0.2, 15, 0);
+  const CalibrationView measured = board_view(rig, next);
+  CalibrationView candidate = measured;
+  for (auto& o : candidate.points) o.projector_px.reset();
+  const ViewNovelty truth = coverage.novelty(measured, &next);
+  for (const Eigen::Isometry3d* T : {&next, static_cast<const Eigen::Isometry3d*>(nullptr)}) {
+    const ViewNovelty predicted = coverage.novelty(candidate, T);
+    EXPECT_TRUE(predicted.projector_predicted);
+    EXPECT_FALSE(truth.projector_predicted);
+    EXPECT_GT(truth.new_projector_cells, 0);
+    EXPECT_EQ(predicted.new_projector_cells, truth.new_projector_cells);
+    EXPECT_EQ(predicted.projector_points, truth.projector_points);
+    EXPECT_TRUE(predicted.adds_coverage);
+  }
+  // Far to the side the camera (93 deg wide) still sees the board, the projector (64 deg) does
+  // not: refused before any pattern is shown.
+  const Eigen::Isometry3d aside = board_pose(-1.3, 0.0, 1.0, 0, 0);
+  CalibrationView outside = board_view(rig, aside);
+  for (auto& o : outside.points) o.projector_px.reset();
+  const ViewNovelty refused = coverage.novelty(outside, &aside);
+  EXPECT_GE(refused.camera_points, 10);
+  EXPECT_TRUE(refused.projector_predicted);
+  EXPECT_LT(refused.projector_points, 10);
+  EXPECT_FALSE(refused.usable);
+  EXPECT_FALSE(refused.adds_coverage);
+}
+
 // Views over the projected area at 0.8-1.4 m, shifted across it: `tilted` gives each view a tilt
 // of up to +-25 deg about alternately the vertical and the horizontal axis.
 std::vector<Eigen::Isometry3d> view_set(const SyntheticRig& rig, bool tilted) {

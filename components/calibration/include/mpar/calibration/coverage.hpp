@@ -72,8 +72,12 @@ const char* coverage_need_name(CoverageNeed need);
 /// What a candidate view would add to the views so far.
 struct ViewNovelty {
   /// min_points_per_view points in the camera and in the projector; a candidate without any
-  /// projector point (taken before its patterns are shown) needs them in the camera only.
+  /// projector point (taken before its patterns are shown) needs them in the camera only, unless
+  /// its projector points are predicted (then it needs as many of those).
   bool usable = false;
+  /// projector_points and new_projector_cells are predicted through the projector model (a
+  /// candidate without projector points, with a known pose), not measured.
+  bool projector_predicted = false;
   int camera_points = 0;        ///< board points with a camera pixel inside the camera image
   int projector_points = 0;     ///< board points with a projector pixel inside the projector image
   int new_camera_cells = 0;     ///< cells it would newly cover in the camera image
@@ -101,10 +105,18 @@ class Coverage {
   /// estimated from its camera points (planar PnP, distortion ignored) when no pose is passed.
   /// Without it, views passed without a pose have an unknown tilt.
   void set_camera_model(const Eigen::Matrix3d& K);
+  /// A nominal projector matrix and T_camera_projector (projector optical frame -> camera optical
+  /// frame; e.g. the current calibration) with which a candidate view without projector points
+  /// gets predicted ones (its camera-seen board points through its pose, distortion ignored), so
+  /// novelty() counts its projector cells and refuses a board outside the projected area before
+  /// the patterns are shown. Needs the view's pose (given, or from the camera model).
+  void set_projector_model(const Eigen::Matrix3d& K_projector, const Eigen::Isometry3d& T_camera_projector);
 
   /// What `view` would add (new grid cells in camera and projector, its board tilt vs the views so
-  /// far). A view without any projector point (a candidate before its patterns are shown) is
-  /// judged by its camera points and tilt alone. `T_camera_board_or_null`: the board pose in the camera optical frame
+  /// far). A view without any projector point (a candidate before its patterns are shown) gets
+  /// predicted ones with set_projector_model() and a known pose; otherwise it is judged by its
+  /// camera points and tilt alone. The estimated pose and the prediction need the points'
+  /// board_m. `T_camera_board_or_null`: the board pose in the camera optical frame
   /// when known (board z = 0 plane); null: estimated from the camera points with the camera model, if any.
   ViewNovelty novelty(const CalibrationView& view, const Eigen::Isometry3d* T_camera_board_or_null) const;
   /// Adds `view` to the coverage. A view that is not usable (fewer than min_points_per_view points
@@ -160,7 +172,10 @@ class Coverage {
   int cell_of(const Grid& grid, const Eigen::Vector2d& px) const;  // -1 outside the image
   int covered_cells(const Grid& grid) const;
   int new_cells(const Grid& grid, const std::vector<Eigen::Vector2d>& points) const;
-  std::optional<Eigen::Vector3d> normal_of(const CalibrationView& view, const Eigen::Isometry3d* T) const;
+  std::optional<Eigen::Isometry3d> pose_of(const CalibrationView& view, const Eigen::Isometry3d* T) const;
+  static std::optional<Eigen::Vector3d> normal_of(const std::optional<Eigen::Isometry3d>& pose);
+  std::vector<Eigen::Vector2d> predicted_projector_px(const CalibrationView& view,
+                                                      const Eigen::Isometry3d& T_camera_board) const;
   double spread_deg(bool about_vertical) const;
   cv::Mat draw(const Grid& grid, bool camera) const;
   std::string least_covered_region(const Grid& grid) const;
@@ -169,6 +184,8 @@ class Coverage {
   Grid camera_;
   Grid projector_;
   std::optional<Eigen::Matrix3d> camera_K_;
+  std::optional<Eigen::Matrix3d> projector_K_;
+  Eigen::Isometry3d T_camera_projector_ = Eigen::Isometry3d::Identity();
   std::vector<ViewRecord> views_;
 };
 
