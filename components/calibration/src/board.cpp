@@ -99,8 +99,10 @@ BoardDetection detect_checkerboard(const cv::Mat& mono8, int inner_cols, int inn
     return out;
   }
   std::vector<cv::Point2f> corners;
-  const bool found = cv::findChessboardCorners(mono8, cv::Size(inner_cols, inner_rows), corners,
-                                               cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
+  // FAST_CHECK: a frame without the board is refused in milliseconds instead of seconds.
+  const bool found =
+      cv::findChessboardCorners(mono8, cv::Size(inner_cols, inner_rows), corners,
+                                cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK);
   if (!found || corners.size() != static_cast<std::size_t>(inner_cols * inner_rows)) {
     out.outcome = Outcome::failure(Code::insufficient_data, "board not in view: " + name + " not found");
     return out;

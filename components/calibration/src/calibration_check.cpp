@@ -127,10 +127,9 @@ ViewCheck check_view(const DeviceIntrinsics& camera, const DeviceIntrinsics& pro
   const double camera_sq = squared_error_sum(camera_board, camera_px, rvec, tvec, camera);
   out.camera_rms_px = std::sqrt(camera_sq / out.points);
   if (out.projector_points < settings.min_points_per_view) {
-    out.outcome = Outcome::failure(Code::insufficient_data, std::to_string(out.projector_points) +
-                                                                " projector points, " +
-                                                                std::to_string(settings.min_points_per_view) +
-                                                                " needed for the projector RMS");
+    out.outcome = Outcome::failure(Code::insufficient_data,
+                                   std::to_string(out.projector_points) + " projector points, " +
+                                       std::to_string(settings.min_points_per_view) + " needed for the projector RMS");
     return out;
   }
   // The board in the projector frame through the rig transform being checked.
@@ -155,8 +154,7 @@ const params::Table<CheckSettings>& check_parameters() {
       params::field("recalibrate_camera_rms_px", &S::recalibrate_camera_rms_px, "px",
                     "camera RMS at the board pose above which to recalibrate (focus, zoom or lens moved)")
           .above(0.0),
-      params::field("min_views", &S::min_views, "", "views with enough points needed for a verdict")
-          .range(1, 100000),
+      params::field("min_views", &S::min_views, "", "views with enough points needed for a verdict").range(1, 100000),
       params::field("min_points_per_view", &S::min_points_per_view, "",
                     "camera points for a view's board pose (solvePnP), and projector points for its projector RMS")
           .range(6, 1000000),
@@ -175,9 +173,10 @@ CalibrationCheck check_calibration(const DeviceIntrinsics& camera, const DeviceI
   settings.validate();
   CalibrationCheck out;
   if (!usable_intrinsics(camera) || !usable_intrinsics(projector)) {
-    out.outcome = Outcome::failure(Code::invalid_input, std::string(usable_intrinsics(camera) ? "projector" : "camera") +
-                                                            " intrinsics need a positive size, positive focal "
-                                                            "lengths and finite values");
+    out.outcome =
+        Outcome::failure(Code::invalid_input, std::string(usable_intrinsics(camera) ? "projector" : "camera") +
+                                                  " intrinsics need a positive size, positive focal "
+                                                  "lengths and finite values");
     return out;
   }
   if (!rigid(T_camera_projector)) {
@@ -215,19 +214,19 @@ CalibrationCheck check_calibration(const DeviceIntrinsics& camera, const DeviceI
   const bool camera_off = out.camera_rms_px > settings.recalibrate_camera_rms_px;
   const bool projector_off = out.projector_rms_px > settings.recalibrate_projector_rms_px;
   out.recalibrate = camera_off || projector_off;
-  const std::string figures = "camera RMS " + fixed(out.camera_rms_px, 3) + " px (limit " +
-                              fixed(settings.recalibrate_camera_rms_px, 2) + "), projector RMS " +
-                              fixed(out.projector_rms_px, 3) + " px (limit " +
-                              fixed(settings.recalibrate_projector_rms_px, 2) + ") over " +
-                              std::to_string(out.views_used) + " view(s)";
+  const std::string figures =
+      "camera RMS " + fixed(out.camera_rms_px, 3) + " px (limit " + fixed(settings.recalibrate_camera_rms_px, 2) +
+      "), projector RMS " + fixed(out.projector_rms_px, 3) + " px (limit " +
+      fixed(settings.recalibrate_projector_rms_px, 2) + ") over " + std::to_string(out.views_used) + " view(s)";
   if (camera_off) {
     // A camera that no longer fits its own intrinsics also spoils the board pose the projector
     // check rests on, so the projector figure means little until the camera is recalibrated.
     out.advice = "recalibrate: the camera no longer fits its intrinsics (focus, zoom or lens moved?); " + figures;
   } else if (projector_off) {
-    out.advice = "recalibrate: the projector no longer fits its intrinsics and T_camera_projector (rig bumped, "
-                 "projector focus or zoom changed?); " +
-                 figures;
+    out.advice =
+        "recalibrate: the projector no longer fits its intrinsics and T_camera_projector (rig bumped, "
+        "projector focus or zoom changed?); " +
+        figures;
   } else {
     out.advice = "calibration holds: " + figures;
   }

@@ -96,11 +96,11 @@ ViewCapture make_calibration_view(const BoardModel& board, const BoardDetection&
                                                                 " points of " + board.name + " detected, " +
                                                                 std::to_string(settings.min_board_points) + " needed");
   } else if (out.projector_points < settings.min_board_points) {
-    out.outcome = Outcome::failure(
-        Code::insufficient_data, "patterns not decodable at the board: " + std::to_string(out.projector_points) +
-                                     " of " + std::to_string(out.board_points) +
-                                     " points decoded (projector off, occluded or over-exposed?), " +
-                                     std::to_string(settings.min_board_points) + " needed");
+    out.outcome = Outcome::failure(Code::insufficient_data,
+                                   "patterns not decodable at the board: " + std::to_string(out.projector_points) +
+                                       " of " + std::to_string(out.board_points) +
+                                       " points decoded (projector off, occluded or over-exposed?), " +
+                                       std::to_string(settings.min_board_points) + " needed");
   }
   return out;
 }
@@ -109,11 +109,11 @@ Outcome check_projector_size(const GrayCodeSettings& gray, const planar_pose::Ca
   const cv::Size patterns(gray.width_px, gray.height_px);
   const cv::Size device(projector.width_px, projector.height_px);
   if (patterns.width <= 0 || patterns.height <= 0 || device.width <= 0 || device.height <= 0 || patterns != device) {
-    return Outcome::failure(Code::invalid_input, "the Gray code patterns are " + size_text(patterns) + " px but " +
-                                                     (projector.camera_name.empty() ? std::string("the projector")
-                                                                                    : projector.camera_name) +
-                                                     " is " + size_text(device) +
-                                                     " px: the patterns must be made for the projector that shows them");
+    return Outcome::failure(Code::invalid_input,
+                            "the Gray code patterns are " + size_text(patterns) + " px but " +
+                                (projector.camera_name.empty() ? std::string("the projector") : projector.camera_name) +
+                                " is " + size_text(device) +
+                                " px: the patterns must be made for the projector that shows them");
   }
   return Outcome::success();
 }

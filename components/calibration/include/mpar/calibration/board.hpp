@@ -46,7 +46,7 @@ struct BoardDetection {
   /// insufficient_data: no board point found (board not in view, the detail says which board);
   /// invalid_input: a wrong image (empty, not CV_8UC1). ok otherwise.
   Outcome outcome;
-  std::vector<int> ids;                   ///< board point ids, each once
+  std::vector<int> ids;                    ///< board point ids, each once
   std::vector<Eigen::Vector2d> camera_px;  ///< same order as ids; OpenCV convention (integer = pixel centre)
   /// The camera image the points were found in (make_calibration_view checks the decode against it).
   cv::Size image_size;
@@ -62,10 +62,10 @@ BoardDetection board_points_from_tags(const BoardModel& board, const std::vector
                                       cv::Size image_size);
 
 /// The inner corners of a checkerboard (checkerboard_board ids) in a mono8 frame:
-/// cv::findChessboardCorners (adaptive threshold, normalised image) then cv::cornerSubPix (window
-/// 11 x 11 px, smaller when the squares are under ~12 px so it stays inside one square). OpenCV orders the corners row by row but may start at either end of the board
-/// (its 180 deg symmetry); the order is made the printed one by taking as id 0 the end that is
-/// nearer the image's top-left (smaller x + y), which holds while the board is upright within
+/// cv::findChessboardCorners (adaptive threshold, normalised image, fast check) then cv::cornerSubPix (window
+/// 11 x 11 px, smaller when the squares are under ~12 px so it stays inside one square). OpenCV orders the corners row
+/// by row but may start at either end of the board (its 180 deg symmetry); the order is made the printed one by taking
+/// as id 0 the end that is nearer the image's top-left (smaller x + y), which holds while the board is upright within
 /// +-45 deg in the image. invalid_input: empty or not CV_8UC1, or fewer than 2 x 2 inner corners;
 /// insufficient_data: the board is not found (absent, partly out of view, blurred).
 BoardDetection detect_checkerboard(const cv::Mat& mono8, int inner_cols, int inner_rows);

@@ -44,8 +44,8 @@ struct ViewCheck {
   /// which); invalid_input: a non-finite point; internal_error: solvePnP failed.
   /// Not ok: the view is not in the overall figures.
   Outcome outcome;
-  int points = 0;            ///< board points with camera_px
-  int projector_points = 0;  ///< board points with projector_px
+  int points = 0;                 ///< board points with camera_px
+  int projector_points = 0;       ///< board points with projector_px
   double camera_rms_px = 0.0;     ///< reprojection RMS of the camera points at the solvePnP pose
   double projector_rms_px = 0.0;  ///< projector_px vs the board point predicted through the rig
   /// The board pose from the camera points alone (solvePnP, iterative, with the camera's K and D).
@@ -58,7 +58,7 @@ struct CalibrationCheck {
   /// T_camera_projector; insufficient_data: fewer than min_views views ok (the detail gives the
   /// counts). ok otherwise, whether or not recalibrate.
   Outcome outcome;
-  std::vector<ViewCheck> views;  ///< one per input view, same order
+  std::vector<ViewCheck> views;   ///< one per input view, same order
   double camera_rms_px = 0.0;     ///< over the camera points of the views that are ok
   double projector_rms_px = 0.0;  ///< over the projector points of the views that are ok
   int views_used = 0;
