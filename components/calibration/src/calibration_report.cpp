@@ -226,6 +226,20 @@ std::string calibration_report_yaml(const CalibrationReportInput& input) {
   } else {
     y += "coverage: null\n";
   }
+  if (input.check != nullptr) {
+    const CalibrationCheck& k = *input.check;
+    y += "check:\n  outcome: {code: " + std::string(code_name(k.outcome.code)) +
+         ", detail: " + quoted(k.outcome.detail) + "}\n";
+    y += "  views_used: " + std::to_string(k.views_used) + "\n  camera_rms_px: " + number(k.camera_rms_px) +
+         "\n  projector_rms_px: " + number(k.projector_rms_px) + "\n  recalibrate: " + boolean(k.recalibrate) +
+         "\n  advice: " + quoted(k.advice) + "\n  views:";
+    y += k.views.empty() ? " []\n" : "\n";
+    for (const ViewCheck& v : k.views) {
+      y += "    - {code: " + std::string(code_name(v.outcome.code)) + ", points: " + std::to_string(v.points) +
+           ", projector_points: " + std::to_string(v.projector_points) + ", camera_rms_px: " + number(v.camera_rms_px) +
+           ", projector_rms_px: " + number(v.projector_rms_px) + "}\n";
+    }
+  }
   if (input.camera_truth || input.projector_truth || input.T_camera_projector_truth) {
     y += "errors_vs_truth:\n";
     if (input.camera_truth) y += device_errors_yaml("camera", device_errors(c.camera, *input.camera_truth));
@@ -291,6 +305,17 @@ std::string calibration_report_markdown(const CalibrationReportInput& input) {
     m += "\nError vs truth: " + fixed(e.translation_norm_mm, 3) + " mm (" + fixed(e.translation_mm.x(), 3) + ", " +
          fixed(e.translation_mm.y(), 3) + ", " + fixed(e.translation_mm.z(), 3) + "), " + fixed(e.rotation_deg, 4) +
          " deg.\n";
+  }
+  if (input.check != nullptr) {
+    const CalibrationCheck& k = *input.check;
+    m += "\n## The files already there, on these views\n\n";
+    m += "Check: **" + std::string(code_name(k.outcome.code)) + "**" +
+         (k.outcome.detail.empty() ? "" : ": " + k.outcome.detail) + "\n\n";
+    m += "| item | value |\n|---|---|\n| views used | " + std::to_string(k.views_used) + " of " +
+         std::to_string(k.views.size()) + " |\n| camera RMS | " + fixed(k.camera_rms_px, 4) +
+         " px |\n| projector RMS | " + fixed(k.projector_rms_px, 4) + " px |\n| recalibrate | " +
+         (k.recalibrate ? "yes" : "no") + " |\n\n";
+    if (!k.advice.empty()) m += k.advice + "\n";
   }
   m += "\n## Coverage\n\n";
   if (input.coverage == nullptr) return m + "Not recorded.\n";

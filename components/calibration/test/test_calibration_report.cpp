@@ -21,6 +21,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "mpar/calibration/calibration_check.hpp"
 #include "mpar/calibration/calibration_report.hpp"
 #include "synthetic_views.hpp"
 
@@ -182,6 +183,38 @@ TEST(CalibrationReport, YamlParsesBackWithTheNumbers) {
   EXPECT_LT(rotation_deg, 0.1);
 }
 
+TEST(CalibrationReport, ChecksOfTheExistingFilesAreReported) {
+  // The truth measured on the session's views (the comparison before replacing the files).
+  const Session s = solved_session();
+  ASSERT_TRUE(s.calibration.outcome.ok());
+  const CalibrationCheck check =
+      check_calibration(s.rig.camera, s.rig.projector, s.rig.T_camera_projector, s.input.views, CheckSettings{});
+  ASSERT_TRUE(check.outcome.ok()) << check.outcome.to_string();
+  CalibrationReportInput in = report_input(s);
+  in.check = &check;
+  const YAML::Node k = YAML::Load(calibration_report_yaml(in))["check"];
+  EXPECT_EQ(k["outcome"]["code"].as<std::string>(), "ok");
+  EXPECT_EQ(k["views_used"].as<int>(), check.views_used);
+  EXPECT_EQ(k["camera_rms_px"].as<double>(), check.camera_rms_px);
+  EXPECT_EQ(k["projector_rms_px"].as<double>(), check.projector_rms_px);
+  EXPECT_EQ(k["recalibrate"].as<bool>(), check.recalibrate);
+  EXPECT_EQ(k["advice"].as<std::string>(), check.advice);
+  ASSERT_EQ(k["views"].size(), check.views.size());
+  EXPECT_EQ(k["views"][3]["projector_rms_px"].as<double>(), check.views[3].projector_rms_px);
+  // For comparison (printed): the new calibration through the same check. A solve's own RMS is
+  // lower than a check of the same calibration (it fits board poses to both devices jointly).
+  const CalibrationCheck fresh = check_calibration(s.calibration.camera, s.calibration.projector,
+                                                   s.calibration.T_camera_projector, s.input.views, CheckSettings{});
+  std::printf(
+      "check on the session's views: truth camera %.4f px, projector %.4f px; the new calibration %.4f / %.4f px "
+      "(its solve RMS %.4f / %.4f)\n",
+      check.camera_rms_px, check.projector_rms_px, fresh.camera_rms_px, fresh.projector_rms_px,
+      s.calibration.camera_rms_px, s.calibration.projector_rms_px);
+  char rms[48];
+  std::snprintf(rms, sizeof(rms), "| projector RMS | %.4f px |", check.projector_rms_px);
+  EXPECT_NE(calibration_report_markdown(in).find(rms), std::string::npos) << rms;
+}
+
 TEST(CalibrationReport, MarkdownCarriesTheFigures) {
   const Session s = solved_session();
   ASSERT_TRUE(s.calibration.outcome.ok()) << s.calibration.outcome.to_string();
@@ -281,6 +314,7 @@ TEST(CalibrationReport, FailedSolveIsReportedWithItsOutcome) {
   in.projector_truth = nullptr;
   in.T_camera_projector_truth = nullptr;
   const YAML::Node y = YAML::Load(calibration_report_yaml(in));
+  EXPECT_FALSE(y["check"]);  // only when given
   EXPECT_EQ(y["outcome"]["code"].as<std::string>(), "insufficient_data");
   EXPECT_EQ(y["outcome"]["detail"].as<std::string>(), s.calibration.outcome.detail);
   EXPECT_EQ(y["views_total"].as<int>(), 2);

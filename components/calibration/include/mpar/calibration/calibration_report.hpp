@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include <mpar/calibration/calibration_check.hpp>
 #include <mpar/calibration/coverage.hpp>
 #include <mpar/calibration/rig_solver.hpp>
 #include <mpar/outcome/outcome.hpp>
@@ -32,6 +33,9 @@ struct CalibrationReportInput {
   const DeviceIntrinsics* camera_truth = nullptr;
   const DeviceIntrinsics* projector_truth = nullptr;
   const Eigen::Isometry3d* T_camera_projector_truth = nullptr;
+  /// Optional: the calibration files already there measured on this run's views
+  /// (check_calibration), e.g. when deciding whether the new calibration replaces them.
+  const CalibrationCheck* check = nullptr;
 };
 
 /// The errors of a calibration against the truth, estimate - truth.
@@ -60,7 +64,9 @@ TransformErrors transform_errors(const Eigen::Isometry3d& estimate, const Eigen:
 /// (width_px, height_px, fx_px ... cy_px and k1 k2 p1 p2 k3 each as {value, sigma}),
 /// T_camera_projector (translation_m, translation_sigma_m, rotation_xyzw, rotation_vector_sigma_rad,
 /// rotation_sigma_deg), coverage (views, camera, projector fractions, tilt spreads, enough, next_need,
-/// guidance; null without a coverage) and, with truth, errors_vs_truth. Numbers read back exactly;
+/// guidance; null without a coverage), check (outcome, views_used, camera_rms_px, projector_rms_px,
+/// recalibrate, advice, per view outcome code and RMS; only when given) and, with truth,
+/// errors_vs_truth. Numbers read back exactly;
 /// NaN as .nan. A null calibration gives a report whose outcome is invalid_input.
 std::string calibration_report_yaml(const CalibrationReportInput& input);
 
