@@ -175,21 +175,26 @@ TEST(CalibrationView, BoardPointsGetTheirTrueProjectorPixels) {
   EXPECT_LT(e.lit_lh_max_px, 0.04);
 }
 
+// The printed board's reflectance applied to a scene's frames (after their blur and noise).
+std::vector<cv::Mat> with_print(const std::vector<cv::Mat>& frames, const cv::Mat& albedo) {
+  std::vector<cv::Mat> out;
+  for (const auto& f : frames) {
+    cv::Mat grey;
+    f.convertTo(grey, CV_32F);
+    grey = grey.mul(albedo);
+    cv::Mat frame;
+    grey.convertTo(frame, CV_8U);
+    out.push_back(frame);
+  }
+  return out;
+}
+
 TEST(CalibrationView, BoardTextureOnThePlaneStillDecodes) {
   // The patterns fall on the printed board itself: black squares reflect 20 % (pattern contrast
   // 5 x lower), and the windows of the corners straddle the albedo edges. (Applied after the
   // scene's blur and noise: an approximation of the optics, not a model.)
   const auto& s = testing::standard_scene();
-  const cv::Mat albedo = board_albedo(s.scene.camera_size, 0.2);
-  std::vector<cv::Mat> frames;
-  for (const auto& f : s.frames) {
-    cv::Mat grey;
-    f.convertTo(grey, CV_32F);
-    grey = grey.mul(albedo);
-    cv::Mat out;
-    grey.convertTo(out, CV_8U);
-    frames.push_back(out);
-  }
+  const std::vector<cv::Mat> frames = with_print(s.frames, board_albedo(s.scene.camera_size, 0.2));
   const GrayCodeDecode decode = decode_gray_code(s.gray, frames);
   ASSERT_TRUE(decode.outcome.ok()) << decode.outcome.to_string();
   const BoardModel board = checkerboard_board(kCols, kRows, 0.03);
@@ -212,6 +217,57 @@ TEST(CalibrationView, BoardTextureOnThePlaneStillDecodes) {
   EXPECT_LT(e.lh_max_px, 0.2);
   EXPECT_LT(e.lit_max_px, 0.2);
   EXPECT_LT(e.lit_lh_max_px, 0.045);
+}
+
+TEST(CalibrationView, SimSamplingWithCoarseCodes) {
+  // The sim rig's ~2.5 projector px per camera px: the lowest 2 Gray bits are not shown
+  // (skipped_low_bits 2, 4-pixel blocks) and the local homography's outlier threshold passes a
+  // correct block decode (4 px, as test_gray_code's coarse local homography test). Camera corner
+  // errors now count ~2.5 x in the projector.
+  ViewSettings settings;
+  settings.local_homography.outlier_threshold_px = 4.0;
+  const BoardModel board = checkerboard_board(kCols, kRows, 0.03);
+  for (const double blur_px : {0.5, 1.5}) {
+    const auto& s = testing::coarse_scene(2, blur_px);
+    const BoardDetection detection = detect_checkerboard(board_image(s.scene.camera_size), kCols, kRows);
+    ASSERT_TRUE(detection.outcome.ok());
+    for (const bool print : {false, true}) {
+      const GrayCodeDecode decode =
+          print ? decode_gray_code(s.gray, with_print(s.frames, board_albedo(s.scene.camera_size, 0.2))) : s.decode;
+      ASSERT_TRUE(decode.outcome.ok());
+      const ViewCapture v = make_calibration_view(board, detection, decode, settings);
+      ASSERT_TRUE(v.outcome.ok()) << v.outcome.to_string();
+      expect_point_outcomes_follow_the_light(s, v);
+      const Errors e = projector_errors(s, v);
+      std::printf(
+          "sim sampling, blur %.1f px%s: %d of %d board points; error vs truth RMS %.3f px, max %.3f px; local "
+          "homography alone max %.3f px; %d fully lit: max %.3f px, alone %.3f px\n",
+          blur_px, print ? ", print in the patterns" : "", v.projector_points, v.board_points, e.rms_px, e.max_px,
+          e.lh_max_px, e.lit, e.lit_max_px, e.lit_lh_max_px);
+      // Measured (blur 0.5 / 1.5, plain; with the print alike): 33 of 35 points; max 0.23 / 0.73 px,
+      // local homography alone 0.058 / 0.61 px, both largest where the shadow cuts the window; fully
+      // lit max 0.17-0.21 px, alone 0.043-0.078 px. Tolerances ~3x.
+      EXPECT_GE(v.projector_points, 31);
+      EXPECT_LT(e.max_px, 2.0);
+      EXPECT_LT(e.lit_max_px, 0.6);
+      EXPECT_LT(e.lit_lh_max_px, 0.25);
+    }
+  }
+  // A stricter window (90 % decoded) refuses the points the shadow cuts and keeps the fully lit.
+  ViewSettings strict = settings;
+  strict.local_homography.min_valid_fraction = 0.9;
+  const auto& s = testing::coarse_scene(2, 1.5);
+  const ViewCapture v = make_calibration_view(
+      board, detect_checkerboard(board_image(s.scene.camera_size), kCols, kRows), s.decode, strict);
+  ASSERT_TRUE(v.outcome.ok()) << v.outcome.to_string();
+  expect_point_outcomes_follow_the_light(s, v);
+  const Errors e = projector_errors(s, v);
+  std::printf("sim sampling, blur 1.5 px, min_valid_fraction 0.9: %d of %d board points; max %.3f px, alone %.3f px\n",
+              v.projector_points, v.board_points, e.max_px, e.lh_max_px);
+  // Measured: 31 of 35 (2 more refused), max 0.207 px (was 0.731), alone 0.161 px.
+  EXPECT_GE(v.projector_points, 29);
+  EXPECT_LT(v.projector_points, 33);
+  EXPECT_LT(e.max_px, 0.6);
 }
 
 TEST(CalibrationView, RefusedViews) {
