@@ -28,10 +28,13 @@ target_link_libraries(mpar_sim_rig
   PRIVATE opencv_imgproc yaml-cpp apriltag::apriltag assimp::assimp mpar::defaults)
 
 if(BUILD_TESTING)
+  # test_sim_rig_calibrate.cpp decodes the simulator's Gray code frames with calibration_core.
   mpar_add_gtest(test_sim_rig
     SOURCES test/test_scene_files.cpp test/test_rig_files.cpp test/test_ray_caster.cpp test/test_trajectory.cpp
             test/test_apriltag_view.cpp test/test_sim_rig.cpp test/test_sim_rig_parameters.cpp
-    LIBS mpar::sim_rig mpar::testing_readme apriltag::apriltag opencv_imgproc opencv_calib3d yaml-cpp)
+            test/test_sim_rig_calibrate.cpp
+    LIBS mpar::sim_rig mpar::testing_readme apriltag::apriltag opencv_imgproc opencv_calib3d yaml-cpp
+         mpar::calibration_core)
   target_compile_definitions(test_sim_rig PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}"
                                                   MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")
 endif()
