@@ -90,7 +90,7 @@ target_compile_definitions(test_shipped_params PRIVATE MPAR_PARAMS_DIR="${MPAR_P
                            MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
 add_dependencies(test_shipped_params mpar_sim_rig_component mpar_apriltag_detector mpar_planar_pose
                  mpar_projection_planar mpar_projector_output mpar_projection_evaluator mpar_camera_capture_component
-                 mpar_bag_recorder mpar_icp_tracker mpar_projection_render)
+                 mpar_bag_recorder mpar_icp_tracker mpar_projection_render mpar_calibration)
 
 # Run-time parameter changes: live ones apply, the others are refused as read-only.
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
@@ -158,3 +158,8 @@ add_test(NAME downstream_package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run_test.sh ${CMAKE_INSTALL_PREFIX}
                  ${CMAKE_CURRENT_BINARY_DIR}/downstream)
 set_tests_properties(downstream_package PROPERTIES TIMEOUT 300 ENVIRONMENT "${downstream_env}")
+
+# Rig calibration on the simulated rig (issue 13): the session driven by the sim's core in lock-step.
+mpar_add_gtest(test_sim_calibration SOURCES calibration/test_sim_calibration.cpp
+  LIBS mpar::calibration_core mpar::sim_rig opencv_imgproc TIMEOUT 600)
+target_compile_definitions(test_sim_calibration PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")

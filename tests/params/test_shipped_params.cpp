@@ -55,6 +55,7 @@ const std::map<std::string, std::string> kNodes{
     {"recorder", "mpar::bag::RecorderComponent"},
     {"icp_tracker", "mpar::icp::IcpTrackerComponent"},
     {"projection_render", "mpar::projection_render::ProjectionRenderComponent"},
+    {"calibration", "mpar::calibration::CalibrationComponent"},
 };
 
 bool is_ros_parameter_file(const YAML::Node& root) {
