@@ -8,12 +8,15 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
 
+#include <mpar/apriltag_detector/tag_image.hpp>
+#include <mpar/planar_pose/tag_map.hpp>
 #include <mpar/testing/readme_parameters.hpp>
 
 #include "mpar/calibration/calibration_view.hpp"
@@ -57,14 +60,13 @@ cv::Point2d true_corner_px(int id) {
   return apply(print_to_camera(checkerboard_print()), print_px);
 }
 
-// The print's reflectance seen by the camera (area-integrated), 1 outside the print: black squares
-// `black_albedo`, white 1.
-cv::Mat board_albedo(cv::Size camera_size, double black_albedo) {
-  const cv::Mat print = checkerboard_print();
+// A print's reflectance seen by the camera through print_to_camera (area-integrated), 1 outside
+// the print: black `black_albedo`, white 1.
+cv::Mat print_albedo(const cv::Mat& print, const cv::Matx33d& to_camera, cv::Size camera_size, double black_albedo) {
   const double s = kSupersample;
   const cv::Matx33d to_fine(s, 0.0, (s - 1.0) / 2.0, 0.0, s, (s - 1.0) / 2.0, 0.0, 0.0, 1.0);
   cv::Mat fine;
-  cv::warpPerspective(print, fine, cv::Mat(to_fine * print_to_camera(print)),
+  cv::warpPerspective(print, fine, cv::Mat(to_fine * to_camera),
                       cv::Size(camera_size.width * kSupersample, camera_size.height * kSupersample), cv::INTER_LINEAR,
                       cv::BORDER_CONSTANT, cv::Scalar(255));
   cv::Mat reflectance;
@@ -74,10 +76,10 @@ cv::Mat board_albedo(cv::Size camera_size, double black_albedo) {
   return out;
 }
 
-// The camera image the board is detected in (projector white, ambient light): the print on the
+// The camera image a board is detected in (projector white, ambient light): the print on the
 // scene plane, blurred and noisy like the scene's frames.
-cv::Mat board_image(cv::Size camera_size) {
-  cv::Mat grey = board_albedo(camera_size, 0.1) * 200.0f;
+cv::Mat print_image(const cv::Mat& print, const cv::Matx33d& to_camera, cv::Size camera_size) {
+  cv::Mat grey = print_albedo(print, to_camera, camera_size, 0.1) * 200.0f;
   cv::GaussianBlur(grey, grey, cv::Size(0, 0), 0.8);
   cv::Mat noise(grey.size(), CV_32F);
   cv::RNG rng(31);
@@ -88,6 +90,16 @@ cv::Mat board_image(cv::Size camera_size) {
   return out;
 }
 
+cv::Mat board_albedo(cv::Size camera_size, double black_albedo) {
+  const cv::Mat print = checkerboard_print();
+  return print_albedo(print, print_to_camera(print), camera_size, black_albedo);
+}
+
+cv::Mat board_image(cv::Size camera_size) {
+  const cv::Mat print = checkerboard_print();
+  return print_image(print, print_to_camera(print), camera_size);
+}
+
 struct Errors {
   double rms_px = 0.0, max_px = 0.0;        // projector_px vs the truth at the true corner
   double lh_rms_px = 0.0, lh_max_px = 0.0;  // projector_px vs the truth at the detected camera_px
@@ -96,14 +108,15 @@ struct Errors {
   int lit = 0;
 };
 
-Errors projector_errors(const testing::StandardScene& s, const ViewCapture& v) {
+Errors projector_errors(const testing::StandardScene& s, const ViewCapture& v,
+                        const std::function<cv::Point2d(int)>& true_camera_px = true_corner_px) {
   Errors e;
   double sum = 0.0, lh_sum = 0.0;
   int n = 0;
   for (std::size_t i = 0; i < v.view.points.size(); ++i) {
     const BoardObservation& o = v.view.points[i];
     if (!o.projector_px) continue;
-    const cv::Point2d truth = testing::camera_to_projector(s.scene, true_corner_px(o.id));
+    const cv::Point2d truth = testing::camera_to_projector(s.scene, true_camera_px(o.id));
     const cv::Point2d at_detected = testing::camera_to_projector(s.scene, {o.camera_px->x(), o.camera_px->y()});
     const double err = std::hypot(o.projector_px->x() - truth.x, o.projector_px->y() - truth.y);
     const double lh = std::hypot(o.projector_px->x() - at_detected.x, o.projector_px->y() - at_detected.y);
@@ -268,6 +281,84 @@ TEST(CalibrationView, SimSamplingWithCoarseCodes) {
   EXPECT_GE(v.projector_points, 29);
   EXPECT_LT(v.projector_points, 33);
   EXPECT_LT(e.max_px, 0.6);
+}
+
+// The tag poster (params/tag_map_wall.yaml) printed at 4 print px per mm with a 5 cm white margin:
+// board (x, y) m -> print px. Its tags are ~32 camera px in the scene.
+constexpr double kPosterPxPerM = 4000.0;
+cv::Point2d poster_print_px(const Eigen::Vector3d& board_m) {
+  return {(board_m.x() + 0.55) * kPosterPxPerM - 0.5, (0.175 - board_m.y()) * kPosterPxPerM - 0.5};
+}
+
+cv::Mat poster_print(const planar_pose::TagMap& map) {
+  cv::Mat print(static_cast<int>(0.35 * kPosterPxPerM), static_cast<int>(1.1 * kPosterPxPerM), CV_8UC1,
+                cv::Scalar(255));
+  const apriltag::TagLayout layout = apriltag::tag_layout(map.family);
+  const float b0 = static_cast<float>(layout.border_start_cells);
+  const float b1 = b0 + static_cast<float>(layout.width_at_border_cells);
+  // The detected square's corners in cell-edge coordinates, apriltag order as printed (y down).
+  const cv::Point2f square[4] = {{b0, b1}, {b1, b1}, {b1, b0}, {b0, b0}};
+  const cv::Matx33d pixel_to_edge(1.0, 0.0, 0.5, 0.0, 1.0, 0.5, 0.0, 0.0, 1.0);
+  for (std::size_t i = 0; i < map.tags.size(); ++i) {
+    cv::Point2f corners[4];
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector2d& c = map.corners_board_m[i][static_cast<std::size_t>(k)];
+      const cv::Point2d p = poster_print_px({c.x(), c.y(), 0.0});
+      corners[k] = cv::Point2f(static_cast<float>(p.x), static_cast<float>(p.y));
+    }
+    const cv::Matx33d H = cv::Matx33d(cv::getPerspectiveTransform(square, corners)) * pixel_to_edge;
+    cv::warpPerspective(apriltag::tag_cells(map.family, map.tags[i].id), print, cv::Mat(H), print.size(),
+                        cv::INTER_NEAREST, cv::BORDER_TRANSPARENT);
+  }
+  return print;
+}
+
+TEST(CalibrationView, TagPosterCornersGetTheirProjectorPixels) {
+  // The poster as the sim's wall shows it, on the coarse (sim-sampling) scene, its print in the
+  // patterns too; corners from apriltag detections of the camera image.
+  const planar_pose::TagMap map = planar_pose::load_tag_map(std::string(MPAR_PARAMS_DIR) + "/tag_map_wall.yaml");
+  const BoardModel board = board_from_tag_map(map);
+  const cv::Mat print = poster_print(map);
+  const float w = static_cast<float>(print.cols) - 0.5f, h = static_cast<float>(print.rows) - 0.5f;
+  const cv::Point2f src[4] = {{-0.5f, -0.5f}, {w, -0.5f}, {w, h}, {-0.5f, h}};
+  const cv::Point2f dst[4] = {{24.0f, 92.0f}, {385.0f, 104.0f}, {380.0f, 222.0f}, {20.0f, 208.0f}};
+  const cv::Matx33d to_camera(cv::getPerspectiveTransform(src, dst));
+  const auto& s = testing::coarse_scene(2, 0.5);
+  apriltag::DetectorSettings detector_settings;
+  detector_settings.adaptive_decimation = false;
+  apriltag::Detector detector(detector_settings);
+  const apriltag::DetectResult tags = detector.detect(print_image(print, to_camera, s.scene.camera_size), "mono8");
+  ASSERT_TRUE(tags.outcome.ok());
+  EXPECT_EQ(tags.detections.size(), 14u);
+  const BoardDetection detection = board_points_from_tags(board, tags.detections, s.scene.camera_size);
+  ASSERT_TRUE(detection.outcome.ok()) << detection.outcome.to_string();
+  ViewSettings settings;
+  settings.local_homography.outlier_threshold_px = 4.0;
+  const GrayCodeDecode decode =
+      decode_gray_code(s.gray, with_print(s.frames, print_albedo(print, to_camera, s.scene.camera_size, 0.2)));
+  const ViewCapture v = make_calibration_view(board, detection, decode, settings);
+  ASSERT_TRUE(v.outcome.ok()) << v.outcome.to_string();
+  expect_point_outcomes_follow_the_light(s, v);
+  auto truth = [&](int id) {
+    return apply(to_camera, poster_print_px(board.points_board_m[static_cast<std::size_t>(board.index_of(id))]));
+  };
+  double camera_max_px = 0.0;
+  for (const auto& o : v.view.points) {
+    const cv::Point2d t = truth(o.id);
+    camera_max_px = std::max(camera_max_px, std::hypot(o.camera_px->x() - t.x, o.camera_px->y() - t.y));
+  }
+  const Errors e = projector_errors(s, v, truth);
+  std::printf(
+      "tag poster, sim sampling: %d of %d corners with a projector pixel; camera corner max %.3f px; projector "
+      "error RMS %.3f px, max %.3f px; local homography alone max %.3f px; %d fully lit: max %.3f px, alone %.3f px\n",
+      v.projector_points, v.board_points, camera_max_px, e.rms_px, e.max_px, e.lh_max_px, e.lit, e.lit_max_px,
+      e.lit_lh_max_px);
+  // Measured: 54 of 56 (2 in the shadow); camera corners max 0.086 px; projector RMS 0.133 px, max
+  // 0.217 px (the camera corner's error x ~2.5), local homography alone max 0.058 px. Tolerances ~3x.
+  EXPECT_GE(v.projector_points, 50);
+  EXPECT_LT(camera_max_px, 0.26);
+  EXPECT_LT(e.max_px, 0.65);
+  EXPECT_LT(e.lh_max_px, 0.17);
 }
 
 TEST(CalibrationView, RefusedViews) {
