@@ -21,6 +21,7 @@ int BoardModel::index_of(int id) const {
 BoardModel board_from_tag_map(const planar_pose::TagMap& map) {
   BoardModel board;
   board.name = map.name;
+  board.family = map.family;
   for (std::size_t i = 0; i < map.tags.size() && i < map.corners_board_m.size(); ++i) {
     for (int k = 0; k < 4; ++k) {
       board.ids.push_back(tag_corner_id(map.tags[i].id, k));
@@ -59,10 +60,15 @@ BoardDetection board_points_from_tags(const BoardModel& board, const std::vector
     return out;
   }
   // A tag id seen twice in one frame (a second print, a reflection) cannot be assigned: drop both.
+  auto of_family = [&](const apriltag::Detection& d) {
+    return board.family.empty() || d.family.empty() || d.family == board.family;
+  };
   std::map<int, int> seen;
-  for (const auto& d : detections) ++seen[d.id];
   for (const auto& d : detections) {
-    if (seen[d.id] != 1 || board.index_of(tag_corner_id(d.id, 0)) < 0) continue;
+    if (of_family(d)) ++seen[d.id];
+  }
+  for (const auto& d : detections) {
+    if (!of_family(d) || seen[d.id] != 1 || board.index_of(tag_corner_id(d.id, 0)) < 0) continue;
     for (int k = 0; k < 4; ++k) {
       const cv::Point2d& c = d.corners_px[static_cast<std::size_t>(k)];
       if (!std::isfinite(c.x) || !std::isfinite(c.y)) {

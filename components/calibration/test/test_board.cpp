@@ -214,6 +214,11 @@ TEST(Board, TagDetectionsThatAreNotTheBoardsAreLeftOut) {
     EXPECT_EQ(twice.ids[static_cast<std::size_t>(k)], tag_corner_id(5, k));
     EXPECT_EQ(twice.camera_px[static_cast<std::size_t>(k)].x(), fake_detection(5, 400).corners_px[k].x);
   }
+  // A tag of another family with a board id is not the board's.
+  apriltag::Detection other_family = fake_detection(4, 10);
+  other_family.family = "tag25h9";
+  EXPECT_EQ(board.family, "tag36h11");
+  EXPECT_EQ(board_points_from_tags(board, {other_family}, size).outcome.code, Code::insufficient_data);
   // A NaN corner and a missing image size are malformed input.
   apriltag::Detection broken = fake_detection(2, 10);
   broken.corners_px[1].x = std::nan("");

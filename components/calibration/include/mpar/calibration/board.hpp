@@ -19,6 +19,9 @@ namespace mpar::calibration {
 /// A planar calibration target: each point's id and position in the board frame (z = 0).
 struct BoardModel {
   std::string name;
+  /// The tag family of a tag board (board_from_tag_map), empty otherwise: detections of another
+  /// family are not the board's even where their ids match.
+  std::string family;
   std::vector<int> ids;                         ///< unique
   std::vector<Eigen::Vector3d> points_board_m;  ///< same order as ids; z = 0
 
@@ -55,9 +58,9 @@ struct BoardDetection {
 /// The board points of the tags detected in one frame of image_size: the corners of each detection
 /// whose id is a tag of `board` (board_from_tag_map), id 4 * tag_id + k. apriltag::Detection
 /// corners are already in OpenCV's convention and apriltag order. Detections of ids not on the
-/// board are ignored; a tag id detected twice is dropped altogether (it cannot be told which is
-/// the board's). insufficient_data "board not in view: no tag of <board> detected" when none is
-/// left; invalid_input for an empty image_size or a non-finite corner.
+/// board, or of another family than board.family (when both are set), are ignored; a tag id detected twice is dropped
+/// altogether (it cannot be told which is the board's). insufficient_data "board not in view: no tag of <board>
+/// detected" when none is left; invalid_input for an empty image_size or a non-finite corner.
 BoardDetection board_points_from_tags(const BoardModel& board, const std::vector<apriltag::Detection>& detections,
                                       cv::Size image_size);
 
