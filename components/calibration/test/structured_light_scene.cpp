@@ -86,15 +86,38 @@ const StandardScene& standard_scene() {
   return scene;
 }
 
+namespace {
+
+// The frames of the full sequence (skipped_low_bits 0) that the sequence without the lowest
+// `skip` bits consists of: white, black, the column bits down to bit `skip`, the row bits likewise.
+std::vector<cv::Mat> without_low_bits(const GrayCodeSettings& full, const std::vector<cv::Mat>& frames, int skip) {
+  const int column_bits = gray_code_column_bits(full);
+  const int row_bits = gray_code_row_bits(full);
+  std::vector<cv::Mat> out = {frames[0], frames[1]};
+  for (int k = 0; k < column_bits - skip; ++k) {
+    out.push_back(frames[static_cast<std::size_t>(2 + 2 * k)]);
+    out.push_back(frames[static_cast<std::size_t>(3 + 2 * k)]);
+  }
+  for (int k = 0; k < row_bits - skip; ++k) {
+    out.push_back(frames[static_cast<std::size_t>(2 + 2 * column_bits + 2 * k)]);
+    out.push_back(frames[static_cast<std::size_t>(3 + 2 * column_bits + 2 * k)]);
+  }
+  return out;
+}
+
+}  // namespace
+
 const StandardScene& coarse_scene(int skipped_low_bits, double blur_sigma_px) {
+  // The full sequence is rendered once per blur; a coarser one is a subset of its frames (the
+  // patterns are the same images), so every skipped_low_bits sees the same camera frames.
+  static std::map<double, std::unique_ptr<StandardScene>> full_scenes;
   static std::map<std::pair<int, double>, std::unique_ptr<StandardScene>> scenes;
-  auto& slot = scenes[{skipped_low_bits, blur_sigma_px}];
-  if (!slot) {
-    slot = std::make_unique<StandardScene>();
-    StandardScene& s = *slot;
+  auto& full = full_scenes[blur_sigma_px];
+  if (!full) {
+    full = std::make_unique<StandardScene>();
+    StandardScene& s = *full;
     s.gray.width_px = 960;
     s.gray.height_px = 600;
-    s.gray.skipped_low_bits = skipped_low_bits;
     // ~370 x 245 camera px for 960 x 600 projector px: 2.6 and 2.45 projector px per camera px,
     // turned by ~3.5 deg with a keystone (not aligned with the camera grid, like a real rig).
     const cv::Point2f projector_corners[4] = {{-0.5f, -0.5f}, {959.5f, -0.5f}, {959.5f, 599.5f}, {-0.5f, 599.5f}};
@@ -106,6 +129,15 @@ const StandardScene& coarse_scene(int skipped_low_bits, double blur_sigma_px) {
     s.scene.ambient_grey = 60.0;
     s.scene.supersample = 6;  // 0.43 projector px per sub-sample: the finest stripes are integrated
     s.frames = render_sequence(s.scene, gray_code_patterns(s.gray));
+  }
+  auto& slot = scenes[{skipped_low_bits, blur_sigma_px}];
+  if (!slot) {
+    slot = std::make_unique<StandardScene>();
+    StandardScene& s = *slot;
+    s.scene = full->scene;
+    s.gray = full->gray;
+    s.gray.skipped_low_bits = skipped_low_bits;
+    s.frames = without_low_bits(full->gray, full->frames, skipped_low_bits);
     s.decode = decode_gray_code(s.gray, s.frames);
   }
   return *slot;

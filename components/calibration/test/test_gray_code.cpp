@@ -307,8 +307,8 @@ TEST(GrayCodeDecoder, SkippedLowBitsDecodeMostLitPixelsWithinTheBlock) {
         "skipped_low_bits 2, blur %.1f px: %d lit, %.2f %% decoded (%d on edges), %.3f %% of them within 2 px, "
         "max %.2f px\n",
         blur_px, a.lit, 100.0 * decoded, s.decode.edge_pixels, 100.0 * within, a.max_error_px);
-    // Measured: blur 0.5: 100.00 % decoded, 99.99 % within 2 px, max 2.01 px;
-    //           blur 1.5: 100.00 % decoded, 99.73 % within 2 px, max 2.93 px.
+    // Measured: blur 0.5: 100.00 % decoded, 99.994 % within 2 px, max 2.03 px;
+    //           blur 1.5: 100.00 % decoded, 99.70 % within 2 px, max 2.80 px.
     EXPECT_GT(decoded, 0.97) << blur_px;
     EXPECT_GT(within, 0.99) << blur_px;
     // A wrong bit is >= 4 px off; an edge pixel may be up to ~half a camera pixel (1.3 px) past
@@ -342,8 +342,8 @@ TEST(GrayCodeDecoder, LocalHomographyOnCoarseDecodesIsSubPixel) {
     }
     std::printf("local homography on 4 px blocks, blur %.1f px: max error %.3f px, rms %.3f px over %zu points\n",
                 blur_px, max_error, std::sqrt(sum_sq / points.size()), points.size());
-    // Measured (window 31 px, outlier threshold 4 px, 961 inliers): blur 0.5 max 0.039 px rms 0.024 px;
-    // blur 1.5 max 0.053 px rms 0.037 px. Tolerance ~3x.
+    // Measured (window 31 px, outlier threshold 4 px, 961 inliers): blur 0.5 max 0.033 px rms 0.023 px;
+    // blur 1.5 max 0.042 px rms 0.026 px. Tolerance ~3x.
     EXPECT_LT(max_error, 0.15) << blur_px;
   }
 }
