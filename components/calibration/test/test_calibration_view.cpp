@@ -257,9 +257,9 @@ TEST(CalibrationView, SimSamplingWithCoarseCodes) {
           "homography alone max %.3f px; %d fully lit: max %.3f px, alone %.3f px\n",
           blur_px, print ? ", print in the patterns" : "", v.projector_points, v.board_points, e.rms_px, e.max_px,
           e.lh_max_px, e.lit, e.lit_max_px, e.lit_lh_max_px);
-      // Measured (blur 0.5 / 1.5, plain; with the print alike): 33 of 35 points; max 0.23 / 0.73 px,
-      // local homography alone 0.058 / 0.61 px, both largest where the shadow cuts the window; fully
-      // lit max 0.17-0.21 px, alone 0.043-0.078 px. Tolerances ~3x.
+      // Measured (blur 0.5 / 1.5, plain; with the print alike): 33 of 35 points; max 0.22 / 0.75 px,
+      // local homography alone 0.055 / 0.63 px, both largest where the shadow cuts the window; fully
+      // lit max 0.19-0.22 px, alone 0.039-0.067 px. Tolerances ~3x.
       EXPECT_GE(v.projector_points, 31);
       EXPECT_LT(e.max_px, 2.0);
       EXPECT_LT(e.lit_max_px, 0.6);
@@ -277,7 +277,7 @@ TEST(CalibrationView, SimSamplingWithCoarseCodes) {
   const Errors e = projector_errors(s, v);
   std::printf("sim sampling, blur 1.5 px, min_valid_fraction 0.9: %d of %d board points; max %.3f px, alone %.3f px\n",
               v.projector_points, v.board_points, e.max_px, e.lh_max_px);
-  // Measured: 31 of 35 (2 more refused), max 0.207 px (was 0.731), alone 0.161 px.
+  // Measured: 31 of 35 (2 more refused), max 0.221 px (was 0.748), alone 0.168 px.
   EXPECT_GE(v.projector_points, 29);
   EXPECT_LT(v.projector_points, 33);
   EXPECT_LT(e.max_px, 0.6);
@@ -353,8 +353,8 @@ TEST(CalibrationView, TagPosterCornersGetTheirProjectorPixels) {
       "error RMS %.3f px, max %.3f px; local homography alone max %.3f px; %d fully lit: max %.3f px, alone %.3f px\n",
       v.projector_points, v.board_points, camera_max_px, e.rms_px, e.max_px, e.lh_max_px, e.lit, e.lit_max_px,
       e.lit_lh_max_px);
-  // Measured: 54 of 56 (2 in the shadow); camera corners max 0.086 px; projector RMS 0.133 px, max
-  // 0.217 px (the camera corner's error x ~2.5), local homography alone max 0.058 px. Tolerances ~3x.
+  // Measured: 54 of 56 (2 in the shadow); camera corners max 0.086 px; projector RMS 0.132 px, max
+  // 0.217 px (the camera corner's error x ~2.5), local homography alone max 0.052 px. Tolerances ~3x.
   EXPECT_GE(v.projector_points, 50);
   EXPECT_LT(camera_max_px, 0.26);
   EXPECT_LT(e.max_px, 0.65);
