@@ -1,10 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <mpar/sim_rig/sim_rig.hpp>
 
+#include "apriltag_support.hpp"
 #include "test_support.hpp"
 
-#include <apriltag/apriltag.h>
-#include <apriltag/tag36h11.h>
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
@@ -14,36 +13,8 @@
 namespace mpar::sim_rig {
 namespace {
 
-struct Detection {
-  int id;
-  Eigen::Vector2d corners[4];
-};
-
-std::vector<Detection> detect_tag36h11(const cv::Mat& bgr) {
-  cv::Mat grey;
-  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
-  apriltag_family_t* family = tag36h11_create();
-  apriltag_detector_t* detector = apriltag_detector_create();
-  apriltag_detector_add_family(detector, family);
-  detector->quad_decimate = 1.0F;
-  detector->quad_sigma = 0.0F;
-  detector->nthreads = 2;
-  detector->refine_edges = 1;
-  image_u8_t image{grey.cols, grey.rows, static_cast<int32_t>(grey.step), grey.data};
-  zarray_t* found = apriltag_detector_detect(detector, &image);
-  std::vector<Detection> out;
-  for (int i = 0; i < zarray_size(found); ++i) {
-    apriltag_detection_t* det = nullptr;
-    zarray_get(found, i, &det);
-    Detection d{det->id, {}};
-    for (int k = 0; k < 4; ++k) d.corners[k] = Eigen::Vector2d(det->p[k][0], det->p[k][1]);
-    out.push_back(d);
-  }
-  apriltag_detections_destroy(found);
-  apriltag_detector_destroy(detector);
-  tag36h11_destroy(family);
-  return out;
-}
+using test::detect_tag36h11;
+using test::Detection;
 
 // Noise-free 1280x720 views of the poster: apriltag's corners minus 0.5 px (its pixel centres sit
 // at +0.5 from OpenCV's) match the projected ground-truth corners, in apriltag's corner order.

@@ -7,6 +7,7 @@
 #include <mpar/calibration/local_homography.hpp>
 #include <mpar/sim_rig/sim_rig.hpp>
 
+#include "apriltag_support.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -57,7 +58,8 @@ TEST(SimRigCalibrate, RigFileIsSimRigWithCalibrationLightingAndPoses) {
   EXPECT_EQ(rig.trajectory.type, TrajectoryType::fixed);
   EXPECT_EQ(rig.trajectory.anchor, TrajectoryAnchor::projector);
   EXPECT_FALSE(rig.trajectory.loop);
-  EXPECT_DOUBLE_EQ(rig.trajectory.fixed.dwell_s, 6.0);
+  // The whole sequence in lock-step at each pose: 38 patterns + a still check + a verify frame at 30 Hz.
+  EXPECT_GE(rig.trajectory.fixed.dwell_s, 45.0 / 30.0);
   EXPECT_GE(rig.trajectory.fixed.T_world_anchor.size(), 12U);
   EXPECT_LE(rig.trajectory.fixed.T_world_anchor.size(), 15U);
 }
@@ -228,7 +230,7 @@ TEST(SimRigCalibrate, SimulatedGrayCodeDecodesToTheTrueProjectorPixels) {
       "sim Gray code, skipped_low_bits 2: %d bright lit pixels, %.2f %% decoded (%d on edges), %.3f %% of them "
       "within %.1f px, max error %.2f px\n",
       lit, 100.0 * decoded / lit, d.edge_pixels, 100.0 * within / decoded, half_block_px, max_error_px);
-  // Measured: 279 279 bright lit pixels, 100.00 % decoded (15 115 on edges), 99.997 % within 2 px, max 2.02 px
+  // Measured: 278 314 bright lit pixels, 100.00 % decoded (18 438 on edges), 99.998 % within 2 px, max 2.02 px
   // (a wrong bit is >= 4 px off).
   EXPECT_GT(static_cast<double>(decoded) / lit, 0.95);
   EXPECT_GT(static_cast<double>(within) / decoded, 0.99);
@@ -260,11 +262,45 @@ TEST(SimRigCalibrate, SimulatedGrayCodeDecodesToTheTrueProjectorPixels) {
   }
   std::printf("local homography at %d of %d tag corners: max error %.3f px, rms %.3f px\n", fitted, corners,
               max_corner_error, fitted ? std::sqrt(sum_sq / fitted) : 0.0);
-  // Measured: 56 of 56 corners, max 0.092 px, rms 0.039 px; tolerance ~3x.
+  // Measured: 56 of 56 corners, max 0.084 px, rms 0.039 px (exposure 1.0: 0.092, 0.039); tolerance ~3x.
   EXPECT_GE(corners, 40);
   EXPECT_EQ(fitted, corners);
   EXPECT_LT(max_corner_error, 0.3);
   EXPECT_LT(std::sqrt(sum_sq / std::max(fitted, 1)), 0.12);
+}
+
+// The tags the geometric check counts are found by apriltag in the rendered views (decimate 2 with
+// sigma 0.8, as params/sim_calibrate.yaml's detector), with the projector dark and showing white
+// (the poster then clips at 255 with ambient 0.35).
+TEST(SimRigCalibrate, AprilTagFindsTheTagsAtEveryPose) {
+  SimRigOptions options;
+  options.render_depth = false;
+  SimRig sim(load_scene(test::params_file("scene_planar_wall.yaml")), calibrate_rig(), options);
+  const auto& kc = sim.rig().truth.rgb_camera;
+  const auto& kp = sim.rig().truth.projector;
+  const auto tags = sim.tag_map();
+  const std::size_t poses = sim.rig().trajectory.fixed.T_world_anchor.size();
+  int fewest = 14;
+  for (std::size_t i = 0; i < poses; ++i) {
+    const double t = (static_cast<double>(i) + 0.5) * sim.rig().trajectory.fixed.dwell_s;
+    for (const int level : {0, 255}) {
+      sim.set_projector_image(cv::Mat(kp.height, kp.width, CV_8UC3, cv::Scalar::all(level)));
+      const SimFrame f = sim.step(t);
+      int found = 0;
+      for (const test::Detection& d : test::detect_tag36h11(f.image_bgr, 2.0F, 0.8F)) {
+        ASSERT_EQ(tags.count(d.id), 1U) << "pose " << i << ": unexpected id " << d.id;
+        // The detection is that tag: its first corner within 1.5 px of the projected truth.
+        const auto truth = render::project(kc, f.T_world_camera.inverse() * tags.at(d.id)[0]);
+        ASSERT_TRUE(truth.has_value());
+        EXPECT_LT((d.corners[0] - Eigen::Vector2d(0.5, 0.5) - *truth).norm(), 1.5) << "pose " << i << " tag " << d.id;
+        ++found;
+      }
+      fewest = std::min(fewest, found);
+      EXPECT_GE(found, 10) << "pose " << i << " projector " << level;
+    }
+  }
+  std::printf("apriltag on the %zu calibration poses: at least %d tags per view\n", poses, fewest);
+  // Measured: at least 12 (the geometric count, 12-14, is found at every pose, dark and white).
 }
 
 }  // namespace
