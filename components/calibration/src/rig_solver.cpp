@@ -474,22 +474,26 @@ RigCalibration solve_rig_calibration(const RigSolverInput& input, const RigSolve
                               "and distance between views");
     return result;
   }
-  if (!converged) {
-    result.outcome = Outcome::failure(Code::not_converged, "the joint refinement did not converge in " +
-                                                               std::to_string(settings.max_iterations) +
-                                                               " iterations (max_iterations)");
-    return result;
-  }
+  // A focal length the views leave free is why a refinement wanders: say that first. Short of
+  // convergence the residual inflates every sigma, so only a far larger one (kUnconstrained x the
+  // limit) tells a free focal length from an unfinished refinement.
+  constexpr double kUnconstrained = 50.0;
   const double rel[4] = {
       result.camera_sigma.fx_px / result.camera.K(0, 0), result.camera_sigma.fy_px / result.camera.K(1, 1),
       result.projector_sigma.fx_px / result.projector.K(0, 0), result.projector_sigma.fy_px / result.projector.K(1, 1)};
   const double worst = *std::max_element(rel, rel + 4);
-  if (!(worst <= settings.max_relative_focal_sigma)) {
+  if (!(worst <= settings.max_relative_focal_sigma * (converged ? 1.0 : kUnconstrained))) {
     result.outcome = Outcome::failure(
         Code::degenerate, "a focal length is uncertain to " + std::to_string(100.0 * worst) + " % (1 sigma; limit " +
                               std::to_string(100.0 * settings.max_relative_focal_sigma) +
                               " %, max_relative_focal_sigma): the views do not constrain the intrinsics; vary the "
                               "board tilt (up to +-40 deg) and distance between views");
+    return result;
+  }
+  if (!converged) {
+    result.outcome = Outcome::failure(Code::not_converged, "the joint refinement did not converge in " +
+                                                               std::to_string(settings.max_iterations) +
+                                                               " iterations (max_iterations)");
     return result;
   }
   return result;

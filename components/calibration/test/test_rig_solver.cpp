@@ -5,6 +5,7 @@
 // intrinsics, an iteration cap, and the joint refinement switched off.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -263,6 +264,10 @@ TEST(RigSolver, IterationCapGivesNotConverged) {
   settings.max_iterations = 1;
   const RigCalibration c = solve_rig_calibration(make_input(rig, kVariedViews), settings);
   EXPECT_EQ(c.outcome.code, Code::not_converged) << c.outcome.to_string();
+  std::printf(
+      "one iteration: worst focal sigma %.3f %% of the focal length\n",
+      100.0 * std::max({c.camera_sigma.fx_px / c.camera.K(0, 0), c.camera_sigma.fy_px / c.camera.K(1, 1),
+                        c.projector_sigma.fx_px / c.projector.K(0, 0), c.projector_sigma.fy_px / c.projector.K(1, 1)}));
 }
 
 TEST(RigSolver, BadInputIsRefused) {
