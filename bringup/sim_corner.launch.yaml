@@ -8,6 +8,7 @@ launch:
   - arg: {name: frames, default: "135"}
   - arg: {name: output_dir, default: mpar_corner_output}
   - arg: {name: rig_file, default: params/sim_rig_corner.yaml}
+  - arg: {name: calibration_dir, default: "", description: "folder of camera.yaml, projector.yaml, camera_projector_extrinsics.yaml (mpar_calibrate's) the pipeline is told instead of the rig file's given calibration"}
   - node_container:
       pkg: mpar
       exec: mpar_container
@@ -15,7 +16,7 @@ launch:
       namespace: $(var ns)
       threads: 2
       composable_node:
-        - {pkg: mpar, plugin: mpar::sim_rig::SimRigComponent, name: sim_rig, param: [{from: $(var params)}, {name: rig_file, value: $(var rig_file)}]}
+        - {pkg: mpar, plugin: mpar::sim_rig::SimRigComponent, name: sim_rig, param: [{from: $(var params)}, {name: rig_file, value: $(var rig_file)}, {name: given_calibration_dir, value: $(var calibration_dir)}]}
         - {pkg: mpar, plugin: mpar::apriltag::AprilTagDetectorComponent, name: apriltag_detector, param: [{from: $(var params)}]}
         - pkg: mpar
           plugin: mpar::planar_pose::PlanarPoseComponent

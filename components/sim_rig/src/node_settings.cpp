@@ -33,6 +33,10 @@ const params::Table<SimRigNodeSettings>& sim_rig_node_parameters() {
       params::field("projector_frame", &S::projector_frame, "", "projector optical frame (camera_info, tf_static)"),
       params::field("ground_truth_suffix", &S::ground_truth_suffix, "",
                     "appended to the frame names of the ground-truth tf (world -> <frame><suffix>)"),
+      params::field(
+          "given_calibration_dir", &S::given_calibration_dir, "",
+          "camera.yaml, projector.yaml, camera_projector_extrinsics.yaml told to the pipeline instead of the rig "
+          "file's given_calibration (empty: the rig file's)"),
       params::field("occlusion_intervals_s", &S::occlusion_intervals_s, "s",
                     "[start, end, ...] sim-time intervals in which the tags are covered in the camera image")
           .at_least(0.0)

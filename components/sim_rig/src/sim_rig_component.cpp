@@ -17,6 +17,8 @@
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
 #include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/node_common/sim_calibration_msgs.hpp>
+#include <mpar/planar_pose/camera_info.hpp>
+#include <mpar/planar_pose/rig_extrinsics.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/sim_rig/node_settings.hpp>
 #include <mpar/sim_rig/sim_rig.hpp>
@@ -62,9 +64,10 @@ class SimRigComponent : public rt::Node {
     sim_ = SimRig::from_files(scene_file, rig_file, sim_options);
     logger().info("scene %s, rig %s, renderer %s, %s at %.1f Hz", scene_file.c_str(), rig_file.c_str(),
                   sim_->renderer_description().c_str(), lockstep_ ? "lock-step" : "real time", s.rate_hz);
-    const auto& given = sim_->rig().given;
+    RigCalibration given = sim_->rig().given;
     camera_info_ = node_common::camera_info_msg(given.rgb_camera, camera_frame_);
     projector_info_ = node_common::camera_info_msg(given.projector, projector_frame_);
+    if (!s.given_calibration_dir.empty()) tell_calibration_files(s.given_calibration_dir, given);
 
     image_pub_ = create_publisher<sensor_msgs::msg::Image>("camera/image_raw", rt::QoS().keep_last(5));
     info_pub_ = create_publisher<sensor_msgs::msg::CameraInfo>("camera/camera_info", rt::QoS().keep_last(5));
@@ -115,6 +118,34 @@ class SimRigComponent : public rt::Node {
 
   std::chrono::nanoseconds timer_period(const SimRigNodeSettings& s) const {
     return std::chrono::nanoseconds(static_cast<std::int64_t>(timer_period_s(s) * 1e9));
+  }
+
+  // The calibration files stand in for the rig file's given calibration (what a driver would
+  // publish from them); sizes must be the rig's, since the sim renders at the true ones.
+  void tell_calibration_files(const std::string& dir, RigCalibration& given) {
+    const auto camera = planar_pose::load_camera_info(dir + "/camera.yaml");
+    const auto projector = planar_pose::load_camera_info(dir + "/projector.yaml");
+    const auto extrinsics = planar_pose::load_rig_extrinsics(dir + "/camera_projector_extrinsics.yaml");
+    auto check_size = [&](const planar_pose::CameraInfo& c, const render::PinholeIntrinsics& rig, const char* file) {
+      if (c.width_px != rig.width || c.height_px != rig.height)
+        throw std::invalid_argument("given_calibration_dir: " + dir + "/" + file + " is " + std::to_string(c.width_px) +
+                                    "x" + std::to_string(c.height_px) + " px, the simulated device " +
+                                    std::to_string(rig.width) + "x" + std::to_string(rig.height));
+    };
+    check_size(camera, given.rgb_camera, "camera.yaml");
+    check_size(projector, given.projector, "projector.yaml");
+    auto msg = [](const planar_pose::CameraInfo& c, const std::string& frame) {
+      Eigen::VectorXd D = Eigen::VectorXd::Zero(5);
+      for (std::size_t i = 0; i < c.D.size() && i < 5; ++i) D(static_cast<Eigen::Index>(i)) = c.D[i];
+      auto info =
+          conv::to_camera_info(c.K, D, static_cast<std::uint32_t>(c.width_px), static_cast<std::uint32_t>(c.height_px));
+      info.header().frame_id(frame);
+      return info;
+    };
+    camera_info_ = msg(camera, camera_frame_);
+    projector_info_ = msg(projector, projector_frame_);
+    given.T_camera_projector = extrinsics.T_parent_child;
+    logger().info("telling the pipeline the calibration in %s (the sim renders with the true one)", dir.c_str());
   }
 
   std::shared_ptr<rt::Timer> make_timer(const SimRigNodeSettings& s) {

@@ -31,6 +31,11 @@ struct SimRigNodeSettings {
   std::string depth_frame = "depth_optical_frame";
   std::string projector_frame = "projector_optical_frame";
   std::string ground_truth_suffix = "_gt";  ///< appended to the frames of the ground-truth tf
+  /// Folder with camera.yaml, projector.yaml and camera_projector_extrinsics.yaml (what
+  /// mpar_calibrate writes): the calibration the sim tells the pipeline (camera_info,
+  /// projector/camera_info, tf_static camera -> projector) instead of the rig file's
+  /// given_calibration. The sim still renders with the true one. Empty: the rig file's.
+  std::string given_calibration_dir;
   /// [start, end, start, end, ...] sim-time intervals (s) in which the tags are covered.
   std::vector<double> occlusion_intervals_s;
 
