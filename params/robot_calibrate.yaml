@@ -24,4 +24,8 @@ calibration:
     # A 1280x720 camera on a 1920x1080 projector: one camera pixel covers ~2 projector pixels at
     # typical throw; 4-pixel stripes are the finest it resolves (README, "Choosing the codes").
     gray_code.skipped_low_bits: 2
-    view.local_homography.outlier_threshold_px: 3.0
+    gray_code.min_contrast: 15.0
+    gray_code.min_direct_range: 40.0
+    view.local_homography.outlier_threshold_px: 4.0
+    view.local_homography.window_px: 41
+    view.local_homography.min_valid_fraction: 0.5

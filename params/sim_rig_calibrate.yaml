@@ -28,7 +28,11 @@ given_calibration:
 # camera pixel = clamp(exposure * albedo * (ambient + projector_brightness * (projector_rgb / 255)^projector_gamma))
 # A real projector's response (gamma 2.2) and room light: the decoder must work on both.
 lighting: {ambient: 0.35, projector_brightness: 0.8, projector_gamma: 2.2}
-image_noise: {exposure: 1.0, blur_sigma_px: 0.5, gaussian_sigma: 2.0}   # sigma in grey levels
+# Exposure 0.8: the white poster under the full projector (0.35 + 0.8 of white) stays below 255,
+# as a user sets a camera for calibration. At 1.0 it clips, which biases the tag corners (the edge
+# fit sees a clipped, blurred step): measured camera RMS 0.153 px, projector 0.406 px and focal
+# lengths off by 0.18 % instead of 0.073 / 0.209 px and 0.05 % (tests/calibration, 11 views).
+image_noise: {exposure: 0.8, blur_sigma_px: 0.5, gaussian_sigma: 2.0}   # sigma in grey levels
 depth_noise: {sigma_a_m: 0.001, sigma_b_per_m: 0.0015}                  # sigma_z = a + b z^2
 # Off: the focal drift with distance (params/sim_rig.yaml) changes the projector's intrinsics from
 # pose to pose, which one static calibration cannot represent; with it on, the truth to compare a
@@ -40,8 +44,9 @@ trajectory:
   anchor: projector           # the frame the poses place (camera | projector)
   loop: false                 # hold the last pose once the pose set is done
   fixed:
-    # Long enough at each pose for the whole Gray code sequence in lock-step plus the tag detection.
-    dwell_s: 6.0
+    # Long enough at each pose for the whole Gray code sequence in lock-step (38 patterns + the
+    # still check + the verify frame: ~45 frames at 30 Hz) plus the tag detection.
+    dwell_s: 3.0
     # Projector poses in front of the wall poster (tags ids 0-13, x in [-0.5, 0.5] m, y in
     # [-0.125, 0.125] m, wall z = 0) at 0.8-1.4 m, tilted about both axes. The projector throws its
     # image upward (principal point low), so it aims below the poster. A test (test_sim_rig,

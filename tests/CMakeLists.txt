@@ -161,5 +161,13 @@ set_tests_properties(downstream_package PROPERTIES TIMEOUT 300 ENVIRONMENT "${do
 
 # Rig calibration on the simulated rig (issue 13): the session driven by the sim's core in lock-step.
 mpar_add_gtest(test_sim_calibration SOURCES calibration/test_sim_calibration.cpp
-  LIBS mpar::calibration_core mpar::sim_rig opencv_imgproc TIMEOUT 600)
+  LIBS mpar::calibration_core mpar::sim_rig opencv_imgproc yaml-cpp TIMEOUT 600)
 target_compile_definitions(test_sim_calibration PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
+# The same through topics: bringup/sim_calibrate.launch.yaml (calibrate, then check, then a bumped rig).
+mpar_add_gtest(test_sim_calibrate_launch SOURCES calibration/test_sim_calibrate_launch.cpp
+  LIBS mpar::runtime mpar::calibration_core mpar::sim_rig yaml-cpp TIMEOUT 900)
+target_compile_definitions(test_sim_calibrate_launch PRIVATE MPAR_BRINGUP_DIR="${MPAR_SOURCE_DIR}/bringup"
+                           MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
+add_dependencies(test_sim_calibrate_launch mpar_launch mpar_container mpar_sim_rig_component mpar_calibration
+                 mpar_apriltag_detector mpar_planar_pose mpar_projection_planar mpar_projector_output
+                 mpar_projection_evaluator mpar_icp_tracker mpar_projection_render)

@@ -36,7 +36,7 @@ if(BUILD_TESTING)
     SOURCES test/test_gray_code.cpp test/test_local_homography.cpp test/test_calibration_parameters.cpp
             test/structured_light_scene.cpp test/test_rig_solver.cpp test/test_calibration_files.cpp
             test/test_board.cpp test/test_calibration_view.cpp test/test_calibration_check.cpp
-            test/test_coverage.cpp test/test_calibration_report.cpp test/test_pattern_sequencer.cpp
+            test/test_coverage.cpp test/test_calibration_report.cpp test/test_pattern_sequencer.cpp test/test_calibration_run.cpp
     LIBS mpar::calibration_core mpar::testing_readme opencv_imgproc opencv_imgcodecs opencv_calib3d yaml-cpp)
   # The solver test takes the shipped calibration (params/calibration) as the truth it must recover.
   target_compile_definitions(test_calibration PRIVATE MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md"

@@ -11,7 +11,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+#include <variant>
 
+#include <yaml-cpp/yaml.h>
 #include <opencv2/imgproc.hpp>
 
 #include <mpar/calibration/calibration_report.hpp>
@@ -26,18 +31,33 @@ using namespace mpar;
 
 const std::string kParams = MPAR_PARAMS_DIR;
 
-// The settings of params/sim_calibrate.yaml's calibration node (test_shipped_params builds the
-// node from that file; here the core gets the same values).
+// The calibration node's settings from params/sim_calibrate.yaml, through the run's parameter
+// table (what the node does with the same file, without the runtime): one source for both tests.
 calibration::CalibrationRunSettings sim_settings(const std::string& dir) {
   calibration::CalibrationRunSettings s;
-  s.tag_map_file = kParams + "/tag_map_wall.yaml";
+  const YAML::Node node = YAML::LoadFile(kParams + "/sim_calibrate.yaml")["calibration"]["ros__parameters"];
+  const auto& table = calibration::calibration_run_parameters();
+  for (const auto& kv : node) {
+    const std::string name = kv.first.as<std::string>();
+    const auto* field = params::find(table, name);
+    if (!field) throw std::invalid_argument("sim_calibrate.yaml: unknown calibration parameter " + name);
+    const params::Value current = field->get(s);
+    if (std::holds_alternative<bool>(current)) {
+      field->set(s, params::Value(kv.second.as<bool>()));
+    } else if (std::holds_alternative<std::int64_t>(current)) {
+      field->set(s, params::Value(kv.second.as<std::int64_t>()));
+    } else if (std::holds_alternative<double>(current)) {
+      field->set(s, params::Value(kv.second.as<double>()));
+    } else if (std::holds_alternative<std::string>(current)) {
+      field->set(s, params::Value(kv.second.as<std::string>()));
+    } else {
+      throw std::invalid_argument("sim_calibrate.yaml: " + name + ": list parameters are not read here");
+    }
+  }
+  s.tag_map_file = kParams + "/" + s.tag_map_file.substr(std::string("params/").size());
   s.calibration_dir = dir;
-  s.gray_code.skipped_low_bits = 2;
-  s.view.local_homography.outlier_threshold_px = 3.0;
-  s.detector.quad_decimate = 2.0;
-  s.detector.adaptive_decimation = false;
-  s.detector.quad_sigma_px = 0.8;
-  s.detector.min_white_black_diff = 5;
+  s.max_duration_s = 0.0;  // each test sets the length of its own pose set
+  s.validate("sim_calibrate.yaml");
   return s;
 }
 
@@ -49,7 +69,28 @@ struct SessionRun {
   std::vector<std::string> log;
 };
 
-SessionRun run_session(calibration::CalibrationSession& session, sim_rig::SimRig& rig, double max_sim_s) {
+// The projector's pose looking from eye_m at target_m (optical frame: x right, y down, z forward).
+Eigen::Isometry3d look_at(const Eigen::Vector3d& eye_m, const Eigen::Vector3d& target_m) {
+  const Eigen::Vector3d z = (target_m - eye_m).normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitY()).normalized();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear().col(0) = x;
+  T.linear().col(1) = z.cross(x);
+  T.linear().col(2) = z;
+  T.translation() = eye_m;
+  return T;
+}
+
+// The calibration rig with another pose set.
+std::unique_ptr<sim_rig::SimRig> rig_with_poses(const std::vector<Eigen::Isometry3d>& poses, double dwell_s) {
+  auto rig = sim_rig::load_rig(kParams + "/sim_rig_calibrate.yaml");
+  rig.trajectory.fixed.T_world_anchor = poses;
+  rig.trajectory.fixed.dwell_s = dwell_s;
+  return std::make_unique<sim_rig::SimRig>(sim_rig::load_scene(kParams + "/scene_planar_wall.yaml"), rig);
+}
+
+SessionRun run_session(calibration::CalibrationSession& session, sim_rig::SimRig& rig, double max_sim_s,
+                       bool projector_on = true) {
   SessionRun run;
   const auto start = std::chrono::steady_clock::now();
   const double dt = 1.0 / 30.0;
@@ -68,7 +109,7 @@ SessionRun run_session(calibration::CalibrationSession& session, sim_rig::SimRig
       std::printf("[%.2f s] %s\n", t, m.text.c_str());
     }
     if (step.finished) break;
-    if (step.show_image >= 0) {
+    if (step.show_image >= 0 && projector_on) {
       cv::Mat bgr;
       cv::cvtColor(session.projector_images()[static_cast<std::size_t>(step.show_image)], bgr, cv::COLOR_GRAY2BGR);
       rig.set_projector_image(bgr);
@@ -113,14 +154,17 @@ TEST(SimCalibration, RecoversTheTrueCalibrationOfTheSimulatedRig) {
   std::printf("projector f %+.4f %% %+.4f %%, c %+.3f %+.3f px\n", proj_err.fx_percent, proj_err.fy_percent,
               proj_err.cx_px, proj_err.cy_px);
   std::printf("T_camera_projector %.3f mm %.4f deg\n", T_err.translation_norm_mm, T_err.rotation_deg);
-  // Issue 13's limits.
-  EXPECT_LE(cal.camera_rms_px, 0.15);
-  EXPECT_LE(cal.projector_rms_px, 0.3);
-  EXPECT_LE(cam_err.focal_percent_max_abs, 0.1);
-  EXPECT_LE(proj_err.focal_percent_max_abs, 0.1);
-  EXPECT_LE(proj_err.principal_point_px_max_abs, 1.0);
-  EXPECT_LE(T_err.translation_norm_mm, 0.5);
-  EXPECT_LE(T_err.rotation_deg, 0.05);
+  // Issue 13's limits, or 3x the measured figure where that is tighter (lock-step with fixed
+  // seeds: the run is deterministic; measured 2026-12-18, 11 of the 14 poses captured).
+  EXPECT_LE(cal.camera_rms_px, 0.15);                   // measured 0.072 (issue: 0.15)
+  EXPECT_LE(cal.projector_rms_px, 0.3);                 // measured 0.198 (issue: 0.3)
+  EXPECT_LE(cam_err.focal_percent_max_abs, 0.1);        // measured 0.057 % (issue: 0.1 %)
+  EXPECT_LE(proj_err.focal_percent_max_abs, 0.1);       // measured 0.056 % (issue: 0.1 %)
+  EXPECT_LE(proj_err.principal_point_px_max_abs, 0.7);  // measured 0.231 (issue: 1 px)
+  EXPECT_LE(cam_err.principal_point_px_max_abs, 0.36);  // measured 0.120
+  EXPECT_LE(T_err.translation_norm_mm, 0.09);           // measured 0.028 (issue: 0.5 mm)
+  EXPECT_LE(T_err.rotation_deg, 0.007);                 // measured 0.0023 (issue: 0.05 deg)
+  EXPECT_GE(run.result.views, 9);                       // measured 11
   // The files the pipeline reads.
   const auto camera = planar_pose::load_camera_info(dir + "/camera.yaml");
   const auto projector = planar_pose::load_camera_info(dir + "/projector.yaml");
@@ -129,6 +173,105 @@ TEST(SimCalibration, RecoversTheTrueCalibrationOfTheSimulatedRig) {
   EXPECT_NEAR(projector.K(1, 2), cal.projector.K(1, 2), 1e-9);
   EXPECT_TRUE(ext.T_parent_child.isApprox(cal.T_camera_projector, 1e-9));
   EXPECT_TRUE(std::filesystem::exists(dir + "/report/report.yaml"));
+}
+
+// Bad input: each run ends with a code naming what is missing, and a failed run leaves the
+// files already in calibration_dir untouched (no write, no backup).
+class SimCalibrationBadInput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = ::testing::TempDir() + "mpar_sim_calibration_bad_" + std::to_string(getpid()) + "_" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    // The files a previous good run left: the shipped calibration.
+    for (const char* f : {"camera.yaml", "projector.yaml", "camera_projector_extrinsics.yaml"}) {
+      std::filesystem::copy_file(kParams + "/calibration/" + f, dir_ + "/" + f);
+      before_[f] = read(dir_ + "/" + f);
+    }
+  }
+  static std::string read(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }
+  void expect_files_untouched() {
+    for (const auto& [f, text] : before_) {
+      EXPECT_EQ(read(dir_ + "/" + f), text) << f << " was overwritten by a failed run";
+      EXPECT_FALSE(std::filesystem::exists(dir_ + "/" + f + ".bak")) << f;
+    }
+  }
+  calibration::CalibrationRunSettings settings(double duration_s) {
+    auto s = sim_settings(dir_);
+    s.max_duration_s = duration_s;
+    return s;
+  }
+  std::string dir_;
+  std::map<std::string, std::string> before_;
+};
+
+std::vector<Eigen::Isometry3d> good_poses() {
+  return {look_at({0.0, -0.2, 1.0}, {0.0, -0.35, 0.0}), look_at({0.4, -0.2, 1.0}, {0.0, -0.35, 0.0}),
+          look_at({-0.4, -0.2, 1.0}, {0.0, -0.35, 0.0})};
+}
+
+TEST_F(SimCalibrationBadInput, ProjectorOffDecodesNothingAndWritesNothing) {
+  auto rig = rig_with_poses(good_poses(), 2.0);
+  calibration::CalibrationSession session(settings(6.0));
+  const auto run = run_session(session, *rig, 11.0, /*projector_on=*/false);
+  EXPECT_EQ(run.result.outcome.code, Code::insufficient_data) << run.result.outcome.to_string();
+  EXPECT_EQ(run.result.views, 0);
+  bool said = false;
+  for (const auto& line : run.log) said = said || line.find("is the projector on") != std::string::npos;
+  EXPECT_TRUE(said) << "a discarded view says the patterns did not decode and what to look at";
+  expect_files_untouched();
+}
+
+TEST_F(SimCalibrationBadInput, TooFewViewsIsInsufficientData) {
+  auto rig = rig_with_poses(good_poses(), 2.0);
+  calibration::CalibrationSession session(settings(6.0));
+  const auto run = run_session(session, *rig, 11.0);
+  EXPECT_EQ(run.result.views, 3);
+  EXPECT_EQ(run.result.outcome.code, Code::insufficient_data) << run.result.outcome.to_string();
+  EXPECT_EQ(run.result.exit_code(), 1);
+  expect_files_untouched();
+}
+
+TEST_F(SimCalibrationBadInput, BoardNotInViewIsNamed) {
+  // Looking at the bare wall far right of the poster.
+  auto rig = rig_with_poses({look_at({2.5, 0.5, 1.0}, {2.5, 0.4, 0.0})}, 2.0);
+  calibration::CalibrationSession session(settings(2.0));
+  const auto run = run_session(session, *rig, 7.0);
+  EXPECT_EQ(run.result.outcome.code, Code::insufficient_data) << run.result.outcome.to_string();
+  EXPECT_EQ(run.result.views, 0);
+  bool said = false;
+  for (const auto& line : run.log) said = said || line.find("board not in view") != std::string::npos;
+  EXPECT_TRUE(said);
+  expect_files_untouched();
+}
+
+TEST_F(SimCalibrationBadInput, FrontoParallelViewsAtOneDistanceAreDegenerate) {
+  // Six views, the board shifted across the image but never tilted, all at 1 m.
+  std::vector<Eigen::Isometry3d> poses;
+  for (const double x : {-0.3, 0.0, 0.3})
+    for (const double y : {-0.45, -0.25}) poses.push_back(look_at({x, y, 1.0}, {x, y, 0.0}));
+  auto rig = rig_with_poses(poses, 2.0);
+  auto s = settings(12.0);
+  calibration::CalibrationSession session(s);
+  const auto run = run_session(session, *rig, 17.0);
+  std::printf("fronto-parallel: %d views, %s\n", run.result.views, run.result.outcome.to_string().c_str());
+  EXPECT_GE(run.result.views, 4);
+  EXPECT_EQ(run.result.outcome.code, Code::degenerate) << run.result.outcome.to_string();
+  expect_files_untouched();
+}
+
+TEST_F(SimCalibrationBadInput, ProjectorSizeMismatchEndsTheRun) {
+  calibration::CalibrationSession session(settings(6.0));
+  session.set_projector_size(1280, 800);
+  ASSERT_TRUE(session.finished());
+  EXPECT_EQ(session.result().outcome.code, Code::invalid_input);
+  EXPECT_NE(session.result().outcome.detail.find("1280x800"), std::string::npos) << session.result().outcome.detail;
+  EXPECT_NE(session.result().outcome.detail.find("gray_code.width_px"), std::string::npos);
+  expect_files_untouched();
 }
 
 }  // namespace

@@ -487,6 +487,8 @@ void CalibrationSession::solve_and_write(FrameStep& step) {
       // No usable files there yet: nothing to keep.
     }
   }
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);  // a failure shows in the write's outcome below
   char header[160];
   std::snprintf(header, sizeof header, "mpar_calibrate: %d views, camera RMS %.3f px, projector RMS %.3f px", views(),
                 cal.camera_rms_px, cal.projector_rms_px);

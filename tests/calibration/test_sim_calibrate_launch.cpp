@@ -1,0 +1,131 @@
+// SPDX-License-Identifier: Apache-2.0
+// bringup/sim_calibrate.launch.yaml end to end, through topics: the sim rig node and the
+// calibration node in one container, in lock-step; then the same launch in check mode measures
+// the files it wrote (within limits), and a copy whose rig transform was bumped by 0.5 deg
+// (recalibrate). The estimated calibration is compared with the sim's true one, and then used:
+// the planar and the corner closed loops run with it (the sim tells the pipeline the written
+// files instead of its given calibration; it still renders with the true one).
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <mpar/calibration/calibration_files.hpp>
+#include <mpar/planar_pose/camera_info.hpp>
+#include <mpar/planar_pose/rig_extrinsics.hpp>
+#include <mpar/sim_rig/rig.hpp>
+
+#include "../support/closed_loop.hpp"
+
+namespace {
+
+using namespace mpar;
+using mpar_test::read_csv;
+using mpar_test::Row;
+using mpar_test::run_launch;
+using mpar_test::slurp;
+
+const std::string kLaunch = std::string(MPAR_BRINGUP_DIR) + "/sim_calibrate.launch.yaml";
+
+TEST(SimCalibrateLaunch, CalibratesThenChecksTheFilesAndFlagsABumpedRig) {
+  const std::string dir = ::testing::TempDir() + "sim_calibrate_" + std::to_string(getpid());
+  const std::string log = dir + ".log";
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(run_launch({kLaunch, "calibration_dir:=" + dir, "ns:=/calibrate_test"}, log, 500), 0) << slurp(log);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("calibration through topics: %.1f s wall time\n", wall_s);
+  const std::string text = slurp(log);
+  ASSERT_NE(text.find("calibration run ended: ok"), std::string::npos) << text;
+
+  const auto camera = planar_pose::load_camera_info(dir + "/camera.yaml");
+  const auto projector = planar_pose::load_camera_info(dir + "/projector.yaml");
+  const auto ext = planar_pose::load_rig_extrinsics(dir + "/camera_projector_extrinsics.yaml");
+  const auto truth = sim_rig::load_rig(std::string(MPAR_PARAMS_DIR) + "/sim_rig_calibrate.yaml").truth;
+  const double cam_f = 100.0 * std::max(std::abs(camera.K(0, 0) / truth.rgb_camera.fx - 1.0),
+                                        std::abs(camera.K(1, 1) / truth.rgb_camera.fy - 1.0));
+  const double proj_f = 100.0 * std::max(std::abs(projector.K(0, 0) / truth.projector.fx - 1.0),
+                                         std::abs(projector.K(1, 1) / truth.projector.fy - 1.0));
+  const double proj_c =
+      std::max(std::abs(projector.K(0, 2) - truth.projector.cx), std::abs(projector.K(1, 2) - truth.projector.cy));
+  const double t_mm = 1000.0 * (ext.T_parent_child.translation() - truth.T_camera_projector.translation()).norm();
+  const double r_deg =
+      Eigen::AngleAxisd(truth.T_camera_projector.linear().transpose() * ext.T_parent_child.linear()).angle() * 180.0 /
+      M_PI;
+  std::printf("vs truth: camera f %.4f %%, projector f %.4f %%, projector c %.3f px, T %.3f mm %.4f deg\n", cam_f,
+              proj_f, proj_c, t_mm, r_deg);
+  // Issue 13's limits (the lock-step run is deterministic; the core test has the measured figures).
+  EXPECT_LE(cam_f, 0.1);
+  EXPECT_LE(proj_f, 0.1);
+  EXPECT_LE(proj_c, 1.0);
+  EXPECT_LE(t_mm, 0.5);
+  EXPECT_LE(r_deg, 0.05);
+  const YAML::Node report = YAML::LoadFile(dir + "/report/report.yaml");
+  EXPECT_LE(report["rms_px"]["camera"].as<double>(), 0.15);
+  EXPECT_LE(report["rms_px"]["projector"].as<double>(), 0.3);
+  for (const char* png : {"coverage_camera.png", "coverage_projector.png", "per_view_rms.png"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/report/" + png)) << png;
+
+  // Check mode with the files just written: within limits.
+  ASSERT_EQ(run_launch({kLaunch, "calibration_dir:=" + dir, "mode:=check", "ns:=/calibrate_test"}, log, 300), 0)
+      << slurp(log);
+  YAML::Node check = YAML::LoadFile(dir + "/report/check.yaml");
+  EXPECT_FALSE(check["recalibrate"].as<bool>()) << slurp(dir + "/report/check.yaml");
+  const double good_projector_rms = check["projector_rms_px"].as<double>();
+  std::printf("check of the new files: camera %.3f px, projector %.3f px\n", check["camera_rms_px"].as<double>(),
+              good_projector_rms);
+
+  // A bumped rig: the projector turned by 0.5 deg about the camera's y axis.
+  const std::string bumped = dir + "_bumped";
+  std::filesystem::create_directories(bumped);
+  for (const char* f : {"camera.yaml", "projector.yaml"})
+    std::filesystem::copy_file(dir + "/" + f, bumped + "/" + f, std::filesystem::copy_options::overwrite_existing);
+  Eigen::Isometry3d T = ext.T_parent_child;
+  T.linear() = Eigen::AngleAxisd(0.5 * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix() * T.linear();
+  ASSERT_TRUE(calibration::write_rig_extrinsics_yaml(bumped + "/camera_projector_extrinsics.yaml", T).ok());
+  ASSERT_EQ(run_launch({kLaunch, "calibration_dir:=" + bumped, "mode:=check", "ns:=/calibrate_test"}, log, 300), 0)
+      << slurp(log);
+  check = YAML::LoadFile(bumped + "/report/check.yaml");
+  EXPECT_TRUE(check["recalibrate"].as<bool>()) << slurp(bumped + "/report/check.yaml");
+  std::printf("check of the bumped files: projector %.3f px\n", check["projector_rms_px"].as<double>());
+  EXPECT_GT(check["projector_rms_px"].as<double>(), 3.0 * good_projector_rms);
+
+  // The closed loops with the estimated calibration (issue 13: planar median <= 1.0 mm, p95 <=
+  // 2.5 mm over 90-140 cm and -40..+40 deg; corner median <= 1.5 mm).
+  const std::string planar = dir + "_planar";
+  ASSERT_EQ(run_launch({std::string(MPAR_BRINGUP_DIR) + "/sim_planar.launch.yaml", "frames:=324",
+                        "output_dir:=" + planar, "calibration_dir:=" + dir, "ns:=/calibrate_test"},
+                       log, 600),
+            0)
+      << slurp(log);
+  ASSERT_NE(slurp(log).find("telling the pipeline the calibration in " + dir), std::string::npos) << slurp(log);
+  const auto planar_table = read_csv(planar + "/projection_error.csv");
+  ASSERT_EQ(planar_table.count("pose/tracking"), 1u) << slurp(log);
+  const Row refined = planar_table.at("pose/tracking").at("all/all");
+  std::printf("planar closed loop, estimated calibration: median %.3f mm, p95 %.3f mm (%zu points)\n",
+              refined.median_mm, refined.p95_mm, static_cast<std::size_t>(refined.points));
+  EXPECT_GT(refined.points, 1000u);
+  EXPECT_LE(refined.median_mm, 0.4);  // measured 0.13 (issue: 1.0; the true calibration gives 0.108)
+  EXPECT_LE(refined.p95_mm, 0.9);     // measured 0.29 (issue: 2.5; the true calibration gives 0.281)
+
+  const std::string corner = dir + "_corner";
+  ASSERT_EQ(run_launch({std::string(MPAR_BRINGUP_DIR) + "/sim_corner.launch.yaml", "output_dir:=" + corner,
+                        "calibration_dir:=" + dir, "ns:=/calibrate_test"},
+                       log, 600),
+            0)
+      << slurp(log);
+  const auto corner_table = read_csv(corner + "/projection_error.csv");
+  ASSERT_EQ(corner_table.count("pose/tracking"), 1u) << slurp(log);
+  const Row icp = corner_table.at("pose/tracking").at("all/all");
+  std::printf("corner closed loop, estimated calibration: median %.3f mm, p95 %.3f mm (%zu points)\n", icp.median_mm,
+              icp.p95_mm, static_cast<std::size_t>(icp.points));
+  EXPECT_GT(icp.points, 500u);
+  EXPECT_LE(icp.median_mm, 0.75);  // measured 0.24 (issue: 1.5; the true calibration gives 0.138)
+  EXPECT_LE(icp.p95_mm, 1.7);      // measured 0.55
+}
+
+}  // namespace
