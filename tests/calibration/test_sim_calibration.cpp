@@ -19,6 +19,7 @@
 #include <yaml-cpp/yaml.h>
 #include <opencv2/imgproc.hpp>
 
+#include <mpar/calibration/calibration_files.hpp>
 #include <mpar/calibration/calibration_report.hpp>
 #include <mpar/calibration/calibration_session.hpp>
 #include <mpar/planar_pose/camera_info.hpp>
@@ -125,7 +126,14 @@ SessionRun run_session(calibration::CalibrationSession& session, sim_rig::SimRig
 
 TEST(SimCalibration, RecoversTheTrueCalibrationOfTheSimulatedRig) {
   const std::string dir = ::testing::TempDir() + "mpar_sim_calibration_" + std::to_string(getpid());
+  std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  // A stale calibration is there (the shipped one, the sim's given calibration): the run replaces
+  // it and keeps it as the backup.
+  std::filesystem::copy_file(kParams + "/calibration/camera.yaml", dir + "/camera.yaml");
+  std::filesystem::copy_file(kParams + "/calibration/projector.yaml", dir + "/projector.yaml");
+  std::filesystem::copy_file(kParams + "/calibration/camera_projector_extrinsics.yaml",
+                             dir + "/camera_projector_extrinsics.yaml");
   // MPAR_SIM_CALIBRATION_RIG: another rig file, for experiments with the sim's settings.
   const char* rig_file = std::getenv("MPAR_SIM_CALIBRATION_RIG");
   auto rig = sim_rig::SimRig::from_files(kParams + "/scene_planar_wall.yaml",
@@ -173,6 +181,52 @@ TEST(SimCalibration, RecoversTheTrueCalibrationOfTheSimulatedRig) {
   EXPECT_NEAR(projector.K(1, 2), cal.projector.K(1, 2), 1e-9);
   EXPECT_TRUE(ext.T_parent_child.isApprox(cal.T_camera_projector, 1e-9));
   EXPECT_TRUE(std::filesystem::exists(dir + "/report/report.yaml"));
+  EXPECT_EQ(planar_pose::load_camera_info(dir + "/camera.yaml.bak").K(0, 0),
+            planar_pose::load_camera_info(kParams + "/calibration/camera.yaml").K(0, 0));
+  ASSERT_TRUE(run.result.check.has_value()) << "the stale files were measured before being replaced";
+  std::printf("stale files on this run's views: camera %.3f px, projector %.3f px\n", run.result.check->camera_rms_px,
+              run.result.check->projector_rms_px);
+}
+
+// The sim's true calibration is already in calibration_dir: no run can beat it on views the new
+// calibration was not fitted to, so the files are kept (degraded, exit code 0) and not touched.
+TEST(SimCalibration, ABetterCalibrationAlreadyThereIsKept) {
+  const std::string dir = ::testing::TempDir() + "mpar_sim_calibration_truth_" + std::to_string(getpid());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  auto rig = sim_rig::SimRig::from_files(kParams + "/scene_planar_wall.yaml", kParams + "/sim_rig_calibrate.yaml");
+  const auto& truth = rig->rig().truth;
+  calibration::DeviceIntrinsics camera, projector;
+  camera.width_px = truth.rgb_camera.width;
+  camera.height_px = truth.rgb_camera.height;
+  camera.K = truth.rgb_camera.K();
+  projector.width_px = truth.projector.width;
+  projector.height_px = truth.projector.height;
+  projector.K = truth.projector.K();
+  ASSERT_TRUE(
+      calibration::write_camera_info_yaml(dir + "/camera.yaml", calibration::camera_info_of(camera, "camera")).ok());
+  ASSERT_TRUE(
+      calibration::write_camera_info_yaml(dir + "/projector.yaml", calibration::camera_info_of(projector, "projector"))
+          .ok());
+  ASSERT_TRUE(
+      calibration::write_rig_extrinsics_yaml(dir + "/camera_projector_extrinsics.yaml", truth.T_camera_projector).ok());
+  std::map<std::string, std::string> before;
+  for (const char* f : {"camera.yaml", "projector.yaml", "camera_projector_extrinsics.yaml"}) {
+    std::ifstream in(dir + "/" + f, std::ios::binary);
+    before[f] = std::string(std::istreambuf_iterator<char>(in), {});
+  }
+  auto settings = sim_settings(dir);
+  const auto& poses = rig->rig().trajectory.fixed;
+  settings.max_duration_s = static_cast<double>(poses.T_world_anchor.size()) * poses.dwell_s;
+  calibration::CalibrationSession session(settings);
+  const SessionRun run = run_session(session, *rig, settings.max_duration_s + 5.0);
+  EXPECT_EQ(run.result.outcome.code, Code::degraded) << run.result.outcome.to_string();
+  EXPECT_EQ(run.result.exit_code(), 0);
+  EXPECT_TRUE(run.result.written_files.empty());
+  for (const auto& [f, text] : before) {
+    std::ifstream in(dir + "/" + f, std::ios::binary);
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), text) << f;
+  }
 }
 
 // Bad input: each run ends with a code naming what is missing, and a failed run leaves the

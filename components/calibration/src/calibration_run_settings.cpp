@@ -43,8 +43,9 @@ const params::Table<CalibrationRunSettings>& calibration_run_parameters() {
             .above(0.0),
         params::field("max_views", &S::max_views, "", "calibrate: solve after this many views").range(1, 200),
         params::field("check_views", &S::check_views, "", "check: views measured before the verdict").range(1, 50),
-        params::field("keep_better_existing", &S::keep_better_existing, "",
-                      "keep files in calibration_dir that reproduce this run's views at least as well"),
+        params::field(
+            "keep_better_existing", &S::keep_better_existing, "",
+            "keep files in calibration_dir that reproduce this run's views at least as well (new one held out)"),
         params::field("max_duration_s", &S::max_duration_s, "s",
                       "stop waiting for views after this long (camera stamps); 0 = no limit")
             .at_least(0.0),

@@ -464,19 +464,41 @@ void CalibrationSession::solve_and_write(FrameStep& step) {
       const auto ext = planar_pose::load_rig_extrinsics(dir + "/camera_projector_extrinsics.yaml");
       if (proj.width_px == cal.projector.width_px && proj.height_px == cal.projector.height_px &&
           cam.width_px == cal.camera.width_px && cam.height_px == cal.camera.height_px) {
-        // Both through the same check: the solve's own RMS is fitted to these views and would
-        // always favour the new calibration.
+        // Both through the same check, and the new calibration on views it was not fitted to
+        // (two-fold: each half measured by the calibration solved on the other half): its own
+        // residuals would always favour it. With too few views for two solves, in-sample.
         const auto existing =
             check_calibration(device_of(cam), device_of(proj), ext.T_parent_child, views_, settings_.check);
-        const auto fresh =
+        CalibrationCheck fresh =
             check_calibration(cal.camera, cal.projector, cal.T_camera_projector, views_, settings_.check);
+        if (views() >= 2 * settings_.solver.min_views) {
+          double cam_sq = 0.0, proj_sq = 0.0;
+          bool folds_ok = true;
+          for (int fold = 0; fold < 2 && folds_ok; ++fold) {
+            RigSolverInput train = input;
+            train.views.clear();
+            std::vector<CalibrationView> test;
+            for (int i = 0; i < views(); ++i)
+              (i % 2 == fold ? test : train.views).push_back(views_[static_cast<std::size_t>(i)]);
+            const RigCalibration half = solve_rig_calibration(train, settings_.solver);
+            const CalibrationCheck c =
+                check_calibration(half.camera, half.projector, half.T_camera_projector, test, settings_.check);
+            folds_ok = half.outcome.ok() && c.outcome.ok();
+            cam_sq += c.camera_rms_px * c.camera_rms_px;
+            proj_sq += c.projector_rms_px * c.projector_rms_px;
+          }
+          if (folds_ok) {
+            fresh.camera_rms_px = std::sqrt(cam_sq / 2.0);
+            fresh.projector_rms_px = std::sqrt(proj_sq / 2.0);
+          }
+        }
         result_.check = existing;
         if (existing.outcome.ok() && fresh.outcome.ok() && existing.projector_rms_px <= fresh.projector_rms_px &&
             existing.camera_rms_px <= fresh.camera_rms_px) {
           result_.outcome = Outcome{Code::degraded,
                                     "the files in " + dir + " reproduce these views at least as well (camera " +
                                         fmt("%.3f", existing.camera_rms_px) + " px, projector " +
-                                        fmt("%.3f", existing.projector_rms_px) + " px vs the new " +
+                                        fmt("%.3f", existing.projector_rms_px) + " px vs the new one's held-out " +
                                         fmt("%.3f", fresh.camera_rms_px) + " / " + fmt("%.3f", fresh.projector_rms_px) +
                                         " px): kept; set keep_better_existing false to replace them"};
           write_calibration_report(dir + "/report", report);

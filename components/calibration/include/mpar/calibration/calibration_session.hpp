@@ -70,7 +70,8 @@ struct CalibrationRunSettings {
   /// check: views measured before the verdict.
   int check_views = 1;
   /// Keep the files already in calibration_dir when they reproduce this run's views at least as
-  /// well as the new calibration does (a worse run never replaces a better calibration).
+  /// well as the new calibration does on views it was not fitted to (two-fold cross-validation;
+  /// in-sample below 2 x solver.min_views views): a worse run never replaces a better calibration.
   bool keep_better_existing = true;
   /// Sim-time or hardware seconds (camera stamps) after which the run stops waiting for views:
   /// it solves with what it has (or fails naming what is missing). 0 = no limit.
