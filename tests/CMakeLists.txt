@@ -169,5 +169,6 @@ mpar_add_gtest(test_sim_calibrate_launch SOURCES calibration/test_sim_calibrate_
 target_compile_definitions(test_sim_calibrate_launch PRIVATE MPAR_BRINGUP_DIR="${MPAR_SOURCE_DIR}/bringup"
                            MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
 add_dependencies(test_sim_calibrate_launch mpar_launch mpar_container mpar_sim_rig_component mpar_calibration
+                 mpar_calibrate sim_rig
                  mpar_apriltag_detector mpar_planar_pose mpar_projection_planar mpar_projector_output
                  mpar_projection_evaluator mpar_icp_tracker mpar_projection_render)

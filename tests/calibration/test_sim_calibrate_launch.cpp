@@ -8,6 +8,11 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/syscall.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -18,6 +23,7 @@
 #include <mpar/calibration/calibration_files.hpp>
 #include <mpar/planar_pose/camera_info.hpp>
 #include <mpar/planar_pose/rig_extrinsics.hpp>
+#include <mpar/runtime/component.hpp>
 #include <mpar/sim_rig/rig.hpp>
 
 #include "../support/closed_loop.hpp"
@@ -25,6 +31,7 @@
 namespace {
 
 using namespace mpar;
+namespace rt = mpar::rt;
 using mpar_test::read_csv;
 using mpar_test::Row;
 using mpar_test::run_launch;
@@ -126,6 +133,80 @@ TEST(SimCalibrateLaunch, CalibratesThenChecksTheFilesAndFlagsABumpedRig) {
   EXPECT_GT(icp.points, 300u);    // measured 437
   EXPECT_LE(icp.median_mm, 0.6);  // measured 0.190 (issue: 1.5; the true calibration gives 0.138)
   EXPECT_LE(icp.p95_mm, 1.5);     // measured 0.498
+}
+
+// mpar_calibrate itself, in its own process next to a sim_rig process (DDS between them), with
+// the bringup's parameter file: --check exits 0 on the true calibration and 3 on a bumped one.
+pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const std::string& log) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    std::vector<std::string> all{exe};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(exe.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_exit(pid_t pid, int timeout_s) {
+  const int pidfd = static_cast<int>(syscall(SYS_pidfd_open, pid, 0));
+  pollfd p{pidfd, POLLIN, 0};
+  if (poll(&p, 1, timeout_s * 1000) != 1) kill(pid, SIGINT);
+  close(pidfd);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+int check_with_mpar_calibrate(const std::string& dir, const std::string& log) {
+  const std::string params = std::string(MPAR_PARAMS_DIR) + "/sim_calibrate.yaml";
+  const std::string bin = rt::executable_dir();
+  const pid_t sim =
+      spawn(bin + "/sim_rig", {"--ros-args", "--params-file", params, "-r", "__ns:=/cli_test"}, log + ".sim");
+  const pid_t cal =
+      spawn(bin + "/mpar_calibrate",
+            {"--check", "--dir", dir, "--ros-args", "--params-file", params, "-r", "__ns:=/cli_test"}, log);
+  const int code = wait_exit(cal, 300);
+  kill(sim, SIGINT);
+  wait_exit(sim, 30);
+  return code;
+}
+
+TEST(MparCalibrate, CheckExitsZeroOnTheTrueCalibrationAndThreeOnABumpedRig) {
+  const std::string dir = ::testing::TempDir() + "mpar_calibrate_cli_" + std::to_string(getpid());
+  std::filesystem::remove_all(dir);
+  const auto truth = sim_rig::load_rig(std::string(MPAR_PARAMS_DIR) + "/sim_rig_calibrate.yaml").truth;
+  calibration::DeviceIntrinsics camera, projector;
+  camera.width_px = truth.rgb_camera.width;
+  camera.height_px = truth.rgb_camera.height;
+  camera.K = truth.rgb_camera.K();
+  projector.width_px = truth.projector.width;
+  projector.height_px = truth.projector.height;
+  projector.K = truth.projector.K();
+  auto write_all = [&](const std::string& d, const Eigen::Isometry3d& T) {
+    std::filesystem::create_directories(d);
+    ASSERT_TRUE(
+        calibration::write_camera_info_yaml(d + "/camera.yaml", calibration::camera_info_of(camera, "camera")).ok());
+    ASSERT_TRUE(
+        calibration::write_camera_info_yaml(d + "/projector.yaml", calibration::camera_info_of(projector, "projector"))
+            .ok());
+    ASSERT_TRUE(calibration::write_rig_extrinsics_yaml(d + "/camera_projector_extrinsics.yaml", T).ok());
+  };
+  write_all(dir, truth.T_camera_projector);
+  const std::string log = dir + ".log";
+  EXPECT_EQ(check_with_mpar_calibrate(dir, log), 0) << slurp(log) << slurp(log + ".sim");
+  Eigen::Isometry3d bumped = truth.T_camera_projector;
+  bumped.linear() =
+      Eigen::AngleAxisd(0.5 * M_PI / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix() * bumped.linear();
+  write_all(dir + "_bumped", bumped);
+  EXPECT_EQ(check_with_mpar_calibrate(dir + "_bumped", log), 3) << slurp(log) << slurp(log + ".sim");
+  EXPECT_NE(slurp(log).find("recalibrate"), std::string::npos) << slurp(log);
 }
 
 }  // namespace

@@ -90,6 +90,13 @@ void CalibrationRunSettings::validate(const std::string& source) const {
   nested_rules("detector: ", [&] { detector.validate(); });
   if (board == BoardKind::tag_map && tag_map_file.empty()) v.push_back("tag_map_file: must be set for board tag_map");
   if (calibration_dir.empty()) v.push_back("calibration_dir: must be set");
+  // Coverage "enough" and max_views end the run: with fewer views than the solver needs it would fail.
+  if (coverage.min_views < solver.min_views)
+    v.push_back("coverage.min_views = " + std::to_string(coverage.min_views) + ": must be >= solver.min_views (" +
+                std::to_string(solver.min_views) + ")");
+  if (max_views < solver.min_views)
+    v.push_back("max_views = " + std::to_string(max_views) + ": must be >= solver.min_views (" +
+                std::to_string(solver.min_views) + ")");
   params::throw_if_any(source, v);
 }
 

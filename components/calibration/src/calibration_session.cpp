@@ -114,6 +114,7 @@ void CalibrationSession::set_camera_guess(const planar_pose::CameraInfo& camera)
 }
 
 void CalibrationSession::set_projector_size(int width_px, int height_px) {
+  projector_size_known_ = true;
   if (finished_ || (width_px == settings_.gray_code.width_px && height_px == settings_.gray_code.height_px)) return;
   result_.outcome = Outcome::failure(
       Code::invalid_input, "the projector reports " + std::to_string(width_px) + "x" + std::to_string(height_px) +
@@ -269,7 +270,14 @@ FrameStep CalibrationSession::on_frame(std::int64_t stamp_ns, const cv::Mat& ima
           "max_duration_s (" + fmt("%.0f", settings_.max_duration_s) + " s) reached with " + std::to_string(views()) +
               " views",
           stamp_ns);
-    finish(step);
+    try {
+      finish(step);
+    } catch (const std::exception& e) {  // a solve that throws must end the run, not repeat every frame
+      result_.outcome = Outcome::failure(
+          Code::internal_error, std::string("the run's end failed: ") + e.what() + "; no calibration file was written");
+      finished_ = true;
+      say(step, SessionMessage::Level::error, "", "calibration run ended: " + result_.outcome.to_string(), stamp_ns);
+    }
     step.finished = true;
     return step;
   }
@@ -277,9 +285,7 @@ FrameStep CalibrationSession::on_frame(std::int64_t stamp_ns, const cv::Mat& ima
   if (!last_view_small_.empty() && mean_difference(small, last_view_small_) < settings_.moved_threshold_grey &&
       !capture_requested_) {
     say(step, SessionMessage::Level::info, "wait_move",
-        "view " + std::to_string(views()) + " taken; move the rig (or the board) to the next pose. " +
-            coverage_->guidance(),
-        stamp_ns);
+        waiting_reason_ + "; move the rig (or the board) to the next pose. " + coverage_->guidance(), stamp_ns);
     return step;
   }
   BoardDetection detection = detect_board(mono8);
@@ -319,11 +325,18 @@ FrameStep CalibrationSession::on_frame(std::int64_t stamp_ns, const cv::Mat& ima
     const auto novelty = coverage_->novelty(candidate, board_pose_guess(detection, T));
     if (!novelty.adds_coverage) {
       last_view_small_ = small;
+      waiting_reason_ = "this pose adds no coverage";
       say(step, SessionMessage::Level::info, "no_novelty",
           "this pose adds no coverage (" + novelty.why + "): " + coverage_->guidance(), stamp_ns);
       return step;
     }
   }
+  if (!projector_size_known_ && views() == 0)
+    say(step, SessionMessage::Level::warn, "projector_size",
+        "no projector size received (projector/camera_info): the patterns are made for " +
+            std::to_string(settings_.gray_code.width_px) + "x" + std::to_string(settings_.gray_code.height_px) +
+            " px; if the projector runs at another resolution, set gray_code.width_px / height_px to it",
+        stamp_ns);
   reference_ = detection;
   start_sequence();
   step.show_image = sequencer_->current();
@@ -337,6 +350,7 @@ FrameStep CalibrationSession::on_frame(std::int64_t stamp_ns, const cv::Mat& ima
 
 void CalibrationSession::finish_view(const cv::Mat& white_now, FrameStep& step) {
   const std::int64_t stamp = last_stamp_ns_;
+  capture_requested_ = false;  // a key pressed during the patterns must not capture this pose again
   const BoardDetection after = detect_board(white_now);
   const double motion = after.outcome.ok() ? largest_motion_px(after, reference_) : INFINITY;
   if (!(motion < 2.0 * settings_.still_threshold_px)) {
@@ -355,6 +369,7 @@ void CalibrationSession::finish_view(const cv::Mat& white_now, FrameStep& step) 
             "): is the projector on, pointed at the board, not over-exposed?",
         stamp);
     last_view_small_ = small_of(white_now);
+    waiting_reason_ = "the patterns did not decode at this pose";
     return;
   }
   // The board as seen in the white frame of the sequence (the first capture).
@@ -362,6 +377,7 @@ void CalibrationSession::finish_view(const cv::Mat& white_now, FrameStep& step) 
   if (!capture.outcome.ok()) {
     say(step, SessionMessage::Level::warn, "", "view discarded: " + capture.outcome.detail, stamp);
     last_view_small_ = small_of(white_now);
+    waiting_reason_ = "the view at this pose was discarded (" + capture.outcome.detail + ")";
     return;
   }
   Eigen::Isometry3d T;
@@ -369,6 +385,7 @@ void CalibrationSession::finish_view(const cv::Mat& white_now, FrameStep& step) 
   views_.push_back(capture.view);
   view_names_.push_back("view " + std::to_string(views_.size()) + " (stamp " + std::to_string(stamp) + " ns)");
   last_view_small_ = small_of(white_now);
+  waiting_reason_ = "view " + std::to_string(views()) + " taken";
   char line[256];
   std::snprintf(line, sizeof line,
                 "view %d: %d board points, %d with projector pixels (%d decoded camera pixels); coverage camera "
@@ -452,6 +469,7 @@ void CalibrationSession::solve_and_write(FrameStep& step) {
       what += "; capture more views (coverage: " + coverage_->guidance() + ")";
     if (cal.outcome.code == Code::degenerate) what += "; add views tilted about both axes and at other distances";
     result_.outcome = Outcome::failure(cal.outcome.code, what + "; no calibration file was written");
+    report.header = "This run's calibration was NOT written: " + result_.outcome.to_string();
     write_calibration_report(dir + "/report", report);
     return;
   }
@@ -501,6 +519,9 @@ void CalibrationSession::solve_and_write(FrameStep& step) {
                                         fmt("%.3f", existing.projector_rms_px) + " px vs the new one's held-out " +
                                         fmt("%.3f", fresh.camera_rms_px) + " / " + fmt("%.3f", fresh.projector_rms_px) +
                                         " px): kept; set keep_better_existing false to replace them"};
+          report.header =
+              "This run's calibration was NOT written (the files there were kept): " + result_.outcome.detail;
+          report.check = &existing;
           write_calibration_report(dir + "/report", report);
           return;
         }
@@ -517,11 +538,24 @@ void CalibrationSession::solve_and_write(FrameStep& step) {
   const std::string camera_file = dir + "/camera.yaml";
   const std::string projector_file = dir + "/projector.yaml";
   const std::string extrinsics_file = dir + "/camera_projector_extrinsics.yaml";
+  // Three atomic writes are not one: when a later one fails, the earlier ones are put back from
+  // their backups, so the folder never holds a mix of old and new files.
+  std::vector<std::string> written;
   Outcome w = write_camera_info_yaml(camera_file, camera_info_of(cal.camera, "camera"), header);
+  if (w.ok()) written.push_back(camera_file);
   if (w.ok()) w = write_camera_info_yaml(projector_file, camera_info_of(cal.projector, "projector"), header);
+  if (w.ok()) written.push_back(projector_file);
   if (w.ok()) w = write_rig_extrinsics_yaml(extrinsics_file, cal.T_camera_projector, header);
   if (!w.ok()) {
-    result_.outcome = w;
+    for (const auto& f : written) {
+      std::error_code e;
+      if (std::filesystem::exists(f + ".bak")) {
+        std::filesystem::rename(f + ".bak", f, e);
+      } else {
+        std::filesystem::remove(f, e);
+      }
+    }
+    result_.outcome = Outcome::failure(w.code, w.detail + "; the files written before it were restored");
     return;
   }
   result_.written_files = {camera_file, projector_file, extrinsics_file};

@@ -18,6 +18,8 @@ namespace {
 
 const char* kUsage =
     "usage: mpar_calibrate [--check] [--key] [--dir DIR] [--threads N] [--ros-args ...]\n"
+    "  runs node 'calibration' in /mpar (as the bringups do): pass the bringup's parameter file,\n"
+    "  e.g. --ros-args --params-file install/mpar/share/mpar/params/robot_calibrate.yaml\n"
     "  --check     measure how far the files in the calibration dir are off (exit 3: recalibrate)\n"
     "  --key       capture a view when Enter is pressed (q + Enter: solve with the views so far)\n"
     "  --dir DIR   calibration_dir: where camera.yaml, projector.yaml, camera_projector_extrinsics.yaml\n"
@@ -32,7 +34,15 @@ int main(int argc, char** argv) {
   rt::install_signal_handlers();
   try {
     std::vector<std::string> rest;
-    rt::NodeOptions options = rt::NodeOptions::from_arguments(argc, argv, "mpar_calibrate", &rest);
+    // Named and placed as the bringups run it (node "calibration" in /mpar), so the same
+    // parameter files apply (--ros-args --params-file params/robot_calibrate.yaml) and the topics
+    // are the drivers'; -r __ns:=/other or -r __node:=other move it.
+    rt::NodeOptions options = rt::NodeOptions::from_arguments(argc, argv, "calibration", &rest);
+    if (options.namespace_.empty() || options.namespace_ == "/") {
+      bool ns_given = false;
+      for (int i = 1; i < argc; ++i) ns_given = ns_given || std::string(argv[i]).rfind("__ns:=", 0) == 0;
+      if (!ns_given) options.namespace_ = "/mpar";
+    }
     std::size_t threads = 2;
     bool key = false;
     for (std::size_t i = 0; i < rest.size(); ++i) {
@@ -44,7 +54,12 @@ int main(int argc, char** argv) {
       } else if (rest[i] == "--dir" && i + 1 < rest.size()) {
         options.parameter_overrides.emplace_back("calibration_dir", "'" + rest[++i] + "'");
       } else if (rest[i] == "--threads" && i + 1 < rest.size()) {
-        threads = static_cast<std::size_t>(std::stoul(rest[++i]));
+        const std::string n = rest[++i];
+        if (n.empty() || n.find_first_not_of("0123456789") != std::string::npos || std::stoul(n) < 1) {
+          std::fprintf(stderr, "mpar_calibrate: --threads '%s': must be a whole number >= 1\n", n.c_str());
+          return 2;
+        }
+        threads = static_cast<std::size_t>(std::stoul(n));
       } else if (rest[i] == "--help" || rest[i] == "-h") {
         std::fputs(kUsage, stdout);
         return 0;
@@ -74,7 +89,16 @@ int main(int argc, char** argv) {
       });
       keys.detach();
     }
+    const auto start = std::chrono::steady_clock::now();
+    bool warned = false;
     while (rt::ok() && !node->wait_finished(std::chrono::milliseconds(200))) {
+      if (!warned && node->frames_received() == 0 &&
+          std::chrono::steady_clock::now() - start > std::chrono::seconds(5)) {
+        std::fprintf(stderr,
+                     "mpar_calibrate: no frame on %s after 5 s: is the camera driver running in this namespace?\n",
+                     node->resolve_topic("camera/image_raw").c_str());
+        warned = true;
+      }
     }
     executor.stop();
     if (!node->wait_finished(std::chrono::milliseconds(0))) {

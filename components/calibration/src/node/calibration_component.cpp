@@ -25,8 +25,15 @@ CalibrationComponent::CalibrationComponent(const rt::NodeOptions& options)
   projector_info_sub_ = create_subscription<sensor_msgs::msg::CameraInfo>(
       "projector/camera_info", rt::QoS::transient_local(),
       [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        session_->set_projector_size(static_cast<int>(m->width()), static_cast<int>(m->height()));
+        bool ended = false;
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          const bool was = session_->finished();
+          session_->set_projector_size(static_cast<int>(m->width()), static_cast<int>(m->height()));
+          ended = !was && session_->finished();
+          if (ended) finished_ = true;
+        }
+        if (ended) end_run();
       });
   const auto& s = session_->settings();
   logger().info("%s with the %s board; %zu patterns of %dx%d px; files in %s",
@@ -47,6 +54,7 @@ void CalibrationComponent::log(const std::vector<SessionMessage>& messages) {
 }
 
 void CalibrationComponent::on_image(const sensor_msgs::msg::Image& msg) {
+  ++frames_received_;
   FrameStep step;
   cv::Mat answer;
   {
@@ -73,14 +81,20 @@ void CalibrationComponent::on_image(const sensor_msgs::msg::Image& msg) {
     out->header().frame_id("projector_optical_frame");
     projector_pub_->publish(std::move(out));
   }
-  if (step.finished || session_->finished()) {
+  if (step.finished) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       finished_ = true;
     }
-    finished_cv_.notify_all();
-    if (session_->settings().shutdown_when_done) rt::request_shutdown();
+    end_run();
   }
+}
+
+void CalibrationComponent::end_run() {
+  const SessionResult r = result();
+  if (!r.outcome.usable()) logger().error("calibration run ended: %s", r.outcome.to_string().c_str());
+  finished_cv_.notify_all();
+  if (session_->settings().shutdown_when_done) rt::request_shutdown();
 }
 
 void CalibrationComponent::request_capture() {

@@ -31,16 +31,20 @@ class CalibrationComponent : public rt::Node {
   bool wait_finished(std::chrono::milliseconds timeout);
   /// The run's end (valid once finished).
   SessionResult result() const;
+  /// Camera frames received so far (mpar_calibrate warns when none arrive).
+  std::uint64_t frames_received() const { return frames_received_.load(); }
 
  private:
   void on_image(const sensor_msgs::msg::Image& msg);
   void log(const std::vector<SessionMessage>& messages);
+  void end_run();  // logs a failed end, wakes wait_finished, asks the process to exit
 
   node_common::SettingsParameters<CalibrationRunSettings> settings_;
   mutable std::mutex mutex_;  // the session: frames, camera_info and requests come on other threads
   std::condition_variable finished_cv_;
   std::unique_ptr<CalibrationSession> session_;
   bool finished_ = false;
+  std::atomic<std::uint64_t> frames_received_{0};
   std::shared_ptr<rt::Publisher<sensor_msgs::msg::Image>> projector_pub_;
   std::shared_ptr<rt::Subscription<sensor_msgs::msg::Image>> image_sub_;
   std::shared_ptr<rt::Subscription<sensor_msgs::msg::CameraInfo>> camera_info_sub_;

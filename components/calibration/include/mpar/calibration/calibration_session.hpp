@@ -187,7 +187,9 @@ class CalibrationSession {
   BoardDetection reference_;     // the board when the sequence started
   BoardDetection previous_;      // the board in the previous frame (stillness)
   int still_count_ = 0;
-  cv::Mat last_view_small_;  // the last view's white frame, downsampled
+  cv::Mat last_view_small_;     // the last view's white frame, downsampled
+  std::string waiting_reason_;  // why the session waits for the rig to move
+  bool projector_size_known_ = false;
   bool capture_requested_ = false;
   bool finish_requested_ = false;
   std::vector<CalibrationView> views_;
