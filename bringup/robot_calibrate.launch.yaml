@@ -4,7 +4,7 @@
 # captures a view whenever the board is in view, the rig is still and the view adds coverage
 # (progress and what pose to try next in the log), then solves and writes the files into
 # calibration_dir. For captures on a key press, run `mpar_calibrate --key` in a terminal (same
-# namespace and parameters) next to a launch of the two drivers (README, "Calibrating your rig").
+# namespace and parameters) next to bringup/robot_drivers.launch.yaml (README, "Calibrating your rig").
 # mpar_launch bringup/robot_calibrate.launch.yaml [device:=/dev/video0] [calibration_dir:=DIR] [mode:=check]
 launch:
   - arg: {name: ns, default: /mpar}
