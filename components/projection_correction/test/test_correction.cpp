@@ -89,6 +89,58 @@ TEST(EstimateCorrection, RecoversTheIssuePerturbationFromThreePoses) {
   EXPECT_LT(r.rms_after_mm, 0.5);
 }
 
+TEST(EstimateCorrection, AWindowDrawnWithTwoCalibrationsGivesOneCorrection) {
+  // Frames drawn before and after an earlier correction: each carries its own calibration, the
+  // estimate is relative to the reference only.
+  const ProjectorCalibration truth = true_projector();
+  const ProjectorCalibration given = issue_perturbation(truth);
+  Correction half;
+  half.focal_x_scale = half.focal_y_scale = -0.005;
+  half.translation_m = Eigen::Vector3d(0.0, 0.001, 0.0);
+  const ProjectorCalibration partly = apply_correction(given, half);
+  std::mt19937 rng(20);
+  std::vector<Observation> obs;
+  for (std::size_t i = 0; i < kFivePoses.size(); ++i) {
+    const auto& p = kFivePoses[i];
+    obs.push_back(make_observation(static_cast<double>(i), camera_pose(p.distance_m, p.angle_deg, truth),
+                                   i % 2 == 0 ? given : partly, truth, 0.2, rng));
+  }
+  const CorrectionResult r = estimate_correction(obs, partly, {});
+  print("two calibrations", r, truth);
+  ASSERT_TRUE(r.outcome.ok()) << r.outcome.to_string();
+  const auto e = calibration_error(r.corrected, truth);
+  // Measured: focal 0.0166 % (1-sigma 0.0082 %), T 0.221 mm (0.140) 0.0041 deg; RMS 12.4 -> 0.250 mm.
+  EXPECT_LT(e.focal_percent, 0.05);
+  EXPECT_LT(e.translation_mm, 0.7);
+  EXPECT_LT(e.rotation_deg, 0.03);
+  EXPECT_LT(r.rms_after_mm, 0.5);
+}
+
+TEST(EstimateCorrection, SeparateFocalLengths) {
+  const ProjectorCalibration truth = true_projector();
+  Correction c;
+  c.focal_x_scale = 0.01;
+  c.focal_y_scale = 0.004;
+  c.cx_px = 3.0;
+  c.cy_px = -2.0;
+  const ProjectorCalibration given = apply_correction(truth, c);
+  CorrectionSettings s;
+  s.focal = FocalMode::separate;
+  const CorrectionResult r = estimate_correction(sweep(kFivePoses, given, truth, 0.2, 21), given, s);
+  print("separate focal lengths", r, truth);
+  ASSERT_TRUE(r.outcome.ok()) << r.outcome.to_string();
+  const auto e = calibration_error(r.corrected, truth);
+  // Measured: focal 0.0195 % (1-sigma 0.0095 %), principal point 0.15 px, T 0.215 mm; RMS 8.03 -> 0.287 mm.
+  EXPECT_LT(e.focal_percent, 0.06);
+  EXPECT_LT(e.principal_px, 0.6);
+  EXPECT_LT(e.translation_mm, 0.7);
+  EXPECT_GT(r.sigma.focal_y_scale, 0.0);
+  // With one common scale the 0.6 % aspect error cannot be explained: measured RMS after 1.28 mm.
+  const CorrectionResult common = estimate_correction(sweep(kFivePoses, given, truth, 0.2, 21), given, {});
+  print("one scale for both", common, truth);
+  EXPECT_GT(common.rms_after_mm, 2.0 * r.rms_after_mm);
+}
+
 TEST(EstimateCorrection, OutliersAreLeftOut) {
   const ProjectorCalibration truth = true_projector();
   const ProjectorCalibration believed = issue_perturbation(truth);
