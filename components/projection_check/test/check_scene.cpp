@@ -6,6 +6,8 @@
 #include <Eigen/LU>
 #include <opencv2/imgproc.hpp>
 
+#include <mpar/apriltag_detector/tag_image.hpp>
+
 namespace mpar::projection_check::test {
 
 namespace {
@@ -81,6 +83,22 @@ Frames render_frames(const Rig& rig, const Eigen::Matrix3d& H_projector_surface_
                         cv::BORDER_REPLICATE);
   } else {
     albedo = cv::Mat(super_size, CV_32F, cv::Scalar(0.7));
+  }
+  // Tags: the cells image, pixel centre u at cell-edge coordinate u + 0.5, printed rows downwards
+  // while the tag's y is up; nearest-neighbour into the supersampled image, so the pixel
+  // integration antialiases the edges.
+  for (const auto& tag : o.tags) {
+    const apriltag::TagLayout layout = apriltag::tag_layout(o.tag_family);
+    cv::Mat cells;
+    apriltag::tag_cells(o.tag_family, tag.id).convertTo(cells, CV_32F, (0.9 - 0.05) / 255.0, 0.05);
+    const Eigen::Vector3d centre =
+        0.25 * (tag.corners_world_m[0] + tag.corners_world_m[1] + tag.corners_world_m[2] + tag.corners_world_m[3]);
+    const double cell_m = tag.size_m / layout.width_at_border_cells;
+    const double offset = 0.5 - layout.border_start_cells - 0.5 * layout.width_at_border_cells;
+    Eigen::Matrix3d H_surface_cells;
+    H_surface_cells << cell_m, 0, centre.x() + offset * cell_m, 0, -cell_m, centre.y() - offset * cell_m, 0, 0, 1;
+    cv::warpPerspective(cells, albedo, to_cv(H_super_surface * H_surface_cells), super_size, cv::INTER_NEAREST,
+                        cv::BORDER_TRANSPARENT);
   }
   cv::Mat marks_f;
   marks.convertTo(marks_f, CV_32F, 1.0 / 255.0);

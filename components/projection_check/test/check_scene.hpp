@@ -6,12 +6,14 @@
 // actual projector homography, the camera's optics blur, pixel integration (2x2 supersampling),
 // gamma, noise and 8-bit quantisation. The rig is params/sim_rig.yaml's.
 
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
 #include <mpar/planar_pose/camera_info.hpp>
+#include <mpar/planar_pose/tag_map.hpp>
 
 namespace mpar::projection_check::test {
 
@@ -41,6 +43,9 @@ struct FrameOptions {
   bool poster = false;         ///< textured albedo (random blotches and blocks) instead of a uniform 0.7
   double content_level = 0.0;  ///< uniform projected content under the marks (0..1), also in the reference
   cv::Rect occluder;           ///< camera px hidden by a grey object in both frames (empty: none)
+  /// Printed tags on the wall (drawn over the albedo from the family's codes, black 0.05, white 0.9).
+  std::vector<planar_pose::TagMapEntry> tags;
+  std::string tag_family = "tag36h11";
   unsigned seed = 1;
 };
 

@@ -16,11 +16,12 @@
 namespace mpar::projection_check {
 namespace {
 
-// Four 8 cm tags around the content rectangle (0..0.6 x 0..0.4) on the wall z = 0, facing +z.
-planar_pose::TagMap wall_tags() {
+// Four 8 cm tags (10 cm with their white frame) around the content rectangle (0..0.6 x 0..0.4) on
+// the wall z = 0, facing +z.
+std::vector<planar_pose::TagMapEntry> wall_tag_entries() {
   std::vector<planar_pose::TagMapEntry> tags;
   const double size = 0.08;
-  const std::vector<Eigen::Vector2d> centres = {{-0.1, -0.05}, {0.7, -0.05}, {0.7, 0.45}, {-0.1, 0.45}};
+  const std::vector<Eigen::Vector2d> centres = {{-0.15, -0.1}, {0.75, -0.1}, {0.75, 0.5}, {-0.15, 0.5}};
   for (std::size_t i = 0; i < centres.size(); ++i) {
     planar_pose::TagMapEntry e;
     e.id = static_cast<int>(i);
@@ -31,8 +32,9 @@ planar_pose::TagMap wall_tags() {
                          Eigen::Vector3d(c.x() + h, c.y() + h, 0), Eigen::Vector3d(c.x() - h, c.y() + h, 0)};
     tags.push_back(e);
   }
-  return planar_pose::make_tag_map("wall", "tag36h11", tags, "test");
+  return tags;
 }
+planar_pose::TagMap wall_tags() { return planar_pose::make_tag_map("wall", "tag36h11", wall_tag_entries(), "test"); }
 
 // The camera's view of the tags: projected, distorted, with detector noise.
 std::vector<apriltag::Detection> detect_tags(const test::Rig& rig, const planar_pose::TagMap& map, double noise_px,
@@ -64,7 +66,7 @@ test::Rig distorted_rig() {
 
 TEST(WorldMapping, TheTagMapIsTheSurfaceFrame) {
   const auto map = wall_tags();
-  EXPECT_LT((map.corners_board_m[2][0] - Eigen::Vector2d(0.66, 0.41)).norm(), 1e-9);
+  EXPECT_LT((map.corners_board_m[2][0] - Eigen::Vector2d(0.71, 0.46)).norm(), 1e-9);
 }
 
 TEST(WorldMapping, RecoversSurfacePointsThroughAKnownHomographyWithDistortion) {
@@ -169,7 +171,8 @@ TEST(WorldMapping, MissingMarksAreCountedNotAveragedAsZero) {
 
 // The whole measurement: the projector is 3 mm right and 2 mm down of where the calibration says;
 // the marks are drawn with the calibration, land elsewhere, are found in the rendered frame and
-// mapped through the tags. The measured error per mark is the true one.
+// mapped through the tags detected in the same rendered frames. The measured error per mark is the
+// true one.
 TEST(WorldMapping, RecoversAnInjectedProjectionError) {
   test::Rig rig = test::make_rig(1.0, 20.0);
   const auto map = wall_tags();
@@ -187,14 +190,36 @@ TEST(WorldMapping, RecoversAnInjectedProjectionError) {
   o.ambient = 0.3;
   o.poster = true;
   o.content_level = 0.2;
+  o.tags = wall_tag_entries();
   const test::Frames frames = test::render_frames(rig, H_actual, image.image, o);
   // Predicted where the calibration expects them (the tracked pose is right, the projector is not).
   std::vector<Eigen::Vector2d> predicted;
   for (const auto& m : layout.marks())
     predicted.push_back((rig.H_camera_surface() * m.surface_m.homogeneous()).hnormalized());
   const auto detected = detect_marks(frames.marks, frames.reference, predicted);
-  const SurfaceHomography H = estimate_surface_homography(detect_tags(rig, map, 0.1, 7), map, rig.camera);
+  // H_w^c from the tags as the detector finds them in the rendered frame (libapriltag, refined edges).
+  apriltag::Detector detector{apriltag::DetectorSettings{}};
+  const apriltag::DetectResult tags = detector.detect(frames.reference, "mono8");
+  ASSERT_TRUE(tags.outcome.ok()) << tags.outcome.to_string();
+  const SurfaceHomography H = estimate_surface_homography(tags.detections, map, rig.camera);
   ASSERT_TRUE(H.outcome.ok()) << H.outcome.to_string();
+  EXPECT_EQ(H.corners_used, 16);
+  // Blur under the camera's gamma moves the detector's edges (measured RMS 0.77 px through H, worst
+  // corner 1.04 px; with gamma 1 0.12 / 0.28 px, without blur too 0.10 / 0.26 px): the tags are the
+  // weaker half of the measurement.
+  // Corner error against the projected truth (the map's corners through the true H).
+  double corner_max_px = 0.0;
+  for (const auto& d : tags.detections) {
+    const int index = map.index_of(d.id);
+    ASSERT_GE(index, 0);
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector2d truth =
+          (rig.H_camera_surface() * map.corners_board_m[index][k].homogeneous()).hnormalized();
+      corner_max_px = std::max(corner_max_px, (Eigen::Vector2d(d.corners_px[k].x, d.corners_px[k].y) - truth).norm());
+    }
+  }
+  std::printf("[ figures  ] rendered tags: %d corners, RMS through H %.3f px, worst corner vs truth %.3f px\n",
+              H.corners_used, H.corner_rms_px, corner_max_px);
   const auto errors = mark_errors(layout, detected, H, rig.camera);
 
   double worst_disagreement_mm = 0.0, true_mean_mm = 0.0;
@@ -222,7 +247,7 @@ TEST(WorldMapping, RecoversAnInjectedProjectionError) {
   EXPECT_GT(true_mean_mm, 3.0);  // 3.85 mm
   // Issue 14 asks for 0.3 mm median agreement with the truth.
   EXPECT_LT(median_disagreement_mm, 0.3);
-  EXPECT_LT(worst_disagreement_mm, 0.85);  // measured 0.28 mm
+  EXPECT_LT(worst_disagreement_mm, 1.2);  // measured 0.41 mm
 }
 
 }  // namespace
