@@ -141,6 +141,69 @@ TEST(EstimateCorrection, SeparateFocalLengths) {
   EXPECT_GT(common.rms_after_mm, 2.0 * r.rms_after_mm);
 }
 
+// The nearest of the planes (normal . X + d = 0) the ray of `c` through u meets, and that plane's normal.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> corner_point(const ProjectorCalibration& c, const Eigen::Isometry3d& T_wc,
+                                                         const Eigen::Vector2d& u, const std::vector<Plane>& planes) {
+  const Eigen::Isometry3d T_wp = T_wc * c.T_camera_projector;
+  const Eigen::Vector3d o = T_wp.translation();
+  const Eigen::Vector3d dir =
+      T_wp.linear() * Eigen::Vector3d((u.x() - c.cx_px) / c.fx_px, (u.y() - c.cy_px) / c.fy_px, 1.0);
+  double best = 1e9;
+  Eigen::Vector3d normal = planes[0].normal;
+  for (const Plane& p : planes) {
+    const double t = -(p.normal.dot(o) + p.d_m) / p.normal.dot(dir);
+    if (t > 0.0 && t < best) {
+      best = t;
+      normal = p.normal;
+    }
+  }
+  return {o + best * dir, normal};
+}
+
+TEST(EstimateCorrection, ACornerWithPerMarkNormals) {
+  // Experiment 4's corner: the wall z = 0 and a side wall x = 0.25 m (normal -x); each mark gives
+  // the normal of the plane it landed on.
+  const ProjectorCalibration truth = true_projector();
+  const ProjectorCalibration given = issue_perturbation(truth);
+  const std::vector<Plane> planes = {{Eigen::Vector3d::UnitZ(), 0.0}, {-Eigen::Vector3d::UnitX(), 0.25}};
+  std::mt19937 rng(22);
+  std::normal_distribution<double> noise(0.0, 0.0002);
+  std::vector<Observation> obs;
+  int side = 0;
+  const std::vector<SweepPose> poses = {{0.9, -30.0}, {1.0, 0.0}, {1.1, 30.0}};
+  for (const SweepPose& p : poses) {
+    Observation o;
+    o.T_world_camera = camera_pose(p.distance_m, p.angle_deg, truth);
+    o.calibration = given;
+    for (int r = 0; r < 5; ++r) {
+      for (int c = 0; c < 6; ++c) {
+        const Eigen::Vector2d u(192.0 + 1536.0 * c / 5, 108.0 + 864.0 * r / 4);
+        Mark m;
+        m.planned_world_m = corner_point(given, o.T_world_camera, u, planes).first;
+        const auto [landed, normal] = corner_point(truth, o.T_world_camera, u, planes);
+        // Noise in the landed plane.
+        const Eigen::Vector3d e1 = normal.cross(Eigen::Vector3d::UnitY()).normalized();
+        m.landed_world_m = landed + noise(rng) * e1 + noise(rng) * Eigen::Vector3d::UnitY();
+        m.surface_normal_world = normal;
+        side += normal.x() != 0.0 ? 1 : 0;
+        o.marks.push_back(m);
+      }
+    }
+    obs.push_back(o);
+  }
+  const CorrectionResult r = estimate_correction(obs, given, {});
+  print("corner", r, truth);
+  std::printf("corner: %d of 90 marks on the side wall\n", side);
+  ASSERT_TRUE(r.outcome.ok()) << r.outcome.to_string();
+  EXPECT_GT(side, 10);  // measured 40 of 90
+  const auto e = calibration_error(r.corrected, truth);
+  // Measured: focal 0.0066 % (1-sigma 0.0234 %), T 0.100 mm (0.193) 0.0148 deg (0.0212); RMS 6.77 -> 0.283 mm.
+  EXPECT_LT(e.focal_percent, 0.07);
+  EXPECT_LT(e.translation_mm, 0.6);
+  EXPECT_LT(e.rotation_deg, 0.05);
+  EXPECT_LT(r.rms_after_mm, 0.5);
+}
+
 TEST(EstimateCorrection, OutliersAreLeftOut) {
   const ProjectorCalibration truth = true_projector();
   const ProjectorCalibration believed = issue_perturbation(truth);
