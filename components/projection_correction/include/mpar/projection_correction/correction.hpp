@@ -147,7 +147,9 @@ struct CorrectionResult {
   /// degenerate: the layout does not constrain the selected parameters (conditioning or sigma, the
   /// detail names the parameter); not_converged: max_iterations reached; quality_gate: the correction
   /// exceeds a bound or the RMS after is not lower enough than before (never make things worse).
-  /// The values are filled for degenerate, not_converged and quality_gate, but must not be applied.
+  /// The values are filled for not_converged, quality_gate and a degenerate found at the solution (one
+  /// found before the fit, by the conditioning at the reference, fills only rms_before_mm, marks,
+  /// poses and normal_conditioning); they must not be applied.
   Outcome outcome;
   ProjectorCalibration corrected;
   Correction correction;
