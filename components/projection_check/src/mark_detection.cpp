@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
@@ -28,6 +29,10 @@ const params::Table<DetectionSettings>& detection_parameters() {
                     "share of the peak contrast subtracted from each centroid weight: less tail noise, more edge "
                     "discretisation")
           .range(0.0, 0.9),
+      params::field("weight_cap", &S::weight_cap, "",
+                    "share of the peak contrast at which a centroid weight stops growing: 1 plain, lower flattens the "
+                    "dot's inside against content under it")
+          .range(0.0, 1.0),
       params::field("saturation_level", &S::saturation_level, "", "grey level at which a camera pixel is clipped")
           .range(1.0, 255.0),
       params::field("max_saturated_fraction", &S::max_saturated_fraction, "",
@@ -51,6 +56,10 @@ const params::Table<DetectionSettings>& detection_parameters() {
 
 void DetectionSettings::validate(const std::string& source) const {
   std::vector<std::string> errors = params::violations(detection_parameters(), *this);
+  if (weight_cap <= weight_threshold) {
+    errors.push_back("weight_cap = " + std::to_string(weight_cap) + ": must be above weight_threshold (" +
+                     std::to_string(weight_threshold) + ")");
+  }
   params::throw_if_any(source.empty() ? "mark detection settings" : source, errors);
 }
 
@@ -188,6 +197,8 @@ std::vector<DetectedMark> detect_marks(const cv::Mat& frame, const cv::Mat& refe
 
     // Thresholded centroid in a circle, re-centred until it settles.
     const double threshold = settings.weight_threshold * m.peak_contrast;
+    const double cap = settings.weight_cap >= 1.0 ? std::numeric_limits<double>::infinity()
+                                                  : (settings.weight_cap - settings.weight_threshold) * m.peak_contrast;
     Eigen::Vector2d c(peak_at.x, peak_at.y);
     bool settled = false, inside = true;
     double mass = 0.0;
@@ -205,7 +216,7 @@ std::vector<DetectedMark> detect_marks(const cv::Mat& frame, const cv::Mat& refe
         for (int x = x0; x <= x1; ++x) {
           const double dx = x - c.x(), dy = y - c.y();
           if (dx * dx + dy * dy > rc * rc) continue;
-          const double w = row[x] - background - threshold;
+          const double w = std::min<double>(row[x] - background - threshold, cap);
           if (w <= 0) continue;
           sw += w;
           sx += w * dx;

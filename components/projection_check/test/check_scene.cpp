@@ -130,7 +130,14 @@ Frames render_frames(const Rig& rig, const Eigen::Matrix3d& H_projector_surface_
     if (!o.occluder.empty()) out(o.occluder & cv::Rect(0, 0, out.cols, out.rows)).setTo(90);
     return out;
   };
-  const cv::Mat content(super_size, CV_32F, cv::Scalar(o.content_level));
+  cv::Mat content(super_size, CV_32F, cv::Scalar(o.content_level));
+  if (o.textured_content) {
+    cv::Mat pattern(marks.size(), CV_32F);
+    rng.fill(pattern, cv::RNG::UNIFORM, 0.0, 1.0);
+    cv::GaussianBlur(pattern, pattern, cv::Size(0, 0), 5.0);
+    cv::normalize(pattern, pattern, 0.0, 2.0 * o.content_level, cv::NORM_MINMAX);
+    cv::warpPerspective(pattern, content, to_cv(H_super_projector), super_size, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  }
   Frames frames;
   frames.marks = expose(cv::max(content, light), o.seed * 7919u + 1u);
   frames.reference = expose(content, o.seed * 7919u + 2u);

@@ -42,7 +42,9 @@ struct FrameOptions {
   double exposure = 0.9;       ///< radiance scale before clipping
   bool poster = false;         ///< textured albedo (random blotches and blocks) instead of a uniform 0.7
   double content_level = 0.0;  ///< uniform projected content under the marks (0..1), also in the reference
-  cv::Rect occluder;           ///< camera px hidden by a grey object in both frames (empty: none)
+  /// The projected content varies (random blotches, 0..2 x content_level, ~5 projector px) instead of uniform.
+  bool textured_content = false;
+  cv::Rect occluder;  ///< camera px hidden by a grey object in both frames (empty: none)
   /// Printed tags on the wall (drawn over the albedo from the family's codes, black 0.05, white 0.9).
   std::vector<planar_pose::TagMapEntry> tags;
   std::string tag_family = "tag36h11";

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <string>
 
+#include <opencv2/imgproc.hpp>
+
 #include "check_scene.hpp"
 #include "mpar/projection_check/mark_detection.hpp"
 #include "mpar/projection_check/marks.hpp"
@@ -64,19 +66,19 @@ TEST(MarkDetection, SubPixelAgainstRenderedTruth) {
   std::vector<Case> cases;
   test::FrameOptions o;
   // Tolerances ~3x the measured max / RMS (in the comment).
-  cases.push_back({"clean", o, true, 0.11, 0.06});  // 0.038 / 0.019
+  cases.push_back({"clean", o, true, 0.17, 0.11});  // 0.057 / 0.035
   o.blur_sigma_px = 1.2;
-  cases.push_back({"blur 1.2 px", o, true, 0.075, 0.035});  // 0.025 / 0.012
+  cases.push_back({"blur 1.2 px", o, true, 0.08, 0.04});  // 0.026 / 0.012
   o.noise_sigma = 2.0;
-  cases.push_back({"blur + noise 2", o, true, 0.09, 0.06});  // 0.029 / 0.019
+  cases.push_back({"blur + noise 2", o, true, 0.11, 0.07});  // 0.037 / 0.023
   o.gamma = 2.2;
-  cases.push_back({"blur + noise + gamma 2.2", o, true, 0.15, 0.075});  // 0.048 / 0.024
+  cases.push_back({"blur + noise + gamma 2.2", o, true, 0.16, 0.08});  // 0.052 / 0.027
   o.ambient = 0.5;
-  cases.push_back({"... + ambient 0.5", o, true, 0.17, 0.09});                       // 0.056 / 0.030
-  cases.push_back({"... without reference (uniform wall)", o, false, 0.13, 0.075});  // 0.042 / 0.025
+  cases.push_back({"... + ambient 0.5", o, true, 0.16, 0.11});                      // 0.053 / 0.035
+  cases.push_back({"... without reference (uniform wall)", o, false, 0.14, 0.09});  // 0.045 / 0.028
   o.poster = true;
   o.content_level = 0.2;
-  cases.push_back({"... + poster + content 0.2, difference", o, true, 0.28, 0.17});  // 0.092 / 0.055
+  cases.push_back({"... + poster + content 0.2, difference", o, true, 0.27, 0.16});  // 0.090 / 0.052
 
   for (const Case& c : cases) {
     const test::Frames frames = test::render_frames(s.rig, s.rig.H_projector_surface(), s.image.image, c.options);
@@ -105,7 +107,43 @@ TEST(MarkDetection, PosterWithoutReferenceIsWorseThanTheDifference) {
   const Errors without = errors_of(s, detect_marks(frames.marks, cv::Mat(), s.predicted_px));
   std::printf("[ figures  ] poster: difference RMS %.4f px (%d ok), single frame RMS %.4f px (%d ok)\n", with.rms_px,
               with.ok, without.rms_px, without.ok);
-  EXPECT_LT(with.rms_px, without.rms_px);  // measured 0.056 against 0.133 px
+  EXPECT_LT(with.rms_px, without.rms_px);  // measured 0.045 against 0.120 px
+}
+
+TEST(MarkDetection, TexturedContentAndColourFrames) {
+  const Scenario s;
+  test::FrameOptions o;
+  o.blur_sigma_px = 1.2;
+  o.noise_sigma = 2.0;
+  o.gamma = 2.2;
+  o.poster = true;
+  o.content_level = 0.2;
+  const test::Frames uniform = test::render_frames(s.rig, s.rig.H_projector_surface(), s.image.image, o);
+  // bgr8 frames give the grey frames' result.
+  cv::Mat marks_bgr, reference_bgr;
+  cv::cvtColor(uniform.marks, marks_bgr, cv::COLOR_GRAY2BGR);
+  cv::cvtColor(uniform.reference, reference_bgr, cv::COLOR_GRAY2BGR);
+  const auto grey = detect_marks(uniform.marks, uniform.reference, s.predicted_px);
+  const auto colour = detect_marks(marks_bgr, reference_bgr, s.predicted_px);
+  for (std::size_t i = 0; i < grey.size(); ++i) {
+    ASSERT_TRUE(colour[i].outcome.ok()) << colour[i].outcome.to_string();
+    EXPECT_LT((colour[i].camera_px - grey[i].camera_px).norm(), 1e-9);
+  }
+  // Content that varies under a dot (0..0.4 of white) modulates the difference inside it.
+  o.textured_content = true;
+  const test::Frames textured = test::render_frames(s.rig, s.rig.H_projector_surface(), s.image.image, o);
+  const Errors e = errors_of(s, detect_marks(textured.marks, textured.reference, s.predicted_px));
+  DetectionSettings plain;
+  plain.weight_cap = 1.0;
+  const Errors p = errors_of(s, detect_marks(textured.marks, textured.reference, s.predicted_px, plain));
+  std::printf(
+      "[ figures  ] textured content under the dots: %d ok, max %.4f px, RMS %.4f px (uncapped weights: "
+      "max %.4f, RMS %.4f px)\n",
+      e.ok, e.max_px, e.rms_px, p.max_px, p.rms_px);
+  EXPECT_EQ(e.ok, 20);
+  EXPECT_LT(e.max_px, 0.9);       // measured 0.289
+  EXPECT_LT(e.rms_px, 0.4);       // measured 0.122
+  EXPECT_LT(e.rms_px, p.rms_px);  // the cap is why the default is 0.8
 }
 
 TEST(MarkDetection, OccludedDotsAreRefusedWithTheReason) {

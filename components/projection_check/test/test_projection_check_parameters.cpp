@@ -59,6 +59,9 @@ TEST(ProjectionCheckParameters, RuleBreakingSettingsAreRefused) {
   d = DetectionSettings{};
   d.min_contrast = -1.0;
   EXPECT_THROW(d.validate(), std::invalid_argument);
+  d = DetectionSettings{};
+  d.weight_cap = d.weight_threshold;  // no graded weight left
+  EXPECT_THROW(d.validate(), std::invalid_argument);
 
   WorldMappingSettings w;
   w.min_corners = 3;

@@ -247,7 +247,7 @@ TEST(WorldMapping, RecoversAnInjectedProjectionError) {
   EXPECT_GT(true_mean_mm, 3.0);  // 3.85 mm
   // Issue 14 asks for 0.3 mm median agreement with the truth.
   EXPECT_LT(median_disagreement_mm, 0.3);
-  EXPECT_LT(worst_disagreement_mm, 1.2);  // measured 0.41 mm
+  EXPECT_LT(worst_disagreement_mm, 1.2);  // measured 0.39 mm
 }
 
 }  // namespace

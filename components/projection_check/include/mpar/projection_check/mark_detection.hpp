@@ -35,6 +35,12 @@ struct DetectionSettings {
   /// Pixels counted in the centroid: above this share of the peak contrast. Higher: less noise in
   /// the tails, but more discretisation of the edge.
   double weight_threshold = 0.15;
+  /// Share of the peak contrast above which a centroid weight no longer grows (1: plain weights).
+  /// Below 1 the dot's inside weighs uniformly, so content or albedo varying under the dot moves
+  /// the centroid less; only the edge pixels keep graded weights.
+  /// 0.8 against 1 in the tests: textured content under the dots RMS 0.154 -> 0.122 px, the poster
+  /// 0.055 -> 0.052 px, but a sharp clean frame 0.019 -> 0.035 px (fewer graded edge pixels).
+  double weight_cap = 0.8;
   /// Grey level at or above which a camera pixel is clipped (washed out).
   double saturation_level = 250.0;
   /// Share of the dot's pixels (or of the window, when the dot vanished) that may be clipped.
