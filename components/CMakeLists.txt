@@ -19,8 +19,12 @@ add_subdirectory(icp_tracker)
 add_subdirectory(apriltag_detector)
 add_subdirectory(planar_pose)
 add_subdirectory(projection_planar)
-# Rig calibration by structured light (issue 13; the structured-light core so far).
+# Rig calibration by structured light (issue 13).
 add_subdirectory(calibration)
+# Issue 14: the camera measures what is projected (marks: layout, rendering, sub-pixel detection,
+# world mapping) and the closed-loop correction of the projection from those measurements.
+add_subdirectory(projection_check)
+add_subdirectory(projection_correction)
 # The node side the component nodes share (runtime + messages); the cores link none of it.
 add_subdirectory(node_common)
 # Test helpers that several components' tests and benchmarks share.
