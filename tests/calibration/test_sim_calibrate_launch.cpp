@@ -8,11 +8,6 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
-#include <fcntl.h>
-#include <poll.h>
-#include <signal.h>
-#include <sys/syscall.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -36,6 +31,8 @@ using mpar_test::read_csv;
 using mpar_test::Row;
 using mpar_test::run_launch;
 using mpar_test::slurp;
+using mpar_test::spawn_process;
+using mpar_test::wait_process;
 
 const std::string kLaunch = std::string(MPAR_BRINGUP_DIR) + "/sim_calibrate.launch.yaml";
 
@@ -137,44 +134,17 @@ TEST(SimCalibrateLaunch, CalibratesThenChecksTheFilesAndFlagsABumpedRig) {
 
 // mpar_calibrate itself, in its own process next to a sim_rig process (DDS between them), with
 // the bringup's parameter file: --check exits 0 on the true calibration and 3 on a bumped one.
-pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const std::string& log) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(fd, 1);
-    dup2(fd, 2);
-    std::vector<std::string> all{exe};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(exe.c_str(), argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-int wait_exit(pid_t pid, int timeout_s) {
-  const int pidfd = static_cast<int>(syscall(SYS_pidfd_open, pid, 0));
-  pollfd p{pidfd, POLLIN, 0};
-  if (poll(&p, 1, timeout_s * 1000) != 1) kill(pid, SIGINT);
-  close(pidfd);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
 int check_with_mpar_calibrate(const std::string& dir, const std::string& log) {
   const std::string params = std::string(MPAR_PARAMS_DIR) + "/sim_calibrate.yaml";
   const std::string bin = rt::executable_dir();
   const pid_t sim =
-      spawn(bin + "/sim_rig", {"--ros-args", "--params-file", params, "-r", "__ns:=/cli_test"}, log + ".sim");
+      spawn_process(bin + "/sim_rig", {"--ros-args", "--params-file", params, "-r", "__ns:=/cli_test"}, log + ".sim");
   const pid_t cal =
-      spawn(bin + "/mpar_calibrate",
-            {"--check", "--dir", dir, "--ros-args", "--params-file", params, "-r", "__ns:=/cli_test"}, log);
-  const int code = wait_exit(cal, 300);
+      spawn_process(bin + "/mpar_calibrate",
+                    {"--check", "--dir", dir, "--ros-args", "--params-file", params, "-r", "__ns:=/cli_test"}, log);
+  const int code = wait_process(cal, 300);
   kill(sim, SIGINT);
-  wait_exit(sim, 30);
+  wait_process(sim, 30);
   return code;
 }
 

@@ -50,8 +50,8 @@ inline std::map<std::string, std::map<std::string, Row>> read_csv(const std::str
   return out;
 }
 
-inline int run_launch(const std::vector<std::string>& args, const std::string& log, int timeout_s) {
-  const std::string exe = mpar::rt::executable_dir() + "/mpar_launch";
+/// Starts `exe` with `args`, its stdout and stderr written to `log`.
+inline pid_t spawn_process(const std::string& exe, const std::vector<std::string>& args, const std::string& log) {
   const pid_t pid = fork();
   if (pid == 0) {
     const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -65,15 +65,25 @@ inline int run_launch(const std::vector<std::string>& args, const std::string& l
     execv(exe.c_str(), argv.data());
     _exit(127);
   }
+  return pid;
+}
+
+/// Waits for `pid` to exit (SIGINT after `timeout_s`, which a launcher passes to its children);
+/// its exit code, or 128 + the signal that ended it.
+inline int wait_process(pid_t pid, int timeout_s) {
   const int pidfd = static_cast<int>(syscall(SYS_pidfd_open, pid, 0));
   pollfd p{pidfd, POLLIN, 0};
   if (poll(&p, 1, timeout_s * 1000) != 1) {
-    kill(pid, SIGINT);  // the launcher stops its children
+    kill(pid, SIGINT);
   }
   close(pidfd);
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+inline int run_launch(const std::vector<std::string>& args, const std::string& log, int timeout_s) {
+  return wait_process(spawn_process(mpar::rt::executable_dir() + "/mpar_launch", args, log), timeout_s);
 }
 
 inline std::string slurp(const std::string& path) {
