@@ -161,7 +161,7 @@ set_tests_properties(downstream_package PROPERTIES TIMEOUT 300 ENVIRONMENT "${do
 
 # Rig calibration on the simulated rig (issue 13): the session driven by the sim's core in lock-step.
 mpar_add_gtest(test_sim_calibration SOURCES calibration/test_sim_calibration.cpp
-  LIBS mpar::calibration_core mpar::sim_rig opencv_imgproc yaml-cpp TIMEOUT 600)
+  LIBS mpar::calibration_core mpar::sim_rig mpar::node_common opencv_imgproc TIMEOUT 600)
 target_compile_definitions(test_sim_calibration PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
 # The same through topics: bringup/sim_calibrate.launch.yaml (calibrate, then check, then a bumped rig).
 mpar_add_gtest(test_sim_calibrate_launch SOURCES calibration/test_sim_calibrate_launch.cpp

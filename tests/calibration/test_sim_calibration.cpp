@@ -13,52 +13,41 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <stdexcept>
-#include <variant>
 
-#include <yaml-cpp/yaml.h>
 #include <opencv2/imgproc.hpp>
 
 #include <mpar/calibration/calibration_files.hpp>
 #include <mpar/calibration/calibration_report.hpp>
 #include <mpar/calibration/calibration_session.hpp>
+#include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/planar_pose/camera_info.hpp>
 #include <mpar/planar_pose/rig_extrinsics.hpp>
+#include <mpar/runtime/node.hpp>
 #include <mpar/sim_rig/sim_rig.hpp>
 
 namespace {
 
 using namespace mpar;
+namespace rt = mpar::rt;
 
 const std::string kParams = MPAR_PARAMS_DIR;
+const std::string kShare = kParams + "/..";  // params/... names resolve from here
 
-// The calibration node's settings from params/sim_calibrate.yaml, through the run's parameter
-// table (what the node does with the same file, without the runtime): one source for both tests.
+// The calibration node's settings from params/sim_calibrate.yaml, read the way the node reads
+// them (a node named "calibration" with that parameter file, SettingsParameters over the run's
+// table): one source for this test and the bringup. Relative files resolve against the source
+// tree's share layout (kShare).
 calibration::CalibrationRunSettings sim_settings(const std::string& dir) {
-  calibration::CalibrationRunSettings s;
-  const YAML::Node node = YAML::LoadFile(kParams + "/sim_calibrate.yaml")["calibration"]["ros__parameters"];
-  const auto& table = calibration::calibration_run_parameters();
-  for (const auto& kv : node) {
-    const std::string name = kv.first.as<std::string>();
-    const auto* field = params::find(table, name);
-    if (!field) throw std::invalid_argument("sim_calibrate.yaml: unknown calibration parameter " + name);
-    const params::Value current = field->get(s);
-    if (std::holds_alternative<bool>(current)) {
-      field->set(s, params::Value(kv.second.as<bool>()));
-    } else if (std::holds_alternative<std::int64_t>(current)) {
-      field->set(s, params::Value(kv.second.as<std::int64_t>()));
-    } else if (std::holds_alternative<double>(current)) {
-      field->set(s, params::Value(kv.second.as<double>()));
-    } else if (std::holds_alternative<std::string>(current)) {
-      field->set(s, params::Value(kv.second.as<std::string>()));
-    } else {
-      throw std::invalid_argument("sim_calibrate.yaml: " + name + ": list parameters are not read here");
-    }
-  }
-  s.tag_map_file = kParams + "/" + s.tag_map_file.substr(std::string("params/").size());
+  rt::NodeOptions o;
+  o.name = "calibration";
+  o.namespace_ = "/sim_calibration_test";
+  o.parameter_files = {kParams + "/sim_calibrate.yaml"};
+  rt::Node node(o);
+  node_common::SettingsParameters<calibration::CalibrationRunSettings> parameters(
+      node, calibration::calibration_run_parameters());
+  calibration::CalibrationRunSettings s = parameters.current();
   s.calibration_dir = dir;
   s.max_duration_s = 0.0;  // each test sets the length of its own pose set
-  s.validate("sim_calibrate.yaml");
   return s;
 }
 
@@ -142,7 +131,7 @@ TEST(SimCalibration, RecoversTheTrueCalibrationOfTheSimulatedRig) {
   auto settings = sim_settings(dir);
   const auto& poses = rig->rig().trajectory.fixed;
   settings.max_duration_s = static_cast<double>(poses.T_world_anchor.size()) * poses.dwell_s;
-  calibration::CalibrationSession session(settings);
+  calibration::CalibrationSession session(settings, kShare);
   const SessionRun run = run_session(session, *rig, settings.max_duration_s + 5.0);
   std::printf("%d frames, %.1f s sim time, %.1f s wall time, %d views\n", run.frames, run.sim_s, run.wall_s,
               run.result.views);
@@ -218,7 +207,7 @@ TEST(SimCalibration, ABetterCalibrationAlreadyThereIsKept) {
   auto settings = sim_settings(dir);
   const auto& poses = rig->rig().trajectory.fixed;
   settings.max_duration_s = static_cast<double>(poses.T_world_anchor.size()) * poses.dwell_s;
-  calibration::CalibrationSession session(settings);
+  calibration::CalibrationSession session(settings, kShare);
   const SessionRun run = run_session(session, *rig, settings.max_duration_s + 5.0);
   EXPECT_EQ(run.result.outcome.code, Code::degraded) << run.result.outcome.to_string();
   EXPECT_EQ(run.result.exit_code(), 0);
@@ -270,7 +259,7 @@ std::vector<Eigen::Isometry3d> good_poses() {
 
 TEST_F(SimCalibrationBadInput, ProjectorOffDecodesNothingAndWritesNothing) {
   auto rig = rig_with_poses(good_poses(), 2.0);
-  calibration::CalibrationSession session(settings(6.0));
+  calibration::CalibrationSession session(settings(6.0), kShare);
   const auto run = run_session(session, *rig, 11.0, /*projector_on=*/false);
   EXPECT_EQ(run.result.outcome.code, Code::insufficient_data) << run.result.outcome.to_string();
   EXPECT_EQ(run.result.views, 0);
@@ -282,7 +271,7 @@ TEST_F(SimCalibrationBadInput, ProjectorOffDecodesNothingAndWritesNothing) {
 
 TEST_F(SimCalibrationBadInput, TooFewViewsIsInsufficientData) {
   auto rig = rig_with_poses(good_poses(), 2.0);
-  calibration::CalibrationSession session(settings(6.0));
+  calibration::CalibrationSession session(settings(6.0), kShare);
   const auto run = run_session(session, *rig, 11.0);
   EXPECT_EQ(run.result.views, 3);
   EXPECT_EQ(run.result.outcome.code, Code::insufficient_data) << run.result.outcome.to_string();
@@ -293,7 +282,7 @@ TEST_F(SimCalibrationBadInput, TooFewViewsIsInsufficientData) {
 TEST_F(SimCalibrationBadInput, BoardNotInViewIsNamed) {
   // Looking at the bare wall far right of the poster.
   auto rig = rig_with_poses({look_at({2.5, 0.5, 1.0}, {2.5, 0.4, 0.0})}, 2.0);
-  calibration::CalibrationSession session(settings(2.0));
+  calibration::CalibrationSession session(settings(2.0), kShare);
   const auto run = run_session(session, *rig, 7.0);
   EXPECT_EQ(run.result.outcome.code, Code::insufficient_data) << run.result.outcome.to_string();
   EXPECT_EQ(run.result.views, 0);
@@ -310,7 +299,7 @@ TEST_F(SimCalibrationBadInput, FrontoParallelViewsAtOneDistanceAreDegenerate) {
     for (const double y : {-0.45, -0.25}) poses.push_back(look_at({x, y, 1.0}, {x, y, 0.0}));
   auto rig = rig_with_poses(poses, 2.0);
   auto s = settings(12.0);
-  calibration::CalibrationSession session(s);
+  calibration::CalibrationSession session(s, kShare);
   const auto run = run_session(session, *rig, 17.0);
   std::printf("fronto-parallel: %d views, %s\n", run.result.views, run.result.outcome.to_string().c_str());
   EXPECT_GE(run.result.views, 4);
@@ -319,7 +308,7 @@ TEST_F(SimCalibrationBadInput, FrontoParallelViewsAtOneDistanceAreDegenerate) {
 }
 
 TEST_F(SimCalibrationBadInput, ProjectorSizeMismatchEndsTheRun) {
-  calibration::CalibrationSession session(settings(6.0));
+  calibration::CalibrationSession session(settings(6.0), kShare);
   session.set_projector_size(1280, 800);
   ASSERT_TRUE(session.finished());
   EXPECT_EQ(session.result().outcome.code, Code::invalid_input);

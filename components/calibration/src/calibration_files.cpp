@@ -144,6 +144,15 @@ std::string replace_atomically(const std::string& target, const std::string& tex
 
 }  // namespace
 
+DeviceIntrinsics device_intrinsics_of(const planar_pose::CameraInfo& info) {
+  DeviceIntrinsics d;
+  d.width_px = info.width_px;
+  d.height_px = info.height_px;
+  d.K = info.K;
+  for (std::size_t i = 0; i < d.D.size() && i < info.D.size(); ++i) d.D[i] = info.D[i];
+  return d;
+}
+
 planar_pose::CameraInfo camera_info_of(const DeviceIntrinsics& device, const std::string& camera_name) {
   planar_pose::CameraInfo info;
   info.camera_name = camera_name;

@@ -30,15 +30,6 @@ std::string fmt(const char* f, double a) {
   return b;
 }
 
-DeviceIntrinsics device_of(const planar_pose::CameraInfo& info) {
-  DeviceIntrinsics d;
-  d.width_px = info.width_px;
-  d.height_px = info.height_px;
-  d.K = info.K;
-  for (std::size_t i = 0; i < 5 && i < info.D.size(); ++i) d.D[i] = info.D[i];
-  return d;
-}
-
 // Mean absolute grey difference of two 4x-downsampled frames.
 double mean_difference(const cv::Mat& a, const cv::Mat& b) {
   if (a.empty() || b.empty() || a.size() != b.size()) return 1e9;
@@ -414,8 +405,9 @@ void CalibrationSession::check_files(FrameStep& step) {
         Code::insufficient_data, "no view captured: the board was never in view and still with decodable patterns");
     return;
   }
-  const auto check = check_calibration(device_of(*current_camera_), device_of(*current_projector_),
-                                       current_T_camera_projector_, views_, settings_.check);
+  const auto check =
+      check_calibration(device_intrinsics_of(*current_camera_), device_intrinsics_of(*current_projector_),
+                        current_T_camera_projector_, views_, settings_.check);
   result_.check = check;
   if (!check.outcome.ok()) {
     result_.outcome = check.outcome;
@@ -485,8 +477,8 @@ void CalibrationSession::solve_and_write(FrameStep& step) {
         // Both through the same check, and the new calibration on views it was not fitted to
         // (two-fold: each half measured by the calibration solved on the other half): its own
         // residuals would always favour it. With too few views for two solves, in-sample.
-        const auto existing =
-            check_calibration(device_of(cam), device_of(proj), ext.T_parent_child, views_, settings_.check);
+        const auto existing = check_calibration(device_intrinsics_of(cam), device_intrinsics_of(proj),
+                                                ext.T_parent_child, views_, settings_.check);
         CalibrationCheck fresh =
             check_calibration(cal.camera, cal.projector, cal.T_camera_projector, views_, settings_.check);
         if (views() >= 2 * settings_.solver.min_views) {

@@ -17,6 +17,7 @@
 #include <mpar/testing/readme_parameters.hpp>
 
 #include "mpar/calibration/calibration_check.hpp"
+#include "mpar/calibration/calibration_files.hpp"
 
 namespace mpar::calibration {
 namespace {
@@ -30,19 +31,10 @@ struct Rig {
   Eigen::Isometry3d T_camera_projector = Eigen::Isometry3d::Identity();
 };
 
-DeviceIntrinsics intrinsics_of(const planar_pose::CameraInfo& info) {
-  DeviceIntrinsics d;
-  d.width_px = info.width_px;
-  d.height_px = info.height_px;
-  d.K = info.K;
-  for (std::size_t i = 0; i < 5 && i < info.D.size(); ++i) d.D[i] = info.D[i];
-  return d;
-}
-
 Rig shipped_rig() {
   Rig rig;
-  rig.camera = intrinsics_of(planar_pose::load_camera_info(kParams + "/calibration/camera.yaml"));
-  rig.projector = intrinsics_of(planar_pose::load_camera_info(kParams + "/calibration/projector.yaml"));
+  rig.camera = device_intrinsics_of(planar_pose::load_camera_info(kParams + "/calibration/camera.yaml"));
+  rig.projector = device_intrinsics_of(planar_pose::load_camera_info(kParams + "/calibration/projector.yaml"));
   rig.T_camera_projector =
       planar_pose::load_rig_extrinsics(kParams + "/calibration/camera_projector_extrinsics.yaml").T_parent_child;
   return rig;

@@ -15,6 +15,7 @@
 #include <mpar/conversions/image.hpp>
 #include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
+#include <mpar/node_common/camera_info_msg.hpp>
 #include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/planar_pose/camera_info.hpp>
 #include <mpar/runtime/component.hpp>
@@ -24,22 +25,6 @@ namespace mpar::camera_capture {
 namespace {
 
 std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
-
-// The whole calibration as loaded (distortion model, R and P included), not a pinhole rebuilt
-// from K: downstream undistortion must see exactly what the file says.
-sensor_msgs::msg::CameraInfo to_msg(const planar_pose::CameraInfo& c, const std::string& frame_id) {
-  Eigen::VectorXd d(static_cast<Eigen::Index>(c.D.size()));
-  for (std::size_t i = 0; i < c.D.size(); ++i) d(static_cast<Eigen::Index>(i)) = c.D[i];
-  sensor_msgs::msg::CameraInfo info =
-      conv::to_camera_info(c.K, d, static_cast<std::uint32_t>(c.width_px), static_cast<std::uint32_t>(c.height_px));
-  info.distortion_model(c.distortion_model);
-  for (int r = 0; r < 3; ++r) {
-    for (int k = 0; k < 3; ++k) info.r()[static_cast<std::size_t>(r * 3 + k)] = c.R(r, k);
-    for (int k = 0; k < 4; ++k) info.p()[static_cast<std::size_t>(r * 4 + k)] = c.P(r, k);
-  }
-  info.header().frame_id(frame_id);
-  return info;
-}
 
 }  // namespace
 
@@ -65,7 +50,7 @@ class CameraCaptureComponent : public rt::Node {
                                " frames but camera_info_file " + info_file + " is for " +
                                size_text(calibration.width_px, calibration.height_px));
     }
-    camera_info_ = to_msg(calibration, s.frame_id);
+    camera_info_ = node_common::to_camera_info_msg(calibration, s.frame_id);
     frame_id_ = s.frame_id;
     // A device paces itself; file sources are paced here at rate_hz, which may change live.
     paced_ = s.source != "v4l2";

@@ -15,6 +15,7 @@
 #include <mpar/msgs/sensor_msgs/Image.hpp>
 #include <mpar/msgs/sensor_msgs/PointCloud2.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
+#include <mpar/node_common/camera_info_msg.hpp>
 #include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/node_common/sim_calibration_msgs.hpp>
 #include <mpar/planar_pose/camera_info.hpp>
@@ -134,16 +135,8 @@ class SimRigComponent : public rt::Node {
     };
     check_size(camera, given.rgb_camera, "camera.yaml");
     check_size(projector, given.projector, "projector.yaml");
-    auto msg = [](const planar_pose::CameraInfo& c, const std::string& frame) {
-      Eigen::VectorXd D = Eigen::VectorXd::Zero(5);
-      for (std::size_t i = 0; i < c.D.size() && i < 5; ++i) D(static_cast<Eigen::Index>(i)) = c.D[i];
-      auto info =
-          conv::to_camera_info(c.K, D, static_cast<std::uint32_t>(c.width_px), static_cast<std::uint32_t>(c.height_px));
-      info.header().frame_id(frame);
-      return info;
-    };
-    camera_info_ = msg(camera, camera_frame_);
-    projector_info_ = msg(projector, projector_frame_);
+    camera_info_ = node_common::to_camera_info_msg(camera, camera_frame_);
+    projector_info_ = node_common::to_camera_info_msg(projector, projector_frame_);
     given.T_camera_projector = extrinsics.T_parent_child;
     logger().info("telling the pipeline the calibration in %s (the sim renders with the true one)", dir.c_str());
   }

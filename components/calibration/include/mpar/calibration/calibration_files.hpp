@@ -20,6 +20,10 @@ namespace mpar::calibration {
 /// A camera_info for a solved device: plumb_bob D, R = identity, P = [K | 0] (monocular).
 planar_pose::CameraInfo camera_info_of(const DeviceIntrinsics& device, const std::string& camera_name);
 
+/// The other way: a loaded camera_info as the solver's and the check's device (plumb_bob, the
+/// first five coefficients; R and P are not part of the model).
+DeviceIntrinsics device_intrinsics_of(const planar_pose::CameraInfo& info);
+
 /// The camera_info YAML text (image_width, image_height, camera_name, camera_matrix,
 /// distortion_model, distortion_coefficients, rectification_matrix, projection_matrix), numbers
 /// written so that they read back exactly. `header` lines are written first as `# ` comments.
