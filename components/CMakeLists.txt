@@ -23,6 +23,8 @@ add_subdirectory(projection_planar)
 add_subdirectory(calibration)
 # Issue 14: the camera measures what is projected (marks: layout, rendering, sub-pixel detection,
 # world mapping) and the closed-loop correction of the projection from those measurements.
+# The report of the experiments (check CSVs -> SVG figures, HTML, summary), middleware-free.
+add_subdirectory(projection_report)
 add_subdirectory(projection_check)
 add_subdirectory(projection_correction)
 # The node side the component nodes share (runtime + messages); the cores link none of it.

@@ -1,0 +1,2 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "mpar/projection_check/check_record.hpp"

@@ -1,0 +1,3 @@
+// SPDX-License-Identifier: Apache-2.0
+// Placeholder: being written.
+#include "mpar/projection_check/surface_mapping.hpp"
