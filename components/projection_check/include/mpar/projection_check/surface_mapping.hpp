@@ -62,8 +62,10 @@ std::vector<MarkError> mark_errors(const std::vector<Eigen::Vector2d>& planned_s
 /// The non-planar mapping: each detected mark (distorted camera px) is undistorted with `camera`,
 /// its ray is cast from the camera centre (T_world_camera, the tracked pose) and intersected with
 /// the plane z = 0 of T_world_surface (the BIM surface); the error is measured - planned in the
-/// surface's x and y (mm). `detected` must have the size of `planned_surface_m` (else
-/// std::invalid_argument). Outcomes per mark, first rule that applies:
+/// surface's x and y (mm). The ray is K^-1 of the ideal pixel (camera_info's R, the rectification,
+/// is taken as the identity: a monocular camera). A pose off by d along the normal moves a mark by
+/// about d tan(incidence): the tracked pose's accuracy is part of what this measures. `detected` must have the size of
+/// `planned_surface_m` (else std::invalid_argument). Outcomes per mark, first rule that applies:
 /// - the detection's own outcome when it is not usable (never a zero error);
 /// - invalid_input: a pose is not finite or not rigid, or `camera` is invalid;
 /// - insufficient_data: the camera is on the back side of the surface ("surface faces away from the
