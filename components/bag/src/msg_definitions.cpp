@@ -63,6 +63,22 @@ const std::map<std::string, std::string>& table() {
       {"mpar_msgs/msg/ProjectionError",
        "std_msgs/Header header\ngeometry_msgs/Point[] planned\ngeometry_msgs/Point[] landed\nfloat64[] error_m\n"
        "float64 median_m\nfloat64 p95_m\n"},
+      {"mpar_msgs/msg/ProjectionCheck",
+       "uint8 KIND_DOT=0\nuint8 KIND_TAG_CORNER=1\nuint8 MAPPING_HOMOGRAPHY=0\nuint8 MAPPING_RAY_CAST=1\n"
+       "uint8 OUTCOME_OK=0\nuint8 OUTCOME_DEGRADED=1\nuint8 OUTCOME_INVALID_INPUT=2\nuint8 OUTCOME_INSUFFICIENT_DATA=3\n"
+       "uint8 OUTCOME_NOT_INITIALISED=4\nuint8 OUTCOME_NOT_CONVERGED=5\nuint8 OUTCOME_DIVERGED=6\n"
+       "uint8 OUTCOME_DEGENERATE=7\nuint8 OUTCOME_QUALITY_GATE=8\nuint8 OUTCOME_STALE=9\n"
+       "uint8 OUTCOME_NOT_CALIBRATED=10\nuint8 OUTCOME_INTERNAL_ERROR=11\n"
+       "std_msgs/Header header\nstring run\nuint32 check\nstring[] surface\nuint8[] mapping\nuint8[] kind\n"
+       "uint32[] mark\ngeometry_msgs/Point[] planned\ngeometry_msgs/Point[] measured\nfloat64[] error_x_m\n"
+       "float64[] error_y_m\nuint8[] outcome\nstring[] reason\nfloat64[] truth_error_x_m\nfloat64[] truth_error_y_m\n"
+       "uint32 planned_marks\nuint32 measured_marks\nfloat64 median_m\nfloat64 rms_m\nfloat64 max_m\n"
+       "float64 mean_x_m\nfloat64 mean_y_m\nfloat64 distance_m\nfloat64 angle_deg\n"},
+      {"mpar_msgs/msg/ProjectorCorrection",
+       "uint8 STATE_COLLECTING=0\nuint8 STATE_VERIFYING=1\nuint8 STATE_ACCEPTED=2\nuint8 STATE_ROLLED_BACK=3\n"
+       "std_msgs/Header header\nuint8 state\nstring reason\nsensor_msgs/CameraInfo projector\n"
+       "geometry_msgs/Transform camera_projector\nuint32 corrections_applied\nuint32 rollbacks\n"
+       "uint32 window_checks\nfloat64 rms_before_m\nfloat64 rms_after_m\n"},
   };
   return t;
 }

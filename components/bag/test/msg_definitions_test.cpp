@@ -38,7 +38,9 @@ TEST(MsgDefinitions, EveryDesignTypeIsPresentAndComplete) {
                                            "apriltag_msgs/msg/AprilTagDetectionArray",
                                            "mpar_msgs/msg/TrackingStatus",
                                            "mpar_msgs/msg/ProjectionStatus",
-                                           "mpar_msgs/msg/ProjectionError"};
+                                           "mpar_msgs/msg/ProjectionError",
+                                           "mpar_msgs/msg/ProjectionCheck",
+                                           "mpar_msgs/msg/ProjectorCorrection"};
   EXPECT_EQ(known_msg_types().size(), design.size());
   for (const auto& t : design) {
     ASSERT_TRUE(msg_text(t).has_value()) << t;

@@ -17,7 +17,9 @@
 #include <mpar/msgs/geometry_msgs/Transform.hpp>
 #include <mpar/msgs/geometry_msgs/TransformStamped.hpp>
 #include <mpar/msgs/geometry_msgs/Vector3.hpp>
+#include <mpar/msgs/mpar_msgs/ProjectionCheck.hpp>
 #include <mpar/msgs/mpar_msgs/ProjectionError.hpp>
+#include <mpar/msgs/mpar_msgs/ProjectorCorrection.hpp>
 #include <mpar/msgs/mpar_msgs/ProjectionStatus.hpp>
 #include <mpar/msgs/mpar_msgs/TrackingStatus.hpp>
 #include <mpar/msgs/rosgraph_msgs/Clock.hpp>
@@ -63,7 +65,9 @@ TEST(Messages, EveryTypeRegistersTheRos2WireName) {
   expect_wire_name<geometry_msgs::msg::Transform>("geometry_msgs/msg/Transform");
   expect_wire_name<geometry_msgs::msg::TransformStamped>("geometry_msgs/msg/TransformStamped");
   expect_wire_name<geometry_msgs::msg::Vector3>("geometry_msgs/msg/Vector3");
+  expect_wire_name<mpar_msgs::msg::ProjectionCheck>("mpar_msgs/msg/ProjectionCheck");
   expect_wire_name<mpar_msgs::msg::ProjectionError>("mpar_msgs/msg/ProjectionError");
+  expect_wire_name<mpar_msgs::msg::ProjectorCorrection>("mpar_msgs/msg/ProjectorCorrection");
   expect_wire_name<mpar_msgs::msg::ProjectionStatus>("mpar_msgs/msg/ProjectionStatus");
   expect_wire_name<mpar_msgs::msg::TrackingStatus>("mpar_msgs/msg/TrackingStatus");
   expect_wire_name<rosgraph_msgs::msg::Clock>("rosgraph_msgs/msg/Clock");
