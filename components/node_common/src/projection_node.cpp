@@ -20,6 +20,11 @@ Outcome tracking_outcome(std::uint8_t state, const std::string& reason) {
   return Outcome::failure(Code::invalid_input, "unknown TrackingStatus state " + std::to_string(state));
 }
 
+bool same_intrinsics(const planar_pose::CameraInfo& a, const planar_pose::CameraInfo& b) {
+  return a.width_px == b.width_px && a.height_px == b.height_px && a.K == b.K && a.D == b.D &&
+         a.distortion_model == b.distortion_model;
+}
+
 }  // namespace
 
 ProjectionNode::ProjectionNode(const rt::NodeOptions& options)
@@ -52,9 +57,22 @@ void ProjectionNode::start_io() {
   info_sub_ = create_subscription<sensor_msgs::msg::CameraInfo>(
       "projector/camera_info", rt::QoS::transient_local(),
       [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
+        const planar_pose::CameraInfo projector = from_camera_info_msg(*m);
         std::lock_guard<std::mutex> lock(mutex_);
-        if (configured()) return;
-        start(from_camera_info_msg(*m));
+        if (!projector_file_.empty()) return;  // the file given as a parameter wins
+        if (configured()) {
+          // A new calibration of the same projector (the closed-loop correction publishes one) is
+          // used from the next frame; a different resolution is a different projector: refused.
+          if (projector_ && same_intrinsics(*projector_, projector)) return;
+          if (projector.width_px != width_ || projector.height_px != height_) {
+            logger().error("projector/camera_info: %dx%d, but the projector in use is %dx%d: ignored",
+                           projector.width_px, projector.height_px, width_, height_);
+            return;
+          }
+          logger().info("projector calibration changed: fx %.2f fy %.2f cx %.2f cy %.2f px", projector.K(0, 0),
+                        projector.K(1, 1), projector.K(0, 2), projector.K(1, 2));
+        }
+        start(projector);
         // A pose that came before the calibration still gets its frame (lock-step players wait for it).
         if (pose_.valid) publish_frame();
       });
@@ -78,6 +96,7 @@ void ProjectionNode::start_io() {
 void ProjectionNode::start(const planar_pose::CameraInfo& projector) {
   projector.validate("projector camera_info");
   configure(projector);
+  projector_ = projector;
   width_ = projector.width_px;
   height_ = projector.height_px;
 }

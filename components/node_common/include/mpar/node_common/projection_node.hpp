@@ -7,6 +7,7 @@
 
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include <opencv2/core/mat.hpp>
@@ -36,7 +37,8 @@ class ProjectionNode : public rt::Node {
   /// Derived constructors call this last: from then on fail-safe changes are applied; it starts
   /// the generator from projector_info_file if given, then subscribes and publishes.
   void start_io();
-  /// Builds the generator for the projector (called once, under the lock). May throw.
+  /// Builds the generator for the projector (under the lock): at start and again whenever
+  /// projector/camera_info brings another calibration of the same resolution. May throw.
   virtual void configure(const planar_pose::CameraInfo& projector) = 0;
   virtual bool configured() const = 0;
   /// Projector frame for `pose` at `now_s` into `frame` (projector size, bgr8), under the lock;
@@ -63,6 +65,7 @@ class ProjectionNode : public rt::Node {
   std::string projector_frame_;
   double watchdog_hz_ = 30.0;
   int width_ = 0, height_ = 0;
+  std::optional<planar_pose::CameraInfo> projector_;  // the calibration in use
   std::mutex mutex_;
   projection_planar::PoseInput pose_;
   builtin_interfaces::msg::Time last_stamp_;
