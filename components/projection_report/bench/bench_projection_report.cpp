@@ -3,7 +3,7 @@
 // the experiment-3 grid of 6 distances x 5 angles, 3 runs, 20 dots per check, 5 % missing, truth
 // on every usable row) written to a temporary file, then read, grouped and written as the full
 // report folder. Prints one table.
-// Usage: bench_projection_report [ROWS] [--json FILE]
+// Usage: bench_projection_report [ROWS] [--json FILE] [--keep DIR] (DIR: keep the CSV and the report there)
 #include <unistd.h>
 
 #include <algorithm>
@@ -68,12 +68,19 @@ std::string synthetic_csv(std::size_t rows) {
 int main(int argc, char** argv) {
   using namespace mpar::projection_report;
   const std::string json = mpar::bench::take_json_flag(argc, argv);
+  std::string keep;
+  if (argc >= 3 && std::string(argv[argc - 2]) == "--keep") {
+    keep = argv[argc - 1];
+    argc -= 2;
+  }
   if (argc > 2) {
-    std::fprintf(stderr, "usage: %s [ROWS] [--json FILE]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s [ROWS] [--json FILE] [--keep DIR]\n", argv[0]);
     return 2;
   }
   const std::size_t rows = argc == 2 ? static_cast<std::size_t>(std::strtoull(argv[1], nullptr, 10)) : 50000;
-  const auto dir = std::filesystem::temp_directory_path() / ("bench_projection_report_" + std::to_string(::getpid()));
+  const auto dir = keep.empty() ? std::filesystem::temp_directory_path() /
+                                      ("bench_projection_report_" + std::to_string(::getpid()))
+                                : std::filesystem::path(keep);
   std::filesystem::create_directories(dir);
   const std::string csv_path = (dir / "checks.csv").string();
   std::ofstream(csv_path, std::ios::binary) << synthetic_csv(rows);
@@ -109,6 +116,6 @@ int main(int argc, char** argv) {
   report.setting("groups", static_cast<std::int64_t>(rep.groups.size()));
   report.setting("svg_megabytes", static_cast<double>(bytes) / 1e6);
   const bool met = report.target("report generation, 50,000 rows", total, "<=", 30.0, "s");
-  std::filesystem::remove_all(dir);
+  if (keep.empty()) std::filesystem::remove_all(dir);
   return report.write(json) && met ? 0 : 1;
 }

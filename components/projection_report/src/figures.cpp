@@ -167,7 +167,7 @@ std::string box_plot_svg(const Report& report, Dimension d, const ReportSettings
   const double box_w = std::min(box_slot * 0.7, 60.0);
   for (int axis = 0; axis < 3; ++axis) {
     const double by = top + axis * H;
-    const double pt = by + 28.0, pb = by + H - 36.0;
+    const double pt = by + 28.0, pb = by + H - 50.0;
     // One scale for all runs and bins of this panel; zero always shown.
     double lo = 0.0, hi = 0.0;
     for (const auto& g : report.groups) {
@@ -197,7 +197,7 @@ std::string box_plot_svg(const Report& report, Dimension d, const ReportSettings
                              {"stroke", "#cccccc"}, {"stroke-dasharray", "2 3"}});
       }
     }
-    svg.text(0.5 * (left + right), pb + 31, dimension_axis_label(d), {{"class", "axis-label"}, {"text-anchor", "middle"}});
+    svg.text(0.5 * (left + right), pb + 44, dimension_axis_label(d), {{"class", "axis-label"}, {"text-anchor", "middle"}});
     svg.close();
     for (const auto& g : report.groups) {
       if (g.dimension != d) continue;
@@ -226,10 +226,14 @@ std::string box_plot_svg(const Report& report, Dimension d, const ReportSettings
       }
       svg.open("g", attrs);
       const std::string c = colour(k);
-      const std::string count = "n=" + std::to_string(a.n) + (a.missing ? " m=" + std::to_string(a.missing) : "");
+      // Usable / missing marks under each box, in the run's colour (the same on every panel).
+      svg.text(cx, pb + 28, std::to_string(a.n) + "/" + std::to_string(a.missing),
+               {{"class", "count"}, {"text-anchor", "middle"}, {"font-size", "8"}, {"fill", c}});
       if (!a.defined()) {
         // Every mark of the group missing: say so where the box would be, never draw a zero.
-        svg.text(cx, pb - 6, count, {{"class", "count"}, {"text-anchor", "middle"}, {"font-size", "9"}, {"fill", c}});
+        svg.text(cx, pb - 6, "all missing",
+                 {{"class", "all-missing"}, {"font-size", "9"}, {"fill", c}, {"transform", "rotate(-90 " + px(cx + 3) + " " + px(pb - 6) + ")"},
+                  {"dx", "3"}});
         svg.close();
         continue;
       }
@@ -252,7 +256,6 @@ std::string box_plot_svg(const Report& report, Dimension d, const ReportSettings
         svg.element("circle", {{"class", "outlier"}, {"data-value-mm", num(o)}, {"cx", px(cx)}, {"cy", px(ya.to_px(o))},
                                {"r", "2.5"}, {"fill", "none"}, {"stroke", c}});
       }
-      svg.text(cx, ya.to_px(a.max) - 5, count, {{"class", "count"}, {"text-anchor", "middle"}, {"font-size", "9"}});
       svg.close();
     }
     svg.close();
@@ -327,12 +330,12 @@ std::string scatter_svg(const Report& report, const std::vector<CheckRow>& rows,
       const std::size_t k = run_index(report, g.run);
       const std::string c = colour(k);
       svg.open("g", {{"class", "series"}, {"data-run", g.run}, {"data-n", std::to_string(g.x.n)},
-                     {"data-missing", std::to_string(g.x.missing)}, {"data-drawn", std::to_string(drawn[{g.run, g.bin}].size())}});
+                     {"data-missing", std::to_string(g.x.missing)}, {"data-drawn", std::to_string(drawn[{g.run, g.bin}].size())},
+                     {"fill", c}, {"fill-opacity", "0.45"}});
       for (const std::size_t i : drawn[{g.run, g.bin}]) {
         const double ex = *rows[i].error_x_mm, ey = *rows[i].error_y_mm;
         svg.element("circle", {{"class", "point"}, {"data-x-mm", num(ex)}, {"data-y-mm", num(ey)},
-                               {"cx", px(xa.to_px(ex))}, {"cy", px(ya.to_px(ey))}, {"r", "1.8"}, {"fill", c},
-                               {"fill-opacity", "0.45"}});
+                               {"cx", px(xa.to_px(ex))}, {"cy", px(ya.to_px(ey))}, {"r", "1.8"}});
       }
       const ErrorEllipse& e = g.ellipse;
       if (e.defined()) {
@@ -421,13 +424,12 @@ std::string truth_svg(const Report& report, const std::vector<CheckRow>& rows, c
                          {"x2", px(xa.to_px(range.second))}, {"y2", px(ya.to_px(range.second))}, {"stroke", "black"},
                          {"stroke-dasharray", "4 3"}});
     for (std::size_t k = 0; k < per_run.size(); ++k) {
-      svg.open("g", {{"class", "series"}, {"data-run", report.runs[k]}});
+      svg.open("g", {{"class", "series"}, {"data-run", report.runs[k]}, {"fill", colour(k)}, {"fill-opacity", "0.5"}});
       for (const std::size_t i : per_run[k]) {
         const double t = axis == 0 ? *rows[i].truth_error_x_mm : *rows[i].truth_error_y_mm;
         const double m = axis == 0 ? *rows[i].error_x_mm : *rows[i].error_y_mm;
         svg.element("circle", {{"class", "point"}, {"data-truth-mm", num(t)}, {"data-measured-mm", num(m)},
-                               {"cx", px(xa.to_px(t))}, {"cy", px(ya.to_px(m))}, {"r", "2"}, {"fill", colour(k)},
-                               {"fill-opacity", "0.5"}});
+                               {"cx", px(xa.to_px(t))}, {"cy", px(ya.to_px(m))}, {"r", "2"}});
       }
       svg.close();
     }
@@ -450,7 +452,8 @@ std::vector<Figure> render_figures(const Report& report, const std::vector<Check
                      std::string("Box plots per ") + dims[i].second,
                      std::string("x, y and total error per ") + dims[i].second + " bin, runs side by side (" + paper[i] +
                          "). Box: quartiles; black line: median; whiskers: farthest samples within " +
-                         num(s.whisker_iqr) + " IQR; circles: outliers; n = usable marks, m = missing marks.",
+                         num(s.whisker_iqr) + " IQR of the quartiles; circles: outliers; under each box: usable / "
+                         "missing marks.",
                      box_plot_svg(report, dims[i].first, s)});
     }
   }

@@ -117,7 +117,7 @@ std::string index_html(const Report& report, const std::vector<Figure>& figures,
       [&](const std::string& run) {
         const GroupStatistics* g = report.find(run, Dimension::all, "all");
         if (g == nullptr || !g->x.defined()) return std::string("no data");
-        return "std x " + mm(g->x.std) + ", std y " + mm(g->y.std) + " mm; median |x| vs |y|: see box plots";
+        return "std x " + mm(g->x.std) + ", std y " + mm(g->y.std) + " mm";
       },
       "");
   row("bias (ellipse centre)", "experiment 4: centre around the origin, bias close to 0; random errors dominate",

@@ -27,7 +27,7 @@ struct ReportSettings {
   bool truth_plots = true;             ///< measured vs ground-truth error (when truth columns are present)
   double whisker_iqr = 1.5;            ///< Tukey's whisker factor
   double ellipse_sigma = 2.0;          ///< ellipses at mean +- this many std
-  std::int64_t scatter_max_points = 3000;  ///< points drawn per run and panel (every k-th); statistics use all
+  std::int64_t scatter_max_points = 1500;  ///< points drawn per run and panel (every k-th); statistics use all
 
   /// Table rules; throws std::invalid_argument listing every violation after `source`.
   void validate(const std::string& source = "") const;
