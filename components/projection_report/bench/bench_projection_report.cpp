@@ -78,9 +78,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::size_t rows = argc == 2 ? static_cast<std::size_t>(std::strtoull(argv[1], nullptr, 10)) : 50000;
-  const auto dir = keep.empty() ? std::filesystem::temp_directory_path() /
-                                      ("bench_projection_report_" + std::to_string(::getpid()))
-                                : std::filesystem::path(keep);
+  const auto dir =
+      keep.empty() ? std::filesystem::temp_directory_path() / ("bench_projection_report_" + std::to_string(::getpid()))
+                   : std::filesystem::path(keep);
   std::filesystem::create_directories(dir);
   const std::string csv_path = (dir / "checks.csv").string();
   std::ofstream(csv_path, std::ios::binary) << synthetic_csv(rows);
@@ -104,9 +104,9 @@ int main(int argc, char** argv) {
   for (const auto& f : files.figures) bytes += std::filesystem::file_size(dir / "report" / f);
   std::printf("%-40s %10s\n", "stage", "s");
   const std::pair<const char*, double> stages[] = {{"read + parse CSV", t_read},
-                                                  {"group + statistics", t_stats},
-                                                  {"figures + HTML + summary written", t_write},
-                                                  {"total", total}};
+                                                   {"group + statistics", t_stats},
+                                                   {"figures + HTML + summary written", t_write},
+                                                   {"total", total}};
   for (const auto& [name, s] : stages) {
     std::printf("%-40s %10.3f\n", name, s);
     table.row({name, s});

@@ -19,18 +19,67 @@ namespace {
 
 // Column indices, in header order.
 enum Col : std::size_t {
-  c_run, c_check, c_stamp, c_surface, c_mapping, c_distance, c_angle, c_mark, c_kind, c_px, c_py, c_outcome,
-  c_reason, c_mx, c_my, c_ex, c_ey, c_e, c_tx, c_ty, c_t, c_state, c_applied
+  c_run,
+  c_check,
+  c_stamp,
+  c_surface,
+  c_mapping,
+  c_distance,
+  c_angle,
+  c_mark,
+  c_kind,
+  c_px,
+  c_py,
+  c_outcome,
+  c_reason,
+  c_mx,
+  c_my,
+  c_ex,
+  c_ey,
+  c_e,
+  c_tx,
+  c_ty,
+  c_t,
+  c_state,
+  c_applied
 };
 
-const std::array<const char*, kCheckCsvColumns> kNames = {
-    "run", "check", "stamp_ns", "surface", "mapping", "distance_m", "angle_deg", "mark", "kind", "planned_x_m",
-    "planned_y_m", "outcome", "reason", "measured_x_m", "measured_y_m", "error_x_mm", "error_y_mm", "error_mm",
-    "truth_error_x_mm", "truth_error_y_mm", "truth_error_mm", "correction_state", "corrections_applied"};
+const std::array<const char*, kCheckCsvColumns> kNames = {"run",
+                                                          "check",
+                                                          "stamp_ns",
+                                                          "surface",
+                                                          "mapping",
+                                                          "distance_m",
+                                                          "angle_deg",
+                                                          "mark",
+                                                          "kind",
+                                                          "planned_x_m",
+                                                          "planned_y_m",
+                                                          "outcome",
+                                                          "reason",
+                                                          "measured_x_m",
+                                                          "measured_y_m",
+                                                          "error_x_mm",
+                                                          "error_y_mm",
+                                                          "error_mm",
+                                                          "truth_error_x_mm",
+                                                          "truth_error_y_mm",
+                                                          "truth_error_mm",
+                                                          "correction_state",
+                                                          "corrections_applied"};
 
-constexpr Code kCodes[] = {Code::ok,          Code::degraded,   Code::invalid_input,  Code::insufficient_data,
-                           Code::not_initialised, Code::not_converged, Code::diverged, Code::degenerate,
-                           Code::quality_gate, Code::stale,     Code::not_calibrated, Code::internal_error};
+constexpr Code kCodes[] = {Code::ok,
+                           Code::degraded,
+                           Code::invalid_input,
+                           Code::insufficient_data,
+                           Code::not_initialised,
+                           Code::not_converged,
+                           Code::diverged,
+                           Code::degenerate,
+                           Code::quality_gate,
+                           Code::stale,
+                           Code::not_calibrated,
+                           Code::internal_error};
 
 // One record split into fields; `end` is the offset after its line end.
 struct Record {
@@ -54,7 +103,8 @@ class Splitter {
     bool field_start = true;
     while (true) {
       if (pos_ >= text_.size()) {
-        if (quoted) fail(start_line, CsvRule::unterminated_quote, "a quoted field is not closed before the end of the file");
+        if (quoted)
+          fail(start_line, CsvRule::unterminated_quote, "a quoted field is not closed before the end of the file");
         r.fields.push_back(field);
         break;
       }
@@ -128,7 +178,9 @@ class RowParser {
   RowParser(const std::vector<std::string>& f, const std::string& source, std::size_t line)
       : f_(f), source_(source), line_(line) {}
 
-  [[noreturn]] void fail(CsvRule rule, const std::string& detail) const { throw CsvError(source_, line_, rule, detail); }
+  [[noreturn]] void fail(CsvRule rule, const std::string& detail) const {
+    throw CsvError(source_, line_, rule, detail);
+  }
 
   const std::string& required(Col c) const {
     if (f_[c].empty()) fail(CsvRule::empty_required, std::string(kNames[c]) + " is empty");
@@ -140,7 +192,8 @@ class RowParser {
     errno = 0;
     char* end = nullptr;
     const double v = std::strtod(s.c_str(), &end);
-    if (end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(v) || std::isspace(static_cast<unsigned char>(s[0]))) {
+    if (end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(v) ||
+        std::isspace(static_cast<unsigned char>(s[0]))) {
       fail(CsvRule::not_a_number, std::string(kNames[c]) + " = \"" + s + "\" is not a finite number");
     }
     return v;
@@ -233,7 +286,8 @@ CheckRow parse_row(const std::vector<std::string>& f, const std::string& source,
   }
   const int truth = r.truth_error_x_mm.has_value() + r.truth_error_y_mm.has_value() + r.truth_error_mm.has_value();
   if (truth != 0 && truth != 3) {
-    p.fail(CsvRule::inconsistent, "truth_error_x_mm, truth_error_y_mm, truth_error_mm must be all present or all empty");
+    p.fail(CsvRule::inconsistent,
+           "truth_error_x_mm, truth_error_y_mm, truth_error_mm must be all present or all empty");
   }
   return r;
 }

@@ -81,16 +81,23 @@ void y_axis(SvgWriter& svg, const LinearAxis& axis, double left, double right, c
   for (const double t : ticks) {
     const double y = axis.to_px(t);
     svg.open("g", {{"class", "tick"}, {"data-value", num(t)}});
-    svg.element("line", {{"x1", px(left)}, {"y1", px(y)}, {"x2", px(right)}, {"y2", px(y)},
-                         {"stroke", t == 0.0 ? "#888888" : "#e4e4e4"}, {"stroke-width", "1"}});
+    svg.element("line", {{"x1", px(left)},
+                         {"y1", px(y)},
+                         {"x2", px(right)},
+                         {"y2", px(y)},
+                         {"stroke", t == 0.0 ? "#888888" : "#e4e4e4"},
+                         {"stroke-width", "1"}});
     svg.text(left - 6, y + 4, tick_label(t, step), {{"text-anchor", "end"}});
     svg.close();
   }
-  svg.element("line", {{"x1", px(left)}, {"y1", px(axis.px_lo())}, {"x2", px(left)}, {"y2", px(axis.px_hi())},
-                       {"stroke", "black"}});
+  svg.element(
+      "line",
+      {{"x1", px(left)}, {"y1", px(axis.px_lo())}, {"x2", px(left)}, {"y2", px(axis.px_hi())}, {"stroke", "black"}});
   const double mid = 0.5 * (axis.px_lo() + axis.px_hi());
   svg.text(left - 52, mid, label,
-           {{"class", "axis-label"}, {"text-anchor", "middle"}, {"transform", "rotate(-90 " + px(left - 52) + " " + px(mid) + ")"}});
+           {{"class", "axis-label"},
+            {"text-anchor", "middle"},
+            {"transform", "rotate(-90 " + px(left - 52) + " " + px(mid) + ")"}});
   svg.close();
 }
 
@@ -108,14 +115,22 @@ void x_axis(SvgWriter& svg, const LinearAxis& axis, double top, double bottom, c
   for (const double t : ticks) {
     const double x = axis.to_px(t);
     svg.open("g", {{"class", "tick"}, {"data-value", num(t)}});
-    svg.element("line", {{"x1", px(x)}, {"y1", px(top)}, {"x2", px(x)}, {"y2", px(bottom)},
-                         {"stroke", t == 0.0 ? "#888888" : "#e4e4e4"}, {"stroke-width", "1"}});
+    svg.element("line", {{"x1", px(x)},
+                         {"y1", px(top)},
+                         {"x2", px(x)},
+                         {"y2", px(bottom)},
+                         {"stroke", t == 0.0 ? "#888888" : "#e4e4e4"},
+                         {"stroke-width", "1"}});
     svg.text(x, bottom + 14, tick_label(t, step), {{"text-anchor", "middle"}});
     svg.close();
   }
-  svg.element("line", {{"x1", px(axis.px_lo())}, {"y1", px(bottom)}, {"x2", px(axis.px_hi())}, {"y2", px(bottom)},
+  svg.element("line", {{"x1", px(axis.px_lo())},
+                       {"y1", px(bottom)},
+                       {"x2", px(axis.px_hi())},
+                       {"y2", px(bottom)},
                        {"stroke", "black"}});
-  svg.text(0.5 * (axis.px_lo() + axis.px_hi()), bottom + 30, label, {{"class", "axis-label"}, {"text-anchor", "middle"}});
+  svg.text(0.5 * (axis.px_lo() + axis.px_hi()), bottom + 30, label,
+           {{"class", "axis-label"}, {"text-anchor", "middle"}});
   svg.close();
 }
 
@@ -134,8 +149,8 @@ void legend(SvgWriter& svg, const Report& report, double x, double y,
   }
   for (const auto& [label, dash] : extra) {
     svg.open("g", {{"class", "legend-item"}});
-    Attributes line = {{"x1", px(x)}, {"y1", px(y - 4)}, {"x2", px(x + 24)}, {"y2", px(y - 4)}, {"stroke", "black"},
-                       {"stroke-width", "1.5"}};
+    Attributes line = {{"x1", px(x)},     {"y1", px(y - 4)},   {"x2", px(x + 24)},
+                       {"y2", px(y - 4)}, {"stroke", "black"}, {"stroke-width", "1.5"}};
     if (!dash.empty()) line.emplace_back("stroke-dasharray", dash);
     svg.element("line", line);
     svg.text(x + 30, y, label);
@@ -145,7 +160,9 @@ void legend(SvgWriter& svg, const Report& report, double x, double y,
   svg.close();
 }
 
-const AxisStatistics& axis_of(const GroupStatistics& g, int axis) { return axis == 0 ? g.x : axis == 1 ? g.y : g.total; }
+const AxisStatistics& axis_of(const GroupStatistics& g, int axis) {
+  return axis == 0 ? g.x : axis == 1 ? g.y : g.total;
+}
 const char* const kAxisNames[] = {"x", "y", "total"};
 const char* const kAxisTitles[] = {"x error (mm)", "y error (mm)", "total error (mm)"};
 
@@ -158,7 +175,8 @@ std::string box_plot_svg(const Report& report, Dimension d, const ReportSettings
   const double height = top + 3.0 * H + 10.0;
   const std::string title = std::string("Projection error per ") + dimension_title(d) + ": x, y and total (box plots)";
   SvgWriter svg(W, height, {{"class", "box-plot"}, {"data-dimension", dimension_name(d)}});
-  svg.text(W / 2, 22, title, {{"class", "title"}, {"text-anchor", "middle"}, {"font-size", "16"}, {"font-weight", "bold"}});
+  svg.text(W / 2, 22, title,
+           {{"class", "title"}, {"text-anchor", "middle"}, {"font-size", "16"}, {"font-weight", "bold"}});
   legend(svg, report, left, 46);
   const double nb = static_cast<double>(std::max<std::size_t>(bins.size(), 1));
   const double nr = static_cast<double>(std::max<std::size_t>(report.runs.size(), 1));
@@ -180,8 +198,9 @@ std::string box_plot_svg(const Report& report, Dimension d, const ReportSettings
     const auto range = nice_range(lo, hi);
     const LinearAxis ya(range.first, range.second, pb, pt);
     svg.open("g", {{"class", "panel"}, {"data-axis", kAxisNames[axis]}});
-    svg.text(left, by + 18, std::string(kAxisTitles[axis]).substr(0, std::string(kAxisTitles[axis]).find(" (")) +
-                                " per " + dimension_title(d),
+    svg.text(left, by + 18,
+             std::string(kAxisTitles[axis]).substr(0, std::string(kAxisTitles[axis]).find(" (")) + " per " +
+                 dimension_title(d),
              {{"font-weight", "bold"}});
     y_axis(svg, ya, left, right, kAxisTitles[axis]);
     // Categorical x axis: one slot per bin.
@@ -193,19 +212,24 @@ std::string box_plot_svg(const Report& report, Dimension d, const ReportSettings
       svg.text(cx, pb + 15, bins[j].second, {{"text-anchor", "middle"}});
       svg.close();
       if (j > 0) {
-        svg.element("line", {{"x1", px(cx - slot_w / 2)}, {"y1", px(pt)}, {"x2", px(cx - slot_w / 2)}, {"y2", px(pb)},
-                             {"stroke", "#cccccc"}, {"stroke-dasharray", "2 3"}});
+        svg.element("line", {{"x1", px(cx - slot_w / 2)},
+                             {"y1", px(pt)},
+                             {"x2", px(cx - slot_w / 2)},
+                             {"y2", px(pb)},
+                             {"stroke", "#cccccc"},
+                             {"stroke-dasharray", "2 3"}});
       }
     }
-    svg.text(0.5 * (left + right), pb + 44, dimension_axis_label(d), {{"class", "axis-label"}, {"text-anchor", "middle"}});
+    svg.text(0.5 * (left + right), pb + 44, dimension_axis_label(d),
+             {{"class", "axis-label"}, {"text-anchor", "middle"}});
     svg.close();
     for (const auto& g : report.groups) {
       if (g.dimension != d) continue;
       const std::size_t j = static_cast<std::size_t>(
           std::find_if(bins.begin(), bins.end(), [&](const auto& b) { return b.first == g.bin; }) - bins.begin());
       const std::size_t k = run_index(report, g.run);
-      const double cx = left + slot_w * (static_cast<double>(j) + 0.5) +
-                        (static_cast<double>(k) - (nr - 1.0) / 2.0) * box_slot;
+      const double cx =
+          left + slot_w * (static_cast<double>(j) + 0.5) + (static_cast<double>(k) - (nr - 1.0) / 2.0) * box_slot;
       const AxisStatistics& a = axis_of(g, axis);
       Attributes attrs = {{"class", "box"},
                           {"data-run", g.run},
@@ -232,29 +256,58 @@ std::string box_plot_svg(const Report& report, Dimension d, const ReportSettings
       if (!a.defined()) {
         // Every mark of the group missing: say so where the box would be, never draw a zero.
         svg.text(cx, pb - 6, "all missing",
-                 {{"class", "all-missing"}, {"font-size", "9"}, {"fill", c}, {"transform", "rotate(-90 " + px(cx + 3) + " " + px(pb - 6) + ")"},
+                 {{"class", "all-missing"},
+                  {"font-size", "9"},
+                  {"fill", c},
+                  {"transform", "rotate(-90 " + px(cx + 3) + " " + px(pb - 6) + ")"},
                   {"dx", "3"}});
         svg.close();
         continue;
       }
       const double yq1 = ya.to_px(a.q1), yq3 = ya.to_px(a.q3);
-      svg.element("line", {{"class", "whisker"}, {"x1", px(cx)}, {"y1", px(yq3)}, {"x2", px(cx)},
-                           {"y2", px(ya.to_px(a.whisker_high))}, {"stroke", c}});
-      svg.element("line", {{"class", "whisker"}, {"x1", px(cx)}, {"y1", px(yq1)}, {"x2", px(cx)},
-                           {"y2", px(ya.to_px(a.whisker_low))}, {"stroke", c}});
-      for (const double w : {a.whisker_low, a.whisker_high}) {
-        svg.element("line", {{"class", "cap"}, {"x1", px(cx - box_w / 4)}, {"y1", px(ya.to_px(w))},
-                             {"x2", px(cx + box_w / 4)}, {"y2", px(ya.to_px(w))}, {"stroke", c}});
-      }
-      svg.element("rect", {{"class", "iqr"}, {"x", px(cx - box_w / 2)}, {"y", px(yq3)}, {"width", px(box_w)},
-                           {"height", px(std::max(yq1 - yq3, 0.5))}, {"fill", c}, {"fill-opacity", "0.35"},
+      svg.element("line", {{"class", "whisker"},
+                           {"x1", px(cx)},
+                           {"y1", px(yq3)},
+                           {"x2", px(cx)},
+                           {"y2", px(ya.to_px(a.whisker_high))},
                            {"stroke", c}});
-      svg.element("line", {{"class", "median"}, {"x1", px(cx - box_w / 2)}, {"y1", px(ya.to_px(a.median))},
-                           {"x2", px(cx + box_w / 2)}, {"y2", px(ya.to_px(a.median))}, {"stroke", "black"},
+      svg.element("line", {{"class", "whisker"},
+                           {"x1", px(cx)},
+                           {"y1", px(yq1)},
+                           {"x2", px(cx)},
+                           {"y2", px(ya.to_px(a.whisker_low))},
+                           {"stroke", c}});
+      for (const double w : {a.whisker_low, a.whisker_high}) {
+        svg.element("line", {{"class", "cap"},
+                             {"x1", px(cx - box_w / 4)},
+                             {"y1", px(ya.to_px(w))},
+                             {"x2", px(cx + box_w / 4)},
+                             {"y2", px(ya.to_px(w))},
+                             {"stroke", c}});
+      }
+      svg.element("rect", {{"class", "iqr"},
+                           {"x", px(cx - box_w / 2)},
+                           {"y", px(yq3)},
+                           {"width", px(box_w)},
+                           {"height", px(std::max(yq1 - yq3, 0.5))},
+                           {"fill", c},
+                           {"fill-opacity", "0.35"},
+                           {"stroke", c}});
+      svg.element("line", {{"class", "median"},
+                           {"x1", px(cx - box_w / 2)},
+                           {"y1", px(ya.to_px(a.median))},
+                           {"x2", px(cx + box_w / 2)},
+                           {"y2", px(ya.to_px(a.median))},
+                           {"stroke", "black"},
                            {"stroke-width", "2"}});
       for (const double o : a.outliers) {
-        svg.element("circle", {{"class", "outlier"}, {"data-value-mm", num(o)}, {"cx", px(cx)}, {"cy", px(ya.to_px(o))},
-                               {"r", "2.5"}, {"fill", "none"}, {"stroke", c}});
+        svg.element("circle", {{"class", "outlier"},
+                               {"data-value-mm", num(o)},
+                               {"cx", px(cx)},
+                               {"cy", px(ya.to_px(o))},
+                               {"r", "2.5"},
+                               {"fill", "none"},
+                               {"stroke", c}});
       }
       svg.close();
     }
@@ -266,7 +319,8 @@ std::string box_plot_svg(const Report& report, Dimension d, const ReportSettings
 namespace {
 
 /// Usable rows of a group, every k-th so that at most `max_points` remain.
-std::vector<std::size_t> drawn_rows(const GroupStatistics& g, const std::vector<CheckRow>& rows, std::int64_t max_points) {
+std::vector<std::size_t> drawn_rows(const GroupStatistics& g, const std::vector<CheckRow>& rows,
+                                    std::int64_t max_points) {
   std::vector<std::size_t> usable;
   for (const std::size_t i : g.row_indices) {
     if (rows[i].usable()) usable.push_back(i);
@@ -275,7 +329,8 @@ std::vector<std::size_t> drawn_rows(const GroupStatistics& g, const std::vector<
   if (usable.size() <= cap) return usable;
   std::vector<std::size_t> out;
   const double stride = static_cast<double>(usable.size()) / static_cast<double>(cap);
-  for (std::size_t k = 0; k < cap; ++k) out.push_back(usable[static_cast<std::size_t>(static_cast<double>(k) * stride)]);
+  for (std::size_t k = 0; k < cap; ++k)
+    out.push_back(usable[static_cast<std::size_t>(static_cast<double>(k) * stride)]);
   return out;
 }
 
@@ -310,7 +365,8 @@ std::string scatter_svg(const Report& report, const std::vector<CheckRow>& rows,
   const std::string title = std::string("Error scatter and ") + sig + "-sigma ellipses per " + dimension_title(d) +
                             " (x error vs y error, mm)";
   SvgWriter svg(W, height, {{"class", "scatter"}, {"data-dimension", dimension_name(d)}});
-  svg.text(W / 2, 22, title, {{"class", "title"}, {"text-anchor", "middle"}, {"font-size", "16"}, {"font-weight", "bold"}});
+  svg.text(W / 2, 22, title,
+           {{"class", "title"}, {"text-anchor", "middle"}, {"font-size", "16"}, {"font-weight", "bold"}});
   legend(svg, report, 20, 48,
          {{sig + "-sigma covariance ellipse", ""}, {"mean +- " + sig + " std per axis (the paper's)", "6 4"}});
   for (std::size_t j = 0; j < bins.size(); ++j) {
@@ -323,44 +379,78 @@ std::string scatter_svg(const Report& report, const std::vector<CheckRow>& rows,
     svg.text(cx0 + side / 2, cy0 - 10, bins[j].second, {{"text-anchor", "middle"}, {"font-weight", "bold"}});
     x_axis(svg, xa, cy0, cy0 + side, "x error (mm)");
     y_axis(svg, ya, cx0, cx0 + side, "y error (mm)");
-    svg.element("rect", {{"x", px(cx0)}, {"y", px(cy0)}, {"width", px(side)}, {"height", px(side)}, {"fill", "none"},
+    svg.element("rect", {{"x", px(cx0)},
+                         {"y", px(cy0)},
+                         {"width", px(side)},
+                         {"height", px(side)},
+                         {"fill", "none"},
                          {"stroke", "black"}});
     for (const auto& g : report.groups) {
       if (g.dimension != d || g.bin != bins[j].first) continue;
       const std::size_t k = run_index(report, g.run);
       const std::string c = colour(k);
-      svg.open("g", {{"class", "series"}, {"data-run", g.run}, {"data-n", std::to_string(g.x.n)},
-                     {"data-missing", std::to_string(g.x.missing)}, {"data-drawn", std::to_string(drawn[{g.run, g.bin}].size())},
-                     {"fill", c}, {"fill-opacity", "0.45"}});
+      svg.open("g", {{"class", "series"},
+                     {"data-run", g.run},
+                     {"data-n", std::to_string(g.x.n)},
+                     {"data-missing", std::to_string(g.x.missing)},
+                     {"data-drawn", std::to_string(drawn[{g.run, g.bin}].size())},
+                     {"fill", c},
+                     {"fill-opacity", "0.45"}});
       for (const std::size_t i : drawn[{g.run, g.bin}]) {
         const double ex = *rows[i].error_x_mm, ey = *rows[i].error_y_mm;
-        svg.element("circle", {{"class", "point"}, {"data-x-mm", num(ex)}, {"data-y-mm", num(ey)},
-                               {"cx", px(xa.to_px(ex))}, {"cy", px(ya.to_px(ey))}, {"r", "1.8"}});
+        svg.element("circle", {{"class", "point"},
+                               {"data-x-mm", num(ex)},
+                               {"data-y-mm", num(ey)},
+                               {"cx", px(xa.to_px(ex))},
+                               {"cy", px(ya.to_px(ey))},
+                               {"r", "1.8"}});
       }
       const ErrorEllipse& e = g.ellipse;
       if (e.defined()) {
         const std::string ecx = px(xa.to_px(e.mean_x)), ecy = px(ya.to_px(e.mean_y));
         // The y axis points up on screen: a counter-clockwise angle is a negative SVG rotation.
-        svg.element("ellipse", {{"class", "cov-ellipse"}, {"data-run", g.run}, {"data-dimension", dimension_name(d)},
-                                {"data-group", g.group}, {"data-n", std::to_string(e.n)},
-                                {"data-mean-x-mm", num(e.mean_x)}, {"data-mean-y-mm", num(e.mean_y)},
-                                {"data-semi-major-mm", num(e.semi_major)}, {"data-semi-minor-mm", num(e.semi_minor)},
-                                {"data-angle-deg", num(e.major_angle_deg)}, {"data-sigma", sig},
-                                {"cx", ecx}, {"cy", ecy}, {"rx", px(e.semi_major * mm_px)},
+        svg.element("ellipse", {{"class", "cov-ellipse"},
+                                {"data-run", g.run},
+                                {"data-dimension", dimension_name(d)},
+                                {"data-group", g.group},
+                                {"data-n", std::to_string(e.n)},
+                                {"data-mean-x-mm", num(e.mean_x)},
+                                {"data-mean-y-mm", num(e.mean_y)},
+                                {"data-semi-major-mm", num(e.semi_major)},
+                                {"data-semi-minor-mm", num(e.semi_minor)},
+                                {"data-angle-deg", num(e.major_angle_deg)},
+                                {"data-sigma", sig},
+                                {"cx", ecx},
+                                {"cy", ecy},
+                                {"rx", px(e.semi_major * mm_px)},
                                 {"ry", px(e.semi_minor * mm_px)},
                                 {"transform", "rotate(" + num(-e.major_angle_deg) + " " + ecx + " " + ecy + ")"},
-                                {"fill", "none"}, {"stroke", c}, {"stroke-width", "2"}});
-        svg.element("ellipse", {{"class", "aligned-ellipse"}, {"data-run", g.run}, {"data-dimension", dimension_name(d)},
-                                {"data-group", g.group}, {"data-n", std::to_string(e.n)},
-                                {"data-mean-x-mm", num(e.mean_x)}, {"data-mean-y-mm", num(e.mean_y)},
-                                {"data-std-x-mm", num(e.std_x)}, {"data-std-y-mm", num(e.std_y)},
-                                {"data-sigma", sig}, {"cx", ecx}, {"cy", ecy},
-                                {"rx", px(e.aligned_semi_x * mm_px)}, {"ry", px(e.aligned_semi_y * mm_px)},
-                                {"fill", "none"}, {"stroke", c}, {"stroke-width", "1.2"}, {"stroke-dasharray", "6 4"}});
+                                {"fill", "none"},
+                                {"stroke", c},
+                                {"stroke-width", "2"}});
+        svg.element("ellipse", {{"class", "aligned-ellipse"},
+                                {"data-run", g.run},
+                                {"data-dimension", dimension_name(d)},
+                                {"data-group", g.group},
+                                {"data-n", std::to_string(e.n)},
+                                {"data-mean-x-mm", num(e.mean_x)},
+                                {"data-mean-y-mm", num(e.mean_y)},
+                                {"data-std-x-mm", num(e.std_x)},
+                                {"data-std-y-mm", num(e.std_y)},
+                                {"data-sigma", sig},
+                                {"cx", ecx},
+                                {"cy", ecy},
+                                {"rx", px(e.aligned_semi_x * mm_px)},
+                                {"ry", px(e.aligned_semi_y * mm_px)},
+                                {"fill", "none"},
+                                {"stroke", c},
+                                {"stroke-width", "1.2"},
+                                {"stroke-dasharray", "6 4"}});
         svg.element("path", {{"class", "centre"},
                              {"d", "M " + px(xa.to_px(e.mean_x) - 4) + " " + ecy + " h 8 M " + ecx + " " +
                                        px(ya.to_px(e.mean_y) - 4) + " v 8"},
-                             {"stroke", c}, {"stroke-width", "2"}});
+                             {"stroke", c},
+                             {"stroke-width", "2"}});
       }
       svg.close();
     }
@@ -369,7 +459,8 @@ std::string scatter_svg(const Report& report, const std::vector<CheckRow>& rows,
     for (const auto& g : report.groups) {
       if (g.dimension != d || g.bin != bins[j].first) continue;
       const std::string t = "n=" + std::to_string(g.x.n) + (g.x.missing ? " m=" + std::to_string(g.x.missing) : "");
-      svg.text(tx, cy0 + side + 46, t, {{"class", "count"}, {"font-size", "10"}, {"fill", colour(run_index(report, g.run))}});
+      svg.text(tx, cy0 + side + 46, t,
+               {{"class", "count"}, {"font-size", "10"}, {"fill", colour(run_index(report, g.run))}});
       tx += 12 + 6.0 * static_cast<double>(t.size());
     }
     svg.close();
@@ -391,13 +482,15 @@ std::string truth_svg(const Report& report, const std::vector<CheckRow>& rows, c
     for (const std::size_t i : drawn_rows(g, rows, s.scatter_max_points)) {
       if (rows[i].has_truth()) per_run[k].push_back(i);
     }
-    notes[k] = g.truth_n ? " (median " + fmt("%.3f", g.median_abs_truth_diff_mm) + " mm, n=" + std::to_string(g.truth_n) + ")"
-                         : " (no truth)";
+    notes[k] = g.truth_n
+                   ? " (median " + fmt("%.3f", g.median_abs_truth_diff_mm) + " mm, n=" + std::to_string(g.truth_n) + ")"
+                   : " (no truth)";
   }
   double lo = 0.0, hi = 0.0;
   for (const auto& idx : per_run) {
     for (const std::size_t i : idx) {
-      for (const double v : {*rows[i].error_x_mm, *rows[i].error_y_mm, *rows[i].truth_error_x_mm, *rows[i].truth_error_y_mm}) {
+      for (const double v :
+           {*rows[i].error_x_mm, *rows[i].error_y_mm, *rows[i].truth_error_x_mm, *rows[i].truth_error_y_mm}) {
         lo = std::min(lo, v);
         hi = std::max(hi, v);
       }
@@ -407,29 +500,41 @@ std::string truth_svg(const Report& report, const std::vector<CheckRow>& rows, c
   const std::string title = "Camera-measured vs ground-truth error: median |measured - truth| = " +
                             fmt("%.3f", report.median_abs_truth_diff_mm) + " mm (" + std::to_string(report.truth_rows) +
                             " marks)";
-  SvgWriter svg(W, height, {{"class", "truth"}, {"data-median-abs-diff-mm", num(report.median_abs_truth_diff_mm)},
-                            {"data-max-abs-diff-mm", num(report.max_abs_truth_diff_mm)},
-                            {"data-n", std::to_string(report.truth_rows)}});
-  svg.text(W / 2, 22, title, {{"class", "title"}, {"text-anchor", "middle"}, {"font-size", "16"}, {"font-weight", "bold"}});
+  SvgWriter svg(W, height,
+                {{"class", "truth"},
+                 {"data-median-abs-diff-mm", num(report.median_abs_truth_diff_mm)},
+                 {"data-max-abs-diff-mm", num(report.max_abs_truth_diff_mm)},
+                 {"data-n", std::to_string(report.truth_rows)}});
+  svg.text(W / 2, 22, title,
+           {{"class", "title"}, {"text-anchor", "middle"}, {"font-size", "16"}, {"font-weight", "bold"}});
   legend(svg, report, 20, 48, {{"1:1 (measured = truth)", "4 3"}}, notes);
   for (int axis = 0; axis < 2; ++axis) {
     const double cx0 = 10.0 + cell_w * axis + 80.0, cy0 = top + 24.0;
     const LinearAxis xa(range.first, range.second, cx0, cx0 + side);
     const LinearAxis ya(range.first, range.second, cy0 + side, cy0);
     svg.open("g", {{"class", "panel"}, {"data-axis", kAxisNames[axis]}});
-    svg.text(cx0 + side / 2, cy0 - 8, std::string(kAxisNames[axis]) + " error", {{"text-anchor", "middle"}, {"font-weight", "bold"}});
+    svg.text(cx0 + side / 2, cy0 - 8, std::string(kAxisNames[axis]) + " error",
+             {{"text-anchor", "middle"}, {"font-weight", "bold"}});
     x_axis(svg, xa, cy0, cy0 + side, std::string("ground-truth ") + kAxisNames[axis] + " error (mm)");
     y_axis(svg, ya, cx0, cx0 + side, std::string("camera-measured ") + kAxisNames[axis] + " error (mm)");
-    svg.element("line", {{"class", "identity"}, {"x1", px(xa.to_px(range.first))}, {"y1", px(ya.to_px(range.first))},
-                         {"x2", px(xa.to_px(range.second))}, {"y2", px(ya.to_px(range.second))}, {"stroke", "black"},
+    svg.element("line", {{"class", "identity"},
+                         {"x1", px(xa.to_px(range.first))},
+                         {"y1", px(ya.to_px(range.first))},
+                         {"x2", px(xa.to_px(range.second))},
+                         {"y2", px(ya.to_px(range.second))},
+                         {"stroke", "black"},
                          {"stroke-dasharray", "4 3"}});
     for (std::size_t k = 0; k < per_run.size(); ++k) {
       svg.open("g", {{"class", "series"}, {"data-run", report.runs[k]}, {"fill", colour(k)}, {"fill-opacity", "0.5"}});
       for (const std::size_t i : per_run[k]) {
         const double t = axis == 0 ? *rows[i].truth_error_x_mm : *rows[i].truth_error_y_mm;
         const double m = axis == 0 ? *rows[i].error_x_mm : *rows[i].error_y_mm;
-        svg.element("circle", {{"class", "point"}, {"data-truth-mm", num(t)}, {"data-measured-mm", num(m)},
-                               {"cx", px(xa.to_px(t))}, {"cy", px(ya.to_px(m))}, {"r", "2"}});
+        svg.element("circle", {{"class", "point"},
+                               {"data-truth-mm", num(t)},
+                               {"data-measured-mm", num(m)},
+                               {"cx", px(xa.to_px(t))},
+                               {"cy", px(ya.to_px(m))},
+                               {"r", "2"}});
       }
       svg.close();
     }
@@ -446,13 +551,14 @@ std::vector<Figure> render_figures(const Report& report, const std::vector<Check
       {Dimension::distance, "distance"}, {Dimension::angle, "angle"}, {Dimension::surface, "surface"}};
   if (s.box_plots) {
     const char* paper[] = {"the paper's Fig. 11 (experiment 3) and Fig. 15 (experiment 4)",
-                           "the paper's Fig. 13 (experiment 3) and Fig. 15 (experiment 4)", "per plane of experiment 4"};
+                           "the paper's Fig. 13 (experiment 3) and Fig. 15 (experiment 4)",
+                           "per plane of experiment 4"};
     for (int i = 0; i < 3; ++i) {
-      out.push_back({std::string("box_") + dims[i].second + ".svg",
-                     std::string("Box plots per ") + dims[i].second,
-                     std::string("x, y and total error per ") + dims[i].second + " bin, runs side by side (" + paper[i] +
-                         "). Box: quartiles; black line: median; whiskers: farthest samples within " +
-                         num(s.whisker_iqr) + " IQR of the quartiles; circles: outliers; under each box: usable / "
+      out.push_back({std::string("box_") + dims[i].second + ".svg", std::string("Box plots per ") + dims[i].second,
+                     std::string("x, y and total error per ") + dims[i].second + " bin, runs side by side (" +
+                         paper[i] + "). Box: quartiles; black line: median; whiskers: farthest samples within " +
+                         num(s.whisker_iqr) +
+                         " IQR of the quartiles; circles: outliers; under each box: usable / "
                          "missing marks.",
                      box_plot_svg(report, dims[i].first, s)});
     }
@@ -460,12 +566,11 @@ std::vector<Figure> render_figures(const Report& report, const std::vector<Check
   if (s.scatter_plots) {
     const char* paper[] = {"Fig. 12 bottom", "Fig. 14", "Fig. 16"};
     for (int i = 0; i < 3; ++i) {
-      out.push_back({std::string("scatter_") + dims[i].second + ".svg",
-                     std::string("Error ellipses per ") + dims[i].second,
-                     std::string("Each mark's (x, y) error; solid: the ") + sig +
-                         "-sigma covariance ellipse, dashed: mean +- " + sig +
-                         " std along x and y (the paper's " + paper[i] + ").",
-                     scatter_svg(report, rows, dims[i].first, s)});
+      out.push_back(
+          {std::string("scatter_") + dims[i].second + ".svg", std::string("Error ellipses per ") + dims[i].second,
+           std::string("Each mark's (x, y) error; solid: the ") + sig + "-sigma covariance ellipse, dashed: mean +- " +
+               sig + " std along x and y (the paper's " + paper[i] + ").",
+           scatter_svg(report, rows, dims[i].first, s)});
     }
   }
   if (s.truth_plots && report.truth_rows > 0) {

@@ -37,7 +37,8 @@ std::string run_table(const Report& report, const std::string& run) {
       "(mm)</th><th>median |measured - truth| (mm)</th></tr>\n";
   for (const auto& g : report.groups) {
     if (g.run != run) continue;
-    const std::string label = g.dimension == Dimension::all ? "all" : std::string(dimension_name(g.dimension)) + " " + g.group;
+    const std::string label =
+        g.dimension == Dimension::all ? "all" : std::string(dimension_name(g.dimension)) + " " + g.group;
     out += "<tr data-dimension=\"" + std::string(dimension_name(g.dimension)) + "\" data-group=\"" +
            xml_escape(g.group) + "\">" + td(label) + td(std::to_string(g.rows)) + td(std::to_string(g.total.n)) +
            td(std::to_string(g.total.missing), g.total.missing ? "missing" : "") +
@@ -60,8 +61,8 @@ const GroupStatistics* near(const Report& report, const std::string& run, Dimens
 std::string totals(const GroupStatistics* g) {
   if (g == nullptr) return "no data";
   if (!g->total.defined()) return "no usable mark (" + std::to_string(g->total.missing) + " missing)";
-  return "median " + mm(g->total.median) + ", p95 " + mm(g->total.p95) + ", max " + mm(g->total.max) + " mm (n=" +
-         std::to_string(g->total.n) + ", missing " + std::to_string(g->total.missing) + ")";
+  return "median " + mm(g->total.median) + ", p95 " + mm(g->total.p95) + ", max " + mm(g->total.max) +
+         " mm (n=" + std::to_string(g->total.n) + ", missing " + std::to_string(g->total.missing) + ")";
 }
 
 std::string bins_present(const Report& report, const std::string& run, Dimension d) {
@@ -82,8 +83,8 @@ std::string index_html(const Report& report, const std::vector<Figure>& figures,
       "8px;text-align:right}th{background:#eee}td:first-child{text-align:left}\ntd.missing{color:#b00}\n"
       "figure{margin:1.5em 0}figure img{max-width:100%;border:1px solid #ddd}figcaption{color:#444}\n"
       "</style>\n</head>\n<body>\n<h1>MPAR projection check report</h1>\n";
-  h += "<p>" + std::to_string(report.rows) + " marks from " + std::to_string(report.sources.size()) +
-       " CSV file(s), " + std::to_string(report.runs.size()) +
+  h += "<p>" + std::to_string(report.rows) + " marks from " + std::to_string(report.sources.size()) + " CSV file(s), " +
+       std::to_string(report.runs.size()) +
        " run(s). Errors are camera-measured minus planned, in the surface's x and y (mm); missing marks (outcome not "
        "ok/degraded) are counted as missing, never as zero error. Distance bins " +
        num(s.distance_bin_m) + " m, angle bins " + num(s.angle_bin_deg) + " deg (nominal = nearest multiple).</p>\n";
@@ -103,31 +104,38 @@ std::string index_html(const Report& report, const std::vector<Figure>& figures,
     for (const auto& run : report.runs) h += td(ours(run));
     h += td(target) + "</tr>\n";
   };
-  row("experiment 3, total error at 100 cm",
+  row(
+      "experiment 3, total error at 100 cm",
       "within 0.5 cm (the distance it was calibrated at; 90 and 110 cm also small)",
       [&](const std::string& run) { return totals(near(report, run, Dimension::distance, 1.0, s.distance_bin_m)); },
       "true calibration and given + correction: median <= 1 mm");
-  row("overall", "centimeter-level accuracy from different distances and angles (abstract, Sec. 5)",
+  row(
+      "overall", "centimeter-level accuracy from different distances and angles (abstract, Sec. 5)",
       [&](const std::string& run) { return totals(report.find(run, Dimension::all, "all")); }, "");
-  row("distances", "experiment 3: 90, 100, 110, 120, 130, 140 cm; experiment 4: 90, 100, 110 cm",
+  row(
+      "distances", "experiment 3: 90, 100, 110, 120, 130, 140 cm; experiment 4: 90, 100, 110 cm",
       [&](const std::string& run) { return bins_present(report, run, Dimension::distance); }, "");
-  row("angles", "experiment 3: five angles (left negative, right positive); experiment 4: -30, 0, +30 deg",
+  row(
+      "angles", "experiment 3: five angles (left negative, right positive); experiment 4: -30, 0, +30 deg",
       [&](const std::string& run) { return bins_present(report, run, Dimension::angle); }, "");
-  row("x against y", "experiment 3: the error along y is larger than along x",
+  row(
+      "x against y", "experiment 3: the error along y is larger than along x",
       [&](const std::string& run) {
         const GroupStatistics* g = report.find(run, Dimension::all, "all");
         if (g == nullptr || !g->x.defined()) return std::string("no data");
         return "std x " + mm(g->x.std) + ", std y " + mm(g->y.std) + " mm";
       },
       "");
-  row("bias (ellipse centre)", "experiment 4: centre around the origin, bias close to 0; random errors dominate",
+  row(
+      "bias (ellipse centre)", "experiment 4: centre around the origin, bias close to 0; random errors dominate",
       [&](const std::string& run) {
         const GroupStatistics* g = report.find(run, Dimension::all, "all");
         if (g == nullptr || !g->x.defined()) return std::string("no data");
         return "mean x " + mm(g->x.mean) + ", mean y " + mm(g->y.mean) + " mm";
       },
       "");
-  row("angle sensitivity", "experiment 3: not sensitive to the projection angle",
+  row(
+      "angle sensitivity", "experiment 3: not sensitive to the projection angle",
       [&](const std::string& run) {
         double lo = 1e300, hi = -1e300;
         int k = 0;
@@ -141,12 +149,13 @@ std::string index_html(const Report& report, const std::vector<Figure>& figures,
         return "median total " + mm(lo) + " .. " + mm(hi) + " mm over " + std::to_string(k) + " angle bin(s)";
       },
       "");
-  row("camera-measured vs ground truth", "(no ground truth in the paper)",
+  row(
+      "camera-measured vs ground truth", "(no ground truth in the paper)",
       [&](const std::string& run) {
         const GroupStatistics* g = report.find(run, Dimension::all, "all");
         if (g == nullptr || g->truth_n == 0) return std::string("no truth");
-        return "median |measured - truth| " + truth3(g->median_abs_truth_diff_mm) + " mm (n=" +
-               std::to_string(g->truth_n) + ")";
+        return "median |measured - truth| " + truth3(g->median_abs_truth_diff_mm) +
+               " mm (n=" + std::to_string(g->truth_n) + ")";
       },
       "median <= 0.3 mm");
   h += "</table>\n";

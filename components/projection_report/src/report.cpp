@@ -68,7 +68,8 @@ void fill_statistics(GroupStatistics& g, const std::vector<CheckRow>& rows, cons
     x.push_back(*r.error_x_mm);
     y.push_back(*r.error_y_mm);
     t.push_back(*r.error_mm);
-    if (r.has_truth()) diff.push_back(std::hypot(*r.error_x_mm - *r.truth_error_x_mm, *r.error_y_mm - *r.truth_error_y_mm));
+    if (r.has_truth())
+      diff.push_back(std::hypot(*r.error_x_mm - *r.truth_error_x_mm, *r.error_y_mm - *r.truth_error_y_mm));
   }
   g.rows = g.row_indices.size();
   g.ellipse = error_ellipse(x, y, s.ellipse_sigma);
@@ -180,8 +181,8 @@ std::string ellipses_csv(const Report& report) {
       "aligned_semi_y_mm,semi_major_mm,semi_minor_mm,major_angle_deg,truth_n,median_abs_truth_diff_mm\n";
   for (const auto& g : report.groups) {
     const ErrorEllipse& e = g.ellipse;
-    out += csv_quote(g.run) + "," + dimension_name(g.dimension) + "," + csv_quote(g.group) + "," +
-           std::to_string(e.n) + "," + std::to_string(g.x.missing) + "," + num(e.sigma);
+    out += csv_quote(g.run) + "," + dimension_name(g.dimension) + "," + csv_quote(g.group) + "," + std::to_string(e.n) +
+           "," + std::to_string(g.x.missing) + "," + num(e.sigma);
     if (e.defined()) {
       for (const double v : {e.mean_x, e.mean_y, e.std_x, e.std_y, e.cov_xy, e.aligned_semi_x, e.aligned_semi_y,
                              e.semi_major, e.semi_minor, e.major_angle_deg}) {

@@ -21,7 +21,8 @@ const params::Table<ReportSettings>& report_parameters() {
       params::field("panel_height_px", &S::panel_height_px, "px",
                     "height of one panel (a box-plot axis, a scatter cell): taller separates close values")
           .range(150, 5000),
-      params::field("box_plots", &S::box_plots, "", "write the box plots per distance, angle and surface (Fig. 11, 13, 15)"),
+      params::field("box_plots", &S::box_plots, "",
+                    "write the box plots per distance, angle and surface (Fig. 11, 13, 15)"),
       params::field("scatter_plots", &S::scatter_plots, "",
                     "write the error scatters with ellipses per distance, angle and surface (Fig. 12, 14, 16)"),
       params::field("truth_plots", &S::truth_plots, "",

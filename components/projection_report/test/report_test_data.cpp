@@ -42,7 +42,8 @@ std::string line(const Mark& m) {
     out += ",,,,,";
   }
   if (m.truth_x_mm && m.truth_y_mm) {
-    std::snprintf(buf, sizeof buf, ",%.9g,%.9g,%.9g", *m.truth_x_mm, *m.truth_y_mm, std::hypot(*m.truth_x_mm, *m.truth_y_mm));
+    std::snprintf(buf, sizeof buf, ",%.9g,%.9g,%.9g", *m.truth_x_mm, *m.truth_y_mm,
+                  std::hypot(*m.truth_x_mm, *m.truth_y_mm));
     out += buf;
   } else {
     out += ",,,";

@@ -94,9 +94,10 @@ TEST(CheckCsv, BadHeaderIsRefusedNamingTheColumn) {
   } catch (const CsvError& e) {
     EXPECT_EQ(e.rule(), CsvRule::bad_header);
     EXPECT_EQ(e.line(), 1u);
-    EXPECT_STREQ(e.what(),
-                 "h.csv:1: bad_header: the first line must be exactly the check CSV header (23 columns: run,check,...); "
-                 "column 7 is \"angle\", expected \"angle_deg\"");
+    EXPECT_STREQ(
+        e.what(),
+        "h.csv:1: bad_header: the first line must be exactly the check CSV header (23 columns: run,check,...); "
+        "column 7 is \"angle\", expected \"angle_deg\"");
   }
   EXPECT_TRUE(refused(std::string(kHeader) + ",extra\n", CsvRule::bad_header, 1));
   EXPECT_TRUE(refused(std::string(kHeader).substr(0, std::string(kHeader).rfind(',')) + "\n", CsvRule::bad_header, 1));

@@ -90,8 +90,12 @@ std::string label_of(const Mark& m, Dimension d) {
   char buf[32];
   switch (d) {
     case Dimension::all: return "all";
-    case Dimension::distance: std::snprintf(buf, sizeof buf, "%.1f m", std::round(m.distance_m / 0.1) * 0.1); return buf;
-    case Dimension::angle: std::snprintf(buf, sizeof buf, "%.0f deg", std::round(m.angle_deg / 10.0) * 10.0 + 0.0); return buf;
+    case Dimension::distance:
+      std::snprintf(buf, sizeof buf, "%.1f m", std::round(m.distance_m / 0.1) * 0.1);
+      return buf;
+    case Dimension::angle:
+      std::snprintf(buf, sizeof buf, "%.0f deg", std::round(m.angle_deg / 10.0) * 10.0 + 0.0);
+      return buf;
     case Dimension::surface: return m.surface;
   }
   return "";
@@ -230,8 +234,9 @@ TEST_F(ReportFigures, MissingMarksAreCountedNeverZero) {
 }
 
 TEST_F(ReportFigures, EveryFigureIsWrittenAndWellFormed) {
-  const std::set<std::string> want = {"box_distance.svg", "box_angle.svg", "box_surface.svg", "scatter_distance.svg",
-                                      "scatter_angle.svg", "scatter_surface.svg", "truth.svg"};
+  const std::set<std::string> want = {
+      "box_distance.svg",  "box_angle.svg",       "box_surface.svg", "scatter_distance.svg",
+      "scatter_angle.svg", "scatter_surface.svg", "truth.svg"};
   EXPECT_EQ(std::set<std::string>(files_.figures.begin(), files_.figures.end()), want);
   for (const auto& f : files_.figures) {
     SCOPED_TRACE(f);
@@ -282,7 +287,8 @@ TEST_F(ReportFigures, BoxesCarryTheStatisticsAndAreDrawnToTheAxisScale) {
       for (const XmlElement* box : panel->find_all("g", "box")) {
         const std::string axis = box->at("data-axis");
         EXPECT_EQ(axis, panel->at("data-axis"));
-        const Expected& e = expected_.at({box->at("data-run"), dimension_of(box->at("data-dimension")), box->at("data-group")});
+        const Expected& e =
+            expected_.at({box->at("data-run"), dimension_of(box->at("data-dimension")), box->at("data-group")});
         const auto& v = axis_values(e, axis);
         EXPECT_EQ(box->number("data-n"), static_cast<double>(v.size()));
         EXPECT_EQ(box->number("data-missing"), static_cast<double>(e.missing));
@@ -349,13 +355,15 @@ TEST_F(ReportFigures, EllipsesCarryTheStatisticsAndAreDrawnToTheAxisScale) {
       const double px_per_mm = std::abs((xa->number("data-px-hi") - xa->number("data-px-lo")) /
                                         (xa->number("data-value-hi") - xa->number("data-value-lo")));
       // Equal scales in x and y: a circle of errors looks like a circle.
-      EXPECT_NEAR(px_per_mm, std::abs((ya->number("data-px-hi") - ya->number("data-px-lo")) /
-                                      (ya->number("data-value-hi") - ya->number("data-value-lo"))),
+      EXPECT_NEAR(px_per_mm,
+                  std::abs((ya->number("data-px-hi") - ya->number("data-px-lo")) /
+                           (ya->number("data-value-hi") - ya->number("data-value-lo"))),
                   1e-9);
       const double tol = 0.006 / px_per_mm;
       for (const XmlElement* el : panel->find_all("ellipse", "cov-ellipse")) {
         ++ellipses;
-        const Expected& e = expected_.at({el->at("data-run"), dimension_of(el->at("data-dimension")), el->at("data-group")});
+        const Expected& e =
+            expected_.at({el->at("data-run"), dimension_of(el->at("data-dimension")), el->at("data-group")});
         EXPECT_EQ(el->number("data-n"), static_cast<double>(e.x.size()));
         EXPECT_NEAR(el->number("data-mean-x-mm"), mean(e.x), kCsvTol);
         EXPECT_NEAR(el->number("data-mean-y-mm"), mean(e.y), kCsvTol);
@@ -383,7 +391,8 @@ TEST_F(ReportFigures, EllipsesCarryTheStatisticsAndAreDrawnToTheAxisScale) {
         EXPECT_NEAR(el->number("ry") / px_per_mm, b, 2 * tol);
       }
       for (const XmlElement* el : panel->find_all("ellipse", "aligned-ellipse")) {
-        const Expected& e = expected_.at({el->at("data-run"), dimension_of(el->at("data-dimension")), el->at("data-group")});
+        const Expected& e =
+            expected_.at({el->at("data-run"), dimension_of(el->at("data-dimension")), el->at("data-group")});
         EXPECT_NEAR(el->number("data-std-x-mm"), sample_std(e.x), kCsvTol);
         EXPECT_NEAR(el->number("data-std-y-mm"), sample_std(e.y), kCsvTol);
         EXPECT_NEAR(el->number("rx") / px_per_mm, 2.0 * sample_std(e.x), 2 * tol);  // the paper's mean +- 2 std
@@ -391,7 +400,8 @@ TEST_F(ReportFigures, EllipsesCarryTheStatisticsAndAreDrawnToTheAxisScale) {
       }
       // Every usable mark of the panel is drawn once (below the point cap), at its errors.
       for (const XmlElement* series : panel->find_all("g", "series")) {
-        const Expected& e = expected_.at({series->at("data-run"), dimension_of(panel->at("data-dimension")), panel->at("data-group")});
+        const Expected& e =
+            expected_.at({series->at("data-run"), dimension_of(panel->at("data-dimension")), panel->at("data-group")});
         const auto points = series->find_all("circle", "point");
         ASSERT_EQ(points.size(), e.x.size());
         std::multiset<long long> want, got;
@@ -453,7 +463,7 @@ TEST_F(ReportFigures, IndexReferencesTheFiguresAndTabulatesEachRun) {
   const auto tables = html.find_all("table", "run");
   ASSERT_EQ(tables.size(), 2u);
   EXPECT_EQ(tables[0]->at("data-run"), "true");
-  EXPECT_EQ(tables[0]->find_all("tr").size(), 1u + 9u);   // header + groups
+  EXPECT_EQ(tables[0]->find_all("tr").size(), 1u + 9u);  // header + groups
   EXPECT_EQ(tables[1]->find_all("tr").size(), 1u + 10u);
   // The "all" row of run "given": its missing count.
   for (const XmlElement* tr : tables[1]->find_all("tr")) {

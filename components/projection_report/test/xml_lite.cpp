@@ -98,13 +98,20 @@ class Parser {
       const std::size_t e = raw.find(';', i);
       if (e == std::string::npos) throw std::runtime_error("XML: unterminated entity in " + raw);
       const std::string ent = raw.substr(i + 1, e - i - 1);
-      if (ent == "amp") out += '&';
-      else if (ent == "lt") out += '<';
-      else if (ent == "gt") out += '>';
-      else if (ent == "quot") out += '"';
-      else if (ent == "apos") out += '\'';
-      else if (!ent.empty() && ent[0] == '#') out += '?';  // numeric reference: well-formed, value unused
-      else throw std::runtime_error("XML: unknown entity &" + ent + ";");
+      if (ent == "amp")
+        out += '&';
+      else if (ent == "lt")
+        out += '<';
+      else if (ent == "gt")
+        out += '>';
+      else if (ent == "quot")
+        out += '"';
+      else if (ent == "apos")
+        out += '\'';
+      else if (!ent.empty() && ent[0] == '#')
+        out += '?';  // numeric reference: well-formed, value unused
+      else
+        throw std::runtime_error("XML: unknown entity &" + ent + ";");
       i = e;
     }
     return out;

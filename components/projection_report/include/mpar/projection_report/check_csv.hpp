@@ -40,7 +40,7 @@ struct CheckRow {
   std::string correction_state;  ///< "off", "collecting", "verifying", "accepted", "rolled_back"
   std::int64_t corrections_applied = 0;
 
-  std::string source;  ///< file (or name given to parse_check_csv) the row came from
+  std::string source;    ///< file (or name given to parse_check_csv) the row came from
   std::size_t line = 0;  ///< 1-based line where the row starts
 
   /// The mark was measured (ok or degraded): the error columns are present.

@@ -45,13 +45,13 @@ const char* dimension_name(Dimension d);
 struct GroupStatistics {
   std::string run;
   Dimension dimension = Dimension::all;
-  std::string group;         ///< label: "all", "1.0 m", "-30 deg", "wall"
-  std::int64_t bin = 0;      ///< bin index (nominal / width) for distance and angle; order for surfaces
-  double nominal = 0.0;      ///< nominal distance (m) or angle (deg); 0 otherwise
-  std::size_t rows = 0;      ///< rows in the group (usable + missing)
+  std::string group;                     ///< label: "all", "1.0 m", "-30 deg", "wall"
+  std::int64_t bin = 0;                  ///< bin index (nominal / width) for distance and angle; order for surfaces
+  double nominal = 0.0;                  ///< nominal distance (m) or angle (deg); 0 otherwise
+  std::size_t rows = 0;                  ///< rows in the group (usable + missing)
   std::vector<std::size_t> row_indices;  ///< the group's rows (indices into build_report's input)
-  AxisStatistics x, y, total;  ///< error_x_mm, error_y_mm, error_mm of the usable rows
-  ErrorEllipse ellipse;        ///< of (error_x_mm, error_y_mm)
+  AxisStatistics x, y, total;            ///< error_x_mm, error_y_mm, error_mm of the usable rows
+  ErrorEllipse ellipse;                  ///< of (error_x_mm, error_y_mm)
   /// Validation against the simulator: usable rows with truth, and the median / max of
   /// |measured - truth| (the distance between the two error vectors, mm).
   std::size_t truth_n = 0;
@@ -61,7 +61,8 @@ struct GroupStatistics {
 /// Everything the figures and tables show.
 struct Report {
   std::vector<std::string> runs;  ///< in order of first appearance
-  std::vector<GroupStatistics> groups;  ///< per run: all, distances ascending, angles ascending, surfaces by first appearance
+  std::vector<GroupStatistics>
+      groups;  ///< per run: all, distances ascending, angles ascending, surfaces by first appearance
   std::size_t rows = 0;
   std::size_t truth_rows = 0;  ///< usable rows with truth over all runs
   /// Median and max of |measured - truth| (mm) over those rows (0 when there are none).
