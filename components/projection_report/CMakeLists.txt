@@ -29,7 +29,8 @@ if(BUILD_TESTING)
     SOURCES test/test_check_csv.cpp test/test_statistics.cpp test/test_report_figures.cpp
             test/test_report_parameters.cpp test/report_test_data.cpp test/xml_lite.cpp
     LIBS mpar::projection_report_core mpar::testing_readme)
-  target_compile_definitions(test_projection_report PRIVATE MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md"
+  target_compile_definitions(test_projection_report PRIVATE
+    MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md"
     MPAR_PROJECTION_REPORT_EXE="$<TARGET_FILE:mpar_projection_report>")
   add_dependencies(test_projection_report mpar_projection_report)
 endif()
