@@ -251,8 +251,8 @@ CheckRow parse_row(const std::vector<std::string>& f, const std::string& source,
   r.stamp_ns = p.integer(c_stamp, false);
   r.surface = p.required(c_surface);
   r.mapping = p.one_of(c_mapping, {"homography", "ray_cast"});
-  r.distance_m = p.number(c_distance);
-  r.angle_deg = p.number(c_angle);
+  r.distance_m = p.optional_number(c_distance);
+  r.angle_deg = p.optional_number(c_angle);
   r.mark = p.integer(c_mark, true);
   r.kind = p.one_of(c_kind, {"dot", "tag_corner"});
   r.planned_x_m = p.number(c_px);

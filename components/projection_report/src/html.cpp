@@ -88,6 +88,12 @@ std::string index_html(const Report& report, const std::vector<Figure>& figures,
        " run(s). Errors are camera-measured minus planned, in the surface's x and y (mm); missing marks (outcome not "
        "ok/degraded) are counted as missing, never as zero error. Distance bins " +
        num(s.distance_bin_m) + " m, angle bins " + num(s.angle_bin_deg) + " deg (nominal = nearest multiple).</p>\n";
+  if (report.rows_without_pose > 0) {
+    h += "<p class=\"without-pose\" data-rows=\"" + std::to_string(report.rows_without_pose) + "\">" +
+         std::to_string(report.rows_without_pose) +
+         " mark(s) have no distance or angle (no tracked pose when they were written): they are in their run's "
+         "totals and surface groups, in no distance or angle bin.</p>\n";
+  }
   h += "<p>Sources:";
   for (const auto& src : report.sources) h += " <code>" + xml_escape(src) + "</code>";
   h += "</p>\n<p>Tables: <a href=\"summary.csv\">summary.csv</a> (statistics per run, group and axis), <a "

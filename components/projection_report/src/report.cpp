@@ -120,8 +120,9 @@ Report build_report(const std::vector<CheckRow>& rows, const ReportSettings& s) 
     const CheckRow& r = rows[i];
     PerRun& p = per_run[run_index[r.run]];
     p.all.push_back(i);
-    p.distance[bin_index(r.distance_m, s.distance_bin_m)].push_back(i);
-    p.angle[bin_index(r.angle_deg, s.angle_bin_deg)].push_back(i);
+    if (r.distance_m) p.distance[bin_index(*r.distance_m, s.distance_bin_m)].push_back(i);
+    if (r.angle_deg) p.angle[bin_index(*r.angle_deg, s.angle_bin_deg)].push_back(i);
+    if (!r.distance_m || !r.angle_deg) ++report.rows_without_pose;
     p.surface[static_cast<std::int64_t>(std::find(surfaces.begin(), surfaces.end(), r.surface) - surfaces.begin())]
         .push_back(i);
   }

@@ -138,7 +138,13 @@ TEST(CheckCsv, NonNumbersAreRefusedNamingTheColumn) {
   EXPECT_TRUE(refused(with_rows({replace_field(l, 1, "-1")}), CsvRule::not_a_number, 2));   // check index
   EXPECT_TRUE(refused(with_rows({replace_field(l, 7, "2.5")}), CsvRule::not_a_number, 2));  // mark index
   EXPECT_TRUE(refused(with_rows({replace_field(l, 2, " 5")}), CsvRule::not_a_number, 2));   // stamp_ns
-  EXPECT_TRUE(refused(with_rows({replace_field(l, 5, "")}), CsvRule::empty_required, 2));
+  EXPECT_TRUE(refused(with_rows({replace_field(l, 9, "")}), CsvRule::empty_required, 2));   // planned_x_m
+  EXPECT_TRUE(refused(with_rows({replace_field(l, 11, "")}), CsvRule::empty_required, 2));  // outcome
+  // No tracked pose: distance and angle may be empty (the row is in no distance/angle bin).
+  const auto no_pose = parse_check_csv(with_rows({replace_field(replace_field(l, 5, ""), 6, "")}), "p.csv");
+  ASSERT_EQ(no_pose.size(), 1u);
+  EXPECT_FALSE(no_pose[0].distance_m.has_value());
+  EXPECT_FALSE(no_pose[0].angle_deg.has_value());
   EXPECT_TRUE(refused(with_rows({replace_field(l, 0, "")}), CsvRule::empty_required, 2));
   EXPECT_TRUE(refused(with_rows({replace_field(l, 11, "fine")}), CsvRule::unknown_value, 2));
   EXPECT_TRUE(refused(with_rows({replace_field(l, 8, "cross")}), CsvRule::unknown_value, 2));

@@ -71,6 +71,15 @@ TEST(ReportParameters, BinWidthChangesTheGroups) {
   }
   EXPECT_EQ(fifth, (std::set<std::string>{"0.95 m", "1.05 m", "1.25 m"}));
   EXPECT_EQ(bin_index(-0.04, 0.1), 0);
+  // A row without a pose (empty distance): in the totals, in no distance bin.
+  std::string text = testing::csv(marks);
+  text += testing::line(marks[0]) + "\n";
+  const std::size_t at = text.rfind("homography,") + 11;
+  text.replace(at, text.find(',', at) - at, "");
+  const Report with_gap = build_report(parse_check_csv(text, "gap.csv"), ReportSettings{});
+  EXPECT_EQ(with_gap.rows_without_pose, 1u);
+  EXPECT_EQ(with_gap.find("true", Dimension::all, "all")->x.n, 4u);
+  EXPECT_EQ(with_gap.find("true", Dimension::distance, "1.0 m")->x.n, 2u);
   EXPECT_EQ(bin_label(Dimension::angle, -3, 10.0), "-30 deg");
   EXPECT_EQ(bin_label(Dimension::distance, 4, 0.25), "1.00 m");
 }

@@ -27,8 +27,10 @@ struct CheckRow {
   std::int64_t stamp_ns = 0;
   std::string surface;
   std::string mapping;  ///< "homography" or "ray_cast"
-  double distance_m = 0.0;
-  double angle_deg = 0.0;
+  /// From the tracked pose; absent when the writer had none (an empty cell): such a row is in
+  /// its run's "all" and surface groups but in no distance or angle bin.
+  std::optional<double> distance_m;
+  std::optional<double> angle_deg;
   std::int64_t mark = 0;
   std::string kind;  ///< "dot" or "tag_corner"
   double planned_x_m = 0.0;

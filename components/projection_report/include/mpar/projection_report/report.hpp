@@ -64,7 +64,8 @@ struct Report {
   std::vector<GroupStatistics>
       groups;  ///< per run: all, distances ascending, angles ascending, surfaces by first appearance
   std::size_t rows = 0;
-  std::size_t truth_rows = 0;  ///< usable rows with truth over all runs
+  std::size_t rows_without_pose = 0;  ///< rows with an empty distance_m or angle_deg (in no such bin)
+  std::size_t truth_rows = 0;         ///< usable rows with truth over all runs
   /// Median and max of |measured - truth| (mm) over those rows (0 when there are none).
   double median_abs_truth_diff_mm = 0.0, max_abs_truth_diff_mm = 0.0;
   std::vector<std::string> sources;  ///< the CSV files (CheckRow::source), in order of first appearance
