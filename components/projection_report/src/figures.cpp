@@ -102,10 +102,11 @@ void y_axis(SvgWriter& svg, const LinearAxis& axis, double left, double right, c
 }
 
 /// A horizontal value axis with grid lines, ticks and a label.
-void x_axis(SvgWriter& svg, const LinearAxis& axis, double top, double bottom, const std::string& label) {
+void x_axis(SvgWriter& svg, const LinearAxis& axis, double top, double bottom, const std::string& label,
+            const std::string& unit = "mm") {
   svg.open("g", {{"class", "axis"},
                  {"data-axis", "x"},
-                 {"data-unit", "mm"},
+                 {"data-unit", unit},
                  {"data-value-lo", num(axis.value_lo())},
                  {"data-value-hi", num(axis.value_hi())},
                  {"data-px-lo", num(axis.px_lo())},
@@ -543,6 +544,137 @@ std::string truth_svg(const Report& report, const std::vector<CheckRow>& rows, c
   return svg.str();
 }
 
+std::vector<CheckPoint> check_points(const Report& report, const std::vector<CheckRow>& rows) {
+  // (run index, check) -> the rows' totals; a check's rows share its stamp.
+  std::map<std::pair<std::size_t, std::int64_t>, std::vector<std::size_t>> checks;
+  for (std::size_t i = 0; i < rows.size(); ++i) checks[{run_index(report, rows[i].run), rows[i].check}].push_back(i);
+  std::vector<CheckPoint> out;
+  std::vector<std::int64_t> first(report.runs.size(), std::numeric_limits<std::int64_t>::max());
+  for (const auto& [key, idx] : checks) first[key.first] = std::min(first[key.first], rows[idx.front()].stamp_ns);
+  for (const auto& [key, idx] : checks) {
+    CheckPoint p;
+    p.run = report.runs[key.first];
+    p.check = key.second;
+    const CheckRow& r0 = rows[idx.front()];
+    p.time_s = static_cast<double>(r0.stamp_ns - first[key.first]) * 1e-9;
+    p.corrections_applied = r0.corrections_applied;
+    p.correction_state = r0.correction_state;
+    std::vector<double> t;
+    for (const std::size_t i : idx) {
+      if (rows[i].usable()) {
+        t.push_back(*rows[i].error_mm);
+      } else {
+        ++p.missing;
+      }
+    }
+    p.n = t.size();
+    if (!t.empty()) {
+      std::sort(t.begin(), t.end());
+      p.median_mm = quantile_sorted(t, 0.5);
+    }
+    out.push_back(p);
+  }
+  std::stable_sort(out.begin(), out.end(), [&](const CheckPoint& a, const CheckPoint& b) {
+    const std::size_t ra = run_index(report, a.run), rb = run_index(report, b.run);
+    return ra != rb ? ra < rb : a.time_s < b.time_s;
+  });
+  return out;
+}
+
+std::string timeline_svg(const Report& report, const std::vector<CheckRow>& rows, const ReportSettings& s) {
+  const std::vector<CheckPoint> points = check_points(report, rows);
+  const double W = static_cast<double>(s.figure_width_px), H = static_cast<double>(s.panel_height_px) + 100.0;
+  const double left = 80.0, right = W - 20.0, top = 70.0, bottom = H - 50.0;
+  double t_hi = 0.0, e_hi = 0.0;
+  for (const auto& p : points) {
+    t_hi = std::max(t_hi, p.time_s);
+    if (p.n > 0) e_hi = std::max(e_hi, p.median_mm);
+  }
+  const auto tr = nice_range(0.0, t_hi, 8);
+  const auto er = nice_range(0.0, e_hi, 5);
+  const LinearAxis xa(tr.first, tr.second, left, right);
+  const LinearAxis ya(er.first, er.second, bottom, top);
+  SvgWriter svg(W, H + 10.0, {{"class", "timeline"}});
+  svg.text(W / 2, 22, "Median total error per check against time, per run",
+           {{"class", "title"}, {"text-anchor", "middle"}, {"font-size", "16"}, {"font-weight", "bold"}});
+  legend(svg, report, left, 48, {{"a correction applied", "2 2"}});
+  svg.open("g", {{"class", "panel"}});
+  x_axis(svg, xa, top, bottom, "time since the run's first check (s)", "s");
+  y_axis(svg, ya, left, right, "median total error of the check (mm)");
+  std::size_t begin = 0;
+  while (begin < points.size()) {
+    std::size_t end = begin;
+    while (end < points.size() && points[end].run == points[begin].run) ++end;
+    const std::size_t k = run_index(report, points[begin].run);
+    const std::string c = colour(k);
+    svg.open("g", {{"class", "series"}, {"data-run", points[begin].run}});
+    // The trend line, broken at checks without a usable mark, under the points.
+    std::vector<std::string> segments(1);
+    for (std::size_t i = begin; i < end; ++i) {
+      if (points[i].n == 0) {
+        if (!segments.back().empty()) segments.emplace_back();
+        continue;
+      }
+      segments.back() += (segments.back().empty() ? "" : " ") + px(xa.to_px(points[i].time_s)) + "," +
+                         px(ya.to_px(points[i].median_mm));
+    }
+    for (const auto& seg : segments) {
+      if (!seg.empty()) {
+        svg.element("polyline",
+                    {{"class", "trend"}, {"points", seg}, {"fill", "none"}, {"stroke", c}, {"stroke-width", "1.2"}});
+      }
+    }
+    std::int64_t applied = points[begin].corrections_applied;
+    for (std::size_t i = begin; i < end; ++i) {
+      const CheckPoint& p = points[i];
+      const double x = xa.to_px(p.time_s);
+      if (p.corrections_applied > applied) {
+        svg.element("line", {{"class", "correction-applied"},
+                             {"data-run", p.run},
+                             {"data-time-s", num(p.time_s)},
+                             {"data-corrections", std::to_string(p.corrections_applied)},
+                             {"x1", px(x)},
+                             {"y1", px(top)},
+                             {"x2", px(x)},
+                             {"y2", px(bottom)},
+                             {"stroke", c},
+                             {"stroke-dasharray", "2 2"}});
+      }
+      applied = p.corrections_applied;
+      if (p.n == 0) {
+        // A check without a usable mark: a cross on the time axis, not a zero error.
+        svg.element("path", {{"class", "check-missing"},
+                             {"data-run", p.run},
+                             {"data-check", std::to_string(p.check)},
+                             {"data-time-s", num(p.time_s)},
+                             {"data-missing", std::to_string(p.missing)},
+                             {"d", "M " + px(x - 3) + " " + px(bottom - 3) + " l 6 6 M " + px(x + 3) + " " +
+                                       px(bottom - 3) + " l -6 6"},
+                             {"stroke", c}});
+        continue;
+      }
+      const double y = ya.to_px(p.median_mm);
+      svg.element("circle", {{"class", "check"},
+                             {"data-run", p.run},
+                             {"data-check", std::to_string(p.check)},
+                             {"data-time-s", num(p.time_s)},
+                             {"data-n", std::to_string(p.n)},
+                             {"data-missing", std::to_string(p.missing)},
+                             {"data-median-mm", num(p.median_mm)},
+                             {"data-corrections", std::to_string(p.corrections_applied)},
+                             {"data-correction-state", p.correction_state},
+                             {"cx", px(x)},
+                             {"cy", px(y)},
+                             {"r", "2.5"},
+                             {"fill", c}});
+    }
+    svg.close();
+    begin = end;
+  }
+  svg.close();
+  return svg.str();
+}
+
 std::vector<Figure> render_figures(const Report& report, const std::vector<CheckRow>& rows, const ReportSettings& s) {
   std::vector<Figure> out;
   if (rows.empty()) return out;
@@ -572,6 +704,13 @@ std::vector<Figure> render_figures(const Report& report, const std::vector<Check
                sig + " std along x and y (the paper's " + paper[i] + ").",
            scatter_svg(report, rows, dims[i].first, s)});
     }
+  }
+  if (s.timeline_plots) {
+    out.push_back({"timeline.svg", "Error per check against time",
+                   "The median total error of each check's usable marks against the time since the run's first check, "
+                   "one line per run; dashed verticals: a correction was applied (corrections_applied grew); crosses "
+                   "on the axis: a check without a usable mark. Issue 14: with correction, median <= 1 mm within 3 s.",
+                   timeline_svg(report, rows, s)});
   }
   if (s.truth_plots && report.truth_rows > 0) {
     out.push_back({"truth.svg", "Camera-measured vs ground truth",

@@ -27,6 +27,8 @@ const params::Table<ReportSettings>& report_parameters() {
                     "write the error scatters with ellipses per distance, angle and surface (Fig. 12, 14, 16)"),
       params::field("truth_plots", &S::truth_plots, "",
                     "write camera-measured vs ground-truth error when the CSV has truth (the sim validation)"),
+      params::field("timeline_plots", &S::timeline_plots, "",
+                    "write the median error of each check against its time per run, with the corrections applied"),
       params::field("whisker_iqr", &S::whisker_iqr, "",
                     "box-plot whiskers reach the farthest sample within this many IQR of the quartiles (Tukey: 1.5)")
           .range(0.0, 100.0),

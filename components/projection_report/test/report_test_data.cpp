@@ -48,7 +48,7 @@ std::string line(const Mark& m) {
   } else {
     out += ",,,";
   }
-  return out + ",off,0";
+  return out + "," + m.correction_state + "," + std::to_string(m.corrections_applied);
 }
 
 std::string csv(const std::vector<Mark>& marks) {

@@ -25,6 +25,8 @@ struct Mark {
   std::string reason;
   double error_x_mm = 0.0, error_y_mm = 0.0;  ///< written only when the outcome is usable
   std::optional<double> truth_x_mm, truth_y_mm;
+  std::string correction_state = "off";
+  int corrections_applied = 0;
 };
 
 /// One CSV line (no line end): planned position from the mark index, measured = planned + error,

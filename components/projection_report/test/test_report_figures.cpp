@@ -49,6 +49,10 @@ std::vector<Mark> hand_made_marks() {
             mk.distance_m = d + jd;
             mk.angle_deg = a + ja;
             mk.mark = m;
+            if (run == "given") {  // a correction accepted at the seventh check
+              mk.correction_state = check >= 6 ? "accepted" : "collecting";
+              mk.corrections_applied = check >= 6 ? 1 : 0;
+            }
             if (k % 7 == 3) {
               mk.outcome = "insufficient_data";
               mk.reason = "not found";
@@ -78,6 +82,8 @@ std::vector<Mark> hand_made_marks() {
         mk.mark = m;
         mk.outcome = "quality_gate";
         mk.reason = "washed out, 12% clipped";
+        mk.correction_state = "accepted";
+        mk.corrections_applied = 1;
         marks.push_back(mk);
       }
     }
@@ -234,9 +240,9 @@ TEST_F(ReportFigures, MissingMarksAreCountedNeverZero) {
 }
 
 TEST_F(ReportFigures, EveryFigureIsWrittenAndWellFormed) {
-  const std::set<std::string> want = {
-      "box_distance.svg",  "box_angle.svg",       "box_surface.svg", "scatter_distance.svg",
-      "scatter_angle.svg", "scatter_surface.svg", "truth.svg"};
+  const std::set<std::string> want = {"box_distance.svg",     "box_angle.svg",     "box_surface.svg",
+                                      "scatter_distance.svg", "scatter_angle.svg", "scatter_surface.svg",
+                                      "timeline.svg",         "truth.svg"};
   EXPECT_EQ(std::set<std::string>(files_.figures.begin(), files_.figures.end()), want);
   for (const auto& f : files_.figures) {
     SCOPED_TRACE(f);
@@ -451,6 +457,50 @@ TEST_F(ReportFigures, TruthFigureShowsTheMedianOfMeasuredMinusTruth) {
   }
 }
 
+TEST_F(ReportFigures, TimelineShowsEachChecksMedianAndTheCorrection) {
+  const XmlElement svg = load("timeline.svg");
+  const XmlElement *xa = nullptr, *ya = nullptr;
+  for (const XmlElement* a : svg.find_all("g", "axis")) (a->at("data-axis") == "x" ? xa : ya) = a;
+  ASSERT_TRUE(xa && ya);
+  EXPECT_EQ(xa->at("data-unit"), "s");
+  const auto map = [](const XmlElement* a, double pixel) {
+    return a->number("data-value-lo") + (pixel - a->number("data-px-lo")) /
+                                            (a->number("data-px-hi") - a->number("data-px-lo")) *
+                                            (a->number("data-value-hi") - a->number("data-value-lo"));
+  };
+  // The test's own per-check medians: the stamps are 1 s + 33 ms x check.
+  std::map<std::pair<std::string, int>, std::vector<double>> totals;
+  std::map<std::pair<std::string, int>, std::size_t> missing;
+  for (const auto& m : marks_) {
+    if (m.outcome == "ok" || m.outcome == "degraded") {
+      totals[{m.run, m.check}].push_back(std::hypot(m.error_x_mm, m.error_y_mm));
+    } else {
+      ++missing[{m.run, m.check}];
+    }
+  }
+  const auto circles = svg.find_all("circle", "check");
+  EXPECT_EQ(circles.size(), totals.size());
+  for (const XmlElement* c : circles) {
+    const std::pair<std::string, int> key{c->at("data-run"), std::stoi(c->at("data-check"))};
+    ASSERT_TRUE(totals.count(key));
+    EXPECT_NEAR(c->number("data-median-mm"), ref_quantile(totals[key], 0.5), kCsvTol);
+    EXPECT_EQ(c->number("data-n"), static_cast<double>(totals[key].size()));
+    EXPECT_EQ(c->number("data-missing"), static_cast<double>(missing[key]));
+    EXPECT_NEAR(c->number("data-time-s"), 0.033 * key.second, 1e-9);
+    EXPECT_NEAR(map(xa, c->number("cx")), 0.033 * key.second, 1e-3);
+    EXPECT_NEAR(map(ya, c->number("cy")), ref_quantile(totals[key], 0.5), 1e-2);
+  }
+  // The correction accepted at check 6 of run "given", and its all-missing last check.
+  const auto applied = svg.find_all("line", "correction-applied");
+  ASSERT_EQ(applied.size(), 1u);
+  EXPECT_EQ(applied[0]->at("data-run"), "given");
+  EXPECT_NEAR(applied[0]->number("data-time-s"), 0.033 * 6, 1e-9);
+  const auto lost = svg.find_all("path", "check-missing");
+  ASSERT_EQ(lost.size(), 1u);
+  EXPECT_EQ(lost[0]->at("data-check"), "18");
+  EXPECT_EQ(lost[0]->at("data-missing"), "3");
+}
+
 TEST_F(ReportFigures, IndexReferencesTheFiguresAndTabulatesEachRun) {
   const XmlElement html = load("index.html");
   EXPECT_EQ(html.name, "html");
@@ -512,8 +562,11 @@ TEST_F(ReportFigures, FiguresCanBeTurnedOff) {
   s.scatter_plots = false;
   s.truth_plots = false;
   const auto figs = render_figures(report_, rows_, s);
-  ASSERT_EQ(figs.size(), 3u);
-  for (const auto& f : figs) EXPECT_EQ(f.file.rfind("box_", 0), 0u);
+  s.timeline_plots = false;
+  ASSERT_EQ(figs.size(), 4u);  // the timeline still on
+  const auto boxes_only = render_figures(report_, rows_, s);
+  ASSERT_EQ(boxes_only.size(), 3u);
+  for (const auto& f : boxes_only) EXPECT_EQ(f.file.rfind("box_", 0), 0u);
   EXPECT_TRUE(render_figures(build_report({}, s), {}, s).empty());
 }
 

@@ -13,7 +13,9 @@
 //   data-run data-x-mm data-y-mm>, <ellipse class="cov-ellipse" ...> and <ellipse
 //   class="aligned-ellipse" ...> with the centre, semi-axes, angle and sigma;
 // - truth: <svg data-median-abs-diff-mm data-n> and per panel points with data-truth-mm,
-//   data-measured-mm and a <line class="identity">.
+//   data-measured-mm and a <line class="identity">;
+// - timeline: <circle class="check" data-run data-check data-time-s data-n data-missing
+//   data-median-mm data-corrections> and <line class="correction-applied" data-run data-time-s>.
 
 #include <string>
 #include <vector>
@@ -42,6 +44,24 @@ std::string scatter_svg(const Report& report, const std::vector<CheckRow>& rows,
 /// Camera-measured against ground-truth error in x and in y with the 1:1 line; the title gives
 /// the median |measured - truth| (issue 14's validation). Empty when no usable row has truth.
 std::string truth_svg(const Report& report, const std::vector<CheckRow>& rows, const ReportSettings& settings);
+
+/// One check of one run as the timeline shows it.
+struct CheckPoint {
+  std::string run;
+  std::int64_t check = 0;
+  double time_s = 0.0;             ///< stamp_ns of the check minus the run's first, in s
+  std::size_t n = 0, missing = 0;  ///< usable and missing marks of the check
+  double median_mm = 0.0;          ///< median total error of its usable marks (n > 0)
+  std::int64_t corrections_applied = 0;
+  std::string correction_state;
+};
+
+/// Per run (in report order) and check (ascending stamp): the checks' median total error.
+std::vector<CheckPoint> check_points(const Report& report, const std::vector<CheckRow>& rows);
+
+/// Median total error per check against time, a line per run, the checks where the run's
+/// corrections_applied grew marked (issue 14's convergence of the correction, runs side by side).
+std::string timeline_svg(const Report& report, const std::vector<CheckRow>& rows, const ReportSettings& settings);
 
 /// The figures the settings ask for and the data allows (none without rows).
 std::vector<Figure> render_figures(const Report& report, const std::vector<CheckRow>& rows,

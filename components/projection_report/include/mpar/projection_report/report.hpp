@@ -25,6 +25,7 @@ struct ReportSettings {
   bool box_plots = true;               ///< Fig. 11 / 13 / 15: box plots per distance, angle and surface
   bool scatter_plots = true;           ///< Fig. 12 / 14 / 16: error scatter with ellipses per distance, angle, surface
   bool truth_plots = true;             ///< measured vs ground-truth error (when truth columns are present)
+  bool timeline_plots = true;          ///< median error per check against time, per run (the correction's convergence)
   double whisker_iqr = 1.5;            ///< Tukey's whisker factor
   double ellipse_sigma = 2.0;          ///< ellipses at mean +- this many std
   std::int64_t scatter_max_points = 1500;  ///< points drawn per run and panel (every k-th); statistics use all
