@@ -56,6 +56,7 @@ const std::map<std::string, std::string> kNodes{
     {"icp_tracker", "mpar::icp::IcpTrackerComponent"},
     {"projection_render", "mpar::projection_render::ProjectionRenderComponent"},
     {"calibration", "mpar::calibration::CalibrationComponent"},
+    {"projection_check", "mpar::projection_check::ProjectionCheckComponent"},
 };
 
 bool is_ros_parameter_file(const YAML::Node& root) {

@@ -5,7 +5,8 @@
 // tracked pose with the calibration in force. The camera frames that show them are measured (the
 // core's measure_check), published on projection_check/errors and written to the CSV; with
 // `correction` the corrector turns the marks into a corrected projector calibration, published as
-// correction/projector/camera_info and correction/tf_static for the projection nodes to use.
+// correction/projector/camera_info and correction/tf_static (tf_static with camera -> projector
+// replaced) for the pose and projection nodes to use.
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -30,6 +31,8 @@
 #include <mpar/projection_check/check_measurement.hpp>
 #include <mpar/projection_check/check_sequencer.hpp>
 #include <mpar/projection_correction/correction.hpp>
+#include <mpar/projection_report/check_csv.hpp>
+#include <mpar/projection_report/report.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/node.hpp>
 
@@ -110,6 +113,29 @@ class ProjectionCheckComponent : public rt::Node {
                   settings_.ground_truth ? ", with ground truth" : "");
   }
 
+ public:
+  // The run's report comes from the CSV as written (the same file a user would hand to
+  // mpar_projection_report), when the node stops.
+  ~ProjectionCheckComponent() override {
+    if (settings_.report_dir.empty() || settings_.csv_file.empty()) return;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      csv_.close();
+    }
+    try {
+      const std::int64_t t0 = rt::steady_now_ns();
+      const auto rows = projection_report::read_check_csv(settings_.csv_file);
+      const projection_report::ReportSettings report_settings;
+      const auto report = projection_report::build_report(rows, report_settings);
+      const auto files = projection_report::write_report(report, rows, report_settings, settings_.report_dir);
+      logger().info("report: %s/%s (%zu figures, %zu rows) in %.2f s", settings_.report_dir.c_str(),
+                    files.index.c_str(), files.figures.size(), rows.size(),
+                    static_cast<double>(rt::steady_now_ns() - t0) * 1e-9);
+    } catch (const std::exception& e) {
+      logger().error("report not written to %s: %s", settings_.report_dir.c_str(), e.what());
+    }
+  }
+
  private:
   struct Pending {
     cv::Mat marks, reference;
@@ -154,14 +180,26 @@ class ProjectionCheckComponent : public rt::Node {
     tf_static_sub_ = create_subscription<tf2_msgs::msg::TFMessage>(
         "tf_static", rt::QoS::transient_local().keep_last(10), [this](const std::shared_ptr<const tf2_msgs::msg::TFMessage>& m) {
           std::lock_guard<std::mutex> lock(mutex_);
+          bool others = false;
           for (const auto& t : m->transforms()) {
-            if (t.header().frame_id() != settings_.camera_frame || t.child_frame_id() != settings_.projector_frame) continue;
+            if (t.header().frame_id() != settings_.camera_frame || t.child_frame_id() != settings_.projector_frame) {
+              // Forwarded on correction/tf_static as they are (camera -> depth for the ICP tracker).
+              static_transforms_[t.child_frame_id()] = t;
+              others = true;
+              continue;
+            }
             const Eigen::Isometry3d T = conv::from_transform_msg(t.transform());
-            if (!T.matrix().allFinite()) continue;
+            if (!T.matrix().allFinite()) {
+              warn_limited("tf_static", "tf_static %s -> %s is not finite: ignored", settings_.camera_frame.c_str(),
+                           settings_.projector_frame.c_str());
+              continue;
+            }
             given_.T_camera_projector = T;
+            given_stamp_ = t.header().stamp();
             have_extrinsics_ = true;
-            start_correction();
           }
+          start_correction();
+          if (others && started_from_) publish_calibration(given_stamp_);
         });
     camera_info_sub_ = create_subscription<sensor_msgs::msg::CameraInfo>(
         "camera/camera_info", rt::QoS().keep_last(5), [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
@@ -239,6 +277,7 @@ class ProjectionCheckComponent : public rt::Node {
     info->p(p);
     corrected_info_pub_->publish(std::move(info));
     tf2_msgs::msg::TFMessage tf;
+    for (const auto& [child, other] : static_transforms_) tf.transforms().push_back(other);
     geometry_msgs::msg::TransformStamped t;
     t.header().stamp(stamp);
     t.header().frame_id(settings_.camera_frame);
@@ -571,6 +610,8 @@ class ProjectionCheckComponent : public rt::Node {
   cv::Size projector_size_;
   pc::ProjectorCalibration given_, current_;
   std::optional<pc::ProjectorCalibration> started_from_;
+  builtin_interfaces::msg::Time given_stamp_;
+  std::map<std::string, geometry_msgs::msg::TransformStamped> static_transforms_;  // by child frame
   std::optional<pc::Corrector> corrector_;
   std::optional<planar_pose::CameraInfo> camera_;
   std::map<std::int64_t, PoseSample> poses_;

@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: Apache-2.0
+// The paper's experiment 3 measured by the rig's own camera (issue 14), closed loop on the
+// simulated rig under mpar_launch (bringup/experiment3.launch.yaml, lock-step): the check CSV's
+// camera-measured errors against the simulator's truth in the same rows (the validation), the
+// accuracy with the true and with the given calibration, and the closed-loop correction of the
+// given one. The CSV is read here by the test's own parser, by its header.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <vector>
+
+#include "../support/closed_loop.hpp"
+
+using mpar_test::run_launch;
+using mpar_test::slurp;
+
+namespace {
+
+// One CSV row as column name -> text (quoted cells unquoted).
+using CsvRow = std::map<std::string, std::string>;
+
+std::vector<std::string> cells_of(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+      out.back() += '"';
+      ++i;
+    } else if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      out.emplace_back();
+    } else {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
+std::vector<CsvRow> read_rows(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::vector<CsvRow> rows;
+  if (!std::getline(in, line)) return rows;
+  const auto header = cells_of(line);
+  while (std::getline(in, line)) {
+    const auto cells = cells_of(line);
+    if (cells.size() != header.size()) {
+      ADD_FAILURE() << path << ": a row of " << cells.size() << " cells, header " << header.size();
+      continue;
+    }
+    CsvRow r;
+    for (std::size_t i = 0; i < cells.size(); ++i) r[header[i]] = cells[i];
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+struct LaunchRun {
+  std::vector<CsvRow> rows;
+  std::string log;
+};
+
+LaunchRun run_experiment3(const std::string& name, const std::vector<std::string>& extra) {
+  const std::string dir = ::testing::TempDir() + "experiment3_" + name + "_" + std::to_string(getpid());
+  const std::string log = dir + ".log";
+  std::vector<std::string> args = {std::string(MPAR_BRINGUP_DIR) + "/experiment3.launch.yaml", "frames:=324",
+                                   "output_dir:=" + dir, "ns:=/experiment3_" + name};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const int code = run_launch(args, log, 600);
+  LaunchRun r;
+  r.log = slurp(log);
+  EXPECT_EQ(code, 0) << r.log;
+  r.rows = read_rows(dir + "/projection_check.csv");
+  EXPECT_TRUE(std::ifstream(dir + "/report/index.html").good()) << "no report in " << dir;
+  return r;
+}
+
+// The measured (camera) and truth errors of the measured rows, optionally after a sim time.
+struct Errors {
+  std::vector<double> measured_mm, truth_mm, difference_mm;
+  int rows = 0, measured = 0;
+};
+
+Errors errors_of(const std::vector<CsvRow>& rows, double after_s = -1.0) {
+  Errors e;
+  for (const CsvRow& r : rows) {
+    if (std::stod(r.at("stamp_ns")) * 1e-9 < after_s) continue;
+    ++e.rows;
+    if (r.at("error_mm").empty()) continue;
+    ++e.measured;
+    e.measured_mm.push_back(std::stod(r.at("error_mm")));
+    if (r.at("truth_error_mm").empty()) continue;
+    e.truth_mm.push_back(std::stod(r.at("truth_error_mm")));
+    e.difference_mm.push_back(std::hypot(std::stod(r.at("error_x_mm")) - std::stod(r.at("truth_error_x_mm")),
+                                         std::stod(r.at("error_y_mm")) - std::stod(r.at("truth_error_y_mm"))));
+  }
+  return e;
+}
+
+}  // namespace
+
+// True calibration: the camera's measurement agrees with the truth, and both are small.
+TEST(Experiment3, CameraMeasurementAgreesWithTheTruth) {
+  const LaunchRun run = run_experiment3("true", {});
+  const Errors e = errors_of(run.rows);
+  std::printf("true calibration: %d rows, %d measured; camera median %.3f mm, truth median %.3f mm, "
+              "|camera - truth| median %.3f mm\n",
+              e.rows, e.measured, median(e.measured_mm), median(e.truth_mm), median(e.difference_mm));
+  ASSERT_GT(e.rows, 0) << run.log;
+  // Lock-step makes the figures the same run to run (measured 2026-12-18): 2646 rows (147 checks
+  // x 18 marks), 2004 measured; the rest moved between reference and marks (sweep steps) or fell
+  // outside the projector. The bounds are the issue's: the measured figures are close to them.
+  EXPECT_GT(e.measured, e.rows / 2);
+  EXPECT_LE(median(e.difference_mm), 0.3);  // measured 0.261 (dots 0.244, tag corners 0.341)
+  EXPECT_LE(median(e.measured_mm), 1.0);    // measured 0.223 (truth 0.111)
+  // Both kinds of mark were measured: the dots and the paper's projected tag.
+  int dots = 0, corners = 0;
+  for (const CsvRow& r : run.rows) {
+    if (r.at("error_mm").empty()) continue;
+    (r.at("kind") == "dot" ? dots : corners) += 1;
+  }
+  EXPECT_GT(dots, 0);
+  EXPECT_GT(corners, 0);
+}
+
+// The given calibration (1 % focal, 2 mm, 0.3 deg off) without correction: millimetres off, and
+// the camera sees it as the truth does; with correction the error comes down within 3 s of sim
+// time and stays down through the rest of the sweep.
+TEST(Experiment3, CorrectionOfTheGivenCalibration) {
+  const LaunchRun given = run_experiment3("given", {"rig_file:=params/sim_rig_experiment3_given.yaml", "run_label:=given"});
+  const Errors g = errors_of(given.rows);
+  const LaunchRun fixed = run_experiment3("corrected", {"rig_file:=params/sim_rig_experiment3_given.yaml",
+                                                  "run_label:=given+correction", "correction:=true"});
+  const Errors c = errors_of(fixed.rows, 3.0);
+  int applied = 0;
+  for (const CsvRow& r : fixed.rows) applied = std::max(applied, std::stoi(r.at("corrections_applied")));
+  std::printf("given: camera median %.3f mm, truth %.3f mm; given+correction after 3 s: camera median %.3f mm, "
+              "truth %.3f mm, %d corrections\n",
+              median(g.measured_mm), median(g.truth_mm), median(c.measured_mm), median(c.truth_mm), applied);
+  ASSERT_GT(g.measured, 0) << given.log;
+  ASSERT_GT(c.measured, 0) << fixed.log;
+  // Measured 2026-12-18: given 5.09 mm (truth) / 4.85 mm (camera); corrected after 3 s 0.206 /
+  // 0.263 mm; 3 corrections applied, the first at 0.5 s of sim time. Bounds: the issue's.
+  EXPECT_GE(median(g.truth_mm), 2.0);  // several mm without correction
+  EXPECT_LE(median(g.difference_mm), 0.3);
+  EXPECT_GE(applied, 1);
+  EXPECT_LE(median(c.truth_mm), 1.0);
+  EXPECT_LE(median(c.measured_mm), 1.0);
+}
