@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace mpar::projection_report::testing {
 
@@ -57,12 +58,30 @@ std::string csv(const std::vector<Mark>& marks) {
   return out;
 }
 
+namespace {
+
+// Every directory the tests made, removed when the test program ends.
+struct Cleaner {
+  std::vector<std::filesystem::path> dirs;
+  ~Cleaner() {
+    std::error_code ec;
+    for (const auto& d : dirs) std::filesystem::remove_all(d, ec);
+  }
+};
+Cleaner& cleaner() {
+  static Cleaner c;
+  return c;
+}
+
+}  // namespace
+
 std::string temp_dir(const std::string& tag) {
   static int counter = 0;
   const auto dir = std::filesystem::temp_directory_path() /
                    ("mpar_report_test_" + tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  cleaner().dirs.push_back(dir);
   return dir.string();
 }
 

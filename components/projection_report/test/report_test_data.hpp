@@ -38,7 +38,7 @@ std::string csv(const std::vector<Mark>& marks);
 
 /// Writes `text` to a new file in a fresh temporary directory; returns its path.
 std::string write_temp(const std::string& name, const std::string& text);
-/// A fresh empty temporary directory.
+/// A fresh empty temporary directory (removed when the test program ends).
 std::string temp_dir(const std::string& tag);
 /// The whole file.
 std::string slurp(const std::string& path);
