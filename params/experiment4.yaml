@@ -61,5 +61,6 @@ projection_evaluator:
 projection_check:
   ros__parameters:
     surfaces_file: params/check/surfaces_corner.yaml
+    bim_file: params/bim_corner.yaml   # boxes and cylinders that hide a floor dot from the projector or the camera
     ground_truth: true          # the simulator's truth beside the camera's measurement (validation)
     schedule.mode: dedicated

@@ -173,9 +173,9 @@ add_dependencies(test_sim_calibrate_launch mpar_launch mpar_container mpar_sim_r
                  mpar_apriltag_detector mpar_planar_pose mpar_projection_planar mpar_projector_output
                  mpar_projection_evaluator mpar_icp_tracker mpar_projection_render)
 
-# Issue 14: the paper's experiment 3 measured by the rig's camera, and the closed-loop correction.
-mpar_add_gtest(test_experiment3 SOURCES projection_check/test_experiment3.cpp LIBS mpar::runtime TIMEOUT 900)
-target_compile_definitions(test_experiment3 PRIVATE MPAR_BRINGUP_DIR="${MPAR_SOURCE_DIR}/bringup")
-add_dependencies(test_experiment3 mpar_launch mpar_container mpar_sim_rig_component mpar_apriltag_detector
+# Issue 14: the paper's experiments 3 and 4 measured by the rig's camera, and the closed-loop correction.
+mpar_add_gtest(test_experiments SOURCES projection_check/test_experiments.cpp LIBS mpar::runtime TIMEOUT 900)
+target_compile_definitions(test_experiments PRIVATE MPAR_BRINGUP_DIR="${MPAR_SOURCE_DIR}/bringup")
+add_dependencies(test_experiments mpar_launch mpar_container mpar_sim_rig_component mpar_apriltag_detector
                  mpar_planar_pose mpar_projection_planar mpar_projector_output mpar_projection_evaluator
-                 mpar_projection_check_node)
+                 mpar_icp_tracker mpar_projection_render mpar_projection_check_node)

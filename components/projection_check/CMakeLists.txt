@@ -16,7 +16,8 @@ add_library(mpar_projection_check_core SHARED
   src/check_sequencer.cpp
   src/check_record.cpp
   src/check_settings.cpp
-  src/check_measurement.cpp)
+  src/check_measurement.cpp
+  src/occlusion.cpp)
 add_library(mpar::projection_check_core ALIAS mpar_projection_check_core)
 target_include_directories(mpar_projection_check_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
@@ -32,6 +33,7 @@ if(BUILD_TESTING)
     SOURCES test/check_scene.cpp test/test_marks.cpp test/test_mark_detection.cpp test/test_world_mapping.cpp
             test/test_projection_check_parameters.cpp
             test/test_surface_mapping.cpp test/test_projected_tag.cpp test/test_check_sequencer.cpp test/test_check_record.cpp test/test_check_settings.cpp
+            test/test_occlusion.cpp
     LIBS mpar::projection_check_core mpar::testing_readme opencv_imgproc)
   target_compile_definitions(test_projection_check PRIVATE MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md"
     MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
@@ -49,5 +51,5 @@ endif()
 # correction fed back (see README).
 mpar_add_component(mpar_projection_check_node CLASS mpar::projection_check::ProjectionCheckComponent
   EXECUTABLE projection_check SOURCES src/node/projection_check_component.cpp
-  LIBS mpar::projection_check_core mpar::projection_correction_core mpar::projection_report_core mpar::node_common
+  LIBS mpar::projection_check_core mpar::projection_correction_core mpar::projection_report_core mpar::bim_model mpar::node_common
        mpar::conversions opencv_imgproc)

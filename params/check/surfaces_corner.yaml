@@ -6,10 +6,11 @@
 # (x = texture right, y = texture up, z = the front normal). The dot areas keep clear of the boxes,
 # the cylinders and the tag (a dot on a box would be measured on the floor plane: wrong).
 surfaces:
-  - name: floor                 # z = 0, faces +z; clear of box_large, box_small and both cylinders
+  - name: floor                 # z = 0, faces +z; near the corner: the projector throws upward, so the floor it reaches
+                                # is the strip in front of the walls, clear of box_large (x 0.2-0.5, y 0.33-0.57)
     mapping: ray_cast
     T_world_surface: {translation_m: [0.0, 0.0, 0.0], rotation_rpy_deg: [0.0, 0.0, 0.0]}
-    dots: {rows: 2, cols: 2, origin_x_m: 0.58, origin_y_m: 0.52, width_m: 0.14, height_m: 0.22, mark_radius_mm: 6.0}
+    dots: {rows: 2, cols: 2, origin_x_m: 0.12, origin_y_m: 0.12, width_m: 0.14, height_m: 0.14, mark_radius_mm: 6.0}
   - name: wall_a                # y = 0, faces +y: x_s = -x, y_s = z; below the tag (z 0.64-0.76)
     mapping: ray_cast
     T_world_surface: {translation_m: [0.0, 0.0, 0.0], rotation_rpy_deg: [90.0, 0.0, 180.0]}

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "mpar/projection_check/check_measurement.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -39,7 +40,8 @@ void apply_errors(std::vector<MarkRecord>& marks, const std::vector<std::size_t>
 }  // namespace
 
 CheckDrawing draw_check(const std::vector<CheckSurface>& surfaces, const PinholePx& K_projector,
-                        const Eigen::Isometry3d& T_world_projector, cv::Size projector_size) {
+                        const Eigen::Isometry3d& T_world_projector, cv::Size projector_size,
+                        const std::vector<Occluder>& occluders) {
   if (projector_size.width <= 0 || projector_size.height <= 0)
     throw std::invalid_argument("draw_check: the projector size must be positive");
   CheckDrawing d;
@@ -88,13 +90,28 @@ CheckDrawing draw_check(const std::vector<CheckSurface>& surfaces, const Pinhole
         d.marks[k].outcome = Outcome::failure(Code::invalid_input, std::string("not drawn: ") + e.what());
       continue;
     }
-    cv::max(d.image, dots.image, d.image);
+    const Eigen::Isometry3d T_projector_world = T_world_projector.inverse();
     for (std::size_t k = 0; k < dots.marks.size(); ++k) {
       MarkRecord& m = d.marks[first + k];
       m.outcome = dots.marks[k].outcome;
       m.drawn = dots.marks[k].outcome.usable();
       m.projector_px = dots.marks[k].projector_px;
+      if (!m.drawn || occluders.empty()) continue;
+      const Eigen::Vector3d X = s.T_world_surface * Eigen::Vector3d(m.planned_m.x(), m.planned_m.y(), 0.0);
+      const auto by = blocked_by(occluders, projector_centre, X);
+      if (!by) continue;
+      // Erased from this surface's image: its light would land on the mesh in the way.
+      const double depth_m = (T_projector_world * X).z();
+      const double r_px = 1.5 * 1e-3 * s.dots.mark_radius_mm * std::max(K_projector.fx_px, K_projector.fy_px) /
+                              std::max(depth_m, 1e-3) +
+                          2.0;
+      cv::circle(dots.image, cv::Point(static_cast<int>(std::lround(m.projector_px.x())),
+                                       static_cast<int>(std::lround(m.projector_px.y()))),
+                 static_cast<int>(std::ceil(r_px)), cv::Scalar(0), cv::FILLED);
+      m.drawn = false;
+      m.outcome = Outcome::failure(Code::insufficient_data, "the projector cannot reach it: '" + *by + "' is in the way");
     }
+    cv::max(d.image, dots.image, d.image);
     if (s.has_tag && s.tag.enabled) {
       const ProjectedTagImage tag = render_projected_tag(s.tag, H, d.image);
       for (std::size_t k = 0; k < 4; ++k) {
@@ -110,7 +127,7 @@ CheckDrawing draw_check(const std::vector<CheckSurface>& surfaces, const Pinhole
 
 CheckRecord measure_check(const std::vector<CheckSurface>& surfaces, const planar_pose::TagMap& tag_map,
                           const CheckDrawing& drawing, const CheckObservation& seen, const MeasureSettings& settings,
-                          const TagDetectors& tag_detectors) {
+                          const TagDetectors& tag_detectors, const std::vector<Occluder>& occluders) {
   CheckRecord r;
   r.marks = drawing.marks;
   // The difference image only cancels the wall if the camera stood still between the two frames.
@@ -142,6 +159,11 @@ CheckRecord measure_check(const std::vector<CheckSurface>& surfaces, const plana
         const MarkRecord& m = r.marks[idx[k]];
         if (!m.drawn) detected[k].outcome = m.outcome;  // never drawn: its reason, not "not found"
         if (!gate.ok()) detected[k].outcome = gate;
+        if (m.drawn && detected[k].outcome.usable() && !occluders.empty()) {
+          const Eigen::Vector3d X = s.T_world_surface * Eigen::Vector3d(m.planned_m.x(), m.planned_m.y(), 0.0);
+          if (const auto by = blocked_by(occluders, seen.T_world_camera.translation(), X))
+            detected[k].outcome = Outcome::failure(Code::insufficient_data, "hidden from the camera by '" + *by + "'");
+        }
       }
       if (s.mapping == SurfaceMapping::homography) {
         if (!homography) homography = estimate_surface_homography(seen.detections, tag_map, seen.camera, settings.mapping);

@@ -132,6 +132,8 @@ const params::Table<CheckNodeSettings>& check_node_parameters() {
   static const params::Table<S> table{
       params::field("surfaces_file", &S::surfaces_file, "", "surfaces and their planned marks (YAML)"),
       params::field("tag_map_file", &S::tag_map_file, "", "the physical tags (for the homography surfaces)"),
+      params::field("bim_file", &S::bim_file, "",
+                    "as-planned model: marks its meshes hide from the projector or camera are left out; empty = none"),
       params::field("run_label", &S::run_label, "", "the CSV's run column"),
       params::field("csv_file", &S::csv_file, "", "one row per mark per check; empty = none"),
       params::field("report_dir", &S::report_dir, "", "the report written when the node stops; empty = none"),

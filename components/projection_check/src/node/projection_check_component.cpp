@@ -16,6 +16,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <mpar/bim_model/bim_model_file.hpp>
 #include <mpar/conversions/geometry.hpp>
 #include <mpar/conversions/image.hpp>
 #include <mpar/msgs/apriltag_msgs/AprilTagDetectionArray.hpp>
@@ -94,11 +95,24 @@ class ProjectionCheckComponent : public rt::Node {
     for (const auto& s : surfaces_) homography = homography || s.mapping == SurfaceMapping::homography;
     if (homography) tag_map_ = planar_pose::load_tag_map(rt::resolve_share_path(settings_.tag_map_file));
     needs_detections_ = homography;
+    if (!settings_.bim_file.empty()) {
+      const bim::BimModelFile file = bim::load_bim_model_file(rt::resolve_share_path(settings_.bim_file));
+      for (const render::Mesh& mesh : bim::load_bim_model(file.model).meshes) {
+        Occluder o;
+        o.name = mesh.name;
+        for (std::uint32_t i : mesh.indices) o.triangle_corners_m.push_back(mesh.positions_m[i].cast<double>());
+        occluders_.push_back(std::move(o));
+      }
+    }
     measure_.detection = detection_settings_.current();
     measure_.mapping = mapping_settings_.current();
     measure_.tag_detector = tag_detector_settings_.current();
     measure_.max_motion_mm = settings_.max_motion_mm;
     measure_.max_motion_deg = settings_.max_motion_deg;
+    for (const auto& s : surfaces_) {
+      if (s.has_tag && s.tag.enabled)
+        tag_detectors_[s.name] = std::make_unique<ProjectedTagDetector>(s.tag, measure_.tag_detector);
+    }
     if (!settings_.csv_file.empty()) {
       const std::filesystem::path dir = std::filesystem::path(settings_.csv_file).parent_path();
       std::error_code ec;
@@ -333,7 +347,7 @@ class ProjectionCheckComponent : public rt::Node {
     }
     const std::int64_t t0 = rt::steady_now_ns();
     drawing_ = draw_check(surfaces_, pinhole_of(current_), pose->second.T_world_camera * current_.T_camera_projector,
-                          projector_size_);
+                          projector_size_, occluders_);
     drawing_T_world_camera_ = pose->second.T_world_camera;
     drawing_calibration_ = current_;
     drawing_stamp_ns_ = stamp;
@@ -450,7 +464,7 @@ class ProjectionCheckComponent : public rt::Node {
         m.outcome = Outcome::failure(Code::not_initialised, "no tracked pose for the reference or the marks frame");
       record.outcome = record.marks.empty() ? Outcome{} : record.marks.front().outcome;
     } else {
-      record = measure_check(surfaces_, tag_map_, p.drawing, seen, measure_);
+      record = measure_check(surfaces_, tag_map_, p.drawing, seen, measure_, tag_detectors_, occluders_);
     }
     measure_ms_ = static_cast<double>(rt::steady_now_ns() - t0) * 1e-6;
     finish(record, p);
@@ -601,6 +615,8 @@ class ProjectionCheckComponent : public rt::Node {
   planar_pose::TagMap tag_map_;
   bool needs_detections_ = false;
   MeasureSettings measure_;
+  std::vector<Occluder> occluders_;
+  TagDetectors tag_detectors_;
   std::ofstream csv_;
 
   std::mutex mutex_;

@@ -23,6 +23,7 @@
 #include <mpar/projection_check/check_record.hpp>
 #include <mpar/projection_check/check_settings.hpp>
 #include <mpar/projection_check/mark_detection.hpp>
+#include <mpar/projection_check/occlusion.hpp>
 #include <mpar/projection_check/projected_tag.hpp>
 #include <mpar/projection_check/surface_mapping.hpp>
 #include <mpar/projection_check/world_mapping.hpp>
@@ -42,8 +43,11 @@ struct CheckDrawing {
 /// Draws every surface's marks for the projector at `T_world_projector` with intrinsics
 /// `K_projector` into an image of `projector_size`. Never throws on geometry (a surface seen from
 /// behind or out of reach gives its marks a reason); throws std::invalid_argument for an empty size.
+/// A dot that a mesh of `occluders` hides from the projector is not drawn (its light would land on
+/// that mesh), with the mesh named.
 CheckDrawing draw_check(const std::vector<CheckSurface>& surfaces, const PinholePx& K_projector,
-                        const Eigen::Isometry3d& T_world_projector, cv::Size projector_size);
+                        const Eigen::Isometry3d& T_world_projector, cv::Size projector_size,
+                        const std::vector<Occluder>& occluders = {});
 
 /// The simulator's truth for the marks frame: the true projector.
 struct ProjectorTruth {
@@ -76,9 +80,10 @@ struct MeasureSettings {
 using TagDetectors = std::map<std::string, std::unique_ptr<ProjectedTagDetector>>;
 
 /// Finds, maps and compares every drawn mark. The record's marks are the drawing's, in its order,
-/// each with its outcome; outcome ok when at least one was measured. Never throws on data.
+/// each with its outcome; outcome ok when at least one was measured. A dot that a mesh of
+/// `occluders` hides from the camera is not measured. Never throws on data.
 CheckRecord measure_check(const std::vector<CheckSurface>& surfaces, const planar_pose::TagMap& tag_map,
                           const CheckDrawing& drawing, const CheckObservation& seen, const MeasureSettings& settings,
-                          const TagDetectors& tag_detectors = {});
+                          const TagDetectors& tag_detectors = {}, const std::vector<Occluder>& occluders = {});
 
 }  // namespace mpar::projection_check

@@ -57,6 +57,9 @@ std::vector<CheckSurface> parse_check_surfaces(const std::string& text, const st
 struct CheckNodeSettings {
   std::string surfaces_file = "params/check/surfaces_wall.yaml";  ///< share-relative or absolute
   std::string tag_map_file = "params/tag_map_wall.yaml";          ///< the physical tags (homography surfaces)
+  /// The as-planned model (a BIM parameter file): a mark one of its meshes hides from the
+  /// projector is not drawn, one it hides from the camera not measured. Empty: no occlusion test.
+  std::string bim_file;
   std::string run_label = "run";  ///< the CSV's `run` column (e.g. "given+correction")
   std::string csv_file;           ///< one row per mark per check; empty = none
   std::string report_dir;         ///< the report written when the node stops; empty = none

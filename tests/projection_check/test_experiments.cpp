@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
-// The paper's experiment 3 measured by the rig's own camera (issue 14), closed loop on the
-// simulated rig under mpar_launch (bringup/experiment3.launch.yaml, lock-step): the check CSV's
+// The paper's experiments 3 and 4 measured by the rig's own camera (issue 14), closed loop on the
+// simulated rig under mpar_launch (bringup/experiment3|4.launch.yaml, lock-step): the check CSV's
 // camera-measured errors against the simulator's truth in the same rows (the validation), the
-// accuracy with the true and with the given calibration, and the closed-loop correction of the
-// given one. The CSV is read here by the test's own parser, by its header.
+// accuracy with the true and with the given calibration, the closed-loop correction of the given
+// one, and the corner's ray-cast mapping with marks the model hides reported. The CSV is read here
+// by the test's own parser, by its header.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -74,11 +75,12 @@ struct LaunchRun {
   std::string log;
 };
 
-LaunchRun run_experiment3(const std::string& name, const std::vector<std::string>& extra) {
-  const std::string dir = ::testing::TempDir() + "experiment3_" + name + "_" + std::to_string(getpid());
+LaunchRun run_experiment(const std::string& experiment, const std::string& frames, const std::string& name,
+                         const std::vector<std::string>& extra) {
+  const std::string dir = ::testing::TempDir() + experiment + "_" + name + "_" + std::to_string(getpid());
   const std::string log = dir + ".log";
-  std::vector<std::string> args = {std::string(MPAR_BRINGUP_DIR) + "/experiment3.launch.yaml", "frames:=324",
-                                   "output_dir:=" + dir, "ns:=/experiment3_" + name};
+  std::vector<std::string> args = {std::string(MPAR_BRINGUP_DIR) + "/" + experiment + ".launch.yaml",
+                                   "frames:=" + frames, "output_dir:=" + dir, "ns:=/" + experiment + "_" + name};
   args.insert(args.end(), extra.begin(), extra.end());
   const int code = run_launch(args, log, 600);
   LaunchRun r;
@@ -87,6 +89,10 @@ LaunchRun run_experiment3(const std::string& name, const std::vector<std::string
   r.rows = read_rows(dir + "/projection_check.csv");
   EXPECT_TRUE(std::ifstream(dir + "/report/index.html").good()) << "no report in " << dir;
   return r;
+}
+
+LaunchRun run_experiment3(const std::string& name, const std::vector<std::string>& extra) {
+  return run_experiment("experiment3", "324", name, extra);
 }
 
 // The measured (camera) and truth errors of the measured rows, optionally after a sim time.
@@ -160,4 +166,33 @@ TEST(Experiment3, CorrectionOfTheGivenCalibration) {
   EXPECT_GE(applied, 1);
   EXPECT_LE(median(c.truth_mm), 1.0);
   EXPECT_LE(median(c.measured_mm), 1.0);
+}
+
+// The corner: dots on the floor and both walls, mapped by the ICP pose's ray onto each plane.
+// Floor dots that box_large hides from the projector at some poses are reported as not reachable,
+// naming the box; they are never measured on the box as if it were the floor.
+TEST(Experiment4, RayCastMeasurementAgreesWithTheTruthOnEveryPlane) {
+  const LaunchRun run = run_experiment("experiment4", "135", "true", {});
+  const Errors e = errors_of(run.rows);
+  std::printf("experiment 4: %d rows, %d measured; camera median %.3f mm, truth %.3f mm, |camera - truth| %.3f mm\n",
+              e.rows, e.measured, median(e.measured_mm), median(e.truth_mm), median(e.difference_mm));
+  ASSERT_GT(e.measured, 0) << run.log;
+  // Measured 2026-12-18: 1008 rows (63 checks x 16 dots), 735 measured; camera 0.207 mm, truth
+  // 0.128 mm, |camera - truth| 0.196 mm (floor 0.226, wall_a 0.195, wall_b 0.189).
+  EXPECT_LE(median(e.difference_mm), 0.3);
+  EXPECT_LE(median(e.measured_mm), 0.6);
+  std::map<std::string, int> measured;
+  int unreachable = 0;
+  for (const CsvRow& r : run.rows) {
+    if (!r.at("error_mm").empty()) ++measured[r.at("surface")];
+    if (r.at("reason").find("'box_large' is in the way") != std::string::npos) {
+      ++unreachable;
+      EXPECT_EQ(r.at("surface"), "floor");
+      EXPECT_EQ(r.at("outcome"), "insufficient_data");
+    }
+  }
+  EXPECT_GT(measured["floor"], 20);  // measured 76
+  EXPECT_GT(measured["wall_a"], 100);  // 332
+  EXPECT_GT(measured["wall_b"], 100);  // 327
+  EXPECT_GT(unreachable, 20);  // 137
 }
