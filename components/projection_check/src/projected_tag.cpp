@@ -577,8 +577,9 @@ ProjectedTagDetection ProjectedTagDetector::detect(const cv::Mat& frame, const c
   if (roi.width < 8 || roi.height < 8) return fail_all(Code::insufficient_data, "not found (region outside the frame)");
 
   const cv::Mat F = grey_float(frame(roi));
+  const cv::Mat R = reference.empty() ? cv::Mat() : grey_float(reference(roi));
   cv::Mat D = F.clone();
-  if (!reference.empty()) D -= grey_float(reference(roi));
+  if (!R.empty()) D -= R;
   const Eigen::Vector2d offset(roi.x, roi.y);
 
   // Pixels of the lit square (sub-pixel polygon, 4 fractional bits) and of the unlit surroundings.
@@ -639,8 +640,44 @@ ProjectedTagDetection ProjectedTagDetector::detect(const cv::Mat& frame, const c
   const double gain = std::min(200.0 / lit_level, 4.0);
   cv::Mat stretched;
   D.convertTo(stretched, CV_8U, gain);  // saturates the negative differences to 0
-  const apriltag::DetectResult found = detector_->detect(stretched, "mono8");
+  apriltag::DetectResult found = detector_->detect(stretched, "mono8");
   if (!found.outcome.ok()) return fail_all(found.outcome.code, "detector: " + found.outcome.detail);
+  const bool has_id = std::any_of(found.detections.begin(), found.detections.end(),
+                                  [this](const apriltag::Detection& d) { return d.id == settings_.id; });
+  if (!has_id && !R.empty()) {
+    // The wall's albedo scales the difference: a dark patch of a poster under a thin quiet zone
+    // cuts it, and the quad search loses the border. The difference over the reference does not
+    // depend on the albedo (for a camera with any power-law response); the reference's own median
+    // in the denominator keeps a dark, noisy reference from blowing it up. A second search only
+    // when the first missed: it costs another detection.
+    std::vector<float> ref_lit;
+    for (int y = 0; y < roi.height; ++y) {
+      const std::uint8_t* m = lit_mask.ptr<std::uint8_t>(y);
+      const float* rr = R.ptr<float>(y);
+      for (int x = 0; x < roi.width; ++x) {
+        if (m[x]) ref_lit.push_back(rr[x]);
+      }
+    }
+    const double floor_level = 0.5 * quantile_of(ref_lit, 0.5) + 1.0;
+    cv::Mat ratio;
+    cv::divide(D, R + floor_level, ratio);
+    std::vector<float> ratio_lit;
+    for (int y = 0; y < roi.height; ++y) {
+      const std::uint8_t* m = lit_mask.ptr<std::uint8_t>(y);
+      const float* q = ratio.ptr<float>(y);
+      for (int x = 0; x < roi.width; ++x) {
+        if (m[x]) ratio_lit.push_back(q[x]);
+      }
+    }
+    const double ratio_level = quantile_of(ratio_lit, 0.95);
+    if (ratio_level > 0) {
+      ratio.convertTo(stretched, CV_8U, 200.0 / ratio_level);
+      apriltag::DetectResult again = detector_->detect(stretched, "mono8");
+      if (again.outcome.ok()) {
+        for (auto& d : again.detections) found.detections.push_back(std::move(d));
+      }
+    }
+  }
 
   auto corner_px = [&offset](const apriltag::Detection& d, int k) -> Eigen::Vector2d {
     return Eigen::Vector2d(d.corners_px[k].x, d.corners_px[k].y) + offset;

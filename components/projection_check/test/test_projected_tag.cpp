@@ -248,6 +248,90 @@ TEST(ProjectedTag, CornersSubPixelAgainstRenderedTruth) {
   }
 }
 
+TEST(ProjectedTag, ShippedWallLayoutWithTheDots) {
+  // params/check/surfaces_wall.yaml: two rows of dots above and below the tag, a quiet zone of one
+  // cell; the tag is drawn over the dots' image as the check does.
+  ProjectedTagSettings tag;
+  tag.quiet_zone_cells = 1;
+  MarkSettings dots;
+  dots.rows = 2;
+  dots.cols = 7;
+  dots.origin_x_m = -0.42;
+  dots.origin_y_m = 0.155;
+  dots.width_m = 0.84;
+  dots.height_m = 0.205;
+  test::FrameOptions o = realistic();
+  o.poster = true;
+  o.tags = poster_tags();
+  // Measured RMS / max px: 0.061 / 0.108 (1 m, 0 deg), 0.096 / 0.136 (1.4 m, 30 deg).
+  const double rms_tol[] = {0.18, 0.29}, max_tol[] = {0.32, 0.41};
+  int i = 0;
+  for (const auto& [distance_m, yaw_deg] : {std::pair{1.0, 0.0}, std::pair{1.4, 30.0}}) {
+    TagScene s(distance_m, yaw_deg, tag);
+    s.projector = render_marks(MarkLayout(dots), s.rig.H_projector_surface(), s.rig.projector_size).image;
+    ASSERT_TRUE(render_projected_tag(tag, s.rig.H_projector_surface(), s.projector).outcome.ok());
+    const test::Frames frames = test::render_frames(s.rig, s.rig.H_projector_surface(), s.projector, o);
+    const ProjectedTagDetection d = detect(s, frames, tag);
+    const CornerErrors e = errors_of(s, d.corners);
+    std::printf("[ figures  ] shipped wall layout, %.1f m, %.0f deg: RMS %.3f max %.3f px\n", distance_m, yaw_deg,
+                e.rms_px, e.max_px);
+    for (const auto& m : d.corners) EXPECT_TRUE(m.outcome.ok()) << m.outcome.to_string();
+    EXPECT_LT(e.rms_px, rms_tol[i]);
+    EXPECT_LT(e.max_px, max_tol[i]);
+    ++i;
+  }
+}
+
+TEST(ProjectedTag, ThinQuietZoneOverADarkPatchOfThePoster) {
+  // Poster seed 11 puts dark blocks under the one-cell quiet zone: the difference there is a fifth
+  // of the rest, libapriltag's quad search loses the border in the plain difference and finds it
+  // in the difference over the reference (measured: not found before that second search).
+  ProjectedTagSettings tag;
+  tag.quiet_zone_cells = 1;
+  test::FrameOptions o = realistic();
+  o.poster = true;
+  o.seed = 11;
+  o.content_level = 0.2;
+  const TagScene s(1.0, 0.0, tag);
+  const test::Frames frames = test::render_frames(s.rig, s.rig.H_projector_surface(), s.projector, o);
+  const ProjectedTagDetection d = detect(s, frames, tag);
+  const CornerErrors e = errors_of(s, d.corners);
+  std::printf("[ figures  ] dark patch under a 1-cell quiet zone: %s, RMS %.3f max %.3f px\n",
+              d.corners[0].outcome.to_string().c_str(), e.rms_px, e.max_px);
+  for (const auto& m : d.corners) EXPECT_TRUE(m.outcome.ok()) << m.outcome.to_string();
+  EXPECT_LT(e.rms_px, 0.25);  // measured 0.077
+  EXPECT_LT(e.max_px, 0.35);  // measured 0.116
+}
+
+TEST(ProjectedTag, PartlyHiddenIsNotOk) {
+  const TagScene s(1.0, 20.0);
+  Eigen::Vector2d lo = s.truth_px[0], hi = s.truth_px[0];
+  for (const auto& p : s.truth_px) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const int x0 = static_cast<int>(lo.x()), y0 = static_cast<int>(lo.y());
+  const int w = static_cast<int>(hi.x() - lo.x()), h = static_cast<int>(hi.y() - lo.y());
+  struct Hidden {
+    std::string name;
+    cv::Rect rect;
+    Code code;
+  };
+  // A quarter of the tag: it does not decode. Only the quiet zone on the left: the tag decodes, but
+  // that side cannot be refined, so the corners are libapriltag's (biased by the gamma): degraded.
+  const std::vector<Hidden> cases = {
+      {"a quarter of the tag", cv::Rect(x0 - 20, y0 - 20, w / 2 + 20, h / 2 + 20), Code::insufficient_data},
+      {"the left quiet zone", cv::Rect(x0 - 30, y0 - 20, 29, h + 40), Code::degraded}};
+  for (const Hidden& c : cases) {
+    test::FrameOptions o = realistic();
+    o.occluder = c.rect;
+    const test::Frames frames = test::render_frames(s.rig, s.rig.H_projector_surface(), s.projector, o);
+    const ProjectedTagDetection d = detect(s, frames, s.settings);
+    std::printf("[ figures  ] hidden %s: %s\n", c.name.c_str(), d.corners[0].outcome.to_string().c_str());
+    expect_all(d.corners, c.code, c.name);
+  }
+}
+
 TEST(ProjectedTag, NothingProjectedIsNotFound) {
   const TagScene s(1.0, 20.0);
   test::FrameOptions o = realistic();
