@@ -522,6 +522,18 @@ ProjectedTagDetector::~ProjectedTagDetector() = default;
 
 ProjectedTagDetection ProjectedTagDetector::detect(const cv::Mat& frame, const cv::Mat& reference,
                                                    const std::vector<Eigen::Vector2d>& predicted) {
+  try {
+    return detect_checked(frame, reference, predicted);
+  } catch (const cv::Exception& e) {
+    ProjectedTagDetection r;
+    r.corners.resize(4);
+    for (auto& m : r.corners) m.outcome = Outcome::failure(Code::internal_error, std::string("OpenCV: ") + e.what());
+    return r;
+  }
+}
+
+ProjectedTagDetection ProjectedTagDetector::detect_checked(const cv::Mat& frame, const cv::Mat& reference,
+                                                           const std::vector<Eigen::Vector2d>& predicted) {
   ProjectedTagDetection r;
   r.corners.resize(4);
   auto fail_all = [&r](Code code, const std::string& detail) {
@@ -542,6 +554,17 @@ ProjectedTagDetection ProjectedTagDetector::detect(const cv::Mat& frame, const c
   }
   for (const auto& p : predicted) {
     if (!p.allFinite()) return fail_all(Code::invalid_input, "a predicted corner is not finite");
+  }
+  // A tag seen from its front or back is a convex quad; anything else is not a pose's prediction.
+  double turn_sign = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector2d e0 = predicted[(k + 1) % 4] - predicted[k],
+                          e1 = predicted[(k + 2) % 4] - predicted[(k + 1) % 4];
+    const double cross = e0.x() * e1.y() - e0.y() * e1.x();
+    if (std::abs(cross) < 1.0 || (turn_sign != 0.0 && cross * turn_sign < 0)) {
+      return fail_all(Code::invalid_input, "the predicted corners are not a convex quad");
+    }
+    turn_sign = cross;
   }
   const cv::Rect image_rect(0, 0, frame.cols, frame.rows);
   for (int k = 0; k < 4; ++k) {

@@ -422,6 +422,11 @@ TEST(ProjectedTag, BadPredictionsAndFrames) {
   expect_all(detector.detect(frames.marks, frames.reference(cv::Rect(0, 0, 100, 100)).clone(), s.predicted_px).corners,
              Code::invalid_input, "reference of another size");
   expect_all(detector.detect(cv::Mat(), cv::Mat(), s.predicted_px).corners, Code::invalid_input, "empty frame");
+  std::vector<Eigen::Vector2d> crossed = s.predicted_px;
+  std::swap(crossed[1], crossed[2]);  // a bow tie
+  expect_all(detector.detect(frames.marks, frames.reference, crossed).corners, Code::invalid_input, "bow tie");
+  const std::vector<Eigen::Vector2d> point(4, s.predicted_px[0]);
+  expect_all(detector.detect(frames.marks, frames.reference, point).corners, Code::invalid_input, "one point");
   std::vector<Eigen::Vector2d> outside = s.predicted_px;
   for (auto& p : outside) p += Eigen::Vector2d(2000, 0);
   expect_all(detector.detect(frames.marks, frames.reference, outside).corners, Code::insufficient_data,

@@ -7,6 +7,13 @@
 // it. In the difference image (frame - reference) projected light is light and the rest is black,
 // so the tag needs a lit margin (quiet zone) for its black border to stand out; the detector then
 // sees an ordinary dark-bordered tag. Middleware-free.
+//
+// libapriltag's corners are not sub-pixel here: a camera's response curve (gamma 2.2 in the tests)
+// moves a blurred edge's crossing towards its dark side, and libapriltag's edges with it, so its
+// corners sit 0.30..0.66 px RMS inside the tag (test_projected_tag, 0.9..1.4 m, 0..30 deg). The
+// corners are therefore re-fitted from the quiet zone, whose two edges move by the same amount in
+// opposite directions: 0.03..0.10 px RMS in the same views (0.08 px mean, 0.18 px worst over 96
+// seeded poster views).
 
 #include <array>
 #include <memory>
@@ -134,13 +141,18 @@ class ProjectedTagDetector {
   /// frame itself is searched, which only works on a uniform dark-ish background) is the frame just
   /// before without it. `predicted_corner_camera_px`: 4 camera px in planned order (from the tracked
   /// pose). The detector runs on the clipped difference in the predicted tag's region, contrast
-  /// stretched; then each border edge is re-fitted (see refine_corners). Never throws on bad input.
+  /// stretched (and, if that decodes no tag of the id, on the difference over the reference, which
+  /// the wall's albedo does not scale); then the corners are re-fitted (see refine_corners). Never
+  /// throws: bad input gives invalid_input, an OpenCV failure internal_error.
   ProjectedTagDetection detect(const cv::Mat& frame, const cv::Mat& reference,
                                const std::vector<Eigen::Vector2d>& predicted_corner_camera_px);
 
   const ProjectedTagSettings& settings() const { return settings_; }
 
  private:
+  ProjectedTagDetection detect_checked(const cv::Mat& frame, const cv::Mat& reference,
+                                       const std::vector<Eigen::Vector2d>& predicted);
+
   ProjectedTagSettings settings_;
   std::unique_ptr<apriltag::Detector> detector_;
 };
