@@ -39,7 +39,7 @@ const params::Table<ProjectedTagSettings>& projected_tag_parameters() {
           .above(0.0)
           .at_most(10.0),
       params::field("quiet_zone_cells", &S::quiet_zone_cells, "",
-                    "lit margin around the black border (tag cells): the border's contrast")
+                    "lit margin around the black border (tag cells): the border's contrast and the corner refinement")
           .range(1, 10),
       params::field("intensity", &S::intensity, "", "grey level of the lit cells in the projector image").range(1, 255),
       params::field("search_radius_px", &S::search_radius_px, "px",
@@ -54,8 +54,9 @@ const params::Table<ProjectedTagSettings>& projected_tag_parameters() {
       params::field("max_saturated_fraction", &S::max_saturated_fraction, "",
                     "share of the lit square that may be clipped before the tag is washed out")
           .range(0.0, 1.0),
-      params::field("refine_corners", &S::refine_corners, "",
-                    "re-fit the border's outer edges on the difference image instead of libapriltag's corners"),
+      params::field(
+          "refine_corners", &S::refine_corners, "",
+          "re-fit the corners from the quiet zone's two edges (libapriltag's sit ~0.5 px inside under gamma)"),
       params::field("max_refine_shift_px", &S::max_refine_shift_px, "px",
                     "a refined corner farther from libapriltag's keeps libapriltag's (degraded)")
           .above(0.0)

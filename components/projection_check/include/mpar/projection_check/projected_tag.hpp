@@ -48,8 +48,10 @@ struct ProjectedTagSettings {
   /// Edge of the black border square (the detected square). Larger: more pixels per cell (a
   /// steadier decode and edge fit at range and at steep angles), more content hidden.
   double edge_m = 0.08;
-  /// Lit margin around the black border, in tag cells. The border is dark only against it; 2 leaves
-  /// the corner refinement a lit side clear of the margin's own outer (lit -> dark) edge.
+  /// Lit margin around the black border, in tag cells. The border is dark only against it, and the
+  /// corner refinement uses both of its edges. Wider: harder for a dark patch of the wall to cut
+  /// (1 cell needs the second, albedo-free search on some poster patches), more content hidden;
+  /// corners measured equally well with 1, 2 and 3 (0.05..0.10 px RMS, test views).
   int quiet_zone_cells = 2;
   /// Grey level of the lit cells in the projector image (mono8).
   int intensity = 255;
@@ -64,8 +66,8 @@ struct ProjectedTagSettings {
   /// Share of the frame's pixels over the lit square (tag + quiet zone) that may be clipped: a
   /// clipped edge moves the fitted corner towards the dark side.
   double max_saturated_fraction = 0.05;
-  /// Re-fit the border's outer edges on the difference image and intersect them (see
-  /// detect_projected_tag) instead of taking libapriltag's corners.
+  /// Re-fit the corners from the quiet zone's two edges (see ProjectedTagDetector::detect) instead
+  /// of taking libapriltag's, which the camera's response curve pulls ~0.5 px into the tag.
   bool refine_corners = true;
   /// A refined corner farther than this from libapriltag's keeps libapriltag's and is degraded.
   double max_refine_shift_px = 2.5;
