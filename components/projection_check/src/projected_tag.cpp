@@ -135,23 +135,26 @@ struct TagGeometry {
 ProjectedTagImage render_projected_tag(const ProjectedTagSettings& settings, const Eigen::Matrix3d& H_projector_surface,
                                        cv::Mat& projector_mono8) {
   settings.validate();
-  if (!settings.enabled) throw std::invalid_argument("render_projected_tag: the projected tag is disabled");
   if (projector_mono8.empty() || projector_mono8.type() != CV_8UC1) {
     throw std::invalid_argument("render_projected_tag: the projector image is not a non-empty CV_8UC1 image");
   }
   if (!H_projector_surface.allFinite() || std::abs(H_projector_surface.determinant()) < 1e-300) {
     throw std::invalid_argument("render_projected_tag: the homography is not finite or singular");
   }
+  ProjectedTagImage out;
   const TagGeometry g(settings);
   // The homography's overall sign is free; make the tag centre have positive w.
   Eigen::Matrix3d H = H_projector_surface;
   if ((H * Eigen::Vector3d(settings.centre_x_m, settings.centre_y_m, 1.0)).z() < 0) H = -H;
 
-  ProjectedTagImage out;
   const auto planned = planned_tag_corners(settings);
   for (int k = 0; k < 4; ++k) {
     const Eigen::Vector3d q = H * planned[k].homogeneous();
     out.projector_px[k] = q.hnormalized();
+  }
+  if (!settings.enabled) {
+    out.outcome = Outcome::failure(Code::insufficient_data, "projected tag: disabled (not drawn)");
+    return out;
   }
   // w is affine on the plane, so positive at the lit square's corners means positive inside it.
   const double q0 = -g.quiet_cells, q1 = g.width_cells + g.quiet_cells;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <Eigen/LU>
+#include <opencv2/imgproc.hpp>
 
 #include <mpar/apriltag_detector/tag_image.hpp>
 
@@ -188,6 +189,10 @@ TEST(ProjectedTag, RenderedTagIsThePerspectiveImageOfTheCells) {
   cv::Mat untouched = cv::Mat::zeros(rig.projector_size, CV_8UC1);
   const ProjectedTagImage off = render_projected_tag(far, H, untouched);
   EXPECT_EQ(off.outcome.code, Code::insufficient_data);
+  EXPECT_EQ(cv::countNonZero(untouched), 0);
+  ProjectedTagSettings disabled = s;
+  disabled.enabled = false;
+  EXPECT_EQ(render_projected_tag(disabled, H, untouched).outcome.code, Code::insufficient_data);
   EXPECT_EQ(cv::countNonZero(untouched), 0);
   cv::Mat colour(rig.projector_size, CV_8UC3);
   EXPECT_THROW(render_projected_tag(s, H, colour), std::invalid_argument);
@@ -441,6 +446,15 @@ TEST(ProjectedTag, BadPredictionsAndFrames) {
   for (int k = 0; k < 4; ++k) {
     ASSERT_TRUE(first.corners[k].outcome.ok());
     EXPECT_EQ(first.corners[k].camera_px, again.corners[k].camera_px);
+  }
+  // A colour camera's frames (bgr8) give the grey frames' corners.
+  cv::Mat marks_bgr, reference_bgr;
+  cv::cvtColor(frames.marks, marks_bgr, cv::COLOR_GRAY2BGR);
+  cv::cvtColor(frames.reference, reference_bgr, cv::COLOR_GRAY2BGR);
+  const auto colour = detector.detect(marks_bgr, reference_bgr, s.predicted_px);
+  for (int k = 0; k < 4; ++k) {
+    ASSERT_TRUE(colour.corners[k].outcome.ok()) << colour.corners[k].outcome.to_string();
+    EXPECT_LT((colour.corners[k].camera_px - first.corners[k].camera_px).norm(), 1e-9);
   }
   ProjectedTagSettings off_settings = s.settings;
   off_settings.enabled = false;

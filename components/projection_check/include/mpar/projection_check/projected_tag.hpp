@@ -87,11 +87,11 @@ std::array<Eigen::Vector2d, 4> planned_tag_corners(const ProjectedTagSettings& s
 /// The drawn tag in the projector image.
 struct ProjectedTagImage {
   /// ok; insufficient_data: the tag with its quiet zone is not wholly inside the projector image
-  /// (unreachable; nothing drawn); invalid_input: the homography puts a corner of the lit square at
-  /// infinity or behind the projector (nothing drawn).
+  /// (unreachable; nothing drawn), or the tag is disabled (nothing drawn); invalid_input: the homography puts a corner
+  /// of the lit square at infinity or behind the projector (nothing drawn).
   Outcome outcome;
-  /// H * planned corner, same order as planned_tag_corners (OpenCV convention); meaningful unless
-  /// invalid_input.
+  /// H * planned corner, same order as planned_tag_corners (OpenCV convention), also when not
+  /// drawn; not finite when the homography puts a corner at infinity.
   std::array<Eigen::Vector2d, 4> projector_px;
 };
 
@@ -99,7 +99,7 @@ struct ProjectedTagImage {
 /// marks may be in it) as the exact perspective image of the planar tag through
 /// `H_projector_surface` (surface metres -> projector px): each pixel is the mean of 4x4 samples of
 /// its footprint on the surface, and a pixel the lit square covers in part is blended with what was
-/// there. Throws std::invalid_argument for invalid settings, a disabled tag, an image that is not
+/// there. Throws std::invalid_argument for invalid settings, an image that is not
 /// a non-empty CV_8UC1, or a non-finite or singular homography.
 ProjectedTagImage render_projected_tag(const ProjectedTagSettings& settings, const Eigen::Matrix3d& H_projector_surface,
                                        cv::Mat& projector_mono8);
