@@ -47,7 +47,5 @@ projection_evaluator:
 
 projection_check:
   ros__parameters:
-    surfaces_file: params/check/surfaces_wall.yaml
-    tag_map_file: params/tag_map_wall.yaml
     ground_truth: true          # the simulator's truth beside the camera's measurement (validation)
     schedule.mode: dedicated

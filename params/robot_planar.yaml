@@ -27,6 +27,20 @@ projection_planar:
   ros__parameters:
     projector_info_file: params/calibration/projector.yaml
 
+projection_check:
+  ros__parameters:
+    # The same calibration files as the pipeline; the marks (surfaces_file, tag_map_file) are the
+    # defaults: the wall poster of params/tag_map_wall.yaml and its content area.
+    projector_info_file: params/calibration/projector.yaml
+    extrinsics_file: params/calibration/camera_projector_extrinsics.yaml
+    run_label: robot
+    # A projector shows a frame a frame or two after it is sent and a camera exposes across the
+    # switch: frames stamped within 100 ms, and the first one after, are not taken as showing it.
+    schedule.display_latency_s: 0.1
+    schedule.settle_frames: 1
+    # Real detector corners for the projected tag (the sim files tune it for rendered views).
+    tag_detector.adaptive_decimation: false
+
 projector_output:
   ros__parameters:
     sink: window

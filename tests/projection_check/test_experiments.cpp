@@ -123,16 +123,18 @@ Errors errors_of(const std::vector<CsvRow>& rows, double after_s = -1.0) {
 TEST(Experiment3, CameraMeasurementAgreesWithTheTruth) {
   const LaunchRun run = run_experiment3("true", {});
   const Errors e = errors_of(run.rows);
-  std::printf("true calibration: %d rows, %d measured; camera median %.3f mm, truth median %.3f mm, "
-              "|camera - truth| median %.3f mm\n",
-              e.rows, e.measured, median(e.measured_mm), median(e.truth_mm), median(e.difference_mm));
+  std::printf(
+      "true calibration: %d rows, %d measured; camera median %.3f mm, truth median %.3f mm, "
+      "|camera - truth| median %.3f mm\n",
+      e.rows, e.measured, median(e.measured_mm), median(e.truth_mm), median(e.difference_mm));
   ASSERT_GT(e.rows, 0) << run.log;
-  // Lock-step makes the figures the same run to run (measured 2026-12-18): 2646 rows (147 checks
-  // x 18 marks), 2004 measured; the rest moved between reference and marks (sweep steps) or fell
-  // outside the projector. The bounds are the issue's: the measured figures are close to them.
+  // Measured 2026-12-18, two runs: 2574-2646 rows (143-147 checks x 18 marks; which frames are
+  // checks varies a little with the order the content and camera messages arrive in), 1842-2004
+  // measured; the rest moved between reference and marks (sweep steps) or fell outside the
+  // projector. The bounds are the issue's; the measured figures are close to them.
   EXPECT_GT(e.measured, e.rows / 2);
-  EXPECT_LE(median(e.difference_mm), 0.3);  // measured 0.261 (dots 0.244, tag corners 0.341)
-  EXPECT_LE(median(e.measured_mm), 1.0);    // measured 0.223 (truth 0.111)
+  EXPECT_LE(median(e.difference_mm), 0.3);  // measured 0.249-0.261 (dots 0.244, tag corners 0.341)
+  EXPECT_LE(median(e.measured_mm), 1.0);    // measured 0.210-0.223 (truth 0.107-0.111)
   // Both kinds of mark were measured: the dots and the paper's projected tag.
   int dots = 0, corners = 0;
   for (const CsvRow& r : run.rows) {
@@ -147,20 +149,23 @@ TEST(Experiment3, CameraMeasurementAgreesWithTheTruth) {
 // the camera sees it as the truth does; with correction the error comes down within 3 s of sim
 // time and stays down through the rest of the sweep.
 TEST(Experiment3, CorrectionOfTheGivenCalibration) {
-  const LaunchRun given = run_experiment3("given", {"rig_file:=params/sim_rig_experiment3_given.yaml", "run_label:=given"});
+  const LaunchRun given =
+      run_experiment3("given", {"rig_file:=params/sim_rig_experiment3_given.yaml", "run_label:=given"});
   const Errors g = errors_of(given.rows);
   const LaunchRun fixed = run_experiment3("corrected", {"rig_file:=params/sim_rig_experiment3_given.yaml",
-                                                  "run_label:=given+correction", "correction:=true"});
+                                                        "run_label:=given+correction", "correction:=true"});
   const Errors c = errors_of(fixed.rows, 3.0);
   int applied = 0;
   for (const CsvRow& r : fixed.rows) applied = std::max(applied, std::stoi(r.at("corrections_applied")));
-  std::printf("given: camera median %.3f mm, truth %.3f mm; given+correction after 3 s: camera median %.3f mm, "
-              "truth %.3f mm, %d corrections\n",
-              median(g.measured_mm), median(g.truth_mm), median(c.measured_mm), median(c.truth_mm), applied);
+  std::printf(
+      "given: camera median %.3f mm, truth %.3f mm; given+correction after 3 s: camera median %.3f mm, "
+      "truth %.3f mm, %d corrections\n",
+      median(g.measured_mm), median(g.truth_mm), median(c.measured_mm), median(c.truth_mm), applied);
   ASSERT_GT(g.measured, 0) << given.log;
   ASSERT_GT(c.measured, 0) << fixed.log;
-  // Measured 2026-12-18: given 5.09 mm (truth) / 4.85 mm (camera); corrected after 3 s 0.206 /
-  // 0.263 mm; 3 corrections applied, the first at 0.5 s of sim time. Bounds: the issue's.
+  // Measured 2026-12-18, two runs: given 5.09 mm (truth) / 4.85-4.86 mm (camera); corrected after
+  // 3 s 0.206-0.319 / 0.263-0.267 mm; 2-3 corrections applied, the first at 0.5 s of sim time.
+  // Bounds: the issue's.
   EXPECT_GE(median(g.truth_mm), 2.0);  // several mm without correction
   EXPECT_LE(median(g.difference_mm), 0.3);
   EXPECT_GE(applied, 1);
@@ -177,8 +182,9 @@ TEST(Experiment4, RayCastMeasurementAgreesWithTheTruthOnEveryPlane) {
   std::printf("experiment 4: %d rows, %d measured; camera median %.3f mm, truth %.3f mm, |camera - truth| %.3f mm\n",
               e.rows, e.measured, median(e.measured_mm), median(e.truth_mm), median(e.difference_mm));
   ASSERT_GT(e.measured, 0) << run.log;
-  // Measured 2026-12-18: 1008 rows (63 checks x 16 dots), 735 measured; camera 0.207 mm, truth
-  // 0.128 mm, |camera - truth| 0.196 mm (floor 0.226, wall_a 0.195, wall_b 0.189).
+  // Measured 2026-12-18, two runs: 992-1008 rows (62-63 checks x 16 dots), 735-749 measured;
+  // camera 0.204-0.207 mm, truth 0.128-0.135 mm, |camera - truth| 0.191-0.196 mm (floor 0.226,
+  // wall_a 0.195, wall_b 0.189).
   EXPECT_LE(median(e.difference_mm), 0.3);
   EXPECT_LE(median(e.measured_mm), 0.6);
   std::map<std::string, int> measured;
@@ -191,8 +197,8 @@ TEST(Experiment4, RayCastMeasurementAgreesWithTheTruthOnEveryPlane) {
       EXPECT_EQ(r.at("outcome"), "insufficient_data");
     }
   }
-  EXPECT_GT(measured["floor"], 20);  // measured 76
+  EXPECT_GT(measured["floor"], 20);    // measured 76
   EXPECT_GT(measured["wall_a"], 100);  // 332
   EXPECT_GT(measured["wall_b"], 100);  // 327
-  EXPECT_GT(unreachable, 20);  // 137
+  EXPECT_GT(unreachable, 20);          // 137
 }

@@ -18,6 +18,7 @@
 #include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
 #include <mpar/msgs/sensor_msgs/PointCloud2.hpp>
+#include <mpar/msgs/std_msgs/Header.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
 #include <mpar/runtime/component.hpp>
 
@@ -75,6 +76,7 @@ const std::map<std::string, Shipped> kShipped{
     {"mpar::projection_evaluator::ProjectionEvaluatorComponent", {"sim_planar.yaml", "projection_evaluator"}},
     {"mpar::icp::IcpTrackerComponent", {"sim_corner.yaml", "icp_tracker"}},
     {"mpar::projection_render::ProjectionRenderComponent", {"sim_corner.yaml", "projection_render"}},
+    {"mpar::projection_check::ProjectionCheckComponent", {"experiment3.yaml", "projection_check"}},
 };
 
 std::shared_ptr<rt::Node> build(const std::string& component) {
@@ -114,6 +116,7 @@ std::function<void()> publisher_for(rt::Node& node, const std::string& type, con
   if (type == "mpar_msgs/msg/TrackingStatus") return make(mpar_msgs::msg::TrackingStatus{});
   if (type == "mpar_msgs/msg/ProjectionStatus") return make(mpar_msgs::msg::ProjectionStatus{});
   if (type == "rosgraph_msgs/msg/Clock") return make(rosgraph_msgs::msg::Clock{});
+  if (type == "std_msgs/msg/Header") return make(std_msgs::msg::Header{});
   throw std::runtime_error("the test has no publisher for " + type + ": add it");
 }
 

@@ -65,7 +65,8 @@ const std::map<std::string, std::string>& table() {
        "float64 median_m\nfloat64 p95_m\n"},
       {"mpar_msgs/msg/ProjectionCheck",
        "uint8 KIND_DOT=0\nuint8 KIND_TAG_CORNER=1\nuint8 MAPPING_HOMOGRAPHY=0\nuint8 MAPPING_RAY_CAST=1\n"
-       "uint8 OUTCOME_OK=0\nuint8 OUTCOME_DEGRADED=1\nuint8 OUTCOME_INVALID_INPUT=2\nuint8 OUTCOME_INSUFFICIENT_DATA=3\n"
+       "uint8 OUTCOME_OK=0\nuint8 OUTCOME_DEGRADED=1\nuint8 OUTCOME_INVALID_INPUT=2\nuint8 "
+       "OUTCOME_INSUFFICIENT_DATA=3\n"
        "uint8 OUTCOME_NOT_INITIALISED=4\nuint8 OUTCOME_NOT_CONVERGED=5\nuint8 OUTCOME_DIVERGED=6\n"
        "uint8 OUTCOME_DEGENERATE=7\nuint8 OUTCOME_QUALITY_GATE=8\nuint8 OUTCOME_STALE=9\n"
        "uint8 OUTCOME_NOT_CALIBRATED=10\nuint8 OUTCOME_INTERNAL_ERROR=11\n"

@@ -105,11 +105,13 @@ CheckDrawing draw_check(const std::vector<CheckSurface>& surfaces, const Pinhole
       const double r_px = 1.5 * 1e-3 * s.dots.mark_radius_mm * std::max(K_projector.fx_px, K_projector.fy_px) /
                               std::max(depth_m, 1e-3) +
                           2.0;
-      cv::circle(dots.image, cv::Point(static_cast<int>(std::lround(m.projector_px.x())),
-                                       static_cast<int>(std::lround(m.projector_px.y()))),
+      cv::circle(dots.image,
+                 cv::Point(static_cast<int>(std::lround(m.projector_px.x())),
+                           static_cast<int>(std::lround(m.projector_px.y()))),
                  static_cast<int>(std::ceil(r_px)), cv::Scalar(0), cv::FILLED);
       m.drawn = false;
-      m.outcome = Outcome::failure(Code::insufficient_data, "the projector cannot reach it: '" + *by + "' is in the way");
+      m.outcome =
+          Outcome::failure(Code::insufficient_data, "the projector cannot reach it: '" + *by + "' is in the way");
     }
     cv::max(d.image, dots.image, d.image);
     if (s.has_tag && s.tag.enabled) {
@@ -166,7 +168,8 @@ CheckRecord measure_check(const std::vector<CheckSurface>& surfaces, const plana
         }
       }
       if (s.mapping == SurfaceMapping::homography) {
-        if (!homography) homography = estimate_surface_homography(seen.detections, tag_map, seen.camera, settings.mapping);
+        if (!homography)
+          homography = estimate_surface_homography(seen.detections, tag_map, seen.camera, settings.mapping);
         apply_errors(r.marks, idx, mark_errors(planned, detected, *homography, seen.camera));
       } else {
         apply_errors(r.marks, idx,
@@ -194,8 +197,8 @@ CheckRecord measure_check(const std::vector<CheckSurface>& surfaces, const plana
       for (std::size_t k = 0; k < r.marks.size(); ++k) {
         MarkRecord& m = r.marks[k];
         if (m.surface != s.name || !m.drawn) continue;
-        const auto landed =
-            landed_on_surface(seen.truth->K_projector, seen.truth->T_world_projector, m.projector_px, s.T_world_surface);
+        const auto landed = landed_on_surface(seen.truth->K_projector, seen.truth->T_world_projector, m.projector_px,
+                                              s.T_world_surface);
         if (landed) m.truth_error_mm = 1000.0 * (*landed - m.planned_m);
       }
     }

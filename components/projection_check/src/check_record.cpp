@@ -73,7 +73,8 @@ std::string csv_rows(const CheckRecord& r) {
                       csv_cell(m.surface) + "," + mapping_name(m.mapping) + "," + number(m.distance_m, "%.4f") + "," +
                       number(m.angle_deg, "%.3f") + "," + std::to_string(m.mark) + "," + kind_name(m.kind) + "," +
                       number(m.planned_m.x(), "%.6f") + "," + number(m.planned_m.y(), "%.6f") + "," +
-                      code_name(m.outcome.code) + "," + csv_cell(m.outcome.ok() ? std::string() : m.outcome.detail) + ",";
+                      code_name(m.outcome.code) + "," + csv_cell(m.outcome.ok() ? std::string() : m.outcome.detail) +
+                      ",";
     if (measured) {
       row += number(m.measured_m.x(), "%.6f") + "," + number(m.measured_m.y(), "%.6f") + "," +
              number(m.error_x_mm, "%.4f") + "," + number(m.error_y_mm, "%.4f") + "," + number(m.error_mm, "%.4f") + ",";

@@ -52,7 +52,8 @@ S read_block(YamlReader& reader, const YAML::Node& node, const std::string& path
 
 Eigen::Matrix3d rotation_rpy_deg(double roll, double pitch, double yaw) {
   const double d = M_PI / 180.0;
-  return (Eigen::AngleAxisd(yaw * d, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch * d, Eigen::Vector3d::UnitY()) *
+  return (Eigen::AngleAxisd(yaw * d, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(pitch * d, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(roll * d, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
 }
@@ -134,6 +135,10 @@ const params::Table<CheckNodeSettings>& check_node_parameters() {
       params::field("tag_map_file", &S::tag_map_file, "", "the physical tags (for the homography surfaces)"),
       params::field("bim_file", &S::bim_file, "",
                     "as-planned model: marks its meshes hide from the projector or camera are left out; empty = none"),
+      params::field("projector_info_file", &S::projector_info_file, "",
+                    "projector camera_info YAML; empty = the latched projector/camera_info topic"),
+      params::field("extrinsics_file", &S::extrinsics_file, "",
+                    "camera -> projector extrinsic YAML; empty = tf_static camera_frame -> projector_frame"),
       params::field("run_label", &S::run_label, "", "the CSV's run column"),
       params::field("csv_file", &S::csv_file, "", "one row per mark per check; empty = none"),
       params::field("report_dir", &S::report_dir, "", "the report written when the node stops; empty = none"),
@@ -143,7 +148,8 @@ const params::Table<CheckNodeSettings>& check_node_parameters() {
       params::field("world_frame", &S::world_frame, "", "parent frame of the ground-truth tf"),
       params::field("camera_frame", &S::camera_frame, "", "tf_static parent of the projector (the correction's)"),
       params::field("projector_frame", &S::projector_frame, "", "tf_static child (the projector optical frame)"),
-      params::field("correction", &S::correction, "", "feed the marks to the corrector, publish the corrected calibration"),
+      params::field("correction", &S::correction, "",
+                    "feed the marks to the corrector, publish the corrected calibration"),
       params::field("max_motion_mm", &S::max_motion_mm, "mm", "camera motion between reference and marks frame allowed")
           .above(0.0),
       params::field("max_motion_deg", &S::max_motion_deg, "deg", "camera rotation between reference and marks frame")

@@ -30,8 +30,8 @@ TEST(CheckSequencer, LockStepInterleavedReplacesTwoFramesAfterEachPeriod) {
   using F = FrameChoice;
   using R = CameraRole;
   // Two content frames, then dark, marks; the camera frame after each shows it.
-  EXPECT_EQ(shown, (std::vector<F>{F::content, F::content, F::dark, F::marks, F::content, F::content, F::dark,
-                                   F::marks, F::content, F::content}));
+  EXPECT_EQ(shown, (std::vector<F>{F::content, F::content, F::dark, F::marks, F::content, F::content, F::dark, F::marks,
+                                   F::content, F::content}));
   EXPECT_EQ(roles, (std::vector<R>{R::none, R::none, R::none, R::reference, R::marks, R::none, R::none, R::reference,
                                    R::marks, R::none}));
   EXPECT_EQ(seq.completed(), 2u);
@@ -83,8 +83,8 @@ TEST(CheckSequencer, LatencyAndSettleFramesDelayTheRoles) {
   CheckSequencer seq(s);
   seq.request();
   EXPECT_EQ(seq.on_content_frame(0, 10 * kFrameNs), FrameChoice::dark);  // goes out at frame 10's time
-  EXPECT_EQ(seq.on_camera_frame(11 * kFrameNs), CameraRole::none);        // 33 ms < 50 ms latency
-  EXPECT_EQ(seq.on_camera_frame(12 * kFrameNs), CameraRole::none);        // 67 ms: shows it, settling
+  EXPECT_EQ(seq.on_camera_frame(11 * kFrameNs), CameraRole::none);       // 33 ms < 50 ms latency
+  EXPECT_EQ(seq.on_camera_frame(12 * kFrameNs), CameraRole::none);       // 67 ms: shows it, settling
   EXPECT_EQ(seq.on_camera_frame(13 * kFrameNs), CameraRole::reference);
 }
 

@@ -60,20 +60,23 @@ TEST(CheckSurfaces, RefusesWithFileKeyAndRule) {
   EXPECT_NE(error_of("surfaces:\n  - name: w\n    mapping: guess\n" + dots).find("must be homography or ray_cast"),
             std::string::npos);
   EXPECT_NE(error_of("surfaces:\n  - name: w\n").find("surfaces[0].dots: required"), std::string::npos);
-  EXPECT_NE(error_of("surfaces:\n  - name: w\n    dots: {rows: 1, cols: 2, width_m: 0.2, height_m: 0.2}\n")
-                .find("rows = 1"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of("surfaces:\n  - name: w\n    dots: {rows: 1, cols: 2, width_m: 0.2, height_m: 0.2}\n").find("rows = 1"),
+      std::string::npos);
   EXPECT_NE(error_of("surfaces:\n  - name: w\n    dots: {rows: 2, cols: 2, width_m: wide, height_m: 0.2}\n")
                 .find("surfaces[0].dots.width_m: must be a double"),
             std::string::npos);
-  EXPECT_NE(error_of("surfaces:\n  - name: w\n    dots: {rows: 2, cols: 2, depth_m: 1}\n").find("dots.depth_m: unknown key"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of("surfaces:\n  - name: w\n    dots: {rows: 2, cols: 2, depth_m: 1}\n").find("dots.depth_m: unknown key"),
+      std::string::npos);
   EXPECT_NE(error_of("surfaces:\n  - name: w\n" + dots + "  - name: w\n" + dots).find("'w' is used twice"),
             std::string::npos);
-  EXPECT_NE(error_of("surfaces:\n  - name: w\n    T_world_surface: {translation_m: [0, 0, 1], rotation_rpy_deg: [0, 0, 0]}\n" +
-                     dots)
-                .find("a homography surface is the tag map's plane"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(
+          "surfaces:\n  - name: w\n    T_world_surface: {translation_m: [0, 0, 1], rotation_rpy_deg: [0, 0, 0]}\n" +
+          dots)
+          .find("a homography surface is the tag map's plane"),
+      std::string::npos);
   EXPECT_NE(error_of("surfaces:\n  - name: w\n" + dots + "    projected_tag: {id: -3}\n").find("projected_tag"),
             std::string::npos);
 }

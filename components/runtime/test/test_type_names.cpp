@@ -19,8 +19,8 @@
 #include <mpar/msgs/geometry_msgs/Vector3.hpp>
 #include <mpar/msgs/mpar_msgs/ProjectionCheck.hpp>
 #include <mpar/msgs/mpar_msgs/ProjectionError.hpp>
-#include <mpar/msgs/mpar_msgs/ProjectorCorrection.hpp>
 #include <mpar/msgs/mpar_msgs/ProjectionStatus.hpp>
+#include <mpar/msgs/mpar_msgs/ProjectorCorrection.hpp>
 #include <mpar/msgs/mpar_msgs/TrackingStatus.hpp>
 #include <mpar/msgs/rosgraph_msgs/Clock.hpp>
 #include <mpar/msgs/sensor_msgs/CameraInfo.hpp>

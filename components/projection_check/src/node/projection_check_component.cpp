@@ -29,6 +29,7 @@
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
 #include <mpar/node_common/camera_info_msg.hpp>
 #include <mpar/node_common/settings_parameters.hpp>
+#include <mpar/planar_pose/rig_extrinsics.hpp>
 #include <mpar/projection_check/check_measurement.hpp>
 #include <mpar/projection_check/check_sequencer.hpp>
 #include <mpar/projection_correction/correction.hpp>
@@ -64,14 +65,10 @@ PinholePx pinhole_of(const pc::ProjectorCalibration& c) { return {c.fx_px, c.fy_
 std::uint8_t correction_state_constant(pc::CorrectorState s) {
   namespace C = mpar_msgs::msg::ProjectorCorrection_Constants;
   switch (s) {
-    case pc::CorrectorState::collecting:
-      return C::STATE_COLLECTING;
-    case pc::CorrectorState::verifying:
-      return C::STATE_VERIFYING;
-    case pc::CorrectorState::accepted:
-      return C::STATE_ACCEPTED;
-    case pc::CorrectorState::rolled_back:
-      return C::STATE_ROLLED_BACK;
+    case pc::CorrectorState::collecting: return C::STATE_COLLECTING;
+    case pc::CorrectorState::verifying: return C::STATE_VERIFYING;
+    case pc::CorrectorState::accepted: return C::STATE_ACCEPTED;
+    case pc::CorrectorState::rolled_back: return C::STATE_ROLLED_BACK;
   }
   return C::STATE_COLLECTING;
 }
@@ -121,7 +118,22 @@ class ProjectionCheckComponent : public rt::Node {
       if (!csv_) throw std::invalid_argument("csv_file '" + settings_.csv_file + "': cannot be written");
       csv_ << csv_header() << std::flush;
     }
+    if (!settings_.projector_info_file.empty()) {
+      const planar_pose::CameraInfo c =
+          planar_pose::load_camera_info(rt::resolve_share_path(settings_.projector_info_file));
+      c.validate(settings_.projector_info_file);
+      use_projector(c, node_common::to_camera_info_msg(c, settings_.projector_frame));
+    }
+    if (!settings_.extrinsics_file.empty()) {
+      given_.T_camera_projector =
+          planar_pose::load_rig_extrinsics(rt::resolve_share_path(settings_.extrinsics_file)).T_parent_child;
+      have_extrinsics_ = true;
+    }
     start_io();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      start_correction();
+    }
     logger().info("checking %zu surface(s) from %s; run '%s'%s%s", surfaces_.size(), settings_.surfaces_file.c_str(),
                   settings_.run_label.c_str(), settings_.correction ? ", correcting" : "",
                   settings_.ground_truth ? ", with ground truth" : "");
@@ -170,9 +182,8 @@ class ProjectionCheckComponent : public rt::Node {
                                                                          rt::QoS::transient_local().keep_last(1));
     corrected_tf_pub_ =
         create_publisher<tf2_msgs::msg::TFMessage>("correction/tf_static", rt::QoS::transient_local().keep_last(1));
-    content_sub_ = create_subscription<ImageMsg>(
-        "projection/content", rt::QoS().keep_last(2),
-        [this](const std::shared_ptr<const ImageMsg>& m) { on_content(m); });
+    content_sub_ = create_subscription<ImageMsg>("projection/content", rt::QoS().keep_last(2),
+                                                 [this](const std::shared_ptr<const ImageMsg>& m) { on_content(m); });
     pose_sub_ = create_subscription<mpar_msgs::msg::TrackingStatus>(
         "pose/tracking", rt::QoS().keep_last(20),
         [this](const std::shared_ptr<const mpar_msgs::msg::TrackingStatus>& m) { on_pose(*m); });
@@ -182,18 +193,15 @@ class ProjectionCheckComponent : public rt::Node {
           const planar_pose::CameraInfo c = node_common::from_camera_info_msg(*m);
           c.validate("projector/camera_info");
           std::lock_guard<std::mutex> lock(mutex_);
-          projector_info_msg_ = *m;
-          given_.fx_px = c.K(0, 0);
-          given_.fy_px = c.K(1, 1);
-          given_.cx_px = c.K(0, 2);
-          given_.cy_px = c.K(1, 2);
-          projector_size_ = cv::Size(c.width_px, c.height_px);
-          have_projector_info_ = true;
+          if (!settings_.projector_info_file.empty()) return;  // the file given as a parameter wins
+          use_projector(c, *m);
           start_correction();
         });
     tf_static_sub_ = create_subscription<tf2_msgs::msg::TFMessage>(
-        "tf_static", rt::QoS::transient_local().keep_last(10), [this](const std::shared_ptr<const tf2_msgs::msg::TFMessage>& m) {
+        "tf_static", rt::QoS::transient_local().keep_last(10),
+        [this](const std::shared_ptr<const tf2_msgs::msg::TFMessage>& m) {
           std::lock_guard<std::mutex> lock(mutex_);
+          const bool from_file = !settings_.extrinsics_file.empty();
           bool others = false;
           for (const auto& t : m->transforms()) {
             if (t.header().frame_id() != settings_.camera_frame || t.child_frame_id() != settings_.projector_frame) {
@@ -208,6 +216,7 @@ class ProjectionCheckComponent : public rt::Node {
                            settings_.projector_frame.c_str());
               continue;
             }
+            if (from_file) continue;  // the file given as a parameter wins
             given_.T_camera_projector = T;
             given_stamp_ = t.header().stamp();
             have_extrinsics_ = true;
@@ -216,7 +225,8 @@ class ProjectionCheckComponent : public rt::Node {
           if (others && started_from_) publish_calibration(given_stamp_);
         });
     camera_info_sub_ = create_subscription<sensor_msgs::msg::CameraInfo>(
-        "camera/camera_info", rt::QoS().keep_last(5), [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
+        "camera/camera_info", rt::QoS().keep_last(5),
+        [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
           planar_pose::CameraInfo c = node_common::from_camera_info_msg(*m);
           c.validate("camera/camera_info");
           std::lock_guard<std::mutex> lock(mutex_);
@@ -229,11 +239,12 @@ class ProjectionCheckComponent : public rt::Node {
           "tags/detections", rt::QoS().keep_last(10),
           [this](const std::shared_ptr<const apriltag_msgs::msg::AprilTagDetectionArray>& m) { on_detections(*m); });
     }
-    trigger_sub_ = create_subscription<std_msgs::msg::Header>(
-        "projection_check/trigger", rt::QoS().keep_last(5), [this](const std::shared_ptr<const std_msgs::msg::Header>&) {
-          std::lock_guard<std::mutex> lock(mutex_);
-          sequencer_.request();
-        });
+    trigger_sub_ =
+        create_subscription<std_msgs::msg::Header>("projection_check/trigger", rt::QoS().keep_last(5),
+                                                   [this](const std::shared_ptr<const std_msgs::msg::Header>&) {
+                                                     std::lock_guard<std::mutex> lock(mutex_);
+                                                     sequencer_.request();
+                                                   });
     if (settings_.ground_truth) {
       truth_tf_sub_ = create_subscription<tf2_msgs::msg::TFMessage>(
           "tf", rt::QoS().keep_last(100), [this](const std::shared_ptr<const tf2_msgs::msg::TFMessage>& m) {
@@ -261,6 +272,16 @@ class ProjectionCheckComponent : public rt::Node {
       std::lock_guard<std::mutex> lock(mutex_);
       if (pending_ && rt::steady_now_ns() > pending_->deadline_steady_ns) expire_pending();
     });
+  }
+
+  void use_projector(const planar_pose::CameraInfo& c, const sensor_msgs::msg::CameraInfo& msg) {
+    projector_info_msg_ = msg;
+    given_.fx_px = c.K(0, 0);
+    given_.fy_px = c.K(1, 1);
+    given_.cx_px = c.K(0, 2);
+    given_.cy_px = c.K(1, 2);
+    projector_size_ = cv::Size(c.width_px, c.height_px);
+    have_projector_info_ = true;
   }
 
   // Once both halves of the given calibration are known they are what the correction/ topics
@@ -315,9 +336,7 @@ class ProjectionCheckComponent : public rt::Node {
       return;
     }
     switch (sequencer_.on_content_frame(stamp, now().ns)) {
-      case FrameChoice::content:
-        projector_pub_->publish(m);
-        return;
+      case FrameChoice::content: projector_pub_->publish(m); return;
       case FrameChoice::dark:
         publish_instead(*m, cv::Mat::zeros(static_cast<int>(m->height()), static_cast<int>(m->width()), CV_8UC1));
         return;
@@ -359,7 +378,8 @@ class ProjectionCheckComponent : public rt::Node {
   void publish_instead(const ImageMsg& content, const cv::Mat& mono) {
     cv::Mat frame = mono;
     if (content.encoding() == "bgr8" || content.encoding() == "rgb8") cv::cvtColor(mono, frame, cv::COLOR_GRAY2BGR);
-    auto msg = conv::to_image_msg(frame, content.encoding() == "rgb8" ? "rgb8" : (frame.channels() == 3 ? "bgr8" : "mono8"));
+    auto msg =
+        conv::to_image_msg(frame, content.encoding() == "rgb8" ? "rgb8" : (frame.channels() == 3 ? "bgr8" : "mono8"));
     msg->header(content.header());
     projector_pub_->publish(std::move(msg));
   }
@@ -475,8 +495,9 @@ class ProjectionCheckComponent : public rt::Node {
     CheckRecord record;
     record.marks = pending_->drawing.marks;
     for (auto& m : record.marks)
-      m.outcome = Outcome::failure(Code::stale, "the tag detections, pose or ground truth of the marks frame did not "
-                                                "come within measure_timeout_s");
+      m.outcome = Outcome::failure(Code::stale,
+                                   "the tag detections, pose or ground truth of the marks frame did not "
+                                   "come within measure_timeout_s");
     record.outcome = Outcome::failure(Code::stale, "marks frame not measured in time");
     finish(record, *pending_);
     pending_.reset();
@@ -512,7 +533,8 @@ class ProjectionCheckComponent : public rt::Node {
     bool first = true;
     for (const MarkRecord& m : record.marks) {
       if (!m.outcome.usable()) continue;
-      const auto s = std::find_if(surfaces_.begin(), surfaces_.end(), [&](const auto& x) { return x.name == m.surface; });
+      const auto s =
+          std::find_if(surfaces_.begin(), surfaces_.end(), [&](const auto& x) { return x.name == m.surface; });
       if (s == surfaces_.end()) continue;
       const Eigen::Vector3d normal = s->T_world_surface.linear().col(2);
       if (first) {
@@ -603,7 +625,6 @@ class ProjectionCheckComponent : public rt::Node {
     logger().warn(fmt, args...);
   }
 
-
   node_common::SettingsParameters<CheckNodeSettings> node_settings_;
   node_common::SettingsParameters<CheckScheduleSettings> schedule_settings_;
   node_common::SettingsParameters<DetectionSettings> detection_settings_;
@@ -654,7 +675,8 @@ class ProjectionCheckComponent : public rt::Node {
   std::shared_ptr<rt::Publisher<tf2_msgs::msg::TFMessage>> corrected_tf_pub_;
   std::shared_ptr<rt::Subscription<ImageMsg>> content_sub_, camera_sub_;
   std::shared_ptr<rt::Subscription<mpar_msgs::msg::TrackingStatus>> pose_sub_;
-  std::shared_ptr<rt::Subscription<sensor_msgs::msg::CameraInfo>> projector_info_sub_, camera_info_sub_, truth_info_sub_;
+  std::shared_ptr<rt::Subscription<sensor_msgs::msg::CameraInfo>> projector_info_sub_, camera_info_sub_,
+      truth_info_sub_;
   std::shared_ptr<rt::Subscription<tf2_msgs::msg::TFMessage>> tf_static_sub_, truth_tf_sub_;
   std::shared_ptr<rt::Subscription<apriltag_msgs::msg::AprilTagDetectionArray>> detections_sub_;
   std::shared_ptr<rt::Subscription<std_msgs::msg::Header>> trigger_sub_;

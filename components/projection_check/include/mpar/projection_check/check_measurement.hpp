@@ -60,10 +60,10 @@ struct CheckObservation {
   cv::Mat reference;  ///< camera frame that showed the dark frame (mono8 or bgr8)
   cv::Mat marks;      ///< camera frame that showed the marks (same size and type)
   planar_pose::CameraInfo camera;
-  std::vector<apriltag::Detection> detections;  ///< physical tags in the marks frame
+  std::vector<apriltag::Detection> detections;                                 ///< physical tags in the marks frame
   Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();            ///< tracked, marks frame
   Eigen::Isometry3d T_world_camera_reference = Eigen::Isometry3d::Identity();  ///< tracked, reference frame
-  std::optional<ProjectorTruth> truth;  ///< simulator only
+  std::optional<ProjectorTruth> truth;                                         ///< simulator only
 };
 
 /// The gates of a measurement.

@@ -43,8 +43,8 @@ struct CheckSurface {
 ///     - name: wall
 ///       mapping: homography            # or ray_cast
 ///       T_world_surface: {translation_m: [0, 0, 0], rotation_rpy_deg: [0, 0, 0]}   # optional, identity
-///       dots: {rows: 2, cols: 7, origin_x_m: -0.42, origin_y_m: 0.16, width_m: 0.84, height_m: 0.19, mark_radius_mm: 6}
-///       projected_tag: {id: 20, centre_x_m: 0.0, centre_y_m: 0.255, edge_m: 0.08}   # optional
+///       dots: {rows: 2, cols: 7, origin_x_m: -0.42, origin_y_m: 0.16, width_m: 0.84, height_m: 0.19, mark_radius_mm:
+///       6} projected_tag: {id: 20, centre_x_m: 0.0, centre_y_m: 0.255, edge_m: 0.08}   # optional
 /// Rotation R = Rz(yaw) Ry(pitch) Rx(roll) of [roll, pitch, yaw]. Throws std::invalid_argument
 /// naming the file, the key and the rule for every violation (unknown key, missing field, a
 /// settings rule, a duplicate name, a homography surface that is not the identity).
@@ -60,6 +60,10 @@ struct CheckNodeSettings {
   /// The as-planned model (a BIM parameter file): a mark one of its meshes hides from the
   /// projector is not drawn, one it hides from the camera not measured. Empty: no occlusion test.
   std::string bim_file;
+  /// The given calibration from files instead of the latched topics (projector/camera_info and
+  /// tf_static camera_frame -> projector_frame), as on the hardware bringup. Empty: the topics.
+  std::string projector_info_file;
+  std::string extrinsics_file;
   std::string run_label = "run";  ///< the CSV's `run` column (e.g. "given+correction")
   std::string csv_file;           ///< one row per mark per check; empty = none
   std::string report_dir;         ///< the report written when the node stops; empty = none
