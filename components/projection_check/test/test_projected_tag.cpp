@@ -16,6 +16,8 @@
 
 #include <mpar/apriltag_detector/tag_image.hpp>
 
+#include <mpar/planar_pose/camera_info.hpp>
+
 #include "check_scene.hpp"
 #include "mpar/projection_check/marks.hpp"
 #include "mpar/projection_check/projected_tag.hpp"
@@ -306,6 +308,51 @@ TEST(ProjectedTag, ThinQuietZoneOverADarkPatchOfThePoster) {
   for (const auto& m : d.corners) EXPECT_TRUE(m.outcome.ok()) << m.outcome.to_string();
   EXPECT_LT(e.rms_px, 0.25);  // measured 0.077
   EXPECT_LT(e.max_px, 0.35);  // measured 0.116
+}
+
+TEST(ProjectedTag, LensDistortion) {
+  // The tag 310 px off the image centre of a camera with k1 = -0.15, k2 = 0.05 (12 px of
+  // distortion there): its sides are straight in the ideal image, slightly curved in the frame.
+  const ProjectedTagSettings s;
+  ProjectedTagSettings aim = s;  // the camera looks 0.45 m left of and 0.25 m below the tag
+  aim.centre_x_m -= 0.45;
+  aim.centre_y_m -= 0.25;
+  test::Rig rig = rig_at(1.0, 0.0, aim);
+  rig.camera.D = {-0.15, 0.05, 0.0, 0.0, 0.0};
+  cv::Mat projector = cv::Mat::zeros(rig.projector_size, CV_8UC1);
+  ASSERT_TRUE(render_projected_tag(s, rig.H_projector_surface(), projector).outcome.ok());
+  const test::Frames ideal = test::render_frames(rig, rig.H_projector_surface(), projector, realistic());
+  // The distorted frame: each of its pixels shows the ideal image at its undistorted position.
+  std::vector<Eigen::Vector2d> pixels;
+  for (int y = 0; y < rig.camera.height_px; ++y)
+    for (int x = 0; x < rig.camera.width_px; ++x) pixels.emplace_back(x, y);
+  const std::vector<Eigen::Vector2d> sources = planar_pose::undistort_pixels(rig.camera, pixels);
+  cv::Mat map_x(ideal.marks.size(), CV_32F), map_y(ideal.marks.size(), CV_32F);
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    map_x.at<float>(static_cast<int>(i)) = static_cast<float>(sources[i].x());
+    map_y.at<float>(static_cast<int>(i)) = static_cast<float>(sources[i].y());
+  }
+  cv::Mat marks, reference;
+  cv::remap(ideal.marks, marks, map_x, map_y, cv::INTER_LINEAR);
+  cv::remap(ideal.reference, reference, map_x, map_y, cv::INTER_LINEAR);
+  std::vector<Eigen::Vector2d> truth_ideal;
+  for (const auto& p : planned_tag_corners(s))
+    truth_ideal.push_back((rig.H_camera_surface() * p.homogeneous()).hnormalized());
+  const std::vector<Eigen::Vector2d> truth = planar_pose::distort_pixels(rig.camera, truth_ideal);
+  std::vector<Eigen::Vector2d> predicted;
+  for (int k = 0; k < 4; ++k) predicted.push_back(truth[k] + Eigen::Vector2d(3.0 * std::cos(k), -2.0));
+  ProjectedTagDetector detector(s, apriltag::DetectorSettings{});
+  const ProjectedTagDetection d = detector.detect(marks, reference, predicted);
+  double sum_sq = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_TRUE(d.corners[k].outcome.ok()) << d.corners[k].outcome.to_string();
+    sum_sq += (d.corners[k].camera_px - truth[k]).squaredNorm();
+  }
+  const double rms_px = std::sqrt(sum_sq / 4);
+  std::printf("[ figures  ] k1 -0.15, 310 px off centre: RMS %.3f px\n", rms_px);
+  // Measured 0.045 px: the sides' curvature over a tag's 48 px is far below the noise (fitting them
+  // in the undistorted image instead gave 0.055 px), so the fit stays in the frame's pixels.
+  EXPECT_LT(rms_px, 0.14);
 }
 
 TEST(ProjectedTag, PartlyHiddenIsNotOk) {
