@@ -10,8 +10,11 @@
 
 #include <mpar/testing/readme_parameters.hpp>
 
+#include "mpar/projection_check/check_sequencer.hpp"
+#include "mpar/projection_check/check_settings.hpp"
 #include "mpar/projection_check/mark_detection.hpp"
 #include "mpar/projection_check/marks.hpp"
+#include "mpar/projection_check/projected_tag.hpp"
 #include "mpar/projection_check/world_mapping.hpp"
 
 namespace mpar::projection_check {
@@ -24,6 +27,12 @@ TEST(ProjectionCheckParameters, ReadmeTablesAreTheTables) {
                                                         params::markdown_table(detection_parameters())));
   EXPECT_TRUE(mpar::testing::readme_has_parameter_table(MPAR_COMPONENT_README, "projection_check_world_mapping",
                                                         params::markdown_table(world_mapping_parameters())));
+  EXPECT_TRUE(mpar::testing::readme_has_parameter_table(MPAR_COMPONENT_README, "projection_check_node",
+                                                        params::markdown_table(check_node_parameters())));
+  EXPECT_TRUE(mpar::testing::readme_has_parameter_table(MPAR_COMPONENT_README, "projection_check_schedule",
+                                                        params::markdown_table(check_schedule_parameters())));
+  EXPECT_TRUE(mpar::testing::readme_has_parameter_table(MPAR_COMPONENT_README, "projection_check_projected_tag",
+                                                        params::markdown_table(projected_tag_parameters())));
 }
 
 template <class S>
@@ -37,6 +46,9 @@ TEST(ProjectionCheckParameters, DefaultsObeyTheTables) {
   expect_defaults_obey(mark_parameters());
   expect_defaults_obey(detection_parameters());
   expect_defaults_obey(world_mapping_parameters());
+  expect_defaults_obey(check_node_parameters());
+  expect_defaults_obey(check_schedule_parameters());
+  expect_defaults_obey(projected_tag_parameters());
   EXPECT_NO_THROW(MarkSettings{}.validate());
   EXPECT_NO_THROW(DetectionSettings{}.validate());
   EXPECT_NO_THROW(WorldMappingSettings{}.validate());
