@@ -37,6 +37,8 @@ BENCHES = [
      "components/projection_planar/bench/bench_planar_pipeline.cpp"),
     ("projection_check", "bench_projection_check", ["--json", "JSON_FILE"], 300,
      "components/projection_check/bench/bench_projection_check.cpp"),
+    ("projection_report", "bench_projection_report", ["--json", "JSON_FILE"], 300,
+     "components/projection_report/bench/bench_projection_report.cpp"),
     ("bim_model", "bench_bim_model", ["--json", "JSON_FILE"], 300, "components/bim_model/bench/bench_bim_model.cpp"),
     ("renderer", "bench_renderer", ["--json", "JSON_FILE"], 300, "components/renderer/bench/bench_renderer.cpp"),
     ("sim_rig_planar", "bench_sim_rig", ["120", "--json", "JSON_FILE"], 300, "components/sim_rig/bench/bench_sim_rig.cpp"),
