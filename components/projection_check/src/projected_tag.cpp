@@ -314,13 +314,6 @@ bool intersect(const Line& a, const Line& b, Eigen::Vector2d& out) {
   return out.allFinite();
 }
 
-// Sub-pixel corners from the lit quiet zone. Along each side of the quad `c` (libapriltag's
-// corners) the profile of the difference image `D` on the outward normal rises at the border's
-// outer edge and falls at the quiet zone's outer edge; each crossing of the 50 % level between the
-// lit ring and the dark on that side. The camera's response curve (gamma) and the blur move both
-// crossings towards the dark by the same amount, so their midpoint, on the ring's centre line, does
-// not move: one line per side through the midpoints, the ring's centre-line square as the lines'
-// intersections, and the border corners from it through the homography of the tag's cells.
 // The homography taking four points `from` to `to` exactly (h33 = 1), in double.
 bool homography_of_four(const std::array<Eigen::Vector2d, 4>& from, const std::array<Eigen::Vector2d, 4>& to,
                         Eigen::Matrix3d& H) {
@@ -340,6 +333,13 @@ bool homography_of_four(const std::array<Eigen::Vector2d, 4>& from, const std::a
   return H.allFinite();
 }
 
+// Sub-pixel corners from the lit quiet zone. Along each side of the quad `c` (libapriltag's
+// corners) the profile of the difference image `D` on the outward normal rises at the border's
+// outer edge and falls at the quiet zone's outer edge; each crossing of the 50 % level between the
+// lit ring and the dark on that side. The camera's response curve (gamma) and the blur move both
+// crossings towards the dark by the same amount, so their midpoint, on the ring's centre line, does
+// not move: one line per side through the midpoints, the ring's centre-line square as the lines'
+// intersections, and the border corners from it through the homography of the tag's cells.
 struct Refinement {
   std::array<Eigen::Vector2d, 4> corners;
   double rms_px = 0.0;   // midpoints about their lines
