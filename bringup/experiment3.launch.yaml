@@ -6,6 +6,7 @@
 # (HTML, SVG figures, summary) is written when the run ends.
 #   mpar_launch bringup/experiment3.launch.yaml [rig_file:=params/sim_rig_experiment3_given.yaml]
 #     [calibration_dir:=DIR] [correction:=true] [run_label:=given] [output_dir:=experiment3_output] [frames:=324]
+#     [check_mode:=dedicated|interleaved|on_request] [check_period:=30]
 # The default rig file tells the pipeline the simulator's true calibration; the _given one a
 # calibration off by 1 % projector focal length, 2 mm and 0.3 deg; calibration_dir: what
 # mpar_calibrate estimated. correction:=true feeds the marks back into the projector calibration.
@@ -17,6 +18,8 @@ launch:
   - arg: {name: rig_file, default: params/sim_rig_experiment3.yaml, description: "the simulated rig and the calibration it tells the pipeline"}
   - arg: {name: calibration_dir, default: "", description: "folder of mpar_calibrate's files the pipeline is told instead"}
   - arg: {name: correction, default: "false", description: "true: the camera-measured marks correct the projector calibration"}
+  - arg: {name: check_mode, default: dedicated, description: "dedicated (checks only) | interleaved (a check after every check_period content frames) | on_request"}
+  - arg: {name: check_period, default: "30", description: "content frames between two checks (interleaved)"}
   - arg: {name: run_label, default: true_calibration, description: "the CSV run column (true_calibration, given, given+correction, estimated; a YAML bool or number is refused)"}
   - node_container:
       pkg: mpar
@@ -59,6 +62,8 @@ launch:
             - {from: $(var params)}
             - {name: run_label, value: $(var run_label)}
             - {name: correction, value: $(var correction)}
+            - {name: schedule.mode, value: $(var check_mode)}
+            - {name: schedule.period_frames, value: $(var check_period)}
             - {name: csv_file, value: $(var output_dir)/projection_check.csv}
             - {name: report_dir, value: $(var output_dir)/report}
         - {pkg: mpar, plugin: mpar::projector_output::ProjectorOutputComponent, name: projector_output, param: [{from: $(var params)}]}

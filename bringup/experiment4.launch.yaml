@@ -5,7 +5,7 @@
 # to their as-planned plane by the tracked camera pose's ray; written with the simulator's truth
 # beside them; the report (HTML, SVG figures, summary) is written when the run ends.
 #   mpar_launch bringup/experiment4.launch.yaml [rig_file:=FILE] [calibration_dir:=DIR]
-#     [correction:=true] [run_label:=true] [output_dir:=experiment4_output] [frames:=135]
+#     [correction:=true] [run_label:=my_run] [output_dir:=experiment4_output] [frames:=135]
 launch:
   - arg: {name: ns, default: /mpar}
   - arg: {name: params, default: $(find-pkg-share mpar)/params/experiment4.yaml}

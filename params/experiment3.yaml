@@ -1,7 +1,7 @@
 # Parameters of the paper's experiment 3 measured by the camera (bringup/experiment3.launch.yaml,
 # issue 14): the sim_planar pipeline (params/sim_planar.yaml) with projection_check between the
-# projection and the projector, in dedicated mode: every frame pair is a check (dark reference,
-# then the marks), so each 0.2 s dwell of the sweep gives two or three checks.
+# projection and the projector, by default in dedicated mode: every frame pair is a check (dark
+# reference, then the marks), so each 0.2 s dwell of the sweep gives two or three checks.
 # Relative paths are resolved against the package share directory.
 /**:
   ros__parameters:
@@ -48,4 +48,4 @@ projection_evaluator:
 projection_check:
   ros__parameters:
     ground_truth: true          # the simulator's truth beside the camera's measurement (validation)
-    schedule.mode: dedicated
+    schedule.mode: dedicated    # the launch file's check_mode:= sets it

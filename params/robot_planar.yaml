@@ -38,8 +38,6 @@ projection_check:
     # switch: frames stamped within 100 ms, and the first one after, are not taken as showing it.
     schedule.display_latency_s: 0.1
     schedule.settle_frames: 1
-    # Real detector corners for the projected tag (the sim files tune it for rendered views).
-    tag_detector.adaptive_decimation: false
 
 projector_output:
   ros__parameters:

@@ -9,7 +9,7 @@ Each bench writes its figures with `--json FILE` (the AprilTag sweep with `--out
 the commit (and whether the tree had uncommitted changes), the machine, the load average before and
 after, the date, and one section per bench with its tables and targets. DDS benches talk over
 loopback only: ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST is exported for every bench.
-A whole run took 7.5 minutes on the 2-core development machine (load average 2.3-4.3).
+A whole run took 5.1 minutes on the 2-core development machine (load average 0.5-2.4).
 
 Standard library only (python3 >= 3.8).
 """

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -73,6 +74,7 @@ double median(std::vector<double> v) {
 struct LaunchRun {
   std::vector<CsvRow> rows;
   std::string log;
+  std::string dir;
 };
 
 LaunchRun run_experiment(const std::string& experiment, const std::string& frames, const std::string& name,
@@ -84,6 +86,7 @@ LaunchRun run_experiment(const std::string& experiment, const std::string& frame
   args.insert(args.end(), extra.begin(), extra.end());
   const int code = run_launch(args, log, 600);
   LaunchRun r;
+  r.dir = dir;
   r.log = slurp(log);
   EXPECT_EQ(code, 0) << r.log;
   r.rows = read_rows(dir + "/projection_check.csv");
@@ -149,18 +152,25 @@ TEST(Experiment3, CameraMeasurementAgreesWithTheTruth) {
 // the camera sees it as the truth does; with correction the error comes down within 3 s of sim
 // time and stays down through the rest of the sweep.
 TEST(Experiment3, CorrectionOfTheGivenCalibration) {
-  const LaunchRun given =
-      run_experiment3("given", {"rig_file:=params/sim_rig_experiment3_given.yaml", "run_label:=given"});
+  // This run interleaves the checks with the content: a check (dark, marks) after every 4 frames.
+  const LaunchRun given = run_experiment3("given", {"rig_file:=params/sim_rig_experiment3_given.yaml",
+                                                    "run_label:=given", "check_mode:=interleaved", "check_period:=4"});
   const Errors g = errors_of(given.rows);
+  std::set<std::string> checks;
+  for (const CsvRow& r : given.rows) checks.insert(r.at("check"));
   const LaunchRun fixed = run_experiment3("corrected", {"rig_file:=params/sim_rig_experiment3_given.yaml",
                                                         "run_label:=given+correction", "correction:=true"});
   const Errors c = errors_of(fixed.rows, 3.0);
   int applied = 0;
   for (const CsvRow& r : fixed.rows) applied = std::max(applied, std::stoi(r.at("corrections_applied")));
   std::printf(
-      "given: camera median %.3f mm, truth %.3f mm; given+correction after 3 s: camera median %.3f mm, "
-      "truth %.3f mm, %d corrections\n",
-      median(g.measured_mm), median(g.truth_mm), median(c.measured_mm), median(c.truth_mm), applied);
+      "given (interleaved): %zu checks, camera median %.3f mm, truth %.3f mm, |camera - truth| %.3f mm; "
+      "given+correction after 3 s: camera median %.3f mm, truth %.3f mm, %d corrections\n",
+      checks.size(), median(g.measured_mm), median(g.truth_mm), median(g.difference_mm), median(c.measured_mm),
+      median(c.truth_mm), applied);
+  // 324 frames, a check taking 2 of every 6: about 54.
+  EXPECT_GE(checks.size(), 40u);
+  EXPECT_LE(checks.size(), 60u);
   ASSERT_GT(g.measured, 0) << given.log;
   ASSERT_GT(c.measured, 0) << fixed.log;
   // Measured 2026-12-18, two runs: given 5.09 mm (truth) / 4.85-4.86 mm (camera); corrected after
@@ -171,6 +181,18 @@ TEST(Experiment3, CorrectionOfTheGivenCalibration) {
   EXPECT_GE(applied, 1);
   EXPECT_LE(median(c.truth_mm), 1.0);
   EXPECT_LE(median(c.measured_mm), 1.0);
+  // The correction reached the pipeline, not only the check's own marks: the evaluator's truth of
+  // the content (drawn by projection_planar from planar_pose's pose, both on correction/ topics)
+  // over the whole sweep. Measured: given 4.91 mm, corrected 0.173 mm (a few frames before
+  // the first correction are in it).
+  const auto given_content = mpar_test::read_csv(given.dir + "/projection_error.csv");
+  const auto fixed_content = mpar_test::read_csv(fixed.dir + "/projection_error.csv");
+  ASSERT_EQ(fixed_content.count("pose/tracking"), 1u) << fixed.log;
+  const double content_given_mm = given_content.at("pose/tracking").at("all/all").median_mm;
+  const double content_fixed_mm = fixed_content.at("pose/tracking").at("all/all").median_mm;
+  std::printf("content (evaluator): given %.3f mm, given+correction %.3f mm\n", content_given_mm, content_fixed_mm);
+  EXPECT_GE(content_given_mm, 2.0);
+  EXPECT_LE(content_fixed_mm, 1.0);
 }
 
 // The corner: dots on the floor and both walls, mapped by the ICP pose's ray onto each plane.

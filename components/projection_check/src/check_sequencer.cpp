@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 namespace mpar::projection_check {
 
@@ -28,7 +30,12 @@ const params::Table<CheckScheduleSettings>& check_schedule_parameters() {
 }
 
 void CheckScheduleSettings::validate(const std::string& source) const {
-  params::throw_if_any(source, params::violations(check_schedule_parameters(), *this));
+  std::vector<std::string> errors = params::violations(check_schedule_parameters(), *this);
+  // A check frame must be seen before it is abandoned.
+  if (errors.empty() && !(max_wait_s > display_latency_s))
+    errors.push_back("max_wait_s = " + std::to_string(max_wait_s) + ": must be above display_latency_s (" +
+                     std::to_string(display_latency_s) + ")");
+  params::throw_if_any(source, errors);
 }
 
 CheckSequencer::CheckSequencer(const CheckScheduleSettings& settings) : settings_(settings) {
@@ -58,9 +65,14 @@ FrameChoice CheckSequencer::on_content_frame(std::int64_t stamp_ns, std::int64_t
       }
       return FrameChoice::dark;
     case Phase::marks_due:
-      phase_ = Phase::marks_shown;
+      phase_ = Phase::marks_drawing;
       shown_ns_ = out_ns;
-      frames_after_shown_ = 0;
+      return FrameChoice::marks;
+    case Phase::marks_drawing:
+      if (out_ns - shown_ns_ > max_wait_ns) {
+        drop("the marks could not be drawn within max_wait_s");
+        return FrameChoice::content;
+      }
       return FrameChoice::marks;
     case Phase::marks_shown:
       if (out_ns - shown_ns_ > max_wait_ns) {
@@ -77,6 +89,13 @@ void CheckSequencer::drop(const std::string& reason) {
   content_since_check_ = 0;
   ++abandoned_;
   last_abort_ = reason;
+}
+
+void CheckSequencer::marks_sent(std::int64_t out_ns) {
+  if (phase_ != Phase::marks_drawing) return;
+  phase_ = Phase::marks_shown;
+  shown_ns_ = out_ns;
+  frames_after_shown_ = 0;
 }
 
 void CheckSequencer::abort(const std::string& reason) {

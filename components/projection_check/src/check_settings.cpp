@@ -81,7 +81,11 @@ std::vector<CheckSurface> parse_check_surfaces(const std::string& text, const st
     if (!reader.check_map(n, path, {"name", "mapping", "T_world_surface", "dots", "projected_tag"})) continue;
     CheckSurface s;
     s.name = reader.text(n, path, "name").value_or("");
-    if (!s.name.empty() && !names.insert(s.name).second) reader.error(path + ".name", "'" + s.name + "' is used twice");
+    if (s.name.empty()) {
+      reader.error(path + ".name", "must not be empty");
+    } else if (!names.insert(s.name).second) {
+      reader.error(path + ".name", "'" + s.name + "' is used twice");
+    }
     const std::string mapping = reader.text(n, path, "mapping").value_or("homography");
     if (mapping == "homography") {
       s.mapping = SurfaceMapping::homography;
@@ -117,6 +121,11 @@ std::vector<CheckSurface> parse_check_surfaces(const std::string& text, const st
     if (reader.has(n, "projected_tag")) {
       s.has_tag = true;
       s.tag = read_block(reader, n["projected_tag"], path + ".projected_tag", projected_tag_parameters());
+      try {
+        s.tag.validate(path + ".projected_tag");
+      } catch (const std::invalid_argument& e) {
+        reader.error(path + ".projected_tag", e.what());
+      }
     }
     out.push_back(s);
   }
@@ -164,6 +173,7 @@ const params::Table<CheckNodeSettings>& check_node_parameters() {
 void CheckNodeSettings::validate(const std::string& source) const {
   std::vector<std::string> errors = params::violations(check_node_parameters(), *this);
   if (surfaces_file.empty()) errors.push_back("surfaces_file = '': must name a file");
+  if (run_label.empty()) errors.push_back("run_label = '': must not be empty (the report groups by it)");
   params::throw_if_any(source, errors);
 }
 

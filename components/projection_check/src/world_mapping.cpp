@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "mpar/projection_check/world_mapping.hpp"
 
+#include "mpar/projection_check/surface_mapping.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -115,37 +117,10 @@ SurfaceHomography estimate_surface_homography(const std::vector<apriltag::Detect
 
 std::vector<MarkError> mark_errors(const MarkLayout& layout, const std::vector<DetectedMark>& detected,
                                    const SurfaceHomography& homography, const planar_pose::CameraInfo& camera) {
-  if (detected.size() != layout.marks().size()) {
-    throw std::invalid_argument("mark_errors: " + std::to_string(detected.size()) + " detections for " +
-                                std::to_string(layout.marks().size()) + " planned marks");
-  }
-  std::vector<MarkError> out;
-  std::vector<Eigen::Vector2d> pixels;
-  for (const auto& d : detected) pixels.push_back(d.outcome.usable() ? d.camera_px : Eigen::Vector2d::Zero());
-  const std::vector<Eigen::Vector2d> ideal =
-      homography.outcome.usable() ? planar_pose::undistort_pixels(camera, pixels) : pixels;
-  for (std::size_t i = 0; i < detected.size(); ++i) {
-    MarkError e;
-    e.index = layout.marks()[i].index;
-    e.planned_m = layout.marks()[i].surface_m;
-    if (!detected[i].outcome.usable()) {
-      e.outcome = detected[i].outcome;
-    } else if (!homography.outcome.usable()) {
-      e.outcome = Outcome::failure(Code::not_initialised, "no usable H_w^c: " + homography.outcome.to_string());
-    } else {
-      e.measured_m = camera_to_surface(homography.H_surface_camera, ideal[i]);
-      if (!e.measured_m.allFinite()) {
-        e.outcome = Outcome::failure(Code::invalid_input, "mark " + std::to_string(e.index) + " maps to infinity");
-      } else {
-        e.outcome = detected[i].outcome;
-        e.error_x_mm = 1000.0 * (e.measured_m.x() - e.planned_m.x());
-        e.error_y_mm = 1000.0 * (e.measured_m.y() - e.planned_m.y());
-        e.error_mm = std::hypot(e.error_x_mm, e.error_y_mm);
-      }
-    }
-    out.push_back(e);
-  }
-  return out;
+  // The layout's index is its position, so the generic form over planned points is this one.
+  std::vector<Eigen::Vector2d> planned;
+  for (const PlannedMark& m : layout.marks()) planned.push_back(m.surface_m);
+  return mark_errors(planned, detected, homography, camera);
 }
 
 ErrorSummary summarise(const std::vector<MarkError>& errors) {

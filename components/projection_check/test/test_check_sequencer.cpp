@@ -26,6 +26,7 @@ TEST(CheckSequencer, LockStepInterleavedReplacesTwoFramesAfterEachPeriod) {
   for (int k = 0; k < 10; ++k) {
     roles.push_back(seq.on_camera_frame(k * kFrameNs));
     shown.push_back(seq.on_content_frame(k * kFrameNs, k * kFrameNs));
+    if (shown.back() == FrameChoice::marks) seq.marks_sent(k * kFrameNs);
   }
   using F = FrameChoice;
   using R = CameraRole;
@@ -44,7 +45,9 @@ TEST(CheckSequencer, DedicatedChecksBackToBack) {
   for (int k = 0; k < 20; ++k) {
     const CameraRole r = seq.on_camera_frame(k * kFrameNs);
     marks += r == CameraRole::marks ? 1 : 0;
-    content += seq.on_content_frame(k * kFrameNs, k * kFrameNs) == FrameChoice::content ? 1 : 0;
+    const FrameChoice c = seq.on_content_frame(k * kFrameNs, k * kFrameNs);
+    content += c == FrameChoice::content ? 1 : 0;
+    if (c == FrameChoice::marks) seq.marks_sent(k * kFrameNs);
   }
   EXPECT_EQ(content, 0);
   EXPECT_EQ(marks, 9);  // frames 1..19 alternate reference / marks
@@ -57,8 +60,22 @@ TEST(CheckSequencer, OnRequestOnlyWhenAsked) {
   EXPECT_EQ(seq.on_content_frame(5 * kFrameNs, 5 * kFrameNs), FrameChoice::dark);
   EXPECT_EQ(seq.on_camera_frame(6 * kFrameNs), CameraRole::reference);
   EXPECT_EQ(seq.on_content_frame(6 * kFrameNs, 6 * kFrameNs), FrameChoice::marks);
+  seq.marks_sent(6 * kFrameNs);
   EXPECT_EQ(seq.on_camera_frame(7 * kFrameNs), CameraRole::marks);
   EXPECT_EQ(seq.on_content_frame(7 * kFrameNs, 7 * kFrameNs), FrameChoice::content);
+}
+
+// The marks wait for their frame's pose: a camera frame before they went out does not show them.
+TEST(CheckSequencer, MarksShowOnlyAfterTheyWentOut) {
+  CheckSequencer seq(schedule(CheckMode::on_request));
+  seq.request();
+  EXPECT_EQ(seq.on_content_frame(0, 0), FrameChoice::dark);
+  EXPECT_EQ(seq.on_camera_frame(kFrameNs), CameraRole::reference);
+  EXPECT_EQ(seq.on_content_frame(kFrameNs, kFrameNs), FrameChoice::marks);  // held for its pose
+  EXPECT_EQ(seq.on_camera_frame(2 * kFrameNs), CameraRole::none);           // shows nothing drawn yet
+  seq.marks_sent(2 * kFrameNs + 1);
+  EXPECT_EQ(seq.on_camera_frame(2 * kFrameNs), CameraRole::none);
+  EXPECT_EQ(seq.on_camera_frame(3 * kFrameNs), CameraRole::marks);
 }
 
 // The content answering a camera frame can reach the node before that camera frame does (two
@@ -72,6 +89,7 @@ TEST(CheckSequencer, ContentBeforeItsCameraFrameKeepsTheProjectorDark) {
   EXPECT_EQ(seq.on_camera_frame(kFrameNs), CameraRole::reference);
   EXPECT_EQ(seq.on_camera_frame(2 * kFrameNs), CameraRole::none);  // shows the second dark frame
   EXPECT_EQ(seq.on_content_frame(2 * kFrameNs, 2 * kFrameNs), FrameChoice::marks);
+  seq.marks_sent(2 * kFrameNs);
   EXPECT_EQ(seq.on_camera_frame(3 * kFrameNs), CameraRole::marks);
 }
 
@@ -115,6 +133,10 @@ TEST(CheckSequencer, RefusesBadSettings) {
   EXPECT_THROW(CheckSequencer{s}, std::invalid_argument);
   s = CheckScheduleSettings{};
   s.max_wait_s = 0.0;
+  EXPECT_THROW(CheckSequencer{s}, std::invalid_argument);
+  s = CheckScheduleSettings{};
+  s.display_latency_s = 0.6;
+  s.max_wait_s = 0.5;  // every check would be abandoned before it is seen
   EXPECT_THROW(CheckSequencer{s}, std::invalid_argument);
 }
 

@@ -57,6 +57,8 @@ TEST(CheckSurfaces, RefusesWithFileKeyAndRule) {
   const std::string dots = "    dots: {rows: 2, cols: 2, width_m: 0.2, height_m: 0.2}\n";
   EXPECT_NE(error_of("surfaces: []\n").find("test.yaml: surfaces: must be a non-empty list"), std::string::npos);
   EXPECT_NE(error_of("surfaces:\n  - name: w\n    colour: red\n" + dots).find("surfaces[0].colour"), std::string::npos);
+  EXPECT_NE(error_of("surfaces:\n  - name: ''\n" + dots).find("surfaces[0].name: must not be empty"),
+            std::string::npos);
   EXPECT_NE(error_of("surfaces:\n  - name: w\n    mapping: guess\n" + dots).find("must be homography or ray_cast"),
             std::string::npos);
   EXPECT_NE(error_of("surfaces:\n  - name: w\n").find("surfaces[0].dots: required"), std::string::npos);

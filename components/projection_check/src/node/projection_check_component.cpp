@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // projection_check component (issue 14): sits between the projection generator and the projector.
 // Content frames (projection/content) pass through to projector/image untouched; a check replaces
-// one frame by a dark reference and the next by the verification marks, drawn for that frame's
-// tracked pose with the calibration in force. The camera frames that show them are measured (the
-// core's measure_check), published on projection_check/errors and written to the CSV; with
+// content by a dark reference until a camera frame has shown it, then by the verification marks
+// (drawn for the frame's tracked pose with the calibration in force) until one has shown them. The camera frames that
+// show them are measured (the core's measure_check), published on projection_check/errors and written to the CSV; with
 // `correction` the corrector turns the marks into a corrected projector calibration, published as
 // correction/projector/camera_info and correction/tf_static (tf_static with camera -> projector
 // replaced) for the pose and projection nodes to use.
@@ -146,6 +146,8 @@ class ProjectionCheckComponent : public rt::Node {
     if (settings_.report_dir.empty() || settings_.csv_file.empty()) return;
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      if (pending_) try_measure();
+      if (pending_) expire_pending();  // the last check is reported, not lost
       csv_.close();
     }
     try {
@@ -223,6 +225,9 @@ class ProjectionCheckComponent : public rt::Node {
           }
           start_correction();
           if (others && started_from_) publish_calibration(given_stamp_);
+          if (others && !have_extrinsics_)
+            warn_limited("tf_static", "tf_static has no %s -> %s (camera_frame, projector_frame): no calibration yet",
+                         settings_.camera_frame.c_str(), settings_.projector_frame.c_str());
         });
     camera_info_sub_ = create_subscription<sensor_msgs::msg::CameraInfo>(
         "camera/camera_info", rt::QoS().keep_last(5),
@@ -325,7 +330,12 @@ class ProjectionCheckComponent : public rt::Node {
   void on_content(const std::shared_ptr<const ImageMsg>& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     const std::int64_t stamp = rt::Time::from_msg(m->header().stamp()).ns;
-    if (held_content_) {  // a newer frame: the one held for its pose will not get it
+    if (held_content_) {
+      if (rt::Time::from_msg(held_content_->header().stamp()).ns == stamp) {
+        held_content_ = m;  // the same frame again (a watchdog or calibration republish): it replaces the held one
+        return;
+      }
+      // A newer frame: the one held for its pose will not get it.
       sequencer_.abort("no tracked pose came for the frame the marks were to be drawn on");
       warn_limited("abort", "check dropped: %s", sequencer_.last_abort().c_str());
       projector_pub_->publish(held_content_);
@@ -335,14 +345,30 @@ class ProjectionCheckComponent : public rt::Node {
       projector_pub_->publish(m);
       return;
     }
-    switch (sequencer_.on_content_frame(stamp, now().ns)) {
+    const std::uint64_t abandoned = sequencer_.abandoned();
+    const FrameChoice choice = sequencer_.on_content_frame(stamp, now().ns);
+    if (sequencer_.abandoned() != abandoned)
+      warn_limited("abandoned", "check dropped: %s (%llu so far)", sequencer_.last_abort().c_str(),
+                   static_cast<unsigned long long>(sequencer_.abandoned()));
+    switch (choice) {
       case FrameChoice::content: projector_pub_->publish(m); return;
       case FrameChoice::dark:
         publish_instead(*m, cv::Mat::zeros(static_cast<int>(m->height()), static_cast<int>(m->width()), CV_8UC1));
         return;
       case FrameChoice::marks:
-        if (drawing_ && drawing_stamp_ns_ >= 0 && showing_marks_) {  // still showing: the same marks again
-          publish_instead(*m, drawing_->image);
+        if (drawing_ && showing_marks_) {
+          // Still waiting for the camera: the same marks again, but only while this frame's pose
+          // is good (the content frame may be the fail-safe's).
+          const auto pose = poses_.find(stamp);
+          if (pose != poses_.end() && pose->second.ok) {
+            publish_instead(*m, drawing_->image);
+          } else {
+            sequencer_.abort("the pose was lost while the marks were shown");
+            warn_limited("abort", "check dropped: %s", sequencer_.last_abort().c_str());
+            drawing_.reset();
+            showing_marks_ = false;
+            projector_pub_->publish(m);
+          }
           return;
         }
         held_content_ = m;
@@ -365,14 +391,21 @@ class ProjectionCheckComponent : public rt::Node {
       return;
     }
     const std::int64_t t0 = rt::steady_now_ns();
-    drawing_ = draw_check(surfaces_, pinhole_of(current_), pose->second.T_world_camera * current_.T_camera_projector,
-                          projector_size_, occluders_);
+    try {
+      drawing_ = draw_check(surfaces_, pinhole_of(current_), pose->second.T_world_camera * current_.T_camera_projector,
+                            projector_size_, occluders_);
+    } catch (const std::exception& e) {
+      sequencer_.abort(std::string("the marks could not be drawn: ") + e.what());
+      warn_limited("draw", "check dropped: %s", sequencer_.last_abort().c_str());
+      projector_pub_->publish(content);
+      return;
+    }
     drawing_T_world_camera_ = pose->second.T_world_camera;
     drawing_calibration_ = current_;
-    drawing_stamp_ns_ = stamp;
     showing_marks_ = true;
     draw_ms_ = static_cast<double>(rt::steady_now_ns() - t0) * 1e-6;
     publish_instead(*content, drawing_->image);
+    sequencer_.marks_sent(std::max(now().ns, stamp));
   }
 
   void publish_instead(const ImageMsg& content, const cv::Mat& mono) {
@@ -406,8 +439,23 @@ class ProjectionCheckComponent : public rt::Node {
     try {
       mono = conv::to_mono8(m).clone();
     } catch (const std::exception& e) {
-      sequencer_.abort(std::string("camera/image_raw: ") + e.what());
-      warn_limited("camera", "check dropped: %s", sequencer_.last_abort().c_str());
+      const std::string why = std::string("camera/image_raw: ") + e.what();
+      if (role == CameraRole::marks && drawing_) {
+        // The marks went out: the check is reported with the reason, not lost.
+        Pending p;
+        p.stamp_ns = stamp;
+        p.drawing = std::move(*drawing_);
+        drawing_.reset();
+        showing_marks_ = false;
+        CheckRecord record;
+        record.marks = p.drawing.marks;
+        for (auto& mark : record.marks) mark.outcome = Outcome::failure(Code::invalid_input, why);
+        record.outcome = Outcome::failure(Code::invalid_input, why);
+        finish(record, p);
+      } else {
+        sequencer_.abort(why);
+        warn_limited("camera", "check dropped: %s", why.c_str());
+      }
       return;
     }
     if (role == CameraRole::reference) {
@@ -418,7 +466,11 @@ class ProjectionCheckComponent : public rt::Node {
       return;
     }
     showing_marks_ = false;
-    if (!drawing_) return;
+    if (!drawing_) {
+      warn_limited("camera", "a camera frame stamped %.3f s was taken as the marks frame with no marks drawn",
+                   static_cast<double>(stamp) * 1e-9);
+      return;
+    }
     if (pending_) expire_pending();  // one measurement at a time: the older one is reported
     Pending p;
     p.marks = mono;
@@ -484,7 +536,14 @@ class ProjectionCheckComponent : public rt::Node {
         m.outcome = Outcome::failure(Code::not_initialised, "no tracked pose for the reference or the marks frame");
       record.outcome = record.marks.empty() ? Outcome{} : record.marks.front().outcome;
     } else {
-      record = measure_check(surfaces_, tag_map_, p.drawing, seen, measure_, tag_detectors_, occluders_);
+      try {
+        record = measure_check(surfaces_, tag_map_, p.drawing, seen, measure_, tag_detectors_, occluders_);
+      } catch (const std::exception& e) {
+        record = CheckRecord{};
+        record.marks = p.drawing.marks;
+        for (auto& m : record.marks) m.outcome = Outcome::failure(Code::internal_error, e.what());
+        record.outcome = Outcome::failure(Code::internal_error, e.what());
+      }
     }
     measure_ms_ = static_cast<double>(rt::steady_now_ns() - t0) * 1e-6;
     finish(record, p);
@@ -492,12 +551,21 @@ class ProjectionCheckComponent : public rt::Node {
   }
 
   void expire_pending() {
+    const Pending& p = *pending_;
+    std::vector<std::string> missing;
+    if (!camera_) missing.push_back("camera/camera_info");
+    if (!poses_.count(p.stamp_ns)) missing.push_back("the marks frame's pose");
+    if (!poses_.count(p.reference_stamp_ns)) missing.push_back("the reference frame's pose");
+    if (needs_detections_ && !detections_.count(p.stamp_ns)) missing.push_back("its tag detections");
+    if (settings_.ground_truth && (!truth_pose_.count(p.stamp_ns) || !truth_K_.count(p.stamp_ns)))
+      missing.push_back("its ground truth");
+    std::string what;
+    for (const auto& x : missing) what += (what.empty() ? "" : ", ") + x;
+    const std::string reason =
+        "not measured: " + (what.empty() ? std::string("a newer marks frame came") : what + " did not come in time");
     CheckRecord record;
     record.marks = pending_->drawing.marks;
-    for (auto& m : record.marks)
-      m.outcome = Outcome::failure(Code::stale,
-                                   "the tag detections, pose or ground truth of the marks frame did not "
-                                   "come within measure_timeout_s");
+    for (auto& m : record.marks) m.outcome = Outcome::failure(Code::stale, reason);
     record.outcome = Outcome::failure(Code::stale, "marks frame not measured in time");
     finish(record, *pending_);
     pending_.reset();
@@ -659,7 +727,6 @@ class ProjectionCheckComponent : public rt::Node {
   std::optional<CheckDrawing> drawing_;
   Eigen::Isometry3d drawing_T_world_camera_ = Eigen::Isometry3d::Identity();
   pc::ProjectorCalibration drawing_calibration_;
-  std::int64_t drawing_stamp_ns_ = -1;
   bool showing_marks_ = false;
   cv::Mat reference_;
   std::int64_t reference_stamp_ns_ = 0;

@@ -20,7 +20,7 @@ struct CameraInfo {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Matrix<double, 3, 4> P = Eigen::Matrix<double, 3, 4>::Zero();
 
-  /// True when every distortion coefficient is zero (or there are none).
+  /// True when a distortion coefficient is not zero (false when all are zero or there are none).
   bool has_distortion() const;
   /// Throws std::invalid_argument listing every violation, prefixed by `source`.
   void validate(const std::string& source = "camera_info") const;

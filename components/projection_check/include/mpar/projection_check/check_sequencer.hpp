@@ -64,6 +64,9 @@ class CheckSequencer {
   /// A content frame is about to go out at `now_ns` (stamped `stamp_ns`): content, or the check
   /// frame to send instead. The frame goes out at max(now_ns, stamp_ns) for the display rule.
   FrameChoice on_content_frame(std::int64_t stamp_ns, std::int64_t now_ns);
+  /// The marks asked for by the last FrameChoice::marks went out at `out_ns` (the node may have to
+  /// wait for the frame's pose before it can draw them): only camera frames after this show them.
+  void marks_sent(std::int64_t out_ns);
   /// The node could not draw the marks it was asked for (no pose for the frame, say): the check is
   /// dropped, the reason kept (last_abort()), and content goes out again.
   void abort(const std::string& reason);
@@ -79,7 +82,7 @@ class CheckSequencer {
   bool idle() const { return phase_ == Phase::idle; }
 
  private:
-  enum class Phase : std::uint8_t { idle, dark_shown, marks_due, marks_shown };
+  enum class Phase : std::uint8_t { idle, dark_shown, marks_due, marks_drawing, marks_shown };
   void drop(const std::string& reason);
 
   CheckScheduleSettings settings_;
