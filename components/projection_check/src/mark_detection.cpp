@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "mpar/projection_check/mark_detection.hpp"
 
+#include "grey_float.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -65,18 +67,6 @@ void DetectionSettings::validate(const std::string& source) const {
 
 namespace {
 
-cv::Mat to_grey_float(const cv::Mat& image) {
-  cv::Mat grey;
-  if (image.channels() == 3) {
-    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  } else {
-    grey = image;
-  }
-  cv::Mat f;
-  grey.convertTo(f, CV_32F);
-  return f;
-}
-
 double median_of(std::vector<float>& v) {
   if (v.empty()) return 0.0;
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
@@ -101,9 +91,9 @@ std::vector<DetectedMark> detect_marks(const cv::Mat& frame, const cv::Mat& refe
     }
     return out;
   }
-  const cv::Mat F = to_grey_float(frame);
+  const cv::Mat F = detail::grey_float(frame);
   cv::Mat D = F.clone();
-  if (!reference.empty()) D -= to_grey_float(reference);
+  if (!reference.empty()) D -= detail::grey_float(reference);
   const cv::Rect image_rect(0, 0, F.cols, F.rows);
   const int sr = settings.search_radius_px;
   const double rc = settings.centroid_radius_px;

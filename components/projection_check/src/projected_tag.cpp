@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "mpar/projection_check/projected_tag.hpp"
 
+#include "grey_float.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -234,18 +236,6 @@ ProjectedTagImage render_projected_tag(const ProjectedTagSettings& settings, con
 }
 
 namespace {
-
-cv::Mat grey_float(const cv::Mat& image) {
-  cv::Mat grey;
-  if (image.channels() == 3) {
-    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  } else {
-    grey = image;
-  }
-  cv::Mat f;
-  grey.convertTo(f, CV_32F);
-  return f;
-}
 
 double quantile_of(std::vector<float>& v, double q) {
   if (v.empty()) return 0.0;
@@ -603,8 +593,8 @@ ProjectedTagDetection ProjectedTagDetector::detect_checked(const cv::Mat& frame,
       image_rect;
   if (roi.width < 8 || roi.height < 8) return fail_all(Code::insufficient_data, "not found (region outside the frame)");
 
-  const cv::Mat F = grey_float(frame(roi));
-  const cv::Mat R = reference.empty() ? cv::Mat() : grey_float(reference(roi));
+  const cv::Mat F = detail::grey_float(frame(roi));
+  const cv::Mat R = reference.empty() ? cv::Mat() : detail::grey_float(reference(roi));
   cv::Mat D = F.clone();
   if (!R.empty()) D -= R;
   const Eigen::Vector2d offset(roi.x, roi.y);
