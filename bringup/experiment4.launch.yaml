@@ -4,8 +4,10 @@
 # dark reference frame, then dots on the floor and both walls, found in the camera frame and taken
 # to their as-planned plane by the tracked camera pose's ray; written with the simulator's truth
 # beside them; the report (HTML, SVG figures, summary) is written when the run ends.
-#   mpar_launch bringup/experiment4.launch.yaml [rig_file:=FILE] [calibration_dir:=DIR]
+#   mpar_launch bringup/experiment4.launch.yaml [rig_file:=params/sim_rig_corner_given.yaml] [calibration_dir:=DIR]
 #     [correction:=true] [run_label:=my_run] [output_dir:=experiment4_output] [frames:=135]
+# The default rig file tells the pipeline the true calibration; the _given one a calibration off by
+# 1 % projector focal length, 2 mm and 0.3 deg; calibration_dir: what mpar_calibrate estimated.
 launch:
   - arg: {name: ns, default: /mpar}
   - arg: {name: params, default: $(find-pkg-share mpar)/params/experiment4.yaml}

@@ -171,7 +171,7 @@ target_compile_definitions(test_sim_calibrate_launch PRIVATE MPAR_BRINGUP_DIR="$
 add_dependencies(test_sim_calibrate_launch mpar_launch mpar_container mpar_sim_rig_component mpar_calibration
                  mpar_calibrate sim_rig
                  mpar_apriltag_detector mpar_planar_pose mpar_projection_planar mpar_projector_output
-                 mpar_projection_evaluator mpar_icp_tracker mpar_projection_render)
+                 mpar_projection_evaluator mpar_icp_tracker mpar_projection_render mpar_projection_check_node)
 
 # Issue 14: the paper's experiments 3 and 4 measured by the rig's camera, and the closed-loop correction.
 mpar_add_gtest(test_experiments SOURCES projection_check/test_experiments.cpp LIBS mpar::runtime TIMEOUT 900)

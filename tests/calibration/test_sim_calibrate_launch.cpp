@@ -3,17 +3,19 @@
 // calibration node in one container, in lock-step; then the same launch in check mode measures
 // the files it wrote (within limits), and a copy whose rig transform was bumped by 0.5 deg
 // (recalibrate). The estimated calibration is compared with the sim's true one, and then used:
-// the planar and the corner closed loops run with it (the sim tells the pipeline the written
-// files instead of its given calibration; it still renders with the true one).
+// the planar and the corner closed loops and experiment 3 measured by the camera run with it (the
+// sim tells the pipeline the written files instead of its given calibration; it still renders
+// with the true one).
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
-#include <unistd.h>
-
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <mpar/calibration/calibration_files.hpp>
 #include <mpar/planar_pose/camera_info.hpp>
@@ -130,6 +132,54 @@ TEST(SimCalibrateLaunch, CalibratesThenChecksTheFilesAndFlagsABumpedRig) {
   EXPECT_GT(icp.points, 300u);    // measured 437
   EXPECT_LE(icp.median_mm, 0.6);  // measured 0.190 (issue: 1.5; the true calibration gives 0.138)
   EXPECT_LE(icp.p95_mm, 1.5);     // measured 0.498
+
+  // Experiment 3 measured by the camera on the estimated calibration (issue 14: the experiments
+  // with the true, the given and the estimated calibration): the check CSV's camera-measured
+  // median of the dots and tag corners, and its agreement with the simulator's truth.
+  const std::string exp3 = dir + "_experiment3";
+  ASSERT_EQ(run_launch({std::string(MPAR_BRINGUP_DIR) + "/experiment3.launch.yaml", "output_dir:=" + exp3,
+                        "calibration_dir:=" + dir, "run_label:=estimated", "ns:=/calibrate_test"},
+                       log, 600),
+            0)
+      << slurp(log);
+  std::vector<double> measured_mm, difference_mm;
+  {
+    std::ifstream in(exp3 + "/projection_check.csv");
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> header;
+    for (std::stringstream h(line); std::getline(h, line, ',');) header.push_back(line);
+    const auto column = [&](const char* name) {
+      return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+    };
+    const std::size_t e = column("error_mm"), ex = column("error_x_mm"), ey = column("error_y_mm"),
+                      tx = column("truth_error_x_mm"), ty = column("truth_error_y_mm");
+    ASSERT_LT(ty, header.size());
+    while (std::getline(in, line)) {
+      // Reasons may hold quoted commas: only rows without quotes are split here (measured rows
+      // have an empty reason).
+      if (line.find('"') != std::string::npos) continue;
+      std::vector<std::string> cells;
+      std::stringstream row(line);
+      for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+      cells.resize(header.size());
+      if (cells[e].empty() || cells[tx].empty()) continue;
+      measured_mm.push_back(std::stod(cells[e]));
+      difference_mm.push_back(
+          std::hypot(std::stod(cells[ex]) - std::stod(cells[tx]), std::stod(cells[ey]) - std::stod(cells[ty])));
+    }
+  }
+  ASSERT_GT(measured_mm.size(), 500u) << slurp(log);
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  std::printf(
+      "experiment 3, estimated calibration: %zu marks measured, camera median %.3f mm, |camera - truth| "
+      "%.3f mm\n",
+      measured_mm.size(), median(measured_mm), median(difference_mm));
+  EXPECT_LE(median(measured_mm), 1.0);    // measured 0.201 (the issue's bound)
+  EXPECT_LE(median(difference_mm), 0.3);  // measured 0.256 (the issue's bound)
 }
 
 // mpar_calibrate itself, in its own process next to a sim_rig process (DDS between them), with

@@ -314,6 +314,7 @@ TEST(RobotPlanarParams, LaunchFileComposesTheHardwarePipelineFromThatFile) {
       {"apriltag_detector", "mpar::apriltag::AprilTagDetectorComponent"},
       {"planar_pose", "mpar::planar_pose::PlanarPoseComponent"},
       {"projection_planar", "mpar::projection_planar::ProjectionPlanarComponent"},
+      {"projection_check", "mpar::projection_check::ProjectionCheckComponent"},
       {"projector_output", "mpar::projector_output::ProjectorOutputComponent"}};
   EXPECT_EQ(plugin_of, expected);
   for (const auto& [name, plugin] : expected) EXPECT_TRUE(params[name]["ros__parameters"]) << name << " has no section";
@@ -324,7 +325,9 @@ TEST(RobotPlanarParams, LaunchFileComposesTheHardwarePipelineFromThatFile) {
                                                         {"projection_planar", "projector_info_file"},
                                                         {"planar_pose", "extrinsics_file"},
                                                         {"planar_pose", "tag_map_file"},
-                                                        {"projection_planar", "content_file"}}) {
+                                                        {"projection_planar", "content_file"},
+                                                        {"projection_check", "projector_info_file"},
+                                                        {"projection_check", "extrinsics_file"}}) {
     // A key the file leaves out takes the node's default (checked by that component's tests).
     const YAML::Node value = params[node]["ros__parameters"][key];
     if (!value) continue;
