@@ -15,7 +15,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include <mpar/calibration/calibration_files.hpp>
 #include <mpar/planar_pose/camera_info.hpp>
@@ -143,32 +142,14 @@ TEST(SimCalibrateLaunch, CalibratesThenChecksTheFilesAndFlagsABumpedRig) {
             0)
       << slurp(log);
   std::vector<double> measured_mm, difference_mm;
-  {
-    std::ifstream in(exp3 + "/projection_check.csv");
-    std::string line;
-    std::getline(in, line);
-    std::vector<std::string> header;
-    for (std::stringstream h(line); std::getline(h, line, ',');) header.push_back(line);
-    const auto column = [&](const char* name) {
-      return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
-    };
-    const std::size_t e = column("error_mm"), ex = column("error_x_mm"), ey = column("error_y_mm"),
-                      tx = column("truth_error_x_mm"), ty = column("truth_error_y_mm");
-    ASSERT_LT(ty, header.size());
-    while (std::getline(in, line)) {
-      // Reasons may hold quoted commas: only rows without quotes are split here (measured rows
-      // have an empty reason).
-      if (line.find('"') != std::string::npos) continue;
-      std::vector<std::string> cells;
-      std::stringstream row(line);
-      for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
-      cells.resize(header.size());
-      if (cells[e].empty() || cells[tx].empty()) continue;
-      measured_mm.push_back(std::stod(cells[e]));
-      difference_mm.push_back(
-          std::hypot(std::stod(cells[ex]) - std::stod(cells[tx]), std::stod(cells[ey]) - std::stod(cells[ty])));
-    }
+  std::string bad_rows;
+  for (const auto& r : mpar_test::read_csv_rows(exp3 + "/projection_check.csv", bad_rows)) {
+    if (r.at("error_mm").empty() || r.at("truth_error_mm").empty()) continue;
+    measured_mm.push_back(std::stod(r.at("error_mm")));
+    difference_mm.push_back(std::hypot(std::stod(r.at("error_x_mm")) - std::stod(r.at("truth_error_x_mm")),
+                                       std::stod(r.at("error_y_mm")) - std::stod(r.at("truth_error_y_mm"))));
   }
+  EXPECT_TRUE(bad_rows.empty()) << bad_rows;
   ASSERT_GT(measured_mm.size(), 500u) << slurp(log);
   const auto median = [](std::vector<double> v) {
     std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());

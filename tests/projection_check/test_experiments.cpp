@@ -24,46 +24,7 @@ using mpar_test::slurp;
 
 namespace {
 
-// One CSV row as column name -> text (quoted cells unquoted).
-using CsvRow = std::map<std::string, std::string>;
-
-std::vector<std::string> cells_of(const std::string& line) {
-  std::vector<std::string> out(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-      out.back() += '"';
-      ++i;
-    } else if (c == '"') {
-      quoted = !quoted;
-    } else if (c == ',' && !quoted) {
-      out.emplace_back();
-    } else {
-      out.back() += c;
-    }
-  }
-  return out;
-}
-
-std::vector<CsvRow> read_rows(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::vector<CsvRow> rows;
-  if (!std::getline(in, line)) return rows;
-  const auto header = cells_of(line);
-  while (std::getline(in, line)) {
-    const auto cells = cells_of(line);
-    if (cells.size() != header.size()) {
-      ADD_FAILURE() << path << ": a row of " << cells.size() << " cells, header " << header.size();
-      continue;
-    }
-    CsvRow r;
-    for (std::size_t i = 0; i < cells.size(); ++i) r[header[i]] = cells[i];
-    rows.push_back(std::move(r));
-  }
-  return rows;
-}
+using mpar_test::CsvRow;
 
 double median(std::vector<double> v) {
   if (v.empty()) return std::nan("");
@@ -89,7 +50,9 @@ LaunchRun run_experiment(const std::string& experiment, const std::string& frame
   r.dir = dir;
   r.log = slurp(log);
   EXPECT_EQ(code, 0) << r.log;
-  r.rows = read_rows(dir + "/projection_check.csv");
+  std::string bad_rows;
+  r.rows = mpar_test::read_csv_rows(dir + "/projection_check.csv", bad_rows);
+  EXPECT_TRUE(bad_rows.empty()) << bad_rows;
   EXPECT_TRUE(std::ifstream(dir + "/report/index.html").good()) << "no report in " << dir;
   return r;
 }

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// Closed-loop test helpers: run a bringup under mpar_launch with a deadline, and read the
-// evaluator's projection_error.csv.
+// Closed-loop test helpers: run a bringup under mpar_launch with a deadline, read the
+// evaluator's projection_error.csv, and read any headed CSV (projection_check's) by column name.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -51,6 +51,51 @@ inline std::map<std::string, std::map<std::string, Row>> read_csv(const std::str
 }
 
 /// Starts `exe` with `args`, its stdout and stderr written to `log`.
+// The cells of one CSV line; quoted cells unquoted ("" inside them is a quote).
+inline std::vector<std::string> csv_cells(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+      out.back() += '"';
+      ++i;
+    } else if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      out.emplace_back();
+    } else {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
+// One row of a headed CSV: column name -> cell.
+using CsvRow = std::map<std::string, std::string>;
+
+// Every row of a CSV whose first line names the columns. A row with another number of cells is
+// left out and described in `bad_rows` (callers assert it stays empty).
+inline std::vector<CsvRow> read_csv_rows(const std::string& path, std::string& bad_rows) {
+  std::ifstream in(path);
+  std::string line;
+  std::vector<CsvRow> rows;
+  if (!std::getline(in, line)) return rows;
+  const auto header = csv_cells(line);
+  while (std::getline(in, line)) {
+    const auto cells = csv_cells(line);
+    if (cells.size() != header.size()) {
+      bad_rows += path + ": a row of " + std::to_string(cells.size()) + " cells, header " +
+                  std::to_string(header.size()) + "\n";
+      continue;
+    }
+    CsvRow r;
+    for (std::size_t i = 0; i < cells.size(); ++i) r[header[i]] = cells[i];
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
 inline pid_t spawn_process(const std::string& exe, const std::vector<std::string>& args, const std::string& log) {
   const pid_t pid = fork();
   if (pid == 0) {

@@ -67,16 +67,22 @@ std::size_t run_index(const Report& report, const std::string& run) {
   return static_cast<std::size_t>(std::find(report.runs.begin(), report.runs.end(), run) - report.runs.begin());
 }
 
-/// A vertical value axis with grid lines, ticks and a rotated label.
-void y_axis(SvgWriter& svg, const LinearAxis& axis, double left, double right, const std::string& label) {
+/// Opens an axis group carrying its value and pixel ranges (what the tests map the drawing back
+/// through) and returns its ticks; x_axis and y_axis draw the rest.
+std::vector<double> open_axis(SvgWriter& svg, const LinearAxis& axis, const char* name, const std::string& unit) {
   svg.open("g", {{"class", "axis"},
-                 {"data-axis", "y"},
-                 {"data-unit", "mm"},
+                 {"data-axis", name},
+                 {"data-unit", unit},
                  {"data-value-lo", num(axis.value_lo())},
                  {"data-value-hi", num(axis.value_hi())},
                  {"data-px-lo", num(axis.px_lo())},
                  {"data-px-hi", num(axis.px_hi())}});
-  const auto ticks = nice_ticks(axis.value_lo(), axis.value_hi());
+  return nice_ticks(axis.value_lo(), axis.value_hi());
+}
+
+/// A vertical value axis with grid lines, ticks and a rotated label.
+void y_axis(SvgWriter& svg, const LinearAxis& axis, double left, double right, const std::string& label) {
+  const auto ticks = open_axis(svg, axis, "y", "mm");
   const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
   for (const double t : ticks) {
     const double y = axis.to_px(t);
@@ -104,14 +110,7 @@ void y_axis(SvgWriter& svg, const LinearAxis& axis, double left, double right, c
 /// A horizontal value axis with grid lines, ticks and a label.
 void x_axis(SvgWriter& svg, const LinearAxis& axis, double top, double bottom, const std::string& label,
             const std::string& unit = "mm") {
-  svg.open("g", {{"class", "axis"},
-                 {"data-axis", "x"},
-                 {"data-unit", unit},
-                 {"data-value-lo", num(axis.value_lo())},
-                 {"data-value-hi", num(axis.value_hi())},
-                 {"data-px-lo", num(axis.px_lo())},
-                 {"data-px-hi", num(axis.px_hi())}});
-  const auto ticks = nice_ticks(axis.value_lo(), axis.value_hi());
+  const auto ticks = open_axis(svg, axis, "x", unit);
   const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
   for (const double t : ticks) {
     const double x = axis.to_px(t);
