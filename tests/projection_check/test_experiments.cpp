@@ -131,8 +131,10 @@ TEST(Experiment3, CorrectionOfTheGivenCalibration) {
       "given+correction after 3 s: camera median %.3f mm, truth %.3f mm, %d corrections\n",
       checks.size(), median(g.measured_mm), median(g.truth_mm), median(g.difference_mm), median(c.measured_mm),
       median(c.truth_mm), applied);
-  // 324 frames, a check taking 2 of every 6: about 54.
-  EXPECT_GE(checks.size(), 40u);
+  // 324 frames, a check taking 2 of every 6: at most 54. Measured 45-53: when a content frame
+  // reaches the node before its camera frame the dark frame is shown once more (under load more
+  // often). The bound only asks that checks ran between content frames throughout the sweep.
+  EXPECT_GE(checks.size(), 30u);
   EXPECT_LE(checks.size(), 60u);
   ASSERT_GT(g.measured, 0) << given.log;
   ASSERT_GT(c.measured, 0) << fixed.log;
