@@ -38,8 +38,17 @@ const std::map<std::string, std::string>& table() {
       {"geometry_msgs/msg/PoseStamped", "std_msgs/Header header\nPose pose\n"},
       {"geometry_msgs/msg/PoseWithCovariance", "Pose pose\nfloat64[36] covariance\n"},
       {"geometry_msgs/msg/PoseWithCovarianceStamped", "std_msgs/Header header\nPoseWithCovariance pose\n"},
+      {"geometry_msgs/msg/Twist", "Vector3 linear\nVector3 angular\n"},
+      {"geometry_msgs/msg/TwistWithCovariance", "Twist twist\nfloat64[36] covariance\n"},
       {"geometry_msgs/msg/Transform", "Vector3 translation\nQuaternion rotation\n"},
       {"geometry_msgs/msg/TransformStamped", "std_msgs/Header header\nstring child_frame_id\nTransform transform\n"},
+      {"nav_msgs/msg/Odometry",
+       "std_msgs/Header header\nstring child_frame_id\ngeometry_msgs/PoseWithCovariance pose\n"
+       "geometry_msgs/TwistWithCovariance twist\n"},
+      {"sensor_msgs/msg/Imu",
+       "std_msgs/Header header\ngeometry_msgs/Quaternion orientation\nfloat64[9] orientation_covariance\n"
+       "geometry_msgs/Vector3 angular_velocity\nfloat64[9] angular_velocity_covariance\n"
+       "geometry_msgs/Vector3 linear_acceleration\nfloat64[9] linear_acceleration_covariance\n"},
       {"tf2_msgs/msg/TFMessage", "geometry_msgs/TransformStamped[] transforms\n"},
       {"rosgraph_msgs/msg/Clock", "builtin_interfaces/Time clock\n"},
       {"diagnostic_msgs/msg/KeyValue", "string key\nstring value\n"},
@@ -80,6 +89,15 @@ const std::map<std::string, std::string>& table() {
        "std_msgs/Header header\nuint8 state\nstring reason\nsensor_msgs/CameraInfo projector\n"
        "geometry_msgs/Transform camera_projector\nuint32 corrections_applied\nuint32 rollbacks\n"
        "uint32 window_checks\nfloat64 rms_before_m\nfloat64 rms_after_m\n"},
+      {"mpar_msgs/msg/ProjectorFrameTiming",
+       "uint8 SOURCE_NONE=0\nuint8 SOURCE_VISION=1\nuint8 SOURCE_ODOMETRY=2\n"
+       "std_msgs/Header header\nbool content\nbuiltin_interfaces/Time photon_time\ngeometry_msgs/Pose world_projector\n"
+       "uint8 source\nfloat64 prediction_horizon_s\nfloat64 position_sigma_m\nfloat64 pose_received_s\n"
+       "float64 published_s\nfloat64 render_s\nfloat64 publish_to_photon_s\n"},
+      {"mpar_msgs/msg/ProjectorShown",
+       "std_msgs/Header header\nbuiltin_interfaces/Time shown_from\nbuiltin_interfaces/Time shown_until\n"
+       "builtin_interfaces/Time published\nstring phase\nbuiltin_interfaces/Time[] sample_times\n"
+       "geometry_msgs/Pose[] world_projector\nfloat64 fx_px\nfloat64 fy_px\n"},
   };
   return t;
 }

@@ -26,8 +26,12 @@ TEST(MsgDefinitions, EveryDesignTypeIsPresentAndComplete) {
                                            "geometry_msgs/msg/PoseStamped",
                                            "geometry_msgs/msg/PoseWithCovariance",
                                            "geometry_msgs/msg/PoseWithCovarianceStamped",
+                                           "geometry_msgs/msg/Twist",
+                                           "geometry_msgs/msg/TwistWithCovariance",
                                            "geometry_msgs/msg/Transform",
                                            "geometry_msgs/msg/TransformStamped",
+                                           "nav_msgs/msg/Odometry",
+                                           "sensor_msgs/msg/Imu",
                                            "tf2_msgs/msg/TFMessage",
                                            "rosgraph_msgs/msg/Clock",
                                            "diagnostic_msgs/msg/DiagnosticArray",
@@ -40,7 +44,9 @@ TEST(MsgDefinitions, EveryDesignTypeIsPresentAndComplete) {
                                            "mpar_msgs/msg/ProjectionStatus",
                                            "mpar_msgs/msg/ProjectionError",
                                            "mpar_msgs/msg/ProjectionCheck",
-                                           "mpar_msgs/msg/ProjectorCorrection"};
+                                           "mpar_msgs/msg/ProjectorCorrection",
+                                           "mpar_msgs/msg/ProjectorFrameTiming",
+                                           "mpar_msgs/msg/ProjectorShown"};
   EXPECT_EQ(known_msg_types().size(), design.size());
   for (const auto& t : design) {
     ASSERT_TRUE(msg_text(t).has_value()) << t;
@@ -104,7 +110,7 @@ TEST(MsgDefinitions, CameraInfoAndPointCloudDependencies) {
 
 TEST(MsgDefinitions, UnknownTypesAreNullopt) {
   EXPECT_FALSE(msg_text("nope/msg/Nope").has_value());
-  EXPECT_FALSE(full_schema_text("sensor_msgs/msg/Imu").has_value());
+  EXPECT_FALSE(full_schema_text("sensor_msgs/msg/MagneticField").has_value());
   EXPECT_FALSE(full_schema_text("").has_value());
   EXPECT_FALSE(full_schema_text("sensor_msgs/srv/Image").has_value());
 }

@@ -16,16 +16,22 @@
 #include <mpar/msgs/geometry_msgs/Quaternion.hpp>
 #include <mpar/msgs/geometry_msgs/Transform.hpp>
 #include <mpar/msgs/geometry_msgs/TransformStamped.hpp>
+#include <mpar/msgs/geometry_msgs/Twist.hpp>
+#include <mpar/msgs/geometry_msgs/TwistWithCovariance.hpp>
 #include <mpar/msgs/geometry_msgs/Vector3.hpp>
 #include <mpar/msgs/mpar_msgs/ProjectionCheck.hpp>
 #include <mpar/msgs/mpar_msgs/ProjectionError.hpp>
 #include <mpar/msgs/mpar_msgs/ProjectionStatus.hpp>
 #include <mpar/msgs/mpar_msgs/ProjectorCorrection.hpp>
+#include <mpar/msgs/mpar_msgs/ProjectorFrameTiming.hpp>
+#include <mpar/msgs/mpar_msgs/ProjectorShown.hpp>
 #include <mpar/msgs/mpar_msgs/TrackingStatus.hpp>
+#include <mpar/msgs/nav_msgs/Odometry.hpp>
 #include <mpar/msgs/rosgraph_msgs/Clock.hpp>
 #include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
 #include <mpar/msgs/sensor_msgs/CompressedImage.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
+#include <mpar/msgs/sensor_msgs/Imu.hpp>
 #include <mpar/msgs/sensor_msgs/PointCloud2.hpp>
 #include <mpar/msgs/sensor_msgs/PointField.hpp>
 #include <mpar/msgs/sensor_msgs/RegionOfInterest.hpp>
@@ -64,15 +70,21 @@ TEST(Messages, EveryTypeRegistersTheRos2WireName) {
   expect_wire_name<geometry_msgs::msg::Quaternion>("geometry_msgs/msg/Quaternion");
   expect_wire_name<geometry_msgs::msg::Transform>("geometry_msgs/msg/Transform");
   expect_wire_name<geometry_msgs::msg::TransformStamped>("geometry_msgs/msg/TransformStamped");
+  expect_wire_name<geometry_msgs::msg::Twist>("geometry_msgs/msg/Twist");
+  expect_wire_name<geometry_msgs::msg::TwistWithCovariance>("geometry_msgs/msg/TwistWithCovariance");
   expect_wire_name<geometry_msgs::msg::Vector3>("geometry_msgs/msg/Vector3");
   expect_wire_name<mpar_msgs::msg::ProjectionCheck>("mpar_msgs/msg/ProjectionCheck");
   expect_wire_name<mpar_msgs::msg::ProjectionError>("mpar_msgs/msg/ProjectionError");
   expect_wire_name<mpar_msgs::msg::ProjectorCorrection>("mpar_msgs/msg/ProjectorCorrection");
+  expect_wire_name<mpar_msgs::msg::ProjectorFrameTiming>("mpar_msgs/msg/ProjectorFrameTiming");
+  expect_wire_name<mpar_msgs::msg::ProjectorShown>("mpar_msgs/msg/ProjectorShown");
+  expect_wire_name<nav_msgs::msg::Odometry>("nav_msgs/msg/Odometry");
   expect_wire_name<mpar_msgs::msg::ProjectionStatus>("mpar_msgs/msg/ProjectionStatus");
   expect_wire_name<mpar_msgs::msg::TrackingStatus>("mpar_msgs/msg/TrackingStatus");
   expect_wire_name<rosgraph_msgs::msg::Clock>("rosgraph_msgs/msg/Clock");
   expect_wire_name<sensor_msgs::msg::CameraInfo>("sensor_msgs/msg/CameraInfo");
   expect_wire_name<sensor_msgs::msg::CompressedImage>("sensor_msgs/msg/CompressedImage");
+  expect_wire_name<sensor_msgs::msg::Imu>("sensor_msgs/msg/Imu");
   expect_wire_name<sensor_msgs::msg::Image>("sensor_msgs/msg/Image");
   expect_wire_name<sensor_msgs::msg::PointCloud2>("sensor_msgs/msg/PointCloud2");
   expect_wire_name<sensor_msgs::msg::PointField>("sensor_msgs/msg/PointField");
