@@ -9,6 +9,7 @@ find_package(assimp REQUIRED)
 
 add_library(mpar_sim_rig SHARED
   src/node_settings.cpp
+  src/motion_sensors.cpp
   src/noise.cpp
   src/ray_caster.cpp
   src/rig.cpp

@@ -60,19 +60,85 @@ params::Field<TrajectorySettings> vector3(std::string name, Block TrajectorySett
       });
 }
 
+// A column of the motion segments as a list; setting it resizes the list to the column's length.
+template <class Stored, class T>
+params::Field<TrajectorySettings> segment_column(std::string name, T MotionSegment::*member, std::string unit,
+                                                 std::string doc) {
+  return params::computed<TrajectorySettings, std::vector<Stored>>(
+      std::move(name), std::move(unit), std::move(doc),
+      [member](const TrajectorySettings& s) {
+        std::vector<Stored> out;
+        for (const MotionSegment& m : s.motion.segments) out.push_back(static_cast<Stored>(m.*member));
+        return out;
+      },
+      [member](TrajectorySettings& s, const std::vector<Stored>& v) {
+        s.motion.segments.resize(v.size());
+        for (std::size_t i = 0; i < v.size(); ++i) s.motion.segments[i].*member = static_cast<T>(v[i]);
+      });
+}
+
+const std::vector<std::pair<std::string, MotionKind>>& motion_kind_names() {
+  static const std::vector<std::pair<std::string, MotionKind>> names = {
+      {"lateral", MotionKind::lateral}, {"turn", MotionKind::turn}, {"stop_and_go", MotionKind::stop_and_go}};
+  return names;
+}
+
 }  // namespace
+
+const char* motion_kind_name(MotionKind kind) {
+  for (const auto& [name, k] : motion_kind_names()) {
+    if (k == kind) return name.c_str();
+  }
+  return "?";
+}
+
+bool motion_kind_from_name(const std::string& name, MotionKind& kind) {
+  for (const auto& [n, k] : motion_kind_names()) {
+    if (n == name) {
+      kind = k;
+      return true;
+    }
+  }
+  return false;
+}
+
+Eigen::Isometry3d default_T_base_camera() {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = rotation_from_rpy_deg(Eigen::Vector3d(-90.0, 0.0, 0.0));
+  return T;
+}
+
+Eigen::Isometry3d T_world_camera_of_anchor(const RigDescription& rig, const Eigen::Isometry3d& T_world_anchor) {
+  switch (rig.trajectory.anchor) {
+    case TrajectoryAnchor::camera:
+      return T_world_anchor;
+    case TrajectoryAnchor::projector:
+      return T_world_anchor * rig.truth.T_camera_projector.inverse();
+    case TrajectoryAnchor::base:
+      return T_world_anchor * rig.T_base_camera;
+  }
+  return T_world_anchor;
+}
 
 const params::Table<TrajectorySettings>& trajectory_parameters() {
   using S = TrajectorySettings;
   static const params::Table<S> table = {
       params::choice(
           "type", &S::type,
-          {{"fixed", TrajectoryType::fixed}, {"sweep", TrajectoryType::sweep}, {"random", TrajectoryType::random}},
-          "fixed: a list of poses; sweep: distances x angles in front of a target; random: smooth seeded motion"),
+          {{"fixed", TrajectoryType::fixed},
+           {"sweep", TrajectoryType::sweep},
+           {"random", TrajectoryType::random},
+           {"motion", TrajectoryType::motion}},
+          "fixed: a list of poses; sweep: distances x angles in front of a target; random: smooth seeded motion; "
+          "motion: lateral / turn / stop-and-go segments of a robot base"),
       params::choice("anchor", &S::anchor,
-                     {{"camera", TrajectoryAnchor::camera}, {"projector", TrajectoryAnchor::projector}},
-                     "the rig frame the trajectory moves; the others follow through the true extrinsics"),
-      params::field("loop", &S::loop, "", "fixed / sweep: start again after the last pose (else hold it)"),
+                     {{"camera", TrajectoryAnchor::camera},
+                      {"projector", TrajectoryAnchor::projector},
+                      {"base", TrajectoryAnchor::base}},
+                     "the rig frame the trajectory moves; the others follow through the true extrinsics (base: "
+                     "camera = base * T_base_camera)"),
+      params::field("loop", &S::loop, "",
+                    "fixed / sweep / motion: start again after the last pose or segment (else hold it)"),
       params::computed<S, std::vector<double>>(
           "fixed.poses", "m, deg",
           "fixed: T_world_anchor visited in order, [x, y, z, roll, pitch, yaw] per pose (the file also takes "
@@ -131,6 +197,70 @@ const params::Table<TrajectorySettings>& trajectory_parameters() {
       params::field("random.components", &S::random, &RandomTrajectory::components, "",
                     "random: sinusoids summed per degree of freedom: less periodic when higher")
           .range(1, 16),
+      params::computed<S, std::vector<double>>(
+          "motion.start", "m, deg",
+          "motion: T_world_anchor at t = 0, [x, y, z, roll, pitch, yaw]; for base: x along the wall, z up (the "
+          "file also takes {eye_m, target_m, up})",
+          [](const S& s) { return pose_numbers(s.motion.T_world_start); },
+          [](S& s, const std::vector<double>& v) {
+            expect_size(v, 6, "a pose");
+            s.motion.T_world_start = pose_from_numbers(v.data());
+          }),
+      params::computed<S, std::vector<std::string>>(
+          "motion.segments.kind", "",
+          "motion: per segment, run in order: lateral (back and forth along x), turn (yaw about z), stop_and_go",
+          [](const S& s) {
+            std::vector<std::string> out;
+            for (const MotionSegment& m : s.motion.segments) out.emplace_back(motion_kind_name(m.kind));
+            return out;
+          },
+          [](S& s, const std::vector<std::string>& v) {
+            std::vector<MotionKind> kinds(v.size());
+            for (std::size_t i = 0; i < v.size(); ++i) {
+              if (!motion_kind_from_name(v[i], kinds[i])) {
+                throw std::invalid_argument("\"" + v[i] + "\" is not a motion segment kind");
+              }
+            }
+            s.motion.segments.resize(v.size());
+            for (std::size_t i = 0; i < v.size(); ++i) s.motion.segments[i].kind = kinds[i];
+          })
+          .one_of({"lateral", "turn", "stop_and_go"}),
+      segment_column<std::string>("motion.segments.name", &MotionSegment::name, "",
+                                  "motion: per segment, the phase name Trajectory::phase() reports (not empty)"),
+      segment_column<double>("motion.segments.duration_s", &MotionSegment::duration_s, "s",
+                             "motion: per segment, > 0: the repetitions that make it last closest to this (0: use "
+                             "repetitions)")
+          .at_least(0.0),
+      segment_column<std::int64_t>("motion.segments.repetitions", &MotionSegment::repetitions, "",
+                                   "motion: per segment, when duration_s is 0: full strokes (lateral, turn) or drives "
+                                   "(stop_and_go, >= 1)")
+          .range(0, 1000),
+      segment_column<double>("motion.segments.speed_mps", &MotionSegment::speed_mps, "m/s",
+                             "motion: per segment, lateral / stop_and_go cruise speed")
+          .range(0.001, 3.0),
+      segment_column<double>("motion.segments.accel_mps2", &MotionSegment::accel_mps2, "m/s^2",
+                             "motion: per segment, lateral / stop_and_go acceleration and deceleration (no velocity "
+                             "steps)")
+          .range(0.01, 10.0),
+      segment_column<double>("motion.segments.travel_m", &MotionSegment::travel_m, "m",
+                             "motion: per segment, lateral full stroke; x stays within +-travel_m / 2 of the start "
+                             "(>= 2 speed^2 / accel)")
+          .range(0.001, 20.0),
+      segment_column<double>("motion.segments.cruise_s", &MotionSegment::cruise_s, "s",
+                             "motion: per segment, stop_and_go time at speed per drive")
+          .range(0.0, 100.0),
+      segment_column<double>("motion.segments.stop_s", &MotionSegment::stop_s, "s",
+                             "motion: per segment, stop_and_go standing time after each drive")
+          .range(0.0, 100.0),
+      segment_column<double>("motion.segments.yaw_rate_deg_s", &MotionSegment::yaw_rate_deg_s, "deg/s",
+                             "motion: per segment, turn cruise yaw rate")
+          .range(0.01, 360.0),
+      segment_column<double>("motion.segments.yaw_accel_deg_s2", &MotionSegment::yaw_accel_deg_s2, "deg/s^2",
+                             "motion: per segment, turn angular acceleration at the reversals")
+          .range(0.01, 3600.0),
+      segment_column<double>("motion.segments.yaw_span_deg", &MotionSegment::yaw_span_deg, "deg",
+                             "motion: per segment, turn yaw swings over +-this about the start (>= rate^2 / accel)")
+          .range(0.01, 90.0),
   };
   return table;
 }
@@ -157,6 +287,25 @@ std::vector<std::string> TrajectorySettings::violations(const std::string& p) co
     case TrajectoryType::random:
       rule(is_rigid(random.T_world_centre), "random.centre: must be rigid");
       rule(!(random.period_max_s < random.period_min_s), "random.period_max_s: must be >= period_min_s");
+      break;
+    case TrajectoryType::motion:
+      rule(is_rigid(motion.T_world_start), "motion.start: must be rigid");
+      rule(!motion.segments.empty(), "motion.segments: needs at least one segment");
+      for (std::size_t i = 0; i < motion.segments.size(); ++i) {
+        const MotionSegment& m = motion.segments[i];
+        const std::string at = "motion.segments[" + std::to_string(i) + "].";
+        rule(!m.name.empty(), at + "name: must not be empty");
+        rule(!(m.duration_s > 0.0 && m.repetitions > 0), at + "duration_s: give duration_s or repetitions, not both");
+        if (m.kind == MotionKind::lateral) {
+          rule(!(0.5 * m.travel_m < m.speed_mps * m.speed_mps / m.accel_mps2),
+               at + "travel_m: must be >= 2 speed_mps^2 / accel_mps2 (the half strokes reach the speed)");
+        } else if (m.kind == MotionKind::turn) {
+          rule(!(m.yaw_span_deg < m.yaw_rate_deg_s * m.yaw_rate_deg_s / m.yaw_accel_deg_s2),
+               at + "yaw_span_deg: must be >= yaw_rate_deg_s^2 / yaw_accel_deg_s2 (the half strokes reach the rate)");
+        } else {
+          rule(m.duration_s > 0.0 || m.repetitions >= 1, at + "repetitions: stop_and_go needs duration_s or >= 1");
+        }
+      }
       break;
   }
   return out;
@@ -206,6 +355,8 @@ std::vector<std::string> RigDescription::violations() const {
   }
   const auto trajectory_v = trajectory.violations("trajectory.");
   out.insert(out.end(), trajectory_v.begin(), trajectory_v.end());
+  rule(is_rigid(T_base_camera), "base.T_base_camera: must be a finite rigid transform");
+  for (const auto& v : {odometry.violations("odometry."), imu.violations("imu.")}) out.insert(out.end(), v.begin(), v.end());
   return out;
 }
 

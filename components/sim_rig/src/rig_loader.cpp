@@ -72,6 +72,52 @@ void read_calibration(MapReader& r, RigCalibration& c, bool extrinsics_block) {
   }
 }
 
+// Every key of an optional block of numbers, by the names of its table (all doubles).
+template <class S>
+void read_number_block(MapReader& parent, const std::string& key, const params::Table<S>& table, S& settings) {
+  auto r = parent.map(key, false);
+  if (!r) return;
+  for (const params::Field<S>& f : table) {
+    double value = std::get<double>(f.get(settings));
+    r->read(f.name, value, false);
+    f.set(settings, params::Value(value));
+  }
+  r->finish();
+}
+
+void read_motion(MapReader& m, MotionTrajectory& motion) {
+  read_pose(m, "start", motion.T_world_start, true);
+  for (MapReader& r : m.map_list("segments", true)) {
+    MotionSegment seg;
+    std::string kind;
+    r.read("kind", kind, true);
+    if (!kind.empty() && !motion_kind_from_name(kind, seg.kind)) {
+      r.errors().add(r.path_of("kind"), "must be one of lateral, turn, stop_and_go (got '" + kind + "')");
+    }
+    r.read("name", seg.name, true);
+    r.read("duration_s", seg.duration_s, false);
+    r.read("repetitions", seg.repetitions, false);
+    // Only the keys of the segment's kind: another kind's key is reported as unknown.
+    if (seg.kind == MotionKind::turn) {
+      r.read("yaw_rate_deg_s", seg.yaw_rate_deg_s, false);
+      r.read("yaw_accel_deg_s2", seg.yaw_accel_deg_s2, false);
+      r.read("yaw_span_deg", seg.yaw_span_deg, false);
+    } else {
+      r.read("speed_mps", seg.speed_mps, false);
+      r.read("accel_mps2", seg.accel_mps2, false);
+      if (seg.kind == MotionKind::lateral) {
+        r.read("travel_m", seg.travel_m, false);
+      } else {
+        r.read("cruise_s", seg.cruise_s, false);
+        r.read("stop_s", seg.stop_s, false);
+      }
+    }
+    r.finish();
+    motion.segments.push_back(seg);
+  }
+  m.finish();
+}
+
 }  // namespace
 
 RigDescription load_rig(const std::string& file) {
@@ -159,8 +205,15 @@ RigDescription load_rig(const std::string& file) {
       r->read("components", ts.random.components, false);
       r->finish();
     }
+    if (auto m = t->map("motion", type == "motion")) read_motion(*m, ts.motion);
     t->finish();
   }
+  if (auto b = root.map("base", false)) {
+    read_pose(*b, "T_base_camera", rig.T_base_camera, true);
+    b->finish();
+  }
+  read_number_block(root, "odometry", odometry_model_parameters(), rig.odometry);
+  read_number_block(root, "imu", imu_model_parameters(), rig.imu);
   root.finish();
   errors.add_all(rig.violations());
   errors.throw_if_any("rig file");
