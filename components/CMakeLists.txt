@@ -15,8 +15,12 @@ add_subdirectory(projector_output)
 add_subdirectory(camera_capture)
 add_subdirectory(renderer)
 add_subdirectory(sim_rig)
+# Issue 15: the projector's publish -> photon latency measured through the camera.
+add_subdirectory(latency_calibration)
 add_subdirectory(icp_tracker)
 add_subdirectory(apriltag_detector)
+# Issue 15: the pose at the photon time (late vision poses fused with odometry/IMU, or vision alone).
+add_subdirectory(pose_prediction)
 add_subdirectory(planar_pose)
 add_subdirectory(projection_planar)
 # Rig calibration by structured light (issue 13).
