@@ -4,11 +4,12 @@
 # generated messages so that no *_core library has to; see README.md for the rule.
 find_package(OpenCV REQUIRED COMPONENTS core)
 
-add_library(mpar_node_common SHARED src/projection_node.cpp src/settings_parameters.cpp)
+add_library(mpar_node_common SHARED src/pose_prediction_input.cpp src/projection_node.cpp src/settings_parameters.cpp)
 add_library(mpar::node_common ALIAS mpar_node_common)
 target_include_directories(mpar_node_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(mpar_node_common
-  PUBLIC mpar::runtime mpar::params_core mpar::outcome_core mpar::conversions mpar::planar_pose_core mpar::projection_planar_core opencv_core
+  PUBLIC mpar::runtime mpar::params_core mpar::outcome_core mpar::conversions mpar::planar_pose_core mpar::projection_planar_core
+         mpar::pose_prediction_core opencv_core
   PRIVATE mpar::defaults)
 
 # The simulator's calibration as messages (header-only, include/mpar/node_common/sim_calibration_msgs.hpp):

@@ -11,6 +11,7 @@ add_library(mpar_projection_planar_core SHARED
   src/generator.cpp
   src/node_settings.cpp
   src/pattern.cpp
+  src/photon_timing.cpp
   src/plane_frame.cpp
   src/warp.cpp)
 add_library(mpar::projection_planar_core ALIAS mpar_projection_planar_core)
@@ -23,6 +24,7 @@ target_link_libraries(mpar_projection_planar_core
 if(BUILD_TESTING)
   mpar_add_gtest(test_projection_planar
     SOURCES test/test_content.cpp test/test_warp.cpp test/test_fail_safe.cpp test/test_projection_parameters.cpp
+      test/test_photon_timing.cpp
     LIBS mpar::projection_planar_core mpar::testing_readme opencv_imgproc opencv_imgcodecs)
   target_compile_definitions(test_projection_planar PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}"
                              MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")

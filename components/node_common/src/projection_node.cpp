@@ -36,6 +36,7 @@ ProjectionNode::ProjectionNode(const rt::NodeOptions& options)
   projector_frame_ = n.projector_frame;
   watchdog_hz_ = n.watchdog_rate_hz;
   fail_safe_ = fail_safe_settings_.current();
+  prediction_ = std::make_unique<PosePredictionInput>(*this, mutex_);
 }
 
 void ProjectionNode::start_io() {
@@ -54,6 +55,8 @@ void ProjectionNode::start_io() {
   if (!projector_file_.empty()) start(planar_pose::load_camera_info(rt::resolve_share_path(projector_file_)));
   image_pub_ = create_publisher<sensor_msgs::msg::Image>("projector/image", rt::QoS().keep_last(2));
   status_pub_ = create_publisher<mpar_msgs::msg::ProjectionStatus>("projection/status", rt::QoS().keep_last(10));
+  timing_pub_ =
+      create_publisher<mpar_msgs::msg::ProjectorFrameTiming>("projection/frame_timing", rt::QoS().keep_last(50));
   info_sub_ = create_subscription<sensor_msgs::msg::CameraInfo>(
       "projector/camera_info", rt::QoS::transient_local(),
       [this](const std::shared_ptr<const sensor_msgs::msg::CameraInfo>& m) {
@@ -84,6 +87,8 @@ void ProjectionNode::start_io() {
         pose_.outcome = tracking_outcome(m->state(), m->reason());
         pose_.T_world_projector = conv::from_pose_msg(m->world_projector());
         last_stamp_ = m->header().stamp();
+        pose_received_s_ = now().seconds();
+        prediction_->on_pose(*m, pose_);
         publish_frame();
       });
   // Without new poses, the watchdog turns a stale projection dark.
@@ -112,7 +117,9 @@ void ProjectionNode::publish_frame() {
   msg->data().resize(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_) * 3);
   // Render straight into the message's buffer; copy only if the generator reallocated.
   cv::Mat frame(height_, width_, CV_8UC3, msg->data().data());
-  const Outcome g = render(pose_, now().seconds(), frame);
+  const double now_s = now().seconds();
+  const FramePose drawn = prediction_->frame_pose(pose_, now_s);
+  const Outcome g = render(drawn.pose, now_s, frame);
   const bool shown = g.usable();
   if (frame.data != msg->data().data()) std::memcpy(msg->data().data(), frame.data, msg->data().size());
   msg->header().stamp(last_stamp_);
@@ -134,6 +141,16 @@ void ProjectionNode::publish_frame() {
   status->reason(g.detail);
   status->pose_age_s(now().seconds() - pose_.stamp_s);
   status->render_time_ms(ms);
+  if (timing_pub_->subscription_count() > 0) {
+    auto timing = std::make_unique<mpar_msgs::msg::ProjectorFrameTiming>();
+    timing->header(msg->header());
+    timing->content(shown);
+    PosePredictionInput::fill_timing(drawn, *timing);
+    timing->pose_received_s(pose_received_s_ - pose_.stamp_s);
+    timing->published_s(now().seconds() - pose_.stamp_s);
+    timing->render_s(ms * 1e-3);
+    timing_pub_->publish(std::move(timing));
+  }
   image_pub_->publish(std::move(msg));
   status_pub_->publish(std::move(status));
 }

@@ -14,9 +14,11 @@
 
 #include <mpar/msgs/builtin_interfaces/Time.hpp>
 #include <mpar/msgs/mpar_msgs/ProjectionStatus.hpp>
+#include <mpar/msgs/mpar_msgs/ProjectorFrameTiming.hpp>
 #include <mpar/msgs/mpar_msgs/TrackingStatus.hpp>
 #include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
+#include <mpar/node_common/pose_prediction_input.hpp>
 #include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/outcome/outcome.hpp>
 #include <mpar/planar_pose/camera_info.hpp>
@@ -67,12 +69,15 @@ class ProjectionNode : public rt::Node {
   int width_ = 0, height_ = 0;
   std::optional<planar_pose::CameraInfo> projector_;  // the calibration in use
   std::mutex mutex_;
+  std::unique_ptr<PosePredictionInput> prediction_;  // the pose each frame is drawn for (issue 15)
   projection_planar::PoseInput pose_;
+  double pose_received_s_ = 0.0;  // now() when pose_ arrived
   builtin_interfaces::msg::Time last_stamp_;
   bool showing_content_ = false;
   std::string last_reason_;
   std::shared_ptr<rt::Publisher<sensor_msgs::msg::Image>> image_pub_;
   std::shared_ptr<rt::Publisher<mpar_msgs::msg::ProjectionStatus>> status_pub_;
+  std::shared_ptr<rt::Publisher<mpar_msgs::msg::ProjectorFrameTiming>> timing_pub_;
   std::shared_ptr<rt::Subscription<sensor_msgs::msg::CameraInfo>> info_sub_;
   std::shared_ptr<rt::Subscription<mpar_msgs::msg::TrackingStatus>> pose_sub_;
   std::shared_ptr<rt::Timer> watchdog_;
