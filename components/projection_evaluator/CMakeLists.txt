@@ -2,7 +2,8 @@
 # projection_evaluator: projection error of the running pipeline against the simulator's truth.
 # The core (no runtime, no messages): per-point errors, stamp matching, buckets, statistics, tables.
 add_library(mpar_projection_evaluator_core SHARED
-  src/buckets.cpp src/evaluation.cpp src/evaluator.cpp src/frame_matcher.cpp src/run_settings.cpp src/statistics.cpp)
+  src/buckets.cpp src/evaluation.cpp src/evaluator.cpp src/frame_matcher.cpp src/photon_evaluator.cpp
+  src/run_settings.cpp src/statistics.cpp)
 target_include_directories(mpar_projection_evaluator_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(mpar_projection_evaluator_core
   PUBLIC mpar::sim_rig mpar::params_core mpar::outcome_core PRIVATE mpar::defaults)
@@ -16,7 +17,7 @@ mpar_add_component(mpar_projection_evaluator CLASS mpar::projection_evaluator::P
 if(BUILD_TESTING)
   mpar_add_gtest(test_projection_evaluator
     SOURCES test/test_evaluation.cpp test/test_statistics.cpp test/test_buckets.cpp test/test_frame_matcher.cpp
-            test/test_evaluator.cpp test/test_evaluator_parameters.cpp
+            test/test_evaluator.cpp test/test_evaluator_parameters.cpp test/test_photon_evaluator.cpp
     LIBS mpar_projection_evaluator_core mpar::testing_readme)
   target_compile_definitions(test_projection_evaluator PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}"
                              MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <mpar/projection_evaluator/evaluator.hpp>
+#include <mpar/projection_evaluator/photon_evaluator.hpp>
 #include <mpar/projection_evaluator/run_settings.hpp>
 #include <mpar/testing/readme_parameters.hpp>
 
@@ -17,7 +18,8 @@ using namespace mpar::projection_evaluator;
 
 namespace {
 
-// Every parameter the node declares, in its order: the run, the evaluator, the buckets.
+// Every parameter the node declares, in its order: the run, the evaluator, the buckets, the
+// photon-time scoring.
 std::vector<params::Row> node_rows() {
   std::vector<params::Row> rows;
   for (const auto& f : run_parameters()) rows.push_back({f, f.get(RunSettings{})});
@@ -25,6 +27,11 @@ std::vector<params::Row> node_rows() {
   for (const auto& f : bucket_parameters()) {
     params::Row row{f, f.get(BucketSettings{})};
     row.rule.name = "bucket_" + f.name;
+    rows.push_back(row);
+  }
+  for (const auto& f : photon_parameters()) {
+    params::Row row{f, f.get(PhotonSettings{})};
+    row.rule.name = "photon_" + f.name;
     rows.push_back(row);
   }
   return rows;
@@ -41,6 +48,7 @@ TEST(EvaluatorParameters, EveryRuleHoldsForTheDefaultsAndEachNameIsDeclaredOnce)
   EXPECT_NO_THROW(RunSettings{}.validate());
   EXPECT_NO_THROW(EvaluatorSettings{}.validate());
   EXPECT_NO_THROW(BucketSettings{}.validate());
+  EXPECT_NO_THROW(PhotonSettings{}.validate());
   std::set<std::string> names;
   for (const auto& row : node_rows()) EXPECT_TRUE(names.insert(row.rule.name).second) << row.rule.name;
   // The names the shipped files and the bringups use.
