@@ -30,3 +30,10 @@ endif()
 mpar_add_component(mpar_latency_calibration_node CLASS mpar::latency_calibration::LatencyCalibrationComponent
   EXECUTABLE latency_calibration SOURCES src/node/latency_calibration_component.cpp
   LIBS mpar::latency_calibration_core mpar::calibration_core mpar::node_common mpar::conversions)
+
+if(BUILD_TESTING)
+  # The node composed in-process with a camera-projector model of the test's own, in real time.
+  mpar_add_gtest(test_latency_calibration_node SOURCES test/test_latency_calibration_node.cpp
+    LIBS mpar_latency_calibration_node mpar::latency_calibration_core mpar::node_common mpar::conversions mpar::runtime
+    TIMEOUT 120)
+endif()
