@@ -22,6 +22,6 @@ latency_calibration:
   ros__parameters:
     # In lock-step the sim models the publish moment: a wall-clock delay would change nothing.
     publish_dither_s: 0.0
-    # The sim's exposure (set the same as sim_rig's camera_exposure_s when it has one): 0 = unknown.
-    camera_exposure_s: 0.0
+    # camera_exposure_s: the sim's exposure, set to sim_rig's camera_exposure_s once the sim has one
+    # (the default 0 = unknown: frame-period resolution).
     output_file: mpar_latency_calibration.yaml
