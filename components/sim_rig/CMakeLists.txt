@@ -33,7 +33,7 @@ if(BUILD_TESTING)
   # test_sim_rig_calibrate.cpp decodes the simulator's Gray code frames with calibration_core.
   mpar_add_gtest(test_sim_rig
     SOURCES test/test_scene_files.cpp test/test_rig_files.cpp test/test_ray_caster.cpp test/test_trajectory.cpp
-            test/test_apriltag_view.cpp test/test_sim_rig.cpp test/test_sim_rig_parameters.cpp
+            test/test_motion_sensors.cpp test/test_apriltag_view.cpp test/test_sim_rig.cpp test/test_sim_rig_parameters.cpp
             test/test_sim_rig_calibrate.cpp test/test_timing.cpp
     LIBS mpar::sim_rig mpar::testing_readme apriltag::apriltag opencv_imgproc opencv_calib3d yaml-cpp
          mpar::calibration_core)

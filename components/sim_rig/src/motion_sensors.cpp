@@ -30,7 +30,8 @@ void set_diagonal(std::array<double, 9>& m, double d) {
 const params::Table<OdometryModelSettings>& odometry_model_parameters() {
   using S = OdometryModelSettings;
   static const params::Table<S> table = {
-      params::field("rate_hz", &S::rate_hz, "Hz", "odometry samples per second (stamps k / rate_hz)").range(1.0, 1000.0),
+      params::field("rate_hz", &S::rate_hz, "Hz", "odometry samples per second (stamps k / rate_hz)")
+          .range(1.0, 1000.0),
       params::field("linear_noise_mps", &S::linear_noise_mps, "m/s",
                     "white noise on the base's x and y speed per sample (1 sigma); integrates to a random walk")
           .range(0.0, 1.0),
@@ -129,7 +130,6 @@ std::vector<OdometrySample> MotionSensorModel::odometry_until(double t_s) {
     measured.linear() =
         Eigen::AngleAxisd((drift_rps + noise_w) * dt, Eigen::Vector3d::UnitZ()).toRotationMatrix() * step.linear();
     odometry_T_odom_base_ = odometry_T_odom_base_ * measured;
-    odometry_distance_m_ += step.translation().norm();
     odometry_random_variance_xy_m2_ += (linear_sigma * dt) * (linear_sigma * dt);
     odometry_random_variance_yaw_rad2_ += (angular_sigma * dt) * (angular_sigma * dt);
 
@@ -139,14 +139,15 @@ std::vector<OdometrySample> MotionSensorModel::odometry_until(double t_s) {
     s.T_odom_base = odometry_T_odom_base_;
     s.linear_base_mps = (1.0 + odometry_.scale_error) * truth.linear_mps + noise_v;
     s.angular_base_rps = truth.angular_rps + Eigen::Vector3d(0.0, 0.0, drift_rps + noise_w);
-    // Diagonal; x, y from the noise's random walk and the scale error over the distance driven
-    // (systematic, so linear in it); yaw from noise and drift. Heading error's effect on x, y is
-    // not included.
-    const double scale_m = odometry_.scale_error * odometry_distance_m_;
+    // Diagonal; x, y from the noise's random walk and the scale error, which makes the position
+    // (1 + scale_error) times the displacement from the start (systematic, so scale_error * the
+    // displacement per axis); yaw from noise and drift. Heading error's effect on x, y is not included.
+    const Eigen::Vector3d scale_m =
+        odometry_.scale_error / (1.0 + odometry_.scale_error) * odometry_T_odom_base_.translation();
     const double drift_rad = drift_rps * t;
-    const double xy = odometry_random_variance_xy_m2_ + scale_m * scale_m;
-    set_diagonal(s.pose_covariance,
-                 {xy, xy, 0.0, 0.0, 0.0, odometry_random_variance_yaw_rad2_ + drift_rad * drift_rad});
+    set_diagonal(s.pose_covariance, {odometry_random_variance_xy_m2_ + scale_m.x() * scale_m.x(),
+                                     odometry_random_variance_xy_m2_ + scale_m.y() * scale_m.y(), 0.0, 0.0, 0.0,
+                                     odometry_random_variance_yaw_rad2_ + drift_rad * drift_rad});
     const double scale_v = odometry_.scale_error * truth.linear_mps.norm();
     const double v2 = linear_sigma * linear_sigma + scale_v * scale_v;
     set_diagonal(s.twist_covariance, {v2, v2, 0.0, 0.0, 0.0, angular_sigma * angular_sigma + drift_rps * drift_rps});

@@ -110,12 +110,9 @@ Eigen::Isometry3d default_T_base_camera() {
 
 Eigen::Isometry3d T_world_camera_of_anchor(const RigDescription& rig, const Eigen::Isometry3d& T_world_anchor) {
   switch (rig.trajectory.anchor) {
-    case TrajectoryAnchor::camera:
-      return T_world_anchor;
-    case TrajectoryAnchor::projector:
-      return T_world_anchor * rig.truth.T_camera_projector.inverse();
-    case TrajectoryAnchor::base:
-      return T_world_anchor * rig.T_base_camera;
+    case TrajectoryAnchor::camera: return T_world_anchor;
+    case TrajectoryAnchor::projector: return T_world_anchor * rig.truth.T_camera_projector.inverse();
+    case TrajectoryAnchor::base: return T_world_anchor * rig.T_base_camera;
   }
   return T_world_anchor;
 }
@@ -356,7 +353,8 @@ std::vector<std::string> RigDescription::violations() const {
   const auto trajectory_v = trajectory.violations("trajectory.");
   out.insert(out.end(), trajectory_v.begin(), trajectory_v.end());
   rule(is_rigid(T_base_camera), "base.T_base_camera: must be a finite rigid transform");
-  for (const auto& v : {odometry.violations("odometry."), imu.violations("imu.")}) out.insert(out.end(), v.begin(), v.end());
+  for (const auto& v : {odometry.violations("odometry."), imu.violations("imu.")})
+    out.insert(out.end(), v.begin(), v.end());
   return out;
 }
 

@@ -105,8 +105,8 @@ std::vector<Trajectory::Stroke> motion_strokes(const MotionSegment& m) {
       const double accel = lateral ? m.accel_mps2 : m.yaw_accel_deg_s2 * kDegToRad;
       int full = m.repetitions;
       if (m.duration_s > 0.0) {
-        full = closest_count(m.duration_s, 2.0 * stroke_time_s(half, peak, accel), stroke_time_s(2.0 * half, peak, accel),
-                             0);
+        full = closest_count(m.duration_s, 2.0 * stroke_time_s(half, peak, accel),
+                             stroke_time_s(2.0 * half, peak, accel), 0);
       }
       return swing(half, full, peak, accel);
     }

@@ -89,6 +89,80 @@ TEST(RigFiles, EveryViolationIsListed) {
   EXPECT_NE(msg.find("3 problems"), std::string::npos) << msg;
 }
 
+TEST(RigFiles, MotionRigsLoadWithBaseOdometryAndImu) {
+  const RigDescription rig = load_rig(params_file("sim_rig_motion.yaml"));
+  EXPECT_EQ(rig.trajectory.type, TrajectoryType::motion);
+  EXPECT_EQ(rig.trajectory.anchor, TrajectoryAnchor::base);
+  EXPECT_FALSE(rig.trajectory.loop);
+  ASSERT_EQ(rig.trajectory.motion.segments.size(), 4u);
+  EXPECT_EQ(rig.trajectory.motion.segments[0].kind, MotionKind::lateral);
+  EXPECT_EQ(rig.trajectory.motion.segments[0].name, "lateral_0.25");
+  EXPECT_DOUBLE_EQ(rig.trajectory.motion.segments[0].speed_mps, 0.25);
+  EXPECT_EQ(rig.trajectory.motion.segments[2].kind, MotionKind::turn);
+  EXPECT_DOUBLE_EQ(rig.trajectory.motion.segments[2].yaw_rate_deg_s, 20.0);
+  EXPECT_EQ(rig.trajectory.motion.segments[3].kind, MotionKind::stop_and_go);
+  EXPECT_EQ(rig.trajectory.motion.segments[3].repetitions, 4);
+  EXPECT_NEAR(rig.T_base_camera.translation().z(), 1.3, 1e-12);
+  // The camera looks along the base's +y (left), its x along the base's x.
+  EXPECT_TRUE(rig.T_base_camera.linear().col(2).isApprox(Eigen::Vector3d::UnitY(), 1e-12));
+  EXPECT_TRUE(rig.T_base_camera.linear().col(0).isApprox(Eigen::Vector3d::UnitX(), 1e-12));
+  EXPECT_DOUBLE_EQ(rig.odometry.rate_hz, 100.0);
+  EXPECT_DOUBLE_EQ(rig.imu.rate_hz, 200.0);
+  // Given = true calibration, as in sim_rig_experiment3.yaml.
+  EXPECT_EQ(rig.given.T_camera_projector.matrix(), rig.truth.T_camera_projector.matrix());
+  EXPECT_EQ(rig.given.rgb_camera.fx, rig.truth.rgb_camera.fx);
+  const RigDescription corner = load_rig(params_file("sim_rig_corner_motion.yaml"));
+  EXPECT_EQ(corner.trajectory.motion.segments.size(), 4u);
+  EXPECT_NEAR(corner.T_base_camera.translation().z(), 0.8, 1e-12);
+  // A rig file without base / odometry / imu blocks keeps the defaults.
+  const RigDescription old = load_rig(params_file("sim_rig.yaml"));
+  EXPECT_TRUE(old.T_base_camera.isApprox(default_T_base_camera(), 0.0));
+  EXPECT_TRUE(default_T_base_camera().linear().col(2).isApprox(Eigen::Vector3d::UnitY(), 1e-12));
+  EXPECT_EQ(old.odometry.rate_hz, OdometryModelSettings{}.rate_hz);
+  EXPECT_EQ(old.imu.gyro_saturation_deg_s, ImuModelSettings{}.gyro_saturation_deg_s);
+}
+
+TEST(RigFiles, EveryShippedRigFileStillLoads) {
+  for (const char* name : {"sim_rig.yaml", "sim_rig_calibrate.yaml", "sim_rig_corner.yaml", "sim_rig_corner_bag.yaml",
+                           "sim_rig_corner_given.yaml", "sim_rig_corner_loss.yaml", "sim_rig_experiment3.yaml",
+                           "sim_rig_experiment3_given.yaml", "sim_rig_motion.yaml", "sim_rig_corner_motion.yaml"}) {
+    EXPECT_NO_THROW(load_rig(params_file(name))) << name;
+  }
+}
+
+TEST(RigFiles, BadMotionRigsFailNamingFileAndKey) {
+  const std::string good = read_text(params_file("sim_rig_motion.yaml"));
+  const BadRig cases[] = {
+      {"unknown segment kind", "kind: turn,", "kind: spin,", "trajectory.motion.segments[2].kind",
+       "must be one of lateral, turn, stop_and_go"},
+      {"another kind's key", "travel_m: 0.6, repetitions: 2}", "travel_m: 0.6, yaw_rate_deg_s: 5.0, repetitions: 2}",
+       "trajectory.motion.segments[0].yaw_rate_deg_s", "unknown key"},
+      {"missing name", "name: lateral_0.25, ", "", "trajectory.motion.segments[0].name", "missing required key"},
+      {"stroke too short for the speed", "speed_mps: 0.5, accel_mps2: 1.0, travel_m: 0.6",
+       "speed_mps: 0.5, accel_mps2: 1.0, travel_m: 0.4", "trajectory.motion.segments[1].travel_m",
+       "must be >= 2 speed_mps^2 / accel_mps2"},
+      {"duration and repetitions", "repetitions: 3}", "repetitions: 3, duration_s: 7.0}",
+       "trajectory.motion.segments[1].duration_s", "not both"},
+      {"negative speed", "speed_mps: 0.25,", "speed_mps: -0.25,", "trajectory.motion.segments.speed_mps",
+       "must be [0.001, 3]"},
+      {"no segments", "    segments:\n", "    segmentz:\n", "trajectory.motion.segments", "missing required key"},
+      {"bad anchor", "anchor: base ", "anchor: wheel ", "trajectory.anchor", "must be one of camera, projector, base"},
+      {"odometry unknown key", "scale_error: 0.01,", "scale_eror: 0.01,", "odometry.scale_eror", "unknown key"},
+      {"imu rate out of range", "imu: {rate_hz: 200.0", "imu: {rate_hz: 0.0", "imu.rate_hz = 0.0", "must be [1, 4000]"},
+      {"bad base pose", "T_base_camera: {translation_m: [0.0, 0.2, 1.3],", "T_base_camera: {translation_m: [0.0, 0.2],",
+       "base.T_base_camera.translation_m", "expected 3 numbers"},
+      {"unknown base key", "  T_base_camera:", "  T_base_lidar:", "base.T_base_lidar", "unknown key"},
+  };
+  TempDir dir;
+  for (const BadRig& c : cases) {
+    const std::string file = dir.write("rig.yaml", replaced(good, c.from, c.to));
+    const std::string msg = invalid_argument_message([&] { load_rig(file); });
+    EXPECT_NE(msg.find(file), std::string::npos) << c.what << ": " << msg;
+    EXPECT_NE(msg.find(c.expected_key), std::string::npos) << c.what << ": " << msg;
+    EXPECT_NE(msg.find(c.expected_rule), std::string::npos) << c.what << ": " << msg;
+  }
+}
+
 TEST(RigFiles, MissingFile) {
   EXPECT_NE(invalid_argument_message([] { load_rig("/nonexistent/rig.yaml"); }).find("/nonexistent/rig.yaml"),
             std::string::npos);

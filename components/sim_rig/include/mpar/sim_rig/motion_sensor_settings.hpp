@@ -14,11 +14,11 @@ namespace mpar::sim_rig {
 /// Wheel odometry of the base: the true body velocities integrated with noise, a scale error and a
 /// heading drift, so that its pose drifts slowly from the truth like real wheel odometry.
 struct OdometryModelSettings {
-  double rate_hz = 100.0;             ///< samples per second; stamps are k / rate_hz, k >= 1
-  double linear_noise_mps = 0.01;     ///< white noise on the base's x and y speed (per sample, 1 sigma)
-  double angular_noise_deg_s = 0.5;   ///< white noise on the yaw rate (per sample, 1 sigma)
-  double scale_error = 0.01;          ///< wheels read (1 + scale_error) times the true distance
-  double yaw_drift_deg_s = 0.05;      ///< constant heading drift added to the yaw rate
+  double rate_hz = 100.0;            ///< samples per second; stamps are k / rate_hz, k >= 1
+  double linear_noise_mps = 0.01;    ///< white noise on the base's x and y speed (per sample, 1 sigma)
+  double angular_noise_deg_s = 0.5;  ///< white noise on the yaw rate (per sample, 1 sigma)
+  double scale_error = 0.01;         ///< wheels read (1 + scale_error) times the true distance
+  double yaw_drift_deg_s = 0.05;     ///< constant heading drift added to the yaw rate
 
   std::vector<std::string> violations(const std::string& key_prefix = "") const;
 };

@@ -32,7 +32,7 @@ struct ImuSample {
   /// Orientation: the true one relative to odom with the heading error of the integrated z gyro
   /// error (bias + noise); roll and pitch are gravity-referenced (true).
   Eigen::Quaterniond q_odom_base = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d angular_base_rps = Eigen::Vector3d::Zero();       ///< gyro, clamped at saturation
+  Eigen::Vector3d angular_base_rps = Eigen::Vector3d::Zero();        ///< gyro, clamped at saturation
   Eigen::Vector3d linear_accel_base_mps2 = Eigen::Vector3d::Zero();  ///< specific force, clamped
   std::array<double, 9> angular_velocity_covariance{}, linear_acceleration_covariance{};  ///< row-major 3x3
 };
@@ -67,7 +67,6 @@ class MotionSensorModel {
   std::int64_t odometry_k_ = 0;
   Eigen::Isometry3d odometry_T_odom_base_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d odometry_T_world_base_previous_;
-  double odometry_distance_m_ = 0.0;
   double odometry_random_variance_xy_m2_ = 0.0;
   double odometry_random_variance_yaw_rad2_ = 0.0;
   // IMU state.

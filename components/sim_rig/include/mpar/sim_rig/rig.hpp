@@ -108,14 +108,14 @@ enum class MotionKind {
 /// +x, even ones -x back, so an even count ends at the start.
 struct MotionSegment {
   MotionKind kind = MotionKind::lateral;
-  std::string name;          ///< the phase name Trajectory::phase() reports, e.g. "lateral_0.5"
-  double duration_s = 0.0;   ///< > 0: repetitions chosen so the segment lasts closest to this
-  int repetitions = 0;       ///< used when duration_s is 0 (lateral / turn: full strokes, >= 0; stop_and_go >= 1)
-  double speed_mps = 0.5;    ///< lateral, stop_and_go: cruise speed
-  double accel_mps2 = 1.0;   ///< lateral, stop_and_go: acceleration and deceleration
-  double travel_m = 0.8;     ///< lateral: length of a full stroke
-  double cruise_s = 0.5;     ///< stop_and_go: time at speed per drive
-  double stop_s = 1.0;       ///< stop_and_go: standing time after each drive
+  std::string name;                ///< the phase name Trajectory::phase() reports, e.g. "lateral_0.5"
+  double duration_s = 0.0;         ///< > 0: repetitions chosen so the segment lasts closest to this
+  int repetitions = 0;             ///< used when duration_s is 0 (lateral / turn: full strokes, >= 0; stop_and_go >= 1)
+  double speed_mps = 0.5;          ///< lateral, stop_and_go: cruise speed
+  double accel_mps2 = 1.0;         ///< lateral, stop_and_go: acceleration and deceleration
+  double travel_m = 0.8;           ///< lateral: length of a full stroke
+  double cruise_s = 0.5;           ///< stop_and_go: time at speed per drive
+  double stop_s = 1.0;             ///< stop_and_go: standing time after each drive
   double yaw_rate_deg_s = 20.0;    ///< turn: cruise yaw rate
   double yaw_accel_deg_s2 = 40.0;  ///< turn: angular acceleration at the reversals
   double yaw_span_deg = 15.0;      ///< turn: the yaw swings over +-this about the start
