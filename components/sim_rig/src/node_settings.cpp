@@ -41,6 +41,31 @@ const params::Table<SimRigNodeSettings>& sim_rig_node_parameters() {
                     "[start, end, ...] sim-time intervals in which the tags are covered in the camera image")
           .at_least(0.0)
           .live(),
+      params::field("camera_exposure_s", &S::camera_exposure_s, "s",
+                    "camera exposure; the stamp is its middle; 0 = instantaneous; at most 1 / rate_hz")
+          .range(0.0, 1.0),
+      params::field("exposure_samples", &S::exposure_samples, "",
+                    "renders averaged over the exposure (motion blur; render cost scales with it)")
+          .range(1, 64),
+      params::field("transfer_delay_s", &S::transfer_delay_s, "s",
+                    "end of exposure -> camera/image_raw published (lockstep: in sim time; realtime: the "
+                    "exposure ends this long before the timer tick)")
+          .range(0.0, 1.0),
+      params::field("projector_refresh_hz", &S::projector_refresh_hz, "Hz",
+                    "projector refresh: a frame is latched at the first k / refresh_hz at or after it is published")
+          .range(1.0, 1000.0),
+      params::field("display_lag_s", &S::display_lag_s, "s", "latch -> light on the wall").range(0.0, 1.0),
+      params::field("processing_delay_s", &S::processing_delay_s, "s",
+                    "lockstep: modelled pipeline time from the camera frame's publish to the projector frame's "
+                    "publish (realtime: the arrival time counts)")
+          .range(0.0, 1.0),
+      params::field("shown_samples", &S::shown_samples, "",
+                    "true T_world_projector poses per ground_truth/projector/shown interval (1: its middle; "
+                    "else evenly from shown_from to shown_until)")
+          .range(1, 100),
+      params::field("odom_frame", &S::odom_frame, "", "header.frame_id of odom (rig trajectory anchored at base)"),
+      params::field("base_frame", &S::base_frame, "",
+                    "child frame of odom, frame of imu, tf_static parent of camera_frame"),
   };
   return table;
 }
@@ -64,6 +89,11 @@ void SimRigNodeSettings::validate(const std::string& source) const {
       errors.push_back("occlusion_intervals_s = " + values + ": interval " + std::to_string(i / 2) +
                        " must have start < end");
     }
+  }
+  if (camera_exposure_s * rate_hz > 1.0 + 1e-9) {
+    errors.push_back("camera_exposure_s = " + params::to_string(params::Value(camera_exposure_s)) +
+                     ": must be at most one frame period, 1 / rate_hz = " +
+                     params::to_string(params::Value(1.0 / rate_hz)) + " s");
   }
   params::throw_if_any(source, errors);
 }

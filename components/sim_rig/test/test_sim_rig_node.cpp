@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // The sim_rig component in-process next to a listener: a live rate_hz change moves the period of
-// camera/image_raw, restart-only settings (the scene, the renderer's) are refused.
+// camera/image_raw, restart-only settings (the scene, the renderer's) are refused; in lock-step
+// with configured delays, ground_truth/projector/shown gives the modelled intervals on the wall.
 #include <gtest/gtest.h>
 
 #include <mpar_test/inbox.hpp>
@@ -9,8 +10,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
+#include <mpar/msgs/mpar_msgs/ProjectorShown.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
@@ -81,6 +84,83 @@ TEST(SimRigNode, LiveRateChangesThePeriodAndRestartOnlySettingsAreRefused) {
   // which load stretches); 30 ms is 2x the worst deviation seen and still far from the other rate.
   EXPECT_NEAR(before_ms, 200.0, 30.0);
   EXPECT_NEAR(after_ms, 80.0, 30.0);
+}
+
+std::int64_t ns_of(const builtin_interfaces::msg::Time& t) {
+  return static_cast<std::int64_t>(t.sec()) * 1000000000LL + static_cast<std::int64_t>(t.nanosec());
+}
+
+// The test answers every camera frame at once with a projector frame of the same stamp; the sim
+// models exposure 8 ms (stamp = its middle), transfer 3 ms, processing 10.5 ms: the answer to the
+// frame stamped t counts as published at t + 17.5 ms, is latched at the next 60 Hz boundary
+// (one refresh after t + 1/60 at 30 Hz stamps) and lit 7 ms later, until the next answer is.
+TEST(SimRigNode, LockStepShownIntervalsAreTheModelledOnes) {
+  ASSERT_TRUE(kShareDirSet);
+  const std::string ns = "/sim_shown";
+  rt::NodeOptions lo;
+  lo.name = "pipeline";
+  lo.namespace_ = ns;
+  auto pipeline = std::make_shared<rt::Node>(lo);
+  auto projector_pub = pipeline->create_publisher<sensor_msgs::msg::Image>("projector/image", rt::QoS().keep_last(2));
+  std::atomic<int> answered{0};
+  auto image_sub = pipeline->create_subscription<sensor_msgs::msg::Image>(
+      "camera/image_raw", rt::QoS().keep_last(5), [&](const std::shared_ptr<const sensor_msgs::msg::Image>& m) {
+        auto out = std::make_unique<sensor_msgs::msg::Image>();
+        out->header().stamp(m->header().stamp());
+        out->header().frame_id("projector_optical_frame");
+        out->width(1920);
+        out->height(1080);
+        out->encoding("bgr8");
+        out->step(1920 * 3);
+        out->data().assign(static_cast<std::size_t>(1920 * 1080 * 3), static_cast<std::uint8_t>(answered * 10 % 250));
+        ++answered;
+        projector_pub->publish(std::move(out));
+      });
+  mpar_test::Inbox<mpar_msgs::msg::ProjectorShown> shown;
+  auto shown_sub = pipeline->create_subscription<mpar_msgs::msg::ProjectorShown>(
+      "ground_truth/projector/shown", rt::QoS().keep_last(50), [&](const auto& m) { shown.push(m); });
+  rt::load_component_library("mpar::sim_rig::SimRigComponent");
+  rt::NodeOptions o;
+  o.name = "sim_rig";
+  o.namespace_ = ns;
+  o.parameter_overrides = {{"mode", "lockstep"},           {"rate_hz", "30.0"},
+                           {"publish_depth", "false"},     {"wait_for_subscribers", "1"},
+                           {"max_steps", "16"},            {"camera_exposure_s", "0.008"},
+                           {"exposure_samples", "2"},      {"transfer_delay_s", "0.003"},
+                           {"processing_delay_s", "0.0105"}, {"display_lag_s", "0.007"},
+                           {"projector_refresh_hz", "60.0"}, {"shown_samples", "3"}};
+  auto sim = rt::make_component("mpar::sim_rig::SimRigComponent", o);
+  rt::Executor executor(2);
+  executor.add_node(pipeline);
+  executor.add_node(sim);
+  executor.start();
+  // 16 steps answered: the intervals of answers 0..13 have ended by step 15's exposure.
+  constexpr std::size_t kIntervals = 13;
+  ASSERT_TRUE(shown.wait_for(kIntervals, 60s)) << shown.size() << " intervals, " << answered.load() << " answers";
+  executor.stop();
+  const auto got = shown.snapshot();
+  const double delay_s = 0.004 + 0.003 + 0.0105;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    const auto& m = *got[i];
+    const std::int64_t stamp_ns = ns_of(m.header().stamp());
+    // Stamps are k / 30 s: frame i answers step i.
+    EXPECT_EQ(stamp_ns, std::llround(static_cast<double>(i) / 30.0 * 1e9)) << i;
+    const double published_s = static_cast<double>(stamp_ns) * 1e-9 + delay_s;
+    const double latched_s = std::ceil((published_s - 1e-9) * 60.0) / 60.0;
+    EXPECT_EQ(ns_of(m.published()), std::llround(published_s * 1e9)) << i;
+    EXPECT_EQ(ns_of(m.shown_from()), std::llround((latched_s + 0.007) * 1e9)) << i;
+    // 17.5 ms is past the 60 Hz boundary after the stamp: two refreshes after it.
+    EXPECT_EQ(ns_of(m.shown_from()), std::llround((static_cast<double>(2 * i + 2) / 60.0 + 0.007) * 1e9)) << i;
+    if (i + 1 < got.size()) {
+      EXPECT_EQ(ns_of(m.shown_until()), ns_of(got[i + 1]->shown_from())) << i;
+    }
+    ASSERT_EQ(m.sample_times().size(), 3u);
+    ASSERT_EQ(m.world_projector().size(), 3u);
+    EXPECT_EQ(ns_of(m.sample_times().front()), ns_of(m.shown_from())) << i;
+    EXPECT_EQ(ns_of(m.sample_times().back()), ns_of(m.shown_until())) << i;
+    EXPECT_EQ(m.header().frame_id(), "world");
+    EXPECT_GT(m.fx_px(), 100.0);
+  }
 }
 
 }  // namespace

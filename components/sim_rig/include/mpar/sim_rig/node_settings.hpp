@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <mpar/params/param_table.hpp>
+#include <mpar/sim_rig/timing.hpp>
 
 namespace mpar::sim_rig {
 
@@ -38,11 +39,27 @@ struct SimRigNodeSettings {
   std::string given_calibration_dir;
   /// [start, end, start, end, ...] sim-time intervals (s) in which the tags are covered.
   std::vector<double> occlusion_intervals_s;
+  // Time model (issue 15); the defaults are the instantaneous camera and lock-step of before.
+  double camera_exposure_s = 0.0;     ///< 0 = instantaneous; at most one frame period (1 / rate_hz)
+  std::int64_t exposure_samples = 1;  ///< sub-frames averaged over the exposure (motion blur)
+  double transfer_delay_s = 0.0;      ///< end of exposure -> camera/image_raw published
+  double projector_refresh_hz = 60.0;  ///< projector frames are latched at k / projector_refresh_hz
+  double display_lag_s = 0.0;          ///< latch -> light on the wall
+  /// Lock-step only: modelled pipeline time from the camera frame's publish to the answer's publish.
+  double processing_delay_s = 0.0;
+  std::int64_t shown_samples = 5;  ///< true poses per ground_truth/projector/shown message
+  std::string odom_frame = "odom";       ///< odom's header.frame_id
+  std::string base_frame = "base_link";  ///< odom's child frame, imu's frame, tf_static parent of the camera
+
+  CameraTiming camera_timing() const {
+    return CameraTiming{camera_exposure_s, static_cast<int>(exposure_samples), transfer_delay_s};
+  }
+  ProjectorTiming projector_timing() const { return ProjectorTiming{projector_refresh_hz, display_lag_s}; }
 
   /// True if sim time `t_s` lies in one of the occlusion intervals ([start, end)).
   bool occluded(double t_s) const;
-  /// Throws std::invalid_argument listing every violation (the table's and the interval rules),
-  /// prefixed by `source`.
+  /// Throws std::invalid_argument listing every violation (the table's, the interval rules and
+  /// camera_exposure_s <= 1 / rate_hz), prefixed by `source`.
   void validate(const std::string& source = "sim_rig") const;
 };
 
