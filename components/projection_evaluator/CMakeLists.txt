@@ -21,4 +21,9 @@ if(BUILD_TESTING)
     LIBS mpar_projection_evaluator_core mpar::testing_readme)
   target_compile_definitions(test_projection_evaluator PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}"
                              MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")
+  # The node composed in-process, fed hand-made shown-frame and frame-timing messages.
+  mpar_add_gtest(test_projection_evaluator_node SOURCES test/test_projection_evaluator_node.cpp
+    LIBS mpar_projection_evaluator mpar_projection_evaluator_core mpar::conversions mpar::runtime)
+  target_compile_definitions(test_projection_evaluator_node PRIVATE MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
+  target_link_options(test_projection_evaluator_node PRIVATE -Wl,--no-as-needed)
 endif()
