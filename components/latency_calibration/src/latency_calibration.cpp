@@ -295,9 +295,9 @@ LatencyResult estimate_latency(std::vector<CameraSample> frames, const std::vect
                                              " flips appeared within max_latency_s = " + fmt_ms(s.max_latency_s));
   }
   if (inconsistent > s.max_inconsistent_fraction * static_cast<double>(seen.size())) {
-    return fail(Code::quality_gate, "max_inconsistent_fraction: " + std::to_string(inconsistent) + " of " +
-                                        std::to_string(seen.size()) +
-                                        " seen flips changed back before the next flip or appeared before their publish");
+    return fail(Code::quality_gate,
+                "max_inconsistent_fraction: " + std::to_string(inconsistent) + " of " + std::to_string(seen.size()) +
+                    " seen flips changed back before the next flip or appeared before their publish");
   }
   r.sub_frame = static_cast<int>(timed.size()) >= s.min_flips_used;
   if (!r.sub_frame) {
@@ -339,8 +339,9 @@ LatencyResult estimate_latency(std::vector<CameraSample> frames, const std::vect
   if (!r.sub_frame) {
     r.refresh_note = "onsets bounded by whole frames only (exposure unknown or too few onsets inside exposures)";
   } else if (r.max_s - r.min_s < 1e-3) {
-    r.refresh_note = "latency constant within 1 ms: the publishes do not sample the refresh phase (projector and "
-                     "camera locked, or no refresh quantisation)";
+    r.refresh_note =
+        "latency constant within 1 ms: the publishes do not sample the refresh phase (projector and "
+        "camera locked, or no refresh quantisation)";
   } else {
     std::vector<double> onsets;
     for (const auto* t : timed) onsets.push_back(t->onset_s);
@@ -357,10 +358,10 @@ LatencyResult estimate_latency(std::vector<CameraSample> frames, const std::vect
   }
 
   if (!r.sub_frame) {
-    r.outcome = Outcome::failure(Code::degraded, "frame-period resolution: onsets bounded by whole frames (+-" +
-                                                     fmt_ms(r.resolution_s) + " per flip)" +
-                                                     (s.camera_exposure_s > 0.0 ? ": too few onsets inside exposures"
-                                                                                : ": exposure unknown"));
+    r.outcome = Outcome::failure(
+        Code::degraded, "frame-period resolution: onsets bounded by whole frames (+-" + fmt_ms(r.resolution_s) +
+                            " per flip)" +
+                            (s.camera_exposure_s > 0.0 ? ": too few onsets inside exposures" : ": exposure unknown"));
   }
   return r;
 }

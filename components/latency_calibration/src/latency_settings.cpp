@@ -68,8 +68,7 @@ void LatencySettings::validate(const std::string& source) const {
   std::vector<std::string> errors = params::violations(latency_parameters(), *this);
   if (hold_frames_min > hold_frames_max) {
     errors.push_back("hold_frames_min = " + params::to_string(static_cast<std::int64_t>(hold_frames_min)) +
-                     ": must be <= hold_frames_max = " +
-                     params::to_string(static_cast<std::int64_t>(hold_frames_max)));
+                     ": must be <= hold_frames_max = " + params::to_string(static_cast<std::int64_t>(hold_frames_max)));
   }
   if (dark_value >= bright_value) {
     errors.push_back("dark_value = " + params::to_string(static_cast<std::int64_t>(dark_value)) +

@@ -26,8 +26,8 @@ struct ModelRig {
   double dark_grey = 20.0;
   double bright_grey = 220.0;
   double noise_grey = 1.5;
-  double stamp_offset_s = 0.0;  // camera stamps on another clock: stamp = true time + this
-  bool camera_blind = false;    // the camera sees the ambient only
+  double stamp_offset_s = 0.0;     // camera stamps on another clock: stamp = true time + this
+  bool camera_blind = false;       // the camera sees the ambient only
   int projector_stuck_after = -1;  // >= 0: flips after this many measured flips are not shown
   std::uint64_t seed = 7;
   int max_frames = 100000;
@@ -36,8 +36,8 @@ struct ModelRig {
 struct ModelRun {
   std::vector<CameraSample> frames;
   std::vector<Flip> flips;
-  std::vector<double> onsets_s;      // true first photon of each flip (NaN when not shown)
-  double mean_latency_s = 0.0;       // mean over the measured, shown flips of onset - publish
+  std::vector<double> onsets_s;  // true first photon of each flip (NaN when not shown)
+  double mean_latency_s = 0.0;   // mean over the measured, shown flips of onset - publish
 };
 
 /// Runs the sequencer of `settings` against the model until it is finished.

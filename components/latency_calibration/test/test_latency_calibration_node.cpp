@@ -45,8 +45,8 @@ class ModelRig {
     o.name = "model_rig";
     o.namespace_ = ns;
     node_ = std::make_shared<rt::Node>(o);
-    info_pub_ = node_->create_publisher<sensor_msgs::msg::CameraInfo>("projector/camera_info",
-                                                                      rt::QoS::transient_local());
+    info_pub_ =
+        node_->create_publisher<sensor_msgs::msg::CameraInfo>("projector/camera_info", rt::QoS::transient_local());
     image_pub_ = node_->create_publisher<sensor_msgs::msg::Image>("camera/image_raw", rt::QoS::sensor_data());
     projector_sub_ = node_->create_subscription<sensor_msgs::msg::Image>(
         "projector/image", rt::QoS().keep_last(10),
@@ -57,8 +57,8 @@ class ModelRig {
     info_pub_->publish(info);
   }
   void start() {
-    timer_ = node_->create_wall_timer(std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / 29.97)),
-                                      [this] { tick(); });
+    timer_ =
+        node_->create_wall_timer(std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / 29.97)), [this] { tick(); });
   }
   const std::shared_ptr<rt::Node>& node() const { return node_; }
   std::vector<double> flip_arrivals_s() const {

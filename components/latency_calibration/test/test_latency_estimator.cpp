@@ -44,11 +44,12 @@ TEST_P(RecoversLatency, WithinTwoMilliseconds) {
   // The modelled publish -> photon mean over uniform refresh phase: lag + half a refresh period.
   const double refresh_s = 1.0 / rig.refresh_hz;
   const double expected_s = rig.lag_s + 0.5 * refresh_s;
-  std::printf("lag %.1f ms exposure %.0f ms: %.3f ms (expected %.3f, sample mean %.3f, run mean %.3f), lag %.3f ms, "
-              "refresh %.4f ms, std %.2f ms, %d used / %d seen / %d flips, resolution %.3f ms\n",
-              c.lag_s * 1e3, c.exposure_s * 1e3, r.publish_to_photon_s * 1e3, expected_s * 1e3, r.sample_mean_s * 1e3,
-              run.mean_latency_s * 1e3, r.display_lag_s * 1e3, r.refresh_period_s * 1e3, r.std_s * 1e3, r.flips_used,
-              r.flips_seen, r.flips_published, r.resolution_s * 1e3);
+  std::printf(
+      "lag %.1f ms exposure %.0f ms: %.3f ms (expected %.3f, sample mean %.3f, run mean %.3f), lag %.3f ms, "
+      "refresh %.4f ms, std %.2f ms, %d used / %d seen / %d flips, resolution %.3f ms\n",
+      c.lag_s * 1e3, c.exposure_s * 1e3, r.publish_to_photon_s * 1e3, expected_s * 1e3, r.sample_mean_s * 1e3,
+      run.mean_latency_s * 1e3, r.display_lag_s * 1e3, r.refresh_period_s * 1e3, r.std_s * 1e3, r.flips_used,
+      r.flips_seen, r.flips_published, r.resolution_s * 1e3);
   // The target (issue 15) is 2 ms; measured within 0.29 ms for both (the sample mean alone: 1.4 ms).
   EXPECT_NEAR(r.publish_to_photon_s, expected_s, 2e-3);
   EXPECT_NEAR(r.display_lag_s, rig.lag_s, 2e-3);
@@ -67,8 +68,7 @@ TEST_P(RecoversLatency, WithinTwoMilliseconds) {
 // so the run needs more flips for the same count of sub-frame onsets.
 INSTANTIATE_TEST_SUITE_P(LagsAndExposures, RecoversLatency,
                          ::testing::Values(Case{0.008, 0.016, 40}, Case{0.025, 0.016, 40}, Case{0.041, 0.016, 40},
-                                           Case{0.008, 0.005, 120}, Case{0.025, 0.005, 120},
-                                           Case{0.041, 0.005, 120}));
+                                           Case{0.008, 0.005, 120}, Case{0.025, 0.005, 120}, Case{0.041, 0.005, 120}));
 
 TEST(LatencyEstimator, UnknownExposureBoundsByFrames) {
   for (const double lag_s : {0.008, 0.025, 0.041}) {

@@ -12,10 +12,7 @@
 namespace mpar::latency_calibration {
 
 LatencyCalibrationComponent::LatencyCalibrationComponent(const rt::NodeOptions& options)
-    : rt::Node(options),
-      settings_(*this, latency_parameters()),
-      s_(settings_.current()),
-      sequencer_(s_) {
+    : rt::Node(options), settings_(*this, latency_parameters()), s_(settings_.current()), sequencer_(s_) {
   projector_pub_ = create_publisher<sensor_msgs::msg::Image>("projector/image", rt::QoS().keep_last(2));
   projector_info_sub_ = create_subscription<sensor_msgs::msg::CameraInfo>(
       "projector/camera_info", rt::QoS::transient_local(),
@@ -55,7 +52,10 @@ void LatencyCalibrationComponent::on_image(const sensor_msgs::msg::Image& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (finished_) return;
     if (projector_size_.area() <= 0) {
-      logger().warn("camera frame before projector/camera_info: not answered (the projector size is unknown)");
+      if (!warned_no_projector_info_) {
+        logger().warn("camera frames before projector/camera_info are not answered (the projector size is unknown)");
+        warned_no_projector_info_ = true;
+      }
       return;
     }
     if (!std::isfinite(grey)) {
@@ -72,9 +72,8 @@ void LatencyCalibrationComponent::on_image(const sensor_msgs::msg::Image& msg) {
     p.flip = step.flip;
     p.measured = step.measured;
     p.level = step.level;
-    p.due = std::chrono::steady_clock::now() +
-            std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                std::chrono::duration<double>(step.publish_delay_s));
+    p.due = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                   std::chrono::duration<double>(step.publish_delay_s));
     // In order: an answer never overtakes a delayed flip before it.
     if (!queue_.empty() && queue_.back().due > p.due) p.due = queue_.back().due;
     const cv::Mat grey_image = render_level(step.level, projector_size_, s_);
@@ -130,9 +129,8 @@ void LatencyCalibrationComponent::finish() {
         "publish -> photon %.2f ms (std %.2f, min %.2f, max %.2f ms), %d flips used of %d seen / %d; %s resolution "
         "%.2f ms; refresh %.3f ms, display lag %.2f ms%s%s; dark %.1f bright %.1f grey",
         r.publish_to_photon_s * 1e3, r.std_s * 1e3, r.min_s * 1e3, r.max_s * 1e3, r.flips_used, r.flips_seen,
-        r.flips_published, r.sub_frame ? "sub-frame" : "frame-period", r.resolution_s * 1e3,
-        r.refresh_period_s * 1e3, r.display_lag_s * 1e3, r.refresh_note.empty() ? "" : ": ", r.refresh_note.c_str(),
-        r.dark_grey, r.bright_grey);
+        r.flips_published, r.sub_frame ? "sub-frame" : "frame-period", r.resolution_s * 1e3, r.refresh_period_s * 1e3,
+        r.display_lag_s * 1e3, r.refresh_note.empty() ? "" : ": ", r.refresh_note.c_str(), r.dark_grey, r.bright_grey);
     if (!r.outcome.ok()) logger().warn("%s", r.outcome.to_string().c_str());
   } else {
     logger().error("latency calibration failed: %s", r.outcome.to_string().c_str());

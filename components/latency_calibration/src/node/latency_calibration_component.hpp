@@ -58,6 +58,7 @@ class LatencyCalibrationComponent : public rt::Node {
   std::deque<Pending> queue_;
   bool finished_ = false;
   bool stopping_ = false;
+  bool warned_no_projector_info_ = false;
   LatencyResult result_;
   std::shared_ptr<rt::Publisher<sensor_msgs::msg::Image>> projector_pub_;
   std::shared_ptr<rt::Subscription<sensor_msgs::msg::Image>> image_sub_;
