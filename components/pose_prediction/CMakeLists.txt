@@ -19,7 +19,14 @@ install(TARGETS mpar_pose_prediction_core LIBRARY DESTINATION lib)
 
 if(BUILD_TESTING)
   mpar_add_gtest(test_pose_prediction
-    SOURCES test/test_predictor_parameters.cpp
+    SOURCES test/motion.cpp test/test_pose_predictor.cpp test/test_predictor_inputs.cpp
+            test/test_predictor_parameters.cpp
     LIBS mpar::pose_prediction_core mpar::testing_readme)
   target_compile_definitions(test_pose_prediction PRIVATE MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")
+endif()
+
+if(MPAR_BUILD_BENCHMARKS)
+  # predict() cost and the accuracy sweep of the tuning knobs on the tests' known motions.
+  add_executable(bench_pose_prediction bench/bench_pose_prediction.cpp test/motion.cpp)
+  target_link_libraries(bench_pose_prediction PRIVATE mpar::pose_prediction_core mpar::bench_report mpar::defaults)
 endif()

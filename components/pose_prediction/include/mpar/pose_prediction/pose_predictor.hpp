@@ -62,7 +62,9 @@ struct PredictorSettings {
   double jump_threshold_deg = 5.0;  ///< same for the rotation
   double vision_sigma_position_m = 0.0005;   ///< 1-sigma per axis when a sample brings no covariance
   double vision_sigma_rotation_deg = 0.05;   ///< 1-sigma per axis when a sample brings no covariance
-  double accel_noise_mps2 = 1.0;             ///< white linear acceleration, m/s^2/sqrt(Hz) (CV model)
+  /// White linear acceleration of the constant-velocity model, m/s^2/sqrt(Hz): 0.1 gave the lowest
+  /// median and max on the benched motions (bench_pose_prediction; 0.3 and 1 follow noise more).
+  double accel_noise_mps2 = 0.1;
   double angular_accel_noise_deg_s2 = 20.0;  ///< white angular acceleration, deg/s^2/sqrt(Hz)
   double initial_speed_sigma_mps = 1.0;      ///< twist prior at the first vision pose
   double initial_angular_sigma_deg_s = 45.0;
