@@ -3,8 +3,8 @@
 # moving"): the calibration of params/sim_rig_experiment3.yaml (the pipeline is given the TRUE
 # calibration, no focal drift), the rig mounted on base_link, and a motion trajectory of four
 # phases of about 7 s each: lateral at 0.25 m/s, lateral at 0.5 m/s, turning at 20 deg/s,
-# stop-and-go at 0.5 m/s with 1 m/s^2. The camera stays 1.1 m from the wall (1.09-1.11 m while
-# turning: it sits 0.2 m off the turn axis) and sees all 14 tags throughout (test_trajectory).
+# stop-and-go at 0.5 m/s with 1 m/s^2. The camera stays 1.100-1.107 m from the wall (it sits
+# 0.2 m off the turn axis) and sees all 14 tags throughout (test_trajectory).
 # Simulated camera-projector-depth rig (Azure-Kinect-like RGB-D camera + short-throw projector).
 # A plain YAML document referenced by path (the node's ROS 2 parameter file points at it).
 # Frames are optical (x right, y down, z forward); T_a_b maps frame-b coordinates into frame a.

@@ -137,9 +137,11 @@ void expect_derivatives_match(const Trajectory& traj, double t_end_s, double ste
     const Eigen::Vector3d fd_accel = T.linear().transpose() * (vw_p - vw_m) / (2.0 * h);
     worst_a = std::max(worst_a, (fd_accel - traj.acceleration_mps2(t)).norm());
   }
+  std::printf("analytic vs central difference: linear %.2g m/s, angular %.2g rad/s, acceleration %.2g m/s^2\n", worst_v,
+              worst_w, worst_a);
   EXPECT_LT(worst_v, 1e-6);
   EXPECT_LT(worst_w, 1e-6);
-  EXPECT_LT(worst_a, 1e-4);  // differences of differences: rounding ~ 1e-16 / 1e-6 / 1e-6 * ...
+  EXPECT_LT(worst_a, 1e-7);  // measured 1e-9 (motion), 7e-11 (random): rounding of the differences
 }
 
 TEST(MotionTrajectory, PlanarFileSegmentsKeepTheirLimits) {
