@@ -228,6 +228,35 @@ TEST(MotionTrajectory, SegmentsJoinWithContinuousPoseAndVelocity) {
   EXPECT_TRUE(traj.T_world_anchor(traj.duration_s()).isApprox(rig.trajectory.motion.T_world_start, 1e-12));
 }
 
+TEST(MotionTrajectory, SegmentsSurviveTheTablesColumns) {
+  const RigDescription rig = load_rig(test::params_file("sim_rig_motion.yaml"));
+  TrajectorySettings back;
+  back.type = TrajectoryType::motion;
+  back.anchor = TrajectoryAnchor::base;
+  back.loop = false;
+  std::size_t columns = 0;
+  for (const auto& f : trajectory_parameters()) {
+    if (f.name.rfind("motion.", 0) != 0) continue;
+    f.set(back, f.get(rig.trajectory));
+    ++columns;
+  }
+  EXPECT_EQ(columns, 13u);
+  EXPECT_TRUE(back.violations("").empty());
+  const Trajectory a(rig.trajectory, rig.seed), b(back, rig.seed);
+  ASSERT_DOUBLE_EQ(a.duration_s(), b.duration_s());
+  for (double t = 0.0; t < a.duration_s(); t += 0.1) {
+    EXPECT_TRUE(a.T_world_anchor(t).isApprox(b.T_world_anchor(t), 1e-12)) << t;
+    EXPECT_EQ(a.phase(t), b.phase(t));
+  }
+  const auto& kind = *params::find(trajectory_parameters(), "motion.segments.kind");
+  EXPECT_THROW(kind.set(back, params::Value(std::vector<std::string>{"lateral", "hop"})), std::invalid_argument);
+  EXPECT_EQ(back.motion.segments.size(), 4u);  // a refused column changes nothing
+  // The cross-field rules of the motion block.
+  TrajectorySettings empty;
+  empty.type = TrajectoryType::motion;
+  EXPECT_EQ(empty.violations(""), std::vector<std::string>{"motion.segments: needs at least one segment"});
+}
+
 TEST(MotionTrajectory, DurationPicksTheClosestRepetitionCount) {
   MotionSegment m;
   m.kind = MotionKind::lateral;
