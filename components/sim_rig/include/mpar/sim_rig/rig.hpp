@@ -136,7 +136,7 @@ struct MotionTrajectory {
 struct TrajectorySettings {
   TrajectoryType type = TrajectoryType::fixed;
   TrajectoryAnchor anchor = TrajectoryAnchor::camera;
-  bool loop = true;  ///< fixed/sweep: start again after the last pose (else hold it)
+  bool loop = true;  ///< fixed/sweep/motion: start again after the last pose or segment (else hold it)
   FixedTrajectory fixed;
   SweepTrajectory sweep;
   RandomTrajectory random;
