@@ -103,8 +103,8 @@ int main(int argc, char** argv) {
   report.target("predict median, odometry path", c_odo.median_us, "<=", 100.0, "us");
 
   auto& sweep = report.table("position error at the photon time (50 ms ahead, vision 40 ms late)",
-                             {"motion", "path", "accel_noise_mps2", "angular_accel_noise_deg_s2", "odometry_drift_m", "median mm", "p95 mm",
-                              "max mm"});
+                             {"motion", "path", "accel_noise_mps2", "angular_accel_noise_deg_s2", "odometry_drift_m",
+                              "median mm", "p95 mm", "max mm"});
   const std::vector<std::pair<const char*, pp::test::Motion>> motions = {
       {"lateral 0.5 m/s", pp::test::Motion::lateral},
       {"turning 20 deg/s", pp::test::Motion::turning},
@@ -128,8 +128,22 @@ int main(int argc, char** argv) {
       pp::PredictorSettings s;
       s.odometry_drift_m = drift;
       const auto r = pp::test::run(c, s);
-      sweep.row({name, "odometry", s.accel_noise_mps2, s.angular_accel_noise_deg_s2, drift, pp::test::percentile(r.error_mm, 0.5),
-                 pp::test::percentile(r.error_mm, 0.95), pp::test::percentile(r.error_mm, 1.0)});
+      sweep.row({name, "odometry", s.accel_noise_mps2, s.angular_accel_noise_deg_s2, drift,
+                 pp::test::percentile(r.error_mm, 0.5), pp::test::percentile(r.error_mm, 0.95),
+                 pp::test::percentile(r.error_mm, 1.0)});
+    }
+  }
+  auto& imu = report.table("IMU rate for the extrapolation (odometry path)",
+                           {"motion", "use_imu", "median mm", "p95 mm", "max mm"});
+  for (const auto& [name, motion] : motions) {
+    for (bool use_imu : {false, true}) {
+      pp::test::RunConfig c;
+      c.motion = motion;
+      pp::PredictorSettings s;
+      s.use_imu = use_imu;
+      const auto r = pp::test::run(c, s);
+      imu.row({name, use_imu, pp::test::percentile(r.error_mm, 0.5), pp::test::percentile(r.error_mm, 0.95),
+               pp::test::percentile(r.error_mm, 1.0)});
     }
   }
   std::printf("%s", report.to_json().c_str());

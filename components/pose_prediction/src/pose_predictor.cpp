@@ -20,12 +20,9 @@ using Matrix12d = Eigen::Matrix<double, 12, 12>;
 
 const char* source_name(PredictionSource source) {
   switch (source) {
-    case PredictionSource::none:
-      return "none";
-    case PredictionSource::vision:
-      return "vision";
-    case PredictionSource::odometry:
-      return "odometry";
+    case PredictionSource::none: return "none";
+    case PredictionSource::vision: return "vision";
+    case PredictionSource::odometry: return "odometry";
   }
   return "?";
 }
@@ -183,7 +180,7 @@ struct PosePredictor::Impl {
 
   // Odometry fusion: the current odometry segment (no jump or gap inside), T_world_odom.
   std::deque<OdometrySample> odometry;
-  bool odometry_seen = false;  ///< since the last reset
+  bool odometry_seen = false;    ///< since the last reset
   std::string odometry_problem;  ///< why the segment cannot be used (a jump), empty otherwise
   bool anchored = false;
   Eigen::Isometry3d T_world_odom = Eigen::Isometry3d::Identity();
@@ -395,14 +392,15 @@ Outcome PosePredictor::add_odometry(const OdometrySample& o, double t_now_s) {
   const double ref = std::isfinite(t_now_s) ? t_now_s : (m.last_vision_s ? *m.last_vision_s : o.stamp_s);
   if (std::abs(o.stamp_s - ref) > m.s.clock_tolerance_s) {
     ++m.status.odometry_rejected_clock;
-    return m.reject(Outcome::failure(
-        Code::stale, what + ": " + num(o.stamp_s - ref) + " s from " + (std::isfinite(t_now_s) ? "t_now" : "the last vision stamp") +
-                         ", beyond clock_tolerance_s " + num(m.s.clock_tolerance_s) + ": another clock"));
+    return m.reject(Outcome::failure(Code::stale, what + ": " + num(o.stamp_s - ref) + " s from " +
+                                                      (std::isfinite(t_now_s) ? "t_now" : "the last vision stamp") +
+                                                      ", beyond clock_tolerance_s " + num(m.s.clock_tolerance_s) +
+                                                      ": another clock"));
   }
   if (!m.odometry.empty() && o.stamp_s <= m.odometry.back().stamp_s) {
     ++m.status.odometry_rejected_order;
-    return m.reject(Outcome::failure(Code::stale, what + ": not newer than the previous odometry (" +
-                                                      num(m.odometry.back().stamp_s) + " s)"));
+    return m.reject(Outcome::failure(
+        Code::stale, what + ": not newer than the previous odometry (" + num(m.odometry.back().stamp_s) + " s)"));
   }
   m.odometry_seen = true;
   Outcome result = Outcome::success();
@@ -454,8 +452,8 @@ Outcome PosePredictor::add_imu(const ImuSample& u, double t_now_s) {
   }
   if (m.imu && u.stamp_s <= m.imu->stamp_s) {
     ++m.status.imu_rejected_order;
-    return m.reject(
-        Outcome::failure(Code::stale, what + ": not newer than the previous IMU sample (" + num(m.imu->stamp_s) + " s)"));
+    return m.reject(Outcome::failure(
+        Code::stale, what + ": not newer than the previous IMU sample (" + num(m.imu->stamp_s) + " s)"));
   }
   const double gyro_max = u.angular_base_rps.cwiseAbs().maxCoeff();
   const double accel_max = u.linear_accel_base_mps2.cwiseAbs().maxCoeff();
@@ -463,11 +461,11 @@ Outcome PosePredictor::add_imu(const ImuSample& u, double t_now_s) {
     ++m.status.imu_saturated;
     // The held rate must not outlive a saturated reading: the extrapolation falls back to odometry.
     m.imu.reset();
-    return m.reject(Outcome::failure(Code::quality_gate, what + ": saturated (|gyro| " + num(gyro_max / kDegToRad) +
-                                                             " deg/s, |accel| " + num(accel_max) +
-                                                             " m/s^2; limits gyro_saturation_deg_s " +
-                                                             num(m.s.gyro_saturation_deg_s) + ", accel_saturation_mps2 " +
-                                                             num(m.s.accel_saturation_mps2) + "): not used"));
+    return m.reject(Outcome::failure(Code::quality_gate,
+                                     what + ": saturated (|gyro| " + num(gyro_max / kDegToRad) + " deg/s, |accel| " +
+                                         num(accel_max) + " m/s^2; limits gyro_saturation_deg_s " +
+                                         num(m.s.gyro_saturation_deg_s) + ", accel_saturation_mps2 " +
+                                         num(m.s.accel_saturation_mps2) + "): not used"));
   }
   // The gyro bias against odometry's rate, while odometry is fresh and moving smoothly.
   if (!m.odometry.empty() && std::abs(u.stamp_s - m.odometry.back().stamp_s) <= m.s.odometry_timeout_s) {
@@ -487,15 +485,15 @@ Prediction PosePredictor::predict(double t_target_s, double t_now_s) const {
     return p;
   }
   if (m.cv.count() < m.s.min_vision_samples) {
-    p.outcome = Outcome::failure(Code::not_initialised, "vision poses since reset: " + std::to_string(m.cv.count()) +
-                                                            " < min_vision_samples " +
-                                                            std::to_string(m.s.min_vision_samples));
+    p.outcome =
+        Outcome::failure(Code::not_initialised, "vision poses since reset: " + std::to_string(m.cv.count()) +
+                                                    " < min_vision_samples " + std::to_string(m.s.min_vision_samples));
     return p;
   }
   const double vision_age = t_now_s - *m.last_vision_s;
   if (vision_age > m.s.max_vision_age_s) {
-    p.outcome = Outcome::failure(Code::stale, "last vision pose " + num(vision_age) + " s old > max_vision_age_s " +
-                                                  num(m.s.max_vision_age_s));
+    p.outcome = Outcome::failure(
+        Code::stale, "last vision pose " + num(vision_age) + " s old > max_vision_age_s " + num(m.s.max_vision_age_s));
     return p;
   }
   std::string why;
@@ -521,7 +519,8 @@ Prediction PosePredictor::predict_projector(double t_target_s, double t_now_s,
   Prediction p = predict(t_target_s, t_now_s);
   if (!p.outcome.usable()) return p;
   const Eigen::Isometry3d T_world_projector = p.T_world_camera * T_camera_projector;
-  p.covariance = detail::shift_reference(p.covariance, T_world_projector.translation() - p.T_world_camera.translation());
+  p.covariance =
+      detail::shift_reference(p.covariance, T_world_projector.translation() - p.T_world_camera.translation());
   p.T_world_camera = T_world_projector;
   return p;
 }

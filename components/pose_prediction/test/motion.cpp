@@ -70,8 +70,8 @@ Eigen::Isometry3d rig_T_base_camera() {
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::clamp(std::ceil(q * static_cast<double>(v.size())) - 1.0, 0.0,
-                                                     static_cast<double>(v.size() - 1)));
+  const auto i = static_cast<std::size_t>(
+      std::clamp(std::ceil(q * static_cast<double>(v.size())) - 1.0, 0.0, static_cast<double>(v.size() - 1)));
   return v[i];
 }
 
@@ -95,15 +95,11 @@ RunResult run(const RunConfig& c, const PredictorSettings& settings) {
     const double t = static_cast<double>(k) * kMs;
     Eigen::Isometry3d T = T0;
     switch (c.motion) {
-      case Motion::lateral:
-        T = translate(T0, Eigen::Vector3d(c.speed_mps * t, 0, 0));
-        break;
+      case Motion::lateral: T = translate(T0, Eigen::Vector3d(c.speed_mps * t, 0, 0)); break;
       case Motion::turning:
         T.linear() = T0.linear() * exp_so3(Eigen::Vector3d(0, 0, c.yaw_rate_deg_s * kDeg * t));
         break;
-      case Motion::stop_and_go:
-        T = translate(T0, Eigen::Vector3d(stop_and_go_distance(t, c.speed_mps), 0, 0));
-        break;
+      case Motion::stop_and_go: T = translate(T0, Eigen::Vector3d(stop_and_go_distance(t, c.speed_mps), 0, 0)); break;
       case Motion::random:
         if (k > 0) {
           const Eigen::Isometry3d& P = T_world_base[static_cast<std::size_t>(k - 1)];
@@ -152,8 +148,8 @@ RunResult run(const RunConfig& c, const PredictorSettings& settings) {
       const Eigen::Isometry3d d =
           T_world_base[static_cast<std::size_t>(k)].inverse() * T_world_base[static_cast<std::size_t>(k + 1)];
       const Eigen::Vector3d w = log_so3(d.linear()) / kMs * (1.0 + c.odometry_scale_error);
-      const Eigen::Vector3d v = d.translation() / kMs * (1.0 + c.odometry_scale_error) +
-                                c.odometry_twist_noise_mps * gauss3();
+      const Eigen::Vector3d v =
+          d.translation() / kMs * (1.0 + c.odometry_scale_error) + c.odometry_twist_noise_mps * gauss3();
       OdometrySample& o = odometry[static_cast<std::size_t>(k)];
       o.stamp_s = static_cast<double>(k) * kMs;
       o.T_odom_base = T_odom_base;
@@ -204,7 +200,8 @@ RunResult run(const RunConfig& c, const PredictorSettings& settings) {
       err.head<3>() = log_so3(T.linear() * p.T_world_camera.linear().transpose());
       err.tail<3>() = T.translation() - p.T_world_camera.translation();
       out.error_mm.push_back(1e3 * err.tail<3>().norm());
-      out.axis_error_mm.push_back(1e3 * (T * Eigen::Vector3d(0, 0, 1) - p.T_world_camera * Eigen::Vector3d(0, 0, 1)).norm());
+      out.axis_error_mm.push_back(1e3 *
+                                  (T * Eigen::Vector3d(0, 0, 1) - p.T_world_camera * Eigen::Vector3d(0, 0, 1)).norm());
       out.nees.push_back(err.dot(p.covariance.ldlt().solve(err)));
       out.t_s.push_back(static_cast<double>(target_ms) * kMs);
     }

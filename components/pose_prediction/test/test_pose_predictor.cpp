@@ -26,13 +26,17 @@ struct Figures {
 
 Figures figures(const test::RunConfig& c, const char* label) {
   const test::RunResult r = test::run(c, run_settings());
-  Figures f{test::percentile(r.error_mm, 0.5), test::percentile(r.error_mm, 0.95),
-            test::percentile(r.error_mm, 1.0), test::percentile(r.axis_error_mm, 0.5),
-            r.from_odometry, r.from_vision, r.unusable};
-  std::printf("%-34s position median %.3f p95 %.3f max %.3f mm; axis@1m median %.3f mm; odometry %d vision %d "
-              "unusable %d; mean NEES %.2f\n",
-              label, f.median_mm, f.p95_mm, f.max_mm, f.axis_median_mm, f.odometry, f.vision, f.unusable,
-              test::mean(r.nees));
+  Figures f{test::percentile(r.error_mm, 0.5),
+            test::percentile(r.error_mm, 0.95),
+            test::percentile(r.error_mm, 1.0),
+            test::percentile(r.axis_error_mm, 0.5),
+            r.from_odometry,
+            r.from_vision,
+            r.unusable};
+  std::printf(
+      "%-34s position median %.3f p95 %.3f max %.3f mm; axis@1m median %.3f mm; odometry %d vision %d "
+      "unusable %d; mean NEES %.2f\n",
+      label, f.median_mm, f.p95_mm, f.max_mm, f.axis_median_mm, f.odometry, f.vision, f.unusable, test::mean(r.nees));
   return f;
 }
 

@@ -20,8 +20,8 @@ struct Feeder {
   long now_ms = 0;
   bool vision = true;
   bool odometry = true;
-  Eigen::Isometry3d T_odom_world = Eigen::Isometry3d(Eigen::Translation3d(0.4, -0.1, 0.0) *
-                                                     Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+  Eigen::Isometry3d T_odom_world =
+      Eigen::Isometry3d(Eigen::Translation3d(0.4, -0.1, 0.0) * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
 
   static Eigen::Isometry3d truth(double t) { return Eigen::Isometry3d(Eigen::Translation3d(0.5 * t, 0.0, 1.0)); }
   double now() const { return static_cast<double>(now_ms) * 1e-3; }
@@ -82,7 +82,7 @@ TEST(PredictorInputs, VisionOnlyWithoutOdometryIsOk) {
   ASSERT_EQ(p.outcome.code, Code::ok) << p.outcome.to_string();
   EXPECT_EQ(p.source, PredictionSource::vision);
   EXPECT_LT(f.error_mm(p, 0.05), 0.05);  // constant velocity, exact vision: measured < 1e-3 mm
-  EXPECT_GT(p.horizon_s, 0.09);           // 40 ms late + up to 33 ms + 50 ms ahead
+  EXPECT_GT(p.horizon_s, 0.09);          // 40 ms late + up to 33 ms + 50 ms ahead
 }
 
 TEST(PredictorInputs, OdometryThatStopsFallsBackToVision) {

@@ -53,28 +53,28 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 /// What the predictor trades; the defaults are the member initialisers, the rules are in
 /// predictor_parameters() (src/settings.cpp).
 struct PredictorSettings {
-  double max_horizon_s = 0.15;      ///< never extrapolate further past the newest measurement used
-  double max_vision_age_s = 0.5;    ///< no vision pose for longer: stale
-  int min_vision_samples = 3;       ///< vision poses since reset before the first prediction
-  double odometry_timeout_s = 0.1;  ///< newest odometry older than this at t_now: vision only
-  double clock_tolerance_s = 0.5;   ///< |odometry/IMU stamp - t_now| beyond this: another clock
-  double jump_threshold_m = 0.05;   ///< odometry step inconsistent with twist * dt by more: jump
-  double jump_threshold_deg = 5.0;  ///< same for the rotation
-  double vision_sigma_position_m = 0.0005;   ///< 1-sigma per axis when a sample brings no covariance
-  double vision_sigma_rotation_deg = 0.05;   ///< 1-sigma per axis when a sample brings no covariance
+  double max_horizon_s = 0.15;              ///< never extrapolate further past the newest measurement used
+  double max_vision_age_s = 0.5;            ///< no vision pose for longer: stale
+  int min_vision_samples = 3;               ///< vision poses since reset before the first prediction
+  double odometry_timeout_s = 0.1;          ///< newest odometry older than this at t_now: vision only
+  double clock_tolerance_s = 0.5;           ///< |odometry/IMU stamp - t_now| beyond this: another clock
+  double jump_threshold_m = 0.05;           ///< odometry step inconsistent with twist * dt by more: jump
+  double jump_threshold_deg = 5.0;          ///< same for the rotation
+  double vision_sigma_position_m = 0.0005;  ///< 1-sigma per axis when a sample brings no covariance
+  double vision_sigma_rotation_deg = 0.05;  ///< 1-sigma per axis when a sample brings no covariance
   /// White linear acceleration of the constant-velocity model, m/s^2/sqrt(Hz): 0.1 gave the lowest
   /// median and max on the benched motions (bench_pose_prediction; 0.3 and 1 follow noise more).
   double accel_noise_mps2 = 0.1;
   double angular_accel_noise_deg_s2 = 20.0;  ///< white angular acceleration, deg/s^2/sqrt(Hz)
   double initial_speed_sigma_mps = 1.0;      ///< twist prior at the first vision pose
   double initial_angular_sigma_deg_s = 45.0;
-  double odometry_drift_m = 0.002;    ///< random walk of T_world_odom, m/sqrt(s), at the robot
-  double odometry_drift_deg = 0.05;   ///< random walk of T_world_odom, deg/sqrt(s)
-  double gyro_saturation_deg_s = 500.0;   ///< |any gyro axis| at or above: saturated, not used
-  double accel_saturation_mps2 = 156.0;   ///< |any accelerometer axis| at or above (16 g): saturated
-  bool use_imu = true;                    ///< IMU angular rate for extrapolation past the odometry
-  double gyro_bias_rate = 0.02;           ///< weight of each IMU sample in the gyro bias estimate
-  int buffer_length = 400;                ///< odometry samples kept (4 s at 100 Hz)
+  double odometry_drift_m = 0.002;       ///< random walk of T_world_odom, m/sqrt(s), at the robot
+  double odometry_drift_deg = 0.05;      ///< random walk of T_world_odom, deg/sqrt(s)
+  double gyro_saturation_deg_s = 500.0;  ///< |any gyro axis| at or above: saturated, not used
+  double accel_saturation_mps2 = 156.0;  ///< |any accelerometer axis| at or above (16 g): saturated
+  bool use_imu = true;                   ///< IMU angular rate for extrapolation past the odometry
+  double gyro_bias_rate = 0.02;          ///< weight of each IMU sample in the gyro bias estimate
+  int buffer_length = 400;               ///< odometry samples kept (4 s at 100 Hz)
 
   /// Throws one std::invalid_argument naming `source` and every rule broken (table + cross-field).
   void validate(const std::string& source = "") const;
@@ -115,8 +115,8 @@ struct Prediction {
   Outcome outcome = Outcome::failure(Code::not_initialised, "no prediction made");
   PredictionSource source = PredictionSource::none;
   Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();  ///< at t_target_s; valid when usable()
-  Matrix6d covariance = Matrix6d::Zero();                              ///< of T_world_camera, (rx ry rz x y z)
-  double horizon_s = 0.0;  ///< t_target_s - newest measurement used
+  Matrix6d covariance = Matrix6d::Zero();                            ///< of T_world_camera, (rx ry rz x y z)
+  double horizon_s = 0.0;                                            ///< t_target_s - newest measurement used
 };
 
 /// Counters since construction (reset() does not clear them) and the current state.
@@ -137,7 +137,7 @@ struct PredictorStatus {
   std::uint64_t imu_rejected_clock = 0;
   std::uint64_t imu_saturated = 0;
   std::uint64_t resets = 0;
-  std::uint64_t anchors = 0;  ///< times the odometry estimator was (re-)anchored by a vision pose
+  std::uint64_t anchors = 0;                ///< times the odometry estimator was (re-)anchored by a vision pose
   Outcome last_error = Outcome::success();  ///< the last sample rejected or flagged
 };
 
