@@ -45,6 +45,10 @@ if(MPAR_BUILD_BENCHMARKS)
   add_executable(bench_sim_rig bench/bench_sim_rig.cpp)
   target_link_libraries(bench_sim_rig PRIVATE mpar::sim_rig opencv_imgproc mpar::bench_report mpar::defaults)
   target_compile_definitions(bench_sim_rig PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
+  # Cost of the exposure model (ms per step at 1, 3, 5 samples): the figures in the README.
+  add_executable(bench_sim_rig_exposure bench/bench_sim_rig_exposure.cpp)
+  target_link_libraries(bench_sim_rig_exposure PRIVATE mpar::sim_rig opencv_imgproc mpar::defaults)
+  target_compile_definitions(bench_sim_rig_exposure PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
 endif()
 
 # The DDS node over the core: same topics as a hardware rig.

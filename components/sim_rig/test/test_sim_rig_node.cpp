@@ -32,8 +32,9 @@ double stamp_ns(const sensor_msgs::msg::Image& m) {
 }
 
 // Median interval in ms between the stamps of consecutive images in [first, last]. Real time
-// stamps a frame after rendering it, so a slow render (the first frames compile shaders) moves one
-// stamp: the median ignores it where a mean over a few frames would not.
+// stamps a frame with its tick's mid-exposure time, but a tick delayed by a slow render (the first
+// frames compile shaders) moves one stamp: the median ignores it where a mean over a few frames
+// would not.
 double median_period_ms(const std::vector<std::shared_ptr<const sensor_msgs::msg::Image>>& images, std::size_t first,
                         std::size_t last) {
   std::vector<double> dt;
@@ -80,8 +81,9 @@ TEST(SimRigNode, LiveRateChangesThePeriodAndRestartOnlySettingsAreRefused) {
   const double after_ms = median_period_ms(got, changed_at + 2, changed_at + kAfter - 1);
   std::printf("sim_rig period at 5 Hz: %.2f ms, after a live change to 12.5 Hz: %.2f ms\n", before_ms, after_ms);
   // Median intervals measured 199.9..203.7 / 79.4..80.4 ms over 3 runs at load 2.2, and 215 ms once
-  // at load ~4 (the timer keeps an absolute schedule, but a frame's stamp follows its render time,
-  // which load stretches); 30 ms is 2x the worst deviation seen and still far from the other rate.
+  // at load ~4, while a frame's stamp followed its render time; since the time model the stamp is
+  // the tick's mid-exposure time (measured 200.00 / 80.01 ms at load 2.7). The timer keeps an
+  // absolute schedule, but a late tick still moves a stamp; 30 ms stays far from the other rate.
   EXPECT_NEAR(before_ms, 200.0, 30.0);
   EXPECT_NEAR(after_ms, 80.0, 30.0);
 }
