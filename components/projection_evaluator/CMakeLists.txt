@@ -21,6 +21,10 @@ if(BUILD_TESTING)
     LIBS mpar_projection_evaluator_core mpar::testing_readme)
   target_compile_definitions(test_projection_evaluator PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}"
                              MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")
+  # The scoring on the shipped motion trajectories with the simulator core's true poses (no pipeline).
+  mpar_add_gtest(test_photon_trajectories SOURCES test/test_photon_trajectories.cpp
+    LIBS mpar_projection_evaluator_core mpar::projection_planar_core mpar::bim_model)
+  target_compile_definitions(test_photon_trajectories PRIVATE MPAR_PARAMS_DIR="${MPAR_PARAMS_DIR}")
   # The node composed in-process, fed hand-made shown-frame and frame-timing messages.
   mpar_add_gtest(test_projection_evaluator_node SOURCES test/test_projection_evaluator_node.cpp
     LIBS mpar_projection_evaluator mpar_projection_evaluator_core mpar::conversions mpar::runtime)
