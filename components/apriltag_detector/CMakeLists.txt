@@ -10,7 +10,8 @@ add_library(mpar_apriltag_detector_core SHARED
   src/family.cpp
   src/overlay.cpp
   src/settings.cpp
-  src/tag_image.cpp)
+  src/tag_image.cpp
+  src/tag_predictor.cpp)
 add_library(mpar::apriltag_detector_core ALIAS mpar_apriltag_detector_core)
 target_include_directories(mpar_apriltag_detector_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
@@ -22,7 +23,7 @@ if(BUILD_TESTING)
 mpar_add_gtest(test_apriltag_detector
   SOURCES test/test_detector.cpp test/test_tag_image.cpp
           test/test_real_photos.cpp test/photo_reference.cpp test/test_adaptive_decimation.cpp
-          test/test_detector_parameters.cpp
+          test/test_detector_parameters.cpp test/test_windowed_detection.cpp
   LIBS mpar::apriltag_detector_core mpar::testing mpar::testing_readme opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(test_apriltag_detector PRIVATE MPAR_COMPONENT_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")
 # Real photographs with reference corners (test/data/README.md: origin and licence).

@@ -5,6 +5,7 @@
 
 #include <mpar/apriltag_detector/detector.hpp>
 #include <mpar/apriltag_detector/overlay.hpp>
+#include <mpar/apriltag_detector/tag_predictor.hpp>
 #include <mpar/conversions/image.hpp>
 #include <mpar/msgs/apriltag_msgs/AprilTagDetectionArray.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
@@ -44,8 +45,11 @@ class AprilTagDetectorComponent : public rt::Node {
     }
     DetectResult result;
     {
+      // Windows around where the last frames' tags will be at this frame's stamp (core logic).
+      const double stamp_s = rt::Time::from_msg(msg.header().stamp()).seconds();
       std::lock_guard<std::mutex> lock(detector_mutex_);
-      result = detector_.detect(image, msg.encoding());
+      result = detector_.detect(image, msg.encoding(), predictor_.predict(stamp_s, detector_.settings().window));
+      if (result.outcome.ok()) predictor_.observe(stamp_s, result.detections);
     }
     if (!result.outcome.ok()) {
       ++bad_frames_;
@@ -82,13 +86,15 @@ class AprilTagDetectorComponent : public rt::Node {
         overlay_pub_->publish(std::move(o));
       }
     }
-    logger().debug("%zu tags in %.2f ms (decimate %.1f)", result.detections.size(),
-                   static_cast<double>(rt::steady_now_ns() - t0) * 1e-6, result.quad_decimate);
+    logger().debug("%zu tags in %.2f ms (decimate %.1f, %s, %zu windows, fallback %s)", result.detections.size(),
+                   static_cast<double>(rt::steady_now_ns() - t0) * 1e-6, result.quad_decimate, to_string(result.mode),
+                   result.windows.size(), to_string(result.fallback));
   }
 
   node_common::SettingsParameters<DetectorSettings> settings_;
   std::mutex detector_mutex_;  // the subscription's thread detects, a parameter change updates
   Detector detector_;
+  TagPredictor predictor_;  // under detector_mutex_ as well
   std::atomic<std::uint64_t> bad_frames_{0};
   std::shared_ptr<rt::Publisher<apriltag_msgs::msg::AprilTagDetectionArray>> detections_pub_;
   std::shared_ptr<rt::Publisher<sensor_msgs::msg::Image>> overlay_pub_;

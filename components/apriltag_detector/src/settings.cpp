@@ -53,6 +53,34 @@ const params::Table<DetectorSettings>& detector_parameters() {
       params::field("adaptive_full_search_every", &S::adaptive_full_search_every, "",
                     "adaptive: every n-th frame searched at quad_decimate to find new far tags (0 = never)")
           .range(0, 1000),
+      params::field("window.enabled", &S::window, &WindowSettings::enabled, "",
+                    "search only padded windows around the tags predicted from the last frames")
+          .live(),
+      params::field("window.margin_px", &S::window, &WindowSettings::margin_px, "px",
+                    "window padding around a predicted tag's bounding box (at least 3 threshold tiles)")
+          .at_least(0.0)
+          .live(),
+      params::field("window.margin_fraction", &S::window, &WindowSettings::margin_fraction, "",
+                    "window padding added as a fraction of the predicted tag's longest edge")
+          .at_least(0.0)
+          .live(),
+      params::field("window.speed_margin_gain", &S::window, &WindowSettings::speed_margin_gain, "",
+                    "window padding added per px of predicted corner motion since the last frame")
+          .at_least(0.0)
+          .live(),
+      params::field("window.full_frame_every_n", &S::window, &WindowSettings::full_frame_every_n, "",
+                    "every n-th frame searched whole to find tags entering the view (0 = only on a fallback)")
+          .range(0, 100000)
+          .live(),
+      params::field("window.max_window_fraction", &S::window, &WindowSettings::max_window_fraction, "",
+                    "windows covering more of the image than this: the whole frame is searched instead")
+          .above(0.0)
+          .at_most(1.0)
+          .live(),
+      params::field("window.max_prediction_age_s", &S::window, &WindowSettings::max_prediction_age_s, "s",
+                    "no windows when the last detections are older than this")
+          .above(0.0)
+          .live(),
   };
   return table;
 }
