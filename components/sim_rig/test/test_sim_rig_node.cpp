@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // The sim_rig component in-process next to a listener: a live rate_hz change moves the period of
 // camera/image_raw, restart-only settings (the scene, the renderer's) are refused; in lock-step
-// with configured delays, ground_truth/projector/shown gives the modelled intervals on the wall.
+// with configured delays, ground_truth/projector/shown gives the modelled intervals on the wall;
+// a base-anchored rig publishes odom, imu and base_link -> camera.
 #include <gtest/gtest.h>
 
 #include <mpar_test/inbox.hpp>
@@ -14,7 +15,10 @@
 #include <cstdio>
 
 #include <mpar/msgs/mpar_msgs/ProjectorShown.hpp>
+#include <mpar/msgs/nav_msgs/Odometry.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
+#include <mpar/msgs/sensor_msgs/Imu.hpp>
+#include <mpar/msgs/tf2_msgs/TFMessage.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
 
@@ -163,6 +167,91 @@ TEST(SimRigNode, LockStepShownIntervalsAreTheModelledOnes) {
     EXPECT_EQ(m.header().frame_id(), "world");
     EXPECT_GT(m.fx_px(), 100.0);
   }
+}
+
+// The answerer of the lock-step tests: a projector frame with the camera frame's stamp.
+std::shared_ptr<rt::Subscription<sensor_msgs::msg::Image>> answer_every_frame(
+    const std::shared_ptr<rt::Node>& node, const std::shared_ptr<rt::Publisher<sensor_msgs::msg::Image>>& pub) {
+  return node->create_subscription<sensor_msgs::msg::Image>(
+      "camera/image_raw", rt::QoS().keep_last(5), [pub](const std::shared_ptr<const sensor_msgs::msg::Image>& m) {
+        auto out = std::make_unique<sensor_msgs::msg::Image>();
+        out->header().stamp(m->header().stamp());
+        out->width(1920);
+        out->height(1080);
+        out->encoding("bgr8");
+        out->step(1920 * 3);
+        out->data().assign(static_cast<std::size_t>(1920 * 1080 * 3), std::uint8_t{90});
+        pub->publish(std::move(out));
+      });
+}
+
+// params/sim_rig_motion.yaml moves base_link: 11 lock-step steps at 30 Hz (last frame 1/3 s)
+// publish the 100 Hz odometry and 200 Hz IMU samples stamped up to then, base_link -> camera is
+// on tf_static, and the shown intervals name the trajectory's phase.
+TEST(SimRigNode, BaseAnchoredRigPublishesOdometryImuAndTheBaseTransform) {
+  ASSERT_TRUE(kShareDirSet);
+  const std::string ns = "/sim_motion";
+  rt::NodeOptions lo;
+  lo.name = "pipeline";
+  lo.namespace_ = ns;
+  auto pipeline = std::make_shared<rt::Node>(lo);
+  auto projector_pub = pipeline->create_publisher<sensor_msgs::msg::Image>("projector/image", rt::QoS().keep_last(2));
+  auto image_sub = answer_every_frame(pipeline, projector_pub);
+  mpar_test::Inbox<nav_msgs::msg::Odometry> odom;
+  mpar_test::Inbox<sensor_msgs::msg::Imu> imu;
+  mpar_test::Inbox<tf2_msgs::msg::TFMessage> tf_static;
+  mpar_test::Inbox<mpar_msgs::msg::ProjectorShown> shown;
+  auto odom_sub = pipeline->create_subscription<nav_msgs::msg::Odometry>("odom", rt::QoS().keep_last(100),
+                                                                         [&](const auto& m) { odom.push(m); });
+  auto imu_sub = pipeline->create_subscription<sensor_msgs::msg::Imu>("imu", rt::QoS().keep_last(200),
+                                                                      [&](const auto& m) { imu.push(m); });
+  auto tf_sub = pipeline->create_subscription<tf2_msgs::msg::TFMessage>(
+      "tf_static", rt::QoS::transient_local(), [&](const auto& m) { tf_static.push(m); });
+  auto shown_sub = pipeline->create_subscription<mpar_msgs::msg::ProjectorShown>(
+      "ground_truth/projector/shown", rt::QoS().keep_last(50), [&](const auto& m) { shown.push(m); });
+  rt::load_component_library("mpar::sim_rig::SimRigComponent");
+  rt::NodeOptions o;
+  o.name = "sim_rig";
+  o.namespace_ = ns;
+  o.parameter_overrides = {{"mode", "lockstep"},       {"rate_hz", "30.0"},
+                           {"publish_depth", "false"}, {"wait_for_subscribers", "1"},
+                           {"max_steps", "11"},        {"rig_file", "params/sim_rig_motion.yaml"}};
+  auto sim = rt::make_component("mpar::sim_rig::SimRigComponent", o);
+  rt::Executor executor(2);
+  executor.add_node(pipeline);
+  executor.add_node(sim);
+  executor.start();
+  // Stamps k / rate_hz for k >= 1 up to 10 / 30 s: 33 odometry and 66 IMU samples.
+  ASSERT_TRUE(odom.wait_for(33, 60s)) << odom.size();
+  ASSERT_TRUE(imu.wait_for(66, 60s)) << imu.size();
+  ASSERT_TRUE(tf_static.wait_for(1, 10s));
+  ASSERT_TRUE(shown.wait_for(5, 30s)) << shown.size();
+  executor.stop();
+  const auto o_got = odom.snapshot();
+  const auto i_got = imu.snapshot();
+  EXPECT_EQ(o_got.size(), 33u);
+  EXPECT_EQ(i_got.size(), 66u);
+  for (std::size_t k = 0; k < o_got.size(); ++k) {
+    EXPECT_EQ(ns_of(o_got[k]->header().stamp()), std::llround(static_cast<double>(k + 1) / 100.0 * 1e9)) << k;
+    EXPECT_EQ(o_got[k]->header().frame_id(), "odom");
+    EXPECT_EQ(o_got[k]->child_frame_id(), "base_link");
+  }
+  for (std::size_t k = 0; k < i_got.size(); ++k) {
+    EXPECT_EQ(ns_of(i_got[k]->header().stamp()), std::llround(static_cast<double>(k + 1) / 200.0 * 1e9)) << k;
+    EXPECT_EQ(i_got[k]->header().frame_id(), "base_link");
+  }
+  // At rest at the start, gravity along base +z (specific force), 9.81 m/s^2 within noise and bias.
+  EXPECT_NEAR(i_got[0]->linear_acceleration().z(), 9.81, 0.3);
+  bool base_found = false;
+  for (const auto& t : tf_static.snapshot().back()->transforms()) {
+    if (t.header().frame_id() != "base_link") continue;
+    base_found = true;
+    EXPECT_EQ(t.child_frame_id(), "camera_optical_frame");
+    EXPECT_NEAR(t.transform().translation().y(), 0.2, 1e-12);
+    EXPECT_NEAR(t.transform().translation().z(), 1.3, 1e-12);
+  }
+  EXPECT_TRUE(base_found);
+  for (const auto& m : shown.snapshot()) EXPECT_EQ(m->phase(), "lateral_0.25");
 }
 
 }  // namespace
