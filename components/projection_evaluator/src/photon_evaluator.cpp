@@ -47,12 +47,9 @@ void PhotonSettings::validate(const std::string& source) const {
 
 const char* source_name(PredictionSource s) {
   switch (s) {
-    case PredictionSource::none:
-      return "none";
-    case PredictionSource::vision:
-      return "vision";
-    case PredictionSource::odometry:
-      return "odometry";
+    case PredictionSource::none: return "none";
+    case PredictionSource::vision: return "vision";
+    case PredictionSource::odometry: return "odometry";
   }
   return "unknown";
 }
@@ -109,8 +106,8 @@ void set_figures_nan(PhotonFrameResult& r, std::size_t rates) {
 }  // namespace
 
 PhotonFrameResult evaluate_shown_frame(const sim_rig::RayCaster& scene, const render::PinholeIntrinsics& K_given,
-                                       const std::vector<Eigen::Vector3d>& planned_world_m,
-                                       const PhotonMatch& match, const std::vector<double>& refresh_rates_hz) {
+                                       const std::vector<Eigen::Vector3d>& planned_world_m, const PhotonMatch& match,
+                                       const std::vector<double>& refresh_rates_hz) {
   const ShownFrame& shown = match.shown;
   const FrameTiming& timing = match.timing;
   PhotonFrameResult r;
@@ -277,9 +274,8 @@ std::vector<PhotonRow> PhotonEvaluator::rows() const {
   std::vector<const Record*> order;
   for (const auto& r : records_) order.push_back(&r);
   // Scored in stamp order; shown order is what the motion follows.
-  std::stable_sort(order.begin(), order.end(), [](const Record* a, const Record* b) {
-    return a->result.shown_from_s < b->result.shown_from_s;
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [](const Record* a, const Record* b) { return a->result.shown_from_s < b->result.shown_from_s; });
   std::vector<std::string> phases;
   std::map<std::string, std::vector<const Record*>> by_phase;
   for (const Record* r : order) {
@@ -325,8 +321,8 @@ std::string PhotonEvaluator::report() const {
   std::ostringstream s;
   char cell[256];
   s << "\nProjected content at photon time (simulator ground truth, each shown frame over its interval)\n";
-  std::snprintf(cell, sizeof cell, "%-14s %7s %7s %9s %8s %8s %9s", "phase", "frames", "content", "median_mm",
-                "p95_mm", "smear_mm", "speed_mps");
+  std::snprintf(cell, sizeof cell, "%-14s %7s %7s %9s %8s %8s %9s", "phase", "frames", "content", "median_mm", "p95_mm",
+                "smear_mm", "speed_mps");
   s << cell;
   for (double rate : settings_.refresh_rates_hz) {
     std::snprintf(cell, sizeof cell, "min%.0fHz_mm", rate);
@@ -338,9 +334,9 @@ std::string PhotonEvaluator::report() const {
   s << cell;
   for (const auto& r : table) {
     std::snprintf(cell, sizeof cell, "%-14s %7llu %7llu %9.2f %8.2f %8.2f %9.3f",
-                  r.phase.empty() ? "-" : r.phase.c_str(),
-                  static_cast<unsigned long long>(r.frames), static_cast<unsigned long long>(r.content_frames),
-                  1e3 * r.median_m, 1e3 * r.p95_m, 1e3 * r.smear_median_m, r.speed_median_mps);
+                  r.phase.empty() ? "-" : r.phase.c_str(), static_cast<unsigned long long>(r.frames),
+                  static_cast<unsigned long long>(r.content_frames), 1e3 * r.median_m, 1e3 * r.p95_m,
+                  1e3 * r.smear_median_m, r.speed_median_mps);
     s << cell;
     for (double m : r.min_smear_m) {
       std::snprintf(cell, sizeof cell, " %12.2f", 1e3 * m);
@@ -357,9 +353,8 @@ std::string PhotonEvaluator::report() const {
 std::string PhotonEvaluator::frames_csv() const {
   std::vector<const Record*> order;
   for (const auto& r : records_) order.push_back(&r);
-  std::stable_sort(order.begin(), order.end(), [](const Record* a, const Record* b) {
-    return a->result.shown_from_s < b->result.shown_from_s;
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [](const Record* a, const Record* b) { return a->result.shown_from_s < b->result.shown_from_s; });
   std::ostringstream s;
   s << "stamp_s,phase,content,speed_mps,angular_rate_dps,source,horizon_ms,median_mm,p95_mm,smear_mm\n";
   char stamp[40];
@@ -367,9 +362,9 @@ std::string PhotonEvaluator::frames_csv() const {
     const PhotonFrameResult& r = rec->result;
     std::snprintf(stamp, sizeof stamp, "%lld.%09lld", static_cast<long long>(r.stamp_ns / 1000000000),
                   static_cast<long long>(r.stamp_ns % 1000000000));
-    s << stamp << ',' << r.phase << ',' << (r.content ? 1 : 0) << ',' << r.speed_mps << ',' << r.angular_rate_dps
-      << ',' << source_name(r.source) << ',' << 1e3 * r.prediction_horizon_s << ',' << 1e3 * r.median_m << ','
-      << 1e3 * r.p95_m << ',' << 1e3 * r.smear_median_m << '\n';
+    s << stamp << ',' << r.phase << ',' << (r.content ? 1 : 0) << ',' << r.speed_mps << ',' << r.angular_rate_dps << ','
+      << source_name(r.source) << ',' << 1e3 * r.prediction_horizon_s << ',' << 1e3 * r.median_m << ',' << 1e3 * r.p95_m
+      << ',' << 1e3 * r.smear_median_m << '\n';
   }
   return s.str();
 }

@@ -58,12 +58,9 @@ namespace timing_constants = mpar_msgs::msg::ProjectorFrameTiming_Constants;
 // An unknown source (a newer sender) is scored as unpredicted.
 PredictionSource prediction_source(std::uint8_t source) {
   switch (source) {
-    case timing_constants::SOURCE_VISION:
-      return PredictionSource::vision;
-    case timing_constants::SOURCE_ODOMETRY:
-      return PredictionSource::odometry;
-    default:
-      return PredictionSource::none;
+    case timing_constants::SOURCE_VISION: return PredictionSource::vision;
+    case timing_constants::SOURCE_ODOMETRY: return PredictionSource::odometry;
+    default: return PredictionSource::none;
   }
 }
 
@@ -121,8 +118,8 @@ class ProjectionEvaluatorComponent : public rt::Node {
       evaluator_ = std::make_unique<Evaluator>(std::move(settings), sim_rig::RayCaster(scene), std::move(planned));
       const PhotonSettings photon_settings = photon_settings_.current();
       max_shown_waiting_ = static_cast<std::size_t>(photon_settings.max_buffered_frames);
-      photon_ = std::make_unique<PhotonEvaluator>(photon_settings, sim_rig::RayCaster(scene),
-                                                  std::move(planned_world_m));
+      photon_ =
+          std::make_unique<PhotonEvaluator>(photon_settings, sim_rig::RayCaster(scene), std::move(planned_world_m));
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument("node '" + fully_qualified_name() + "': " + e.what());
     }

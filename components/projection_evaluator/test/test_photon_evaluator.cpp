@@ -36,8 +36,8 @@ Motion lateral(double speed_mps) {
 Motion turning(double rate_dps) {
   return [rate_dps](double t_s) {
     Eigen::Isometry3d T = test::frontal(kDistance_m);
-    T.linear() = Eigen::AngleAxisd(rate_dps * M_PI / 180.0 * t_s, Eigen::Vector3d::UnitY()).toRotationMatrix() *
-                 T.linear();
+    T.linear() =
+        Eigen::AngleAxisd(rate_dps * M_PI / 180.0 * t_s, Eigen::Vector3d::UnitY()).toRotationMatrix() * T.linear();
     return T;
   };
 }
@@ -318,9 +318,9 @@ TEST(PhotonEvaluator, TablePerPhaseWithStopsAndOvershoot) {
   const std::string report = e.report();
   EXPECT_NE(report.find("min60Hz_mm"), std::string::npos) << report;
   const std::string csv = e.frames_csv();
-  EXPECT_EQ(csv.rfind("stamp_s,phase,content,speed_mps,angular_rate_dps,source,horizon_ms,median_mm,p95_mm,smear_mm\n",
-                      0),
-            0u);
+  EXPECT_EQ(
+      csv.rfind("stamp_s,phase,content,speed_mps,angular_rate_dps,source,horizon_ms,median_mm,p95_mm,smear_mm\n", 0),
+      0u);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 16);
   EXPECT_NE(csv.find("\n0.000001000,go,1,0.5,"), std::string::npos) << csv;
 }

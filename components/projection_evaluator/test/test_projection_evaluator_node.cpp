@@ -77,14 +77,14 @@ class ProjectionEvaluatorNode : public ::testing::Test {
     o.name = "probe";
     o.namespace_ = ns;
     probe_ = std::make_shared<rt::Node>(o);
-    given_ = probe_->create_publisher<sensor_msgs::msg::CameraInfo>("projector/camera_info",
-                                                                     rt::QoS::transient_local());
+    given_ =
+        probe_->create_publisher<sensor_msgs::msg::CameraInfo>("projector/camera_info", rt::QoS::transient_local());
     true_info_ = probe_->create_publisher<sensor_msgs::msg::CameraInfo>("ground_truth/projector/camera_info",
-                                                                         rt::QoS().keep_last(10));
+                                                                        rt::QoS().keep_last(10));
     shown_ = probe_->create_publisher<mpar_msgs::msg::ProjectorShown>("ground_truth/projector/shown",
-                                                                       rt::QoS().keep_last(50));
+                                                                      rt::QoS().keep_last(50));
     timing_ = probe_->create_publisher<mpar_msgs::msg::ProjectorFrameTiming>("projection/frame_timing",
-                                                                              rt::QoS().keep_last(50));
+                                                                             rt::QoS().keep_last(50));
     errors_sub_ = probe_->create_subscription<mpar_msgs::msg::ProjectionError>(
         "evaluation/photon_error", rt::QoS().keep_last(100), [this](const auto& m) { errors_.push(m); });
     rt::NodeOptions eo;
@@ -129,8 +129,7 @@ class ProjectionEvaluatorNode : public ::testing::Test {
       T_used.translation().x() -= error_x_m;
       t.world_projector(conv::to_pose_msg(T_used));
       t.source(source);
-      t.prediction_horizon_s(source == mpar_msgs::msg::ProjectorFrameTiming_Constants::SOURCE_ODOMETRY ? 0.040
-                                                                                                      : 0.020);
+      t.prediction_horizon_s(source == mpar_msgs::msg::ProjectorFrameTiming_Constants::SOURCE_ODOMETRY ? 0.040 : 0.020);
       timing_->publish(t);
     }
     if (with_shown) {
@@ -224,7 +223,7 @@ TEST_F(ProjectionEvaluatorNode, ShownFramesGiveThePhotonTableAndCsv) {
   EXPECT_EQ(go[2], "3");
   EXPECT_NEAR(std::stod(go[3]), 1e3 * lag_m, 0.006);
   EXPECT_NEAR(std::stod(go[4]), 1e3 * lag_m, 0.006);
-  EXPECT_NEAR(std::stod(go[5]), 2e3 * lag_m, 0.006);   // smear 8.33 mm
+  EXPECT_NEAR(std::stod(go[5]), 2e3 * lag_m, 0.006);  // smear 8.33 mm
   EXPECT_NEAR(std::stod(go[6]), kSpeed_mps, 0.0006);
   EXPECT_NEAR(std::stod(go[7]), 1e3 * kSpeed_mps / 60, 0.006);
   EXPECT_NEAR(std::stod(go[8]), 1e3 * kSpeed_mps / 120, 0.006);

@@ -51,10 +51,10 @@ const char* source_name(PredictionSource s);
 
 /// The simulator's truth of one projector frame on the wall.
 struct ShownFrame {
-  std::int64_t stamp_ns = 0;  ///< the projector image's stamp: the key to its FrameTiming
-  double shown_from_s = 0.0;  ///< first refresh it is on the wall
+  std::int64_t stamp_ns = 0;   ///< the projector image's stamp: the key to its FrameTiming
+  double shown_from_s = 0.0;   ///< first refresh it is on the wall
   double shown_until_s = 0.0;  ///< when the next frame replaced it
-  std::string phase;          ///< the trajectory's phase at shown_from_s ("" = none)
+  std::string phase;           ///< the trajectory's phase at shown_from_s ("" = none)
   /// Increasing times spanning [shown_from_s, shown_until_s], and the true T_world_projector at each.
   std::vector<double> sample_times_s;
   std::vector<Eigen::Isometry3d> T_world_projector_true;
@@ -104,8 +104,8 @@ class PhotonMatcher {
 struct PhotonPointError {
   Eigen::Vector3d planned_world_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d mean_landed_world_m = Eigen::Vector3d::Zero();  ///< mean over the samples of where it is lit
-  double error_m = 0.0;  ///< |mean landed - planned|: what the eye averages
-  double smear_m = 0.0;  ///< path length of the lit point over the interval
+  double error_m = 0.0;                                           ///< |mean landed - planned|: what the eye averages
+  double smear_m = 0.0;                                           ///< path length of the lit point over the interval
 };
 
 /// The score of one shown frame.
@@ -136,25 +136,25 @@ struct PhotonFrameResult {
 /// the true projector (pose i, K_true) lights u at L_i (ray cast onto `scene`). A point counts when
 /// u is in the projector image and every L_i exists and sees X unobstructed.
 PhotonFrameResult evaluate_shown_frame(const sim_rig::RayCaster& scene, const render::PinholeIntrinsics& K_given,
-                                       const std::vector<Eigen::Vector3d>& planned_world_m,
-                                       const PhotonMatch& match, const std::vector<double>& refresh_rates_hz);
+                                       const std::vector<Eigen::Vector3d>& planned_world_m, const PhotonMatch& match,
+                                       const std::vector<double>& refresh_rates_hz);
 
 /// One row of the photon table: a phase, or "all".
 struct PhotonRow {
   std::string phase;
-  std::uint64_t frames = 0;          ///< shown frames scored (dark ones included)
-  std::uint64_t content_frames = 0;  ///< of them with content
-  std::uint64_t measured_frames = 0; ///< content frames with at least one counted point
+  std::uint64_t frames = 0;           ///< shown frames scored (dark ones included)
+  std::uint64_t content_frames = 0;   ///< of them with content
+  std::uint64_t measured_frames = 0;  ///< content frames with at least one counted point
   std::size_t points = 0;
   double median_m = 0.0;  ///< over every counted point of the phase; NaN when none
   double p95_m = 0.0;
-  double smear_median_m = 0.0;            ///< median of the frames' smear medians
-  std::vector<double> min_smear_m;        ///< median of the frames' min smear, per refresh rate
-  double speed_median_mps = 0.0;          ///< of the measured frames
-  double horizon_median_s = 0.0;          ///< of the content frames
-  std::string source;                     ///< the most frequent source of the content frames ("" if none)
-  std::uint64_t stops = 0;                ///< moving -> stopped transitions in the phase
-  double overshoot_m = 0.0;  ///< max frame median within overshoot_window_s after each stop; NaN when no stop
+  double smear_median_m = 0.0;      ///< median of the frames' smear medians
+  std::vector<double> min_smear_m;  ///< median of the frames' min smear, per refresh rate
+  double speed_median_mps = 0.0;    ///< of the measured frames
+  double horizon_median_s = 0.0;    ///< of the content frames
+  std::string source;               ///< the most frequent source of the content frames ("" if none)
+  std::uint64_t stops = 0;          ///< moving -> stopped transitions in the phase
+  double overshoot_m = 0.0;         ///< max frame median within overshoot_window_s after each stop; NaN when no stop
 };
 
 /// Scores pairs and accumulates the photon table; not thread-safe (the node calls it under its mutex).
