@@ -78,6 +78,9 @@ TEST(PosePredictor, OdometryFusedFollowsKnownMotions) {
   const Figures turning = figures(config(test::Motion::turning, true), "turning 20 odometry");
   EXPECT_LT(turning.median_mm, 1.8);
   EXPECT_LT(turning.p95_mm, 3.3);
+  // The rotation matters while turning: the optical axis' point 1 m ahead, measured 1.13 mm (with
+  // the pairing at delivery instead of the stamp: 13.3 mm).
+  EXPECT_LT(turning.axis_median_mm, 3.4);
   EXPECT_EQ(turning.odometry, 301);
 }
 
