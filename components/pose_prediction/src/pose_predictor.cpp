@@ -180,7 +180,8 @@ struct PosePredictor::Impl {
 
   // Odometry fusion: the current odometry segment (no jump or gap inside), T_world_odom.
   std::deque<OdometrySample> odometry;
-  bool odometry_seen = false;    ///< since the last reset
+  bool odometry_seen = false;    ///< accepted since the last reset
+  std::string odometry_refused;  ///< the last refusal when none was accepted since the last reset
   std::string odometry_problem;  ///< why the segment cannot be used (a jump), empty otherwise
   bool anchored = false;
   Eigen::Isometry3d T_world_odom = Eigen::Isometry3d::Identity();
@@ -259,7 +260,7 @@ struct PosePredictor::Impl {
   /// The odometry path's answer, or nullopt with `why` set.
   std::optional<Prediction> predict_odometry(double t, double t_now, std::string& why) const {
     if (!odometry_seen) {
-      why = "no odometry";
+      why = odometry_refused.empty() ? "no odometry" : "every odometry sample refused, last: " + odometry_refused;
       return std::nullopt;
     }
     if (!odometry_problem.empty()) {
@@ -378,6 +379,12 @@ Outcome PosePredictor::add_vision(const VisionSample& v, double t_now_s) {
 }
 
 Outcome PosePredictor::add_odometry(const OdometrySample& o, double t_now_s) {
+  Outcome result = add_odometry_checked(o, t_now_s);
+  if (!result.usable() && !impl_->odometry_seen) impl_->odometry_refused = result.to_string();
+  return result;
+}
+
+Outcome PosePredictor::add_odometry_checked(const OdometrySample& o, double t_now_s) {
   Impl& m = *impl_;
   const std::string what = "odometry at " + num(o.stamp_s) + " s";
   if (!std::isfinite(o.stamp_s) || !detail::all_finite(o.T_odom_base) || !o.linear_base_mps.allFinite() ||
@@ -509,7 +516,8 @@ Prediction PosePredictor::predict(double t_target_s, double t_now_s) const {
   }
   std::tie(p.T_world_camera, p.covariance) = m.cv.predict(t_target_s);
   p.source = PredictionSource::vision;
-  p.outcome = m.odometry_seen ? Outcome::failure(Code::degraded, "vision only: " + why) : Outcome::success();
+  p.outcome = m.odometry_seen || !m.odometry_refused.empty() ? Outcome::failure(Code::degraded, "vision only: " + why)
+                                                             : Outcome::success();
   m.mode = PredictionSource::vision;
   return p;
 }
@@ -531,6 +539,7 @@ void PosePredictor::reset() {
   m.last_vision_s.reset();
   m.odometry.clear();
   m.odometry_seen = false;
+  m.odometry_refused.clear();
   m.odometry_problem.clear();
   m.anchored = false;
   m.pending.clear();

@@ -137,6 +137,26 @@ TEST(PredictorInputs, OdometryOnAnotherClockIsRefused) {
   EXPECT_EQ(f.predict_ahead(0.05).source, PredictionSource::odometry);  // the good stream still answers
 }
 
+TEST(PredictorInputs, OdometryAllOnAnotherClockLeavesVisionOnlyDegraded) {
+  Feeder f;
+  f.odometry = false;
+  for (int i = 0; i < 100; ++i) {
+    OdometrySample o = f.odometry_at(0.01 * i);
+    o.stamp_s += 1.7e9;  // a wall clock against sim time
+    f.now_ms = 10 * i;
+    EXPECT_EQ(f.predictor.add_odometry(o, f.now()).code, Code::stale);
+  }
+  f.now_ms = 0;
+  f.advance_to(1.0);
+  const Prediction p = f.predict_ahead(0.05);
+  EXPECT_EQ(p.source, PredictionSource::vision);
+  EXPECT_EQ(p.outcome.code, Code::degraded);  // not ok: odometry is offered but unusable
+  EXPECT_EQ(f.predictor.status().odometry_rejected_clock, 100u);
+  f.predictor.reset();
+  f.advance_to(1.2);
+  EXPECT_EQ(f.predict_ahead(0.05).outcome.code, Code::ok);  // after reset: never offered, vision alone is ok
+}
+
 TEST(PredictorInputs, NonFiniteAndNonRigidInputIsInvalid) {
   Feeder f;
   f.advance_to(1.0);

@@ -30,7 +30,7 @@
 // - Fallback: odometry older than odometry_timeout_s at t_now, on another clock (|stamp - t_now| >
 //   clock_tolerance_s), after a jump (until the next vision pose re-anchors it) or not yet anchored:
 //   the vision-only estimator answers. It answers with code degraded (detail: why) once odometry
-//   has been received since the last reset, with ok when odometry never was.
+//   has been received (accepted or refused) since the last reset, with ok when odometry never was.
 // - Bad input never throws (only bad settings do): each add_*() returns an Outcome naming the
 //   sample and the rule, and status() counts it. Codes: invalid_input (NaN/inf, non-rigid
 //   rotation, bad covariance), stale (stamp not newer than the previous one, another clock),
@@ -175,6 +175,8 @@ class PosePredictor {
   PredictorStatus status() const;
 
  private:
+  Outcome add_odometry_checked(const OdometrySample& sample, double t_now_s);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
