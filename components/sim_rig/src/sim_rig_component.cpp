@@ -319,7 +319,8 @@ class SimRigComponent : public rt::Node {
     if (live_.max_steps > 0 && steps_.load() >= static_cast<std::uint64_t>(live_.max_steps)) return;
     if (steps_.load() == 0 && image_pub_->subscription_count() < static_cast<std::size_t>(wait_for_subscribers_))
       return;
-    if (!started_) {
+    const bool first = !started_;
+    if (first) {
       // Real time: sim time 0 is the first frame's mid-exposure, its ROS time start_stamp_ns_.
       start_steady_ns_ = rt::steady_now_ns();
       start_stamp_ns_ = now().ns - to_ns(realtime_offset_s());
@@ -327,6 +328,7 @@ class SimRigComponent : public rt::Node {
     }
     // Lock-step: k / rate_hz. Real time: the exposure that ended transfer_delay_s before now.
     const double t_s = lockstep_ ? step_time_s(steps_.load(), base_step_, base_time_s_, live_.rate_hz)
+                       : first   ? 0.0
                                  : std::max(last_t_s_, sim_now_s() - realtime_offset_s());
     const SimFrame frame = sim_->step(t_s);
     newest_rendered_s_ = std::max(newest_rendered_s_, frame.sample_times_s.back());

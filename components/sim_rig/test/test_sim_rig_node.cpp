@@ -254,4 +254,65 @@ TEST(SimRigNode, BaseAnchoredRigPublishesOdometryImuAndTheBaseTransform) {
   for (const auto& m : shown.snapshot()) EXPECT_EQ(m->phase(), "lateral_0.25");
 }
 
+// Real time: sim time runs with the wall clock from the first frame (stamp = its mid-exposure,
+// exposure 0 here, so the first stamp is sim time 0); an answer counts as published when it
+// arrives, after the frame it answers, and is latched at the next 60 Hz boundary of sim time.
+TEST(SimRigNode, RealTimeShownIntervalsFollowArrivalAndRefresh) {
+  ASSERT_TRUE(kShareDirSet);
+  const std::string ns = "/sim_rt_shown";
+  rt::NodeOptions lo;
+  lo.name = "pipeline";
+  lo.namespace_ = ns;
+  auto pipeline = std::make_shared<rt::Node>(lo);
+  auto projector_pub = pipeline->create_publisher<sensor_msgs::msg::Image>("projector/image", rt::QoS().keep_last(2));
+  mpar_test::Inbox<sensor_msgs::msg::Image> images;
+  auto image_sub = pipeline->create_subscription<sensor_msgs::msg::Image>(
+      "camera/image_raw", rt::QoS().keep_last(5), [&](const std::shared_ptr<const sensor_msgs::msg::Image>& m) {
+        images.push(m);
+        auto out = std::make_unique<sensor_msgs::msg::Image>();
+        out->header().stamp(m->header().stamp());
+        out->width(1920);
+        out->height(1080);
+        out->encoding("bgr8");
+        out->step(1920 * 3);
+        out->data().assign(static_cast<std::size_t>(1920 * 1080 * 3), std::uint8_t{90});
+        projector_pub->publish(std::move(out));
+      });
+  mpar_test::Inbox<mpar_msgs::msg::ProjectorShown> shown;
+  auto shown_sub = pipeline->create_subscription<mpar_msgs::msg::ProjectorShown>(
+      "ground_truth/projector/shown", rt::QoS().keep_last(50), [&](const auto& m) { shown.push(m); });
+  rt::load_component_library("mpar::sim_rig::SimRigComponent");
+  rt::NodeOptions o;
+  o.name = "sim_rig";
+  o.namespace_ = ns;
+  o.parameter_overrides = {{"rate_hz", "10.0"}, {"publish_depth", "false"}, {"wait_for_subscribers", "1"},
+                           {"max_steps", "12"}};
+  auto sim = rt::make_component("mpar::sim_rig::SimRigComponent", o);
+  rt::Executor executor(2);
+  executor.add_node(pipeline);
+  executor.add_node(sim);
+  executor.start();
+  ASSERT_TRUE(shown.wait_for(8, 30s)) << shown.size();
+  executor.stop();
+  const std::int64_t start_ns = ns_of(images.snapshot().front()->header().stamp());
+  const auto got = shown.snapshot();
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    const auto& m = *got[i];
+    const double after_stamp_s = static_cast<double>(ns_of(m.published()) - ns_of(m.header().stamp())) * 1e-9;
+    const double wait_s = static_cast<double>(ns_of(m.shown_from()) - ns_of(m.published())) * 1e-9;
+    const double refreshes = static_cast<double>(ns_of(m.shown_from()) - start_ns) * 1e-9 * 60.0;
+    // The answer arrives after the render it answers: measured 120..390 ms at load ~5 (concurrent
+    // builds; the first frame compiles shaders); 1 s only catches a wrong clock.
+    EXPECT_GT(after_stamp_s, 0.0) << i;
+    EXPECT_LT(after_stamp_s, 1.0) << i;
+    EXPECT_GE(wait_s, 0.0) << i;
+    EXPECT_LE(wait_s, 1.0 / 60.0 + 1e-9) << i;
+    EXPECT_NEAR(refreshes, std::round(refreshes), 1e-6) << i;  // nanosecond rounding of the stamps
+    if (i + 1 < got.size()) {
+      EXPECT_EQ(ns_of(m.shown_until()), ns_of(got[i + 1]->shown_from())) << i;
+    }
+    if (i == 0) std::printf("real time: answer published %.1f ms after the stamp\n", 1e3 * after_stamp_s);
+  }
+}
+
 }  // namespace
