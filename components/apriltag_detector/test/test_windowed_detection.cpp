@@ -99,6 +99,21 @@ double max_corner_difference(const std::vector<Detection>& a, const std::vector<
   return worst;
 }
 
+// Per-tag largest corner difference to the same id's detection in `a` (empty if an id is missing).
+std::vector<double> per_tag_difference(const std::vector<Detection>& a, const std::vector<Detection>& b) {
+  std::vector<double> out;
+  for (const auto& d : b) {
+    for (const auto& e : a) {
+      if (e.id != d.id) continue;
+      double t = 0.0;
+      for (int k = 0; k < 4; ++k) t = std::max(t, cv::norm(d.corners_px[k] - e.corners_px[k]));
+      out.push_back(t);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 double mean_truth_error(const std::vector<Detection>& dets, const std::vector<SyntheticTag>& tags) {
   double sum = 0.0;
   for (const auto& d : dets) {
@@ -133,6 +148,38 @@ TEST(WindowedDetection, CornersEqualTheFullFramesOnThePoster) {
       EXPECT_GE(max_corner_difference(f.detections, w.detections), 0.0);
       EXPECT_LE(max_corner_difference(f.detections, w.detections), 0.45) << "decimate " << settings.quad_decimate;
       EXPECT_NEAR(mean_truth_error(w.detections, tags), mean_truth_error(f.detections, tags), 0.01);
+      // Tags are equal to rounding (1e-5 px) or jump by 0.02-0.11 px, as they do when the whole
+      // frame is shifted (FullFrameIsNotShiftInvariantToBelow0p01Px).
+      EXPECT_EQ(per_tag_difference(f.detections, w.detections).size(), 14u);
+    }
+  }
+}
+
+TEST(WindowedDetection, FullFrameIsNotShiftInvariantToBelow0p01Px) {
+  // Why windowed corners can differ from the full frame's by 0.1 px: libapriltag itself moves a
+  // corner that much when the same image starts 96 px further left (no window involved). At
+  // decimate 2 its edge refinement samples whole pixels after a quad fit whose rounding depends
+  // on the absolute coordinates (refine_edges off: 6e-5 px).
+  const cv::Mat image = poster({0.7, 0.0});
+  for (const bool refine : {true, false}) {
+    DetectorSettings s = sim_settings();
+    s.refine_edges = refine;
+    Detector detector(s);
+    const DetectResult f = detector.detect(image, "mono8");
+    const cv::Rect shifted(96, 0, 1184, 720);
+    DetectResult g = detector.detect(image(shifted).clone(), "mono8");
+    for (auto& d : g.detections) {
+      for (auto& c : d.corners_px) c += cv::Point2d(shifted.tl());
+      d.centre_px += cv::Point2d(shifted.tl());
+      d.homography = cv::Matx33d(1, 0, shifted.x, 0, 1, shifted.y, 0, 0, 1) * d.homography;
+    }
+    const double diff = max_corner_difference(f.detections, g.detections);
+    if (refine) {
+      EXPECT_GT(diff, 0.03);  // measured 0.113 px
+      EXPECT_LT(diff, 0.45);
+    } else {
+      EXPECT_GE(diff, 0.0);
+      EXPECT_LT(diff, 1e-3);  // measured 6e-5 px
     }
   }
 }
