@@ -91,9 +91,9 @@ void SimRigNodeSettings::validate(const std::string& source) const {
     }
   }
   if (camera_exposure_s * rate_hz > 1.0 + 1e-9) {
-    errors.push_back("camera_exposure_s = " + params::to_string(params::Value(camera_exposure_s)) +
-                     ": must be at most one frame period, 1 / rate_hz = " +
-                     params::to_string(params::Value(1.0 / rate_hz)) + " s");
+    errors.push_back(
+        "camera_exposure_s = " + params::to_string(params::Value(camera_exposure_s)) +
+        ": must be at most one frame period, 1 / rate_hz = " + params::to_string(params::Value(1.0 / rate_hz)) + " s");
   }
   params::throw_if_any(source, errors);
 }

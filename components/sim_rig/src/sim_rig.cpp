@@ -56,10 +56,11 @@ SimRig::SimRig(SceneDescription scene, RigDescription rig, const SimRigOptions& 
       render_horizon_s_(-std::numeric_limits<double>::infinity()) {
   if (!(options.camera.exposure_s >= 0.0) || !std::isfinite(options.camera.exposure_s) ||
       options.camera.exposure_samples < 1 || !(options.camera.transfer_delay_s >= 0.0))
-    throw std::invalid_argument("sim_rig: camera timing needs exposure_s >= 0, exposure_samples >= 1, "
-                                "transfer_delay_s >= 0 (got " + std::to_string(options.camera.exposure_s) + ", " +
-                                std::to_string(options.camera.exposure_samples) + ", " +
-                                std::to_string(options.camera.transfer_delay_s) + ")");
+    throw std::invalid_argument(
+        "sim_rig: camera timing needs exposure_s >= 0, exposure_samples >= 1, "
+        "transfer_delay_s >= 0 (got " +
+        std::to_string(options.camera.exposure_s) + ", " + std::to_string(options.camera.exposure_samples) + ", " +
+        std::to_string(options.camera.transfer_delay_s) + ")");
   for (const render::Mesh& m : build_scene_meshes(scene_)) renderer_->add_mesh(m);
   const double gamma = rig_.lighting.projector_gamma;
   if (gamma != 1.0) {

@@ -96,12 +96,13 @@ class SimRigComponent : public rt::Node {
     sim_options.camera = camera_timing_;
     sim_options.projector = s.projector_timing();
     sim_ = SimRig::from_files(scene_file, rig_file, sim_options);
-    logger().info("scene %s, rig %s, renderer %s, %s at %.1f Hz; exposure %.4f s (%d samples), transfer %.4f s, "
-                  "projector %.1f Hz + %.4f s lag%s",
-                  scene_file.c_str(), rig_file.c_str(), sim_->renderer_description().c_str(),
-                  lockstep_ ? "lock-step" : "real time", s.rate_hz, camera_timing_.exposure_s,
-                  camera_timing_.exposure_samples, camera_timing_.transfer_delay_s, s.projector_refresh_hz,
-                  s.display_lag_s, lockstep_ ? "" : " (processing_delay_s unused: arrival times count)");
+    logger().info(
+        "scene %s, rig %s, renderer %s, %s at %.1f Hz; exposure %.4f s (%d samples), transfer %.4f s, "
+        "projector %.1f Hz + %.4f s lag%s",
+        scene_file.c_str(), rig_file.c_str(), sim_->renderer_description().c_str(),
+        lockstep_ ? "lock-step" : "real time", s.rate_hz, camera_timing_.exposure_s, camera_timing_.exposure_samples,
+        camera_timing_.transfer_delay_s, s.projector_refresh_hz, s.display_lag_s,
+        lockstep_ ? "" : " (processing_delay_s unused: arrival times count)");
     // Odometry and IMU of the robot base exist when the trajectory moves the base.
     if (sim_->rig().trajectory.anchor == TrajectoryAnchor::base) {
       motion_sensors_ = std::make_unique<MotionSensorModel>(sim_->rig().odometry, sim_->rig().imu, sim_->rig().seed,
@@ -124,7 +125,8 @@ class SimRigComponent : public rt::Node {
     tf_static_pub_ = create_publisher<tf2_msgs::msg::TFMessage>("tf_static", rt::QoS::transient_local());
     if (lockstep_) clock_pub_ = create_publisher<rosgraph_msgs::msg::Clock>("/clock", rt::QoS().keep_last(10));
     // Photon-time ground truth: each projector frame's interval on the wall (debug output).
-    shown_pub_ = create_publisher<mpar_msgs::msg::ProjectorShown>("ground_truth/projector/shown", rt::QoS().keep_last(50));
+    shown_pub_ =
+        create_publisher<mpar_msgs::msg::ProjectorShown>("ground_truth/projector/shown", rt::QoS().keep_last(50));
     if (motion_sensors_) {
       odom_pub_ = create_publisher<nav_msgs::msg::Odometry>("odom", rt::QoS().keep_last(100));
       imu_pub_ = create_publisher<sensor_msgs::msg::Imu>("imu", rt::QoS().keep_last(200));
@@ -132,8 +134,8 @@ class SimRigComponent : public rt::Node {
 
     // The calibration the pipeline is given, latched, and where the camera sits on the base.
     auto tf_static = node_common::calibration_tf_static(given, camera_frame_, projector_frame_, depth_frame_);
-    tf_static.transforms().push_back(
-        stamped(sim_->rig().T_base_camera, base_frame_, camera_frame_, tf_static.transforms().front().header().stamp()));
+    tf_static.transforms().push_back(stamped(sim_->rig().T_base_camera, base_frame_, camera_frame_,
+                                             tf_static.transforms().front().header().stamp()));
     tf_static_pub_->publish(tf_static);
     projector_info_pub_->publish(projector_info_);
 
@@ -417,11 +419,11 @@ class SimRigComponent : public rt::Node {
   bool waiting_ = false;
   rt::Time last_stamp_;
   std::int64_t last_step_ns_ = 0;
-  bool started_ = false;             // the first step was taken
-  std::int64_t start_steady_ns_ = 0;  // real time: steady clock at the first step
-  std::int64_t start_stamp_ns_ = 0;   // real time: ROS time of sim time 0
-  double newest_rendered_s_ = -1e300;  // the latest sample time rendered
-  std::uint64_t next_key_ = 0;        // names the submitted projector frames
+  bool started_ = false;                                                  // the first step was taken
+  std::int64_t start_steady_ns_ = 0;                                      // real time: steady clock at the first step
+  std::int64_t start_stamp_ns_ = 0;                                       // real time: ROS time of sim time 0
+  double newest_rendered_s_ = -1e300;                                     // the latest sample time rendered
+  std::uint64_t next_key_ = 0;                                            // names the submitted projector frames
   std::map<std::uint64_t, builtin_interfaces::msg::Time> shown_headers_;  // key -> the image's stamp
 
   std::shared_ptr<rt::Publisher<sensor_msgs::msg::Image>> image_pub_;

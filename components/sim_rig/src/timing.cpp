@@ -51,8 +51,7 @@ SubmitResult ProjectorTimeline::submit(std::uint64_t key, double published_s) {
     throw std::invalid_argument("ProjectorTimeline: frame " + std::to_string(key) + " published at a non-finite time");
   if (published_s < last_published_s_)
     throw std::invalid_argument("ProjectorTimeline: frame " + std::to_string(key) + " published at " +
-                                seconds(published_s) + ", earlier than the last frame's " +
-                                seconds(last_published_s_));
+                                seconds(published_s) + ", earlier than the last frame's " + seconds(last_published_s_));
   last_published_s_ = published_s;
   const double boundary = std::ceil((published_s - kBoundaryToleranceS) * timing_.refresh_hz);
   SubmitResult r;

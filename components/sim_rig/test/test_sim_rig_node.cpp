@@ -129,12 +129,18 @@ TEST(SimRigNode, LockStepShownIntervalsAreTheModelledOnes) {
   rt::NodeOptions o;
   o.name = "sim_rig";
   o.namespace_ = ns;
-  o.parameter_overrides = {{"mode", "lockstep"},           {"rate_hz", "30.0"},
-                           {"publish_depth", "false"},     {"wait_for_subscribers", "1"},
-                           {"max_steps", "16"},            {"camera_exposure_s", "0.008"},
-                           {"exposure_samples", "2"},      {"transfer_delay_s", "0.003"},
-                           {"processing_delay_s", "0.0105"}, {"display_lag_s", "0.007"},
-                           {"projector_refresh_hz", "60.0"}, {"shown_samples", "3"}};
+  o.parameter_overrides = {{"mode", "lockstep"},
+                           {"rate_hz", "30.0"},
+                           {"publish_depth", "false"},
+                           {"wait_for_subscribers", "1"},
+                           {"max_steps", "16"},
+                           {"camera_exposure_s", "0.008"},
+                           {"exposure_samples", "2"},
+                           {"transfer_delay_s", "0.003"},
+                           {"processing_delay_s", "0.0105"},
+                           {"display_lag_s", "0.007"},
+                           {"projector_refresh_hz", "60.0"},
+                           {"shown_samples", "3"}};
   auto sim = rt::make_component("mpar::sim_rig::SimRigComponent", o);
   rt::Executor executor(2);
   executor.add_node(pipeline);
@@ -205,8 +211,8 @@ TEST(SimRigNode, BaseAnchoredRigPublishesOdometryImuAndTheBaseTransform) {
                                                                          [&](const auto& m) { odom.push(m); });
   auto imu_sub = pipeline->create_subscription<sensor_msgs::msg::Imu>("imu", rt::QoS().keep_last(200),
                                                                       [&](const auto& m) { imu.push(m); });
-  auto tf_sub = pipeline->create_subscription<tf2_msgs::msg::TFMessage>(
-      "tf_static", rt::QoS::transient_local(), [&](const auto& m) { tf_static.push(m); });
+  auto tf_sub = pipeline->create_subscription<tf2_msgs::msg::TFMessage>("tf_static", rt::QoS::transient_local(),
+                                                                        [&](const auto& m) { tf_static.push(m); });
   auto shown_sub = pipeline->create_subscription<mpar_msgs::msg::ProjectorShown>(
       "ground_truth/projector/shown", rt::QoS().keep_last(50), [&](const auto& m) { shown.push(m); });
   rt::load_component_library("mpar::sim_rig::SimRigComponent");
@@ -285,8 +291,8 @@ TEST(SimRigNode, RealTimeShownIntervalsFollowArrivalAndRefresh) {
   rt::NodeOptions o;
   o.name = "sim_rig";
   o.namespace_ = ns;
-  o.parameter_overrides = {{"rate_hz", "10.0"}, {"publish_depth", "false"}, {"wait_for_subscribers", "1"},
-                           {"max_steps", "12"}};
+  o.parameter_overrides = {
+      {"rate_hz", "10.0"}, {"publish_depth", "false"}, {"wait_for_subscribers", "1"}, {"max_steps", "12"}};
   auto sim = rt::make_component("mpar::sim_rig::SimRigComponent", o);
   rt::Executor executor(2);
   executor.add_node(pipeline);

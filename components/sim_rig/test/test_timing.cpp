@@ -75,7 +75,7 @@ TEST(ProjectorTimeline, TwoFramesInOneRefreshDropTheFirst) {
   EXPECT_DOUBLE_EQ(done[0].shown_until_s, 2.0 / 60.0 + 0.005);
   EXPECT_EQ(done[1].key, 3u);
   EXPECT_DOUBLE_EQ(done[1].shown_until_s, 3.0 / 60.0 + 0.005);  // 0.05 s is on the boundary 3 / 60
-  EXPECT_TRUE(tl.take_finished(1.0).empty());  // each interval once
+  EXPECT_TRUE(tl.take_finished(1.0).empty());                   // each interval once
   EXPECT_EQ(tl.dropped(), 1u);
 }
 
@@ -224,7 +224,8 @@ TEST(SimRigExposure, BlurredFrameIsTheMeanOfItsSubFrames) {
   Eigen::Isometry3d T_first, T_last;
   a.true_poses(fa.sample_times_s.front(), T_first, T_wd, T_wp);
   a.true_poses(fa.sample_times_s.back(), T_last, T_wd, T_wp);
-  std::printf("camera moves %.2f mm during the exposure\n", 1e3 * (T_last.translation() - T_first.translation()).norm());
+  std::printf("camera moves %.2f mm during the exposure\n",
+              1e3 * (T_last.translation() - T_first.translation()).norm());
   EXPECT_DOUBLE_EQ(fa.available_s, stamp_s + 0.01);
   cv::Mat blur_vs_sharp;
   cv::absdiff(fa.image_bgr, b.step(stamp_s).image_bgr, blur_vs_sharp);

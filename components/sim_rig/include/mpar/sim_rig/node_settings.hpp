@@ -40,14 +40,14 @@ struct SimRigNodeSettings {
   /// [start, end, start, end, ...] sim-time intervals (s) in which the tags are covered.
   std::vector<double> occlusion_intervals_s;
   // Time model (issue 15); the defaults are the instantaneous camera and lock-step of before.
-  double camera_exposure_s = 0.0;     ///< 0 = instantaneous; at most one frame period (1 / rate_hz)
-  std::int64_t exposure_samples = 1;  ///< sub-frames averaged over the exposure (motion blur)
-  double transfer_delay_s = 0.0;      ///< end of exposure -> camera/image_raw published
+  double camera_exposure_s = 0.0;      ///< 0 = instantaneous; at most one frame period (1 / rate_hz)
+  std::int64_t exposure_samples = 1;   ///< sub-frames averaged over the exposure (motion blur)
+  double transfer_delay_s = 0.0;       ///< end of exposure -> camera/image_raw published
   double projector_refresh_hz = 60.0;  ///< projector frames are latched at k / projector_refresh_hz
   double display_lag_s = 0.0;          ///< latch -> light on the wall
   /// Lock-step only: modelled pipeline time from the camera frame's publish to the answer's publish.
   double processing_delay_s = 0.0;
-  std::int64_t shown_samples = 5;  ///< true poses per ground_truth/projector/shown message
+  std::int64_t shown_samples = 5;        ///< true poses per ground_truth/projector/shown message
   std::string odom_frame = "odom";       ///< odom's header.frame_id
   std::string base_frame = "base_link";  ///< odom's child frame, imu's frame, tf_static parent of the camera
 

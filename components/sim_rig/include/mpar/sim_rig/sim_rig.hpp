@@ -40,8 +40,8 @@ struct SimStepTimings {
 
 /// Everything one simulation step produces; plain data for conversion to messages.
 struct SimFrame {
-  std::uint64_t index = 0;   ///< 0 for the first step
-  double stamp_s = 0.0;      ///< the simulation time passed to step(): the middle of the exposure
+  std::uint64_t index = 0;  ///< 0 for the first step
+  double stamp_s = 0.0;     ///< the simulation time passed to step(): the middle of the exposure
   /// When the camera delivers the frame: stamp + exposure / 2 + transfer delay.
   double available_s = 0.0;
   std::vector<double> sample_times_s;  ///< the sub-frames' times (one: the stamp)

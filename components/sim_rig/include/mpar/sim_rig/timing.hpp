@@ -13,8 +13,8 @@ namespace mpar::sim_rig {
 
 /// When the camera integrates light and when its frame is available.
 struct CameraTiming {
-  double exposure_s = 0.0;      ///< exposure length; 0 = instantaneous (one render at the stamp)
-  int exposure_samples = 1;     ///< sub-frames averaged over the exposure (motion blur); >= 1
+  double exposure_s = 0.0;        ///< exposure length; 0 = instantaneous (one render at the stamp)
+  int exposure_samples = 1;       ///< sub-frames averaged over the exposure (motion blur); >= 1
   double transfer_delay_s = 0.0;  ///< end of exposure -> the frame is published
 };
 
@@ -24,8 +24,8 @@ std::vector<double> exposure_sample_times_s(double stamp_s, const CameraTiming& 
 
 /// When a projector frame reaches the wall.
 struct ProjectorTiming {
-  double refresh_hz = 60.0;     ///< frames are latched at k / refresh_hz; > 0
-  double display_lag_s = 0.0;   ///< latch -> light on the wall; >= 0
+  double refresh_hz = 60.0;    ///< frames are latched at k / refresh_hz; > 0
+  double display_lag_s = 0.0;  ///< latch -> light on the wall; >= 0
 };
 
 /// One projector frame's time on the wall: [shown_from_s, shown_until_s).
