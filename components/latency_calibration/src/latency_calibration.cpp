@@ -45,28 +45,88 @@ cv::Rect region_of(const std::vector<std::int64_t>& r, cv::Size size) {
          cv::Rect(0, 0, size.width, size.height);
 }
 
-// The refresh period whose lattice the onsets lie on, searched around `guess_s` (from the latency
-// range): the period maximising the phase concentration R = |mean exp(2 pi i onset / T)|. A grid
-// step of T^2 / (10 span) keeps the phase error of the nearest grid point below pi / 10 over the run.
+// Candidate refresh lattices of the onsets, longest period first. The onsets lie on the lattices
+// of the refresh period and of all its divisors; a selection by the camera's exposures also
+// concentrates them on the camera period's lattice, so each candidate is only a hypothesis that
+// fit_display_lag() tests on every flip. Candidates: the local maxima of the phase concentration
+// R = |mean exp(2 pi i onset / T)| over [0.8, 2.5] x `guess_s` that reach `min_concentration`. A
+// grid step of T^2 / (10 span) keeps the phase error of the nearest grid point below pi / 10.
 struct LatticeFit {
   double period_s = kNaN;
+  double phase_s = kNaN;  // an onset time of the lattice
   double concentration = 0.0;
 };
-LatticeFit fit_refresh_lattice(const std::vector<double>& onsets_s, double guess_s) {
-  LatticeFit best;
-  if (onsets_s.size() < 2 || !(guess_s > 0.0)) return best;
+std::vector<LatticeFit> refresh_lattices(const std::vector<double>& onsets_s, double guess_s, double min_concentration,
+                                         double* highest) {
+  std::vector<LatticeFit> out;
+  *highest = 0.0;
+  if (onsets_s.size() < 2 || !(guess_s > 0.0)) return out;
   const double t0 = onsets_s.front();
   const double span = std::max(onsets_s.back() - t0, guess_s);
-  const double lo = 0.8 * guess_s, hi = 1.5 * guess_s;
-  double step = guess_s * guess_s / (10.0 * span);
-  step = std::max(step, (hi - lo) / 1e6);  // bounded work on very long runs
-  for (double period = lo; period <= hi; period += step) {
+  const double lo = 0.8 * guess_s, hi = 2.5 * guess_s;
+  const double step = std::max(lo * lo / (10.0 * span), (hi - lo) / 1e6);  // bounded work on long runs
+  const auto at = [&](double period) {
     std::complex<double> sum(0.0, 0.0);
     for (double o : onsets_s) sum += std::polar(1.0, 2.0 * kPi * (o - t0) / period);
-    const double r = std::abs(sum) / static_cast<double>(onsets_s.size());
-    if (r > best.concentration) best = {period, r};
+    return LatticeFit{period, t0 + std::arg(sum) / (2.0 * kPi) * period,
+                      std::abs(sum) / static_cast<double>(onsets_s.size())};
+  };
+  LatticeFit before = at(hi + step), here = at(hi);
+  for (double period = hi - step; period >= lo - step; period -= step) {
+    const LatticeFit after = at(period);
+    *highest = std::max(*highest, here.concentration);
+    if (here.concentration >= min_concentration && here.concentration >= before.concentration &&
+        here.concentration > after.concentration) {
+      out.push_back(here);
+    }
+    before = here;
+    here = after;
   }
-  return best;
+  return out;
+}
+
+// The display lag L of the lattice model: a frame published at p lights from the first lattice
+// point at or after p + L. Every timed flip votes: a sub-frame onset must be that point within
+// `tolerance_s`, a bounded onset's interval must contain it. L is the middle of the longest run of
+// best-scoring values in [0, max_latency_s] (0.05 ms steps).
+struct LagFit {
+  double lag_s = kNaN;
+  int consistent = 0;
+};
+LagFit fit_display_lag(const std::vector<const FlipTiming*>& flips, const LatticeFit& lattice, double max_latency_s,
+                       double tolerance_s) {
+  LagFit fit;
+  const double step = 0.05e-3;
+  const auto first_point = [&](double t) {
+    return lattice.phase_s + std::ceil((t - lattice.phase_s) / lattice.period_s - 1e-9) * lattice.period_s;
+  };
+  int best = -1;
+  double run_start = 0.0, best_start = 0.0, best_end = 0.0;
+  bool in_run = false;
+  for (double lag = 0.0; lag <= max_latency_s; lag += step) {
+    int score = 0;
+    for (const auto* f : flips) {
+      const double onset = first_point(f->flip.published_s + lag);
+      if (onset >= f->onset_min_s - tolerance_s && onset <= f->onset_max_s + tolerance_s) ++score;
+    }
+    if (score > best) {
+      best = score;
+      run_start = best_start = best_end = lag;
+      in_run = true;
+    } else if (score == best) {
+      if (!in_run) run_start = lag;
+      in_run = true;
+      if (lag - run_start > best_end - best_start) {
+        best_start = run_start;
+        best_end = lag;
+      }
+    } else {
+      in_run = false;
+    }
+  }
+  fit.lag_s = 0.5 * (best_start + best_end);
+  fit.consistent = best;
+  return fit;
 }
 
 }  // namespace
@@ -250,8 +310,19 @@ LatencyResult estimate_latency(std::vector<CameraSample> frames, const std::vect
     }
     t.seen = true;
     const CameraSample& f = frames[first];
-    const double fraction = changed(f);
+    double fraction = changed(f);
     if (f.exposure_s > 0.0 && fraction <= 1.0 - s.partial_margin) {
+      // The fraction from the frames on either side (the old level just before, the new one just
+      // after) rather than the run's settled levels: a drift of the scene's grey between flips
+      // (ambient light, a moving view) then does not move the onset.
+      if (first + 1 < frames.size()) {
+        const CameraSample& after = frames[first + 1];
+        const double old_grey = frames[first - 1].grey, new_grey = after.grey;
+        if (after.stamp_s - 0.5 * after.exposure_s < next && changed(after) >= 0.5 &&
+            std::abs(new_grey - old_grey) >= s.min_contrast_grey) {
+          fraction = std::clamp((f.grey - old_grey) / (new_grey - old_grey), 0.0, 1.0);
+        }
+      }
       t.sub_frame = true;
       t.onset_s = f.stamp_s + 0.5 * f.exposure_s - fraction * f.exposure_s;
       t.onset_min_s = t.onset_max_s = t.onset_s;
@@ -332,10 +403,12 @@ LatencyResult estimate_latency(std::vector<CameraSample> frames, const std::vect
                                         fmt_ms(r.max_s) + ", more than " + fmt_ms(s.max_latency_spread_s));
   }
 
-  // The refresh: with publishes spread over the refresh phase the latencies are uniform over
-  // [lag, lag + period), their range estimates the period, and the onsets must lie on one lattice of
-  // that period. Then the mean over uniform publish phase is lag + period / 2 with
-  // lag in [max - period, min]: the midpoint (min + max) / 2, whose error falls as 1/n, not 1/sqrt(n).
+  // The refresh: the sub-frame onsets lie on the lattice of the refresh (boundary + display lag).
+  // With it every seen flip, bounded ones included, places the display lag (fit_display_lag), and
+  // the mean latency over publishes at uniform refresh phase is lag + period / 2. Whether an onset
+  // lands inside an exposure can depend on its refresh wait (always in lock-step, where the
+  // publishes keep one phase to the camera frames): the lattice model uses every flip, so that
+  // selection does not bias it as it biases the sample mean.
   if (!r.sub_frame) {
     r.refresh_note = "onsets bounded by whole frames only (exposure unknown or too few onsets inside exposures)";
   } else if (r.max_s - r.min_s < 1e-3) {
@@ -347,13 +420,34 @@ LatencyResult estimate_latency(std::vector<CameraSample> frames, const std::vect
     for (const auto* t : timed) onsets.push_back(t->onset_s);
     std::sort(onsets.begin(), onsets.end());
     const double guess = (r.max_s - r.min_s) * (n + 1.0) / std::max(1.0, n - 1.0);
-    const LatticeFit fit = fit_refresh_lattice(onsets, guess);
-    if (fit.concentration >= 0.8 && fit.period_s >= r.max_s - r.min_s - 2.0 * r.resolution_s) {
-      r.refresh_period_s = fit.period_s;
-      r.display_lag_s = 0.5 * (r.min_s + r.max_s - fit.period_s);
-      r.publish_to_photon_s = 0.5 * (r.min_s + r.max_s);
-    } else {
-      r.refresh_note = "onsets do not lie on one refresh lattice (phase concentration " + fmt(fit.concentration) + ")";
+    std::vector<const FlipTiming*> usable;
+    for (const auto* t : seen) {
+      if (t->consistent) usable.push_back(t);
+    }
+    const int needed = static_cast<int>(std::ceil(0.9 * static_cast<double>(usable.size())));
+    const double tolerance = std::max(0.5e-3, 3.0 * r.resolution_s);
+    double highest = 0.0;
+    const std::vector<LatticeFit> lattices = refresh_lattices(onsets, guess, 0.8, &highest);
+    int best_consistent = -1;
+    double best_period = kNaN;
+    for (const LatticeFit& lattice : lattices) {
+      const LagFit lag = fit_display_lag(usable, lattice, s.max_latency_s, tolerance);
+      if (lag.consistent >= needed) {
+        r.refresh_period_s = lattice.period_s;
+        r.display_lag_s = lag.lag_s;
+        r.publish_to_photon_s = lag.lag_s + 0.5 * lattice.period_s;
+        break;
+      }
+      if (lag.consistent > best_consistent) {
+        best_consistent = lag.consistent;
+        best_period = lattice.period_s;
+      }
+    }
+    if (lattices.empty()) {
+      r.refresh_note = "onsets do not lie on one refresh lattice (phase concentration " + fmt(highest) + ")";
+    } else if (std::isnan(r.refresh_period_s)) {
+      r.refresh_note = "no refresh lattice explains 90 % of the flips (best: period " + fmt_ms(best_period) + ", " +
+                       std::to_string(best_consistent) + " of " + std::to_string(usable.size()) + ")";
     }
   }
 

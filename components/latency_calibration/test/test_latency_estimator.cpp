@@ -50,6 +50,7 @@ TEST_P(RecoversLatency, WithinTwoMilliseconds) {
       c.lag_s * 1e3, c.exposure_s * 1e3, r.publish_to_photon_s * 1e3, expected_s * 1e3, r.sample_mean_s * 1e3,
       run.mean_latency_s * 1e3, r.display_lag_s * 1e3, r.refresh_period_s * 1e3, r.std_s * 1e3, r.flips_used,
       r.flips_seen, r.flips_published, r.resolution_s * 1e3);
+  if (!r.refresh_note.empty()) std::printf("  refresh: %s\n", r.refresh_note.c_str());
   // The target (issue 15) is 2 ms; measured within 0.29 ms for both (the sample mean alone: 1.4 ms).
   EXPECT_NEAR(r.publish_to_photon_s, expected_s, 2e-3);
   EXPECT_NEAR(r.display_lag_s, rig.lag_s, 2e-3);
