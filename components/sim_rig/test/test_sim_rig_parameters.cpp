@@ -69,6 +69,33 @@ TEST(SimRigParameters, NodeSettingsListEveryBrokenRule) {
       EXPECT_NE(what.find(head), std::string::npos) << head << " in " << what;
     }
   }
+  // An exposure longer than the frame period, and the time model's ranges.
+  s = SimRigNodeSettings{};
+  s.rate_hz = 50.0;
+  s.camera_exposure_s = 0.025;
+  s.exposure_samples = 0;
+  s.projector_refresh_hz = 0.5;
+  s.display_lag_s = -0.001;
+  s.shown_samples = 0;
+  try {
+    s.validate("node '/sim'");
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    for (const char* head :
+         {"\n  camera_exposure_s = 0.025: must be at most one frame period", "\n  exposure_samples = 0:",
+          "\n  projector_refresh_hz = 0.5:", "\n  display_lag_s = -0.001:", "\n  shown_samples = 0:"}) {
+      EXPECT_NE(what.find(head), std::string::npos) << head << " in " << what;
+    }
+  }
+  s.camera_exposure_s = 0.02;  // exactly one period at 50 Hz is allowed
+  s.exposure_samples = 4;
+  s.projector_refresh_hz = 120.0;
+  s.display_lag_s = 0.0;
+  s.shown_samples = 5;
+  EXPECT_NO_THROW(s.validate());
+  EXPECT_EQ(s.camera_timing().exposure_samples, 4);
+  EXPECT_DOUBLE_EQ(s.projector_timing().refresh_hz, 120.0);
   s = SimRigNodeSettings{};
   s.occlusion_intervals_s = {1.0, 2.0, 5.0, 6.5};
   EXPECT_NO_THROW(s.validate());
