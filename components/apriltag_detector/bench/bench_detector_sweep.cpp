@@ -80,9 +80,10 @@ struct SimView {
 };
 
 std::vector<SimView> sim_views(const std::string& params_dir, int frames) {
+  mpar::sim_rig::SimRigOptions options;  // by member: the options grow (camera and projector timing)
+  options.render_depth = false;
   auto sim = mpar::sim_rig::SimRig::from_files(params_dir + "/scene_planar_wall.yaml",
-                                               params_dir + "/sim_rig_experiment3.yaml",
-                                               mpar::sim_rig::SimRigOptions{{}, false});
+                                               params_dir + "/sim_rig_experiment3.yaml", options);
   const auto map = sim->tag_map();
   const auto& K = sim->rig().truth.rgb_camera;
   std::vector<SimView> views;
@@ -330,6 +331,66 @@ int main(int argc, char** argv) {
                  ph.found, ph.expected, ph.extra, percentile(ph.err_ref, 0.5), percentile(ph.err_ref, 1.0),
                  percentile(ph.ms, 0.5), sm.found, sm.expected, percentile(sm.err_ref, 0.5),
                  percentile(sm.err_ref, 0.95), percentile(sm.ms, 0.5));
+  }
+  std::fprintf(out, "\n],\n\"windowed\": [\n");
+  // Windowed against full-frame detection on the sim views: each view searched whole, then in
+  // windows around its own tags predicted 3 px right and 2 px up (a prediction error), both
+  // scored against the projected truth.
+  std::fprintf(stderr, "\nsim views, windows around the tags (predicted +3/-2 px) vs the full frame:\n");
+  const std::vector<std::pair<std::string, DetectorSettings>> window_configs{
+      {"sim_planar.yaml (decimate 2, sigma 0.8, contrast 5)", old_defaults}, {"defaults without adaptive", fixed1}};
+  for (std::size_t c = 0; c < window_configs.size(); ++c) {
+    DetectorSettings ws = window_configs[c].second;
+    ws.window.full_frame_every_n = 0;
+    ws.window.max_window_fraction = 1.0;
+    mpar::apriltag::Detector full(window_configs[c].second), windowed(ws);
+    std::vector<double> full_ms, windowed_ms, full_err, windowed_err, diff_px;
+    int full_found = 0, windowed_found = 0, expected = 0, not_windowed = 0;
+    for (std::size_t i = 0; i < sim_images.size(); ++i) {
+      auto t0 = std::chrono::steady_clock::now();
+      const auto f = full.detect(sim_images[i], "mono8");
+      full_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      std::vector<mpar::apriltag::PredictedTag> predicted;
+      for (const auto& d : f.detections) {
+        mpar::apriltag::PredictedTag p;
+        p.id = d.id;
+        p.corners_px = d.corners_px;
+        for (auto& q : p.corners_px) q += cv::Point2d(3.0, -2.0);
+        predicted.push_back(p);
+      }
+      t0 = std::chrono::steady_clock::now();
+      const auto w = windowed.detect(sim_images[i], "mono8", predicted);
+      windowed_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      if (w.mode != mpar::apriltag::DetectMode::windowed) ++not_windowed;
+      const MatchResult mf = match_to_reference(f.detections, sim_refs[i]);
+      const MatchResult mw = match_to_reference(w.detections, sim_refs[i]);
+      expected += mf.reference_tags;
+      full_found += mf.matched;
+      windowed_found += mw.matched;
+      full_err.insert(full_err.end(), mf.corner_err_px.begin(), mf.corner_err_px.end());
+      windowed_err.insert(windowed_err.end(), mw.corner_err_px.begin(), mw.corner_err_px.end());
+      for (const auto& d : w.detections)
+        for (const auto& e : f.detections)
+          if (e.id == d.id)
+            for (int k = 0; k < 4; ++k) diff_px.push_back(cv::norm(d.corners_px[k] - e.corners_px[k]));
+    }
+    std::fprintf(out,
+                 "%s{\"name\": \"%s\", \"views\": %zu, \"expected\": %d, \"full_found\": %d, "
+                 "\"windowed_found\": %d, \"frames_not_windowed\": %d, \"full_ms_median\": %.3f, "
+                 "\"windowed_ms_median\": %.3f, \"full_err_px_median\": %.4f, \"windowed_err_px_median\": %.4f, "
+                 "\"full_err_px_p95\": %.4f, \"windowed_err_px_p95\": %.4f, \"corner_diff_px_median\": %.6f, "
+                 "\"corner_diff_px_max\": %.4f}",
+                 c ? ",\n" : "", window_configs[c].first.c_str(), sim_images.size(), expected, full_found,
+                 windowed_found, not_windowed, percentile(full_ms, 0.5), percentile(windowed_ms, 0.5),
+                 percentile(full_err, 0.5), percentile(windowed_err, 0.5), percentile(full_err, 0.95),
+                 percentile(windowed_err, 0.95), percentile(diff_px, 0.5), percentile(diff_px, 1.0));
+    std::fprintf(stderr,
+                 "%-52s found %d/%d full, %d windowed (%d frames not windowed); ms %.2f -> %.2f; err med %.4f -> %.4f, "
+                 "p95 %.4f -> %.4f px; windowed - full corner median %.6f, max %.4f px\n",
+                 window_configs[c].first.c_str(), full_found, expected, windowed_found, not_windowed,
+                 percentile(full_ms, 0.5), percentile(windowed_ms, 0.5), percentile(full_err, 0.5),
+                 percentile(windowed_err, 0.5), percentile(full_err, 0.95), percentile(windowed_err, 0.95),
+                 percentile(diff_px, 0.5), percentile(diff_px, 1.0));
   }
   std::fprintf(out, "\n]\n}\n");
   if (out != stdout) std::fclose(out);
