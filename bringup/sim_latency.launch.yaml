@@ -9,7 +9,8 @@ launch:
   - arg: {name: params, default: $(find-pkg-share mpar)/params/sim_latency.yaml}
   - arg: {name: output_file, default: mpar_latency_calibration.yaml, description: "where the result YAML is written"}
   - arg: {name: flips, default: "40", description: "measured flips"}
-  - arg: {name: rig_file, default: params/sim_rig_experiment3.yaml, description: "the simulated rig"}
+  - arg: {name: rig_file, default: params/sim_rig_calibrate.yaml, description: "the simulated rig (still poses)"}
+  - arg: {name: overrides, default: $(var params), description: "a second parameter file on top of params (e.g. params/sim_motion_latency.yaml)"}
   - node_container:
       pkg: mpar
       exec: mpar_container
@@ -20,8 +21,8 @@ launch:
         - pkg: mpar
           plugin: mpar::sim_rig::SimRigComponent
           name: sim_rig
-          param: [{from: $(var params)}, {name: rig_file, value: $(var rig_file)}]
+          param: [{from: $(var params)}, {from: $(var overrides)}, {name: rig_file, value: $(var rig_file)}]
         - pkg: mpar
           plugin: mpar::latency_calibration::LatencyCalibrationComponent
           name: latency_calibration
-          param: [{from: $(var params)}, {name: output_file, value: $(var output_file)}, {name: flips, value: $(var flips)}]
+          param: [{from: $(var params)}, {from: $(var overrides)}, {name: output_file, value: $(var output_file)}, {name: flips, value: $(var flips)}]

@@ -425,7 +425,7 @@ LatencyResult estimate_latency(std::vector<CameraSample> frames, const std::vect
       if (t->consistent) usable.push_back(t);
     }
     const int needed = static_cast<int>(std::ceil(0.9 * static_cast<double>(usable.size())));
-    const double tolerance = std::max(0.5e-3, 3.0 * r.resolution_s);
+    const double tolerance = std::max(s.onset_tolerance_s, 3.0 * r.resolution_s);
     double highest = 0.0;
     const std::vector<LatticeFit> lattices = refresh_lattices(onsets, guess, 0.8, &highest);
     int best_consistent = -1;

@@ -52,6 +52,10 @@ const params::Table<LatencySettings>& latency_parameters() {
                     "max - min latency of the flips used above this: inconsistent onsets (a refresh period plus "
                     "the timing resolution is expected)")
           .above(0.0),
+      params::field("onset_tolerance_s", &S::onset_tolerance_s, "s",
+                    "a sub-frame onset agrees with the refresh lattice model within this (or 3 x the timing "
+                    "resolution): timing noise, and half the exposure step of a simulator rendering sub-frames")
+          .range(0.0, 0.1),
       params::field("max_inconsistent_fraction", &S::max_inconsistent_fraction, "",
                     "seen flips the camera saw change back before the next flip (or before their publish), above "
                     "this fraction: inconsistent onsets")

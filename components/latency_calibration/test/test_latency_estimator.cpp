@@ -51,10 +51,10 @@ TEST_P(RecoversLatency, WithinTwoMilliseconds) {
       run.mean_latency_s * 1e3, r.display_lag_s * 1e3, r.refresh_period_s * 1e3, r.std_s * 1e3, r.flips_used,
       r.flips_seen, r.flips_published, r.resolution_s * 1e3);
   if (!r.refresh_note.empty()) std::printf("  refresh: %s\n", r.refresh_note.c_str());
-  // The target (issue 15) is 2 ms; measured within 0.29 ms for both (the sample mean alone: 1.4 ms).
+  // The target (issue 15) is 2 ms; measured within 0.43 ms for both (the sample mean alone: 1.4 ms).
   EXPECT_NEAR(r.publish_to_photon_s, expected_s, 2e-3);
   EXPECT_NEAR(r.display_lag_s, rig.lag_s, 2e-3);
-  // Refresh period from the onsets' lattice: measured within 0.0023 ms of 16.667 ms.
+  // Refresh period from the onsets' lattice: measured within 0.0015 ms of 16.667 ms.
   EXPECT_NEAR(r.refresh_period_s, refresh_s, 0.01e-3);
   // Latencies spread over one refresh period.
   EXPECT_GT(r.max_s - r.min_s, 0.7 * refresh_s);

@@ -45,6 +45,7 @@ struct LatencySettings {
   double partial_margin = 0.06;            ///< a frame with changed fraction in [m, 1 - m] times the onset inside it
   int min_flips_used = 8;                  ///< fewer timed flips: insufficient_data
   double max_latency_spread_s = 0.06;      ///< max - min latency above this: inconsistent onsets
+  double onset_tolerance_s = 0.001;        ///< sub-frame onset vs the refresh lattice model: tolerated difference
   double max_inconsistent_fraction = 0.2;  ///< seen flips that flicker back above this fraction: quality_gate
   // --- the node ---
   std::string output_file = "latency_calibration.yaml";  ///< where the node writes the result (atomic)
