@@ -7,6 +7,8 @@ target_compile_definitions(test_launch PRIVATE MPAR_TEST_LAUNCH_DIR="${CMAKE_CUR
 add_dependencies(test_launch mpar_launch mpar_container rt_test_talker rt_test_relay rt_test_faulty
                  mpar_rt_test_talker mpar_rt_test_relay mpar_rt_test_faulty rt_test_param_echo mpar_rt_test_param_echo)
 add_subdirectory(cyclone_interop)
+# Issue 15: the latency calibration on the simulated rig's time model.
+add_subdirectory(latency)
 
 # MCAP interop with the reference TypeScript implementation (npm: @mcap/core, @foxglove/rosmsg2-serialization).
 find_program(MPAR_NODE node)
