@@ -83,6 +83,13 @@ if(MPAR_BUILD_BENCHMARKS)
   target_include_directories(mpar_record_bench PRIVATE ${MPAR_SOURCE_DIR}/components/bag/bench)
   target_link_libraries(mpar_record_bench PRIVATE mpar::runtime mpar::bag mpar::bench_report mpar::defaults)
   add_dependencies(mpar_record_bench mpar_bag_recorder)
+  # Registered while moving (issue 15): photon-time table of bringup/sim_motion.launch.yaml in lock-step and real
+  # time, and the real-time latency per stage (mpar_launch as a child process).
+  add_executable(mpar_motion_bench benchmarks/motion_bench.cpp)
+  target_link_libraries(mpar_motion_bench PRIVATE mpar::runtime mpar::bench_report yaml-cpp mpar::defaults)
+  target_compile_definitions(mpar_motion_bench PRIVATE MPAR_BRINGUP_DIR="${MPAR_SOURCE_DIR}/bringup")
+  add_dependencies(mpar_motion_bench mpar_launch mpar_container mpar_sim_rig_component mpar_apriltag_detector
+                   mpar_planar_pose mpar_projection_planar mpar_projector_output mpar_projection_evaluator)
 endif()
 
 # Every shipped params/ file loads with the code that reads it.
