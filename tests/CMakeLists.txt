@@ -99,7 +99,8 @@ target_compile_definitions(test_shipped_params PRIVATE MPAR_PARAMS_DIR="${MPAR_P
                            MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
 add_dependencies(test_shipped_params mpar_sim_rig_component mpar_apriltag_detector mpar_planar_pose
                  mpar_projection_planar mpar_projector_output mpar_projection_evaluator mpar_camera_capture_component
-                 mpar_bag_recorder mpar_icp_tracker mpar_projection_render mpar_calibration)
+                 mpar_bag_recorder mpar_icp_tracker mpar_projection_render mpar_calibration
+                 mpar_projection_check_node mpar_latency_calibration_node)
 
 # Run-time parameter changes: live ones apply, the others are refused as read-only.
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
@@ -188,3 +189,13 @@ target_compile_definitions(test_experiments PRIVATE MPAR_BRINGUP_DIR="${MPAR_SOU
 add_dependencies(test_experiments mpar_launch mpar_container mpar_sim_rig_component mpar_apriltag_detector
                  mpar_planar_pose mpar_projection_planar mpar_projector_output mpar_projection_evaluator
                  mpar_icp_tracker mpar_projection_render mpar_projection_check_node)
+
+# Issue 15: registered while moving (the moving rig closed loop, with and without prediction).
+mpar_add_gtest(test_sim_motion SOURCES motion/test_sim_motion.cpp LIBS mpar::runtime TIMEOUT 900)
+target_compile_definitions(test_sim_motion PRIVATE MPAR_BRINGUP_DIR="${MPAR_SOURCE_DIR}/bringup")
+add_dependencies(test_sim_motion mpar_launch mpar_container mpar_sim_rig_component mpar_apriltag_detector
+                 mpar_planar_pose mpar_projection_planar mpar_projector_output mpar_projection_evaluator)
+mpar_add_gtest(test_prediction_node SOURCES motion/test_prediction_node.cpp
+               LIBS mpar_projection_planar mpar::conversions mpar::runtime TIMEOUT 120)
+target_compile_definitions(test_prediction_node PRIVATE MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")
+target_link_options(test_prediction_node PRIVATE -Wl,--no-as-needed)

@@ -19,6 +19,7 @@
 #include <mpar/planar_pose/rig_extrinsics.hpp>
 #include <mpar/planar_pose/tag_map.hpp>
 #include <mpar/projection_planar/content.hpp>
+#include <mpar/projection_planar/photon_timing.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/sim_rig/rig.hpp>
 #include <mpar/sim_rig/scene.hpp>
@@ -49,12 +50,18 @@ const std::map<std::string, std::string> kNodes{
     {"planar_pose", "mpar::planar_pose::PlanarPoseComponent"},
     {"planar_pose_homography", "mpar::planar_pose::PlanarPoseComponent"},
     {"projection_planar", "mpar::projection_planar::ProjectionPlanarComponent"},
+    {"projection_planar_vision", "mpar::projection_planar::ProjectionPlanarComponent"},
+    {"projection_planar_off", "mpar::projection_planar::ProjectionPlanarComponent"},
+    {"latency_calibration", "mpar::latency_calibration::LatencyCalibrationComponent"},
     {"projector_output", "mpar::projector_output::ProjectorOutputComponent"},
     {"projection_evaluator", "mpar::projection_evaluator::ProjectionEvaluatorComponent"},
+    {"projection_evaluator_vision", "mpar::projection_evaluator::ProjectionEvaluatorComponent"},
+    {"projection_evaluator_off", "mpar::projection_evaluator::ProjectionEvaluatorComponent"},
     {"camera_capture", "mpar::camera_capture::CameraCaptureComponent"},
     {"recorder", "mpar::bag::RecorderComponent"},
     {"icp_tracker", "mpar::icp::IcpTrackerComponent"},
     {"projection_render", "mpar::projection_render::ProjectionRenderComponent"},
+    {"projection_render_off", "mpar::projection_render::ProjectionRenderComponent"},
     {"calibration", "mpar::calibration::CalibrationComponent"},
     {"projection_check", "mpar::projection_check::ProjectionCheckComponent"},
 };
@@ -125,6 +132,8 @@ TEST(ShippedParams, EveryFileLoads) {
       EXPECT_NO_THROW(planar_pose::load_tag_map(path));
     } else if (name.rfind("content_", 0) == 0) {
       EXPECT_NO_THROW(projection_planar::load_content(path));
+    } else if (name.rfind("latency_", 0) == 0) {
+      EXPECT_NO_THROW(projection_planar::load_publish_to_photon_s(path));
     } else if (name.rfind("bim_", 0) == 0) {
       EXPECT_NO_THROW(bim::load_bim_model_file(path));
     } else {

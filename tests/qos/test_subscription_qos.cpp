@@ -13,10 +13,14 @@
 
 #include <mpar/msgs/apriltag_msgs/AprilTagDetectionArray.hpp>
 #include <mpar/msgs/mpar_msgs/ProjectionStatus.hpp>
+#include <mpar/msgs/mpar_msgs/ProjectorFrameTiming.hpp>
+#include <mpar/msgs/mpar_msgs/ProjectorShown.hpp>
 #include <mpar/msgs/mpar_msgs/TrackingStatus.hpp>
+#include <mpar/msgs/nav_msgs/Odometry.hpp>
 #include <mpar/msgs/rosgraph_msgs/Clock.hpp>
 #include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
 #include <mpar/msgs/sensor_msgs/Image.hpp>
+#include <mpar/msgs/sensor_msgs/Imu.hpp>
 #include <mpar/msgs/sensor_msgs/PointCloud2.hpp>
 #include <mpar/msgs/std_msgs/Header.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
@@ -70,7 +74,7 @@ struct Shipped {
 const std::map<std::string, Shipped> kShipped{
     {"mpar::apriltag::AprilTagDetectorComponent", {"sim_planar.yaml", "apriltag_detector"}},
     {"mpar::planar_pose::PlanarPoseComponent", {"sim_planar.yaml", "planar_pose"}},
-    {"mpar::projection_planar::ProjectionPlanarComponent", {"sim_planar.yaml", "projection_planar"}},
+    {"mpar::projection_planar::ProjectionPlanarComponent", {"sim_motion.yaml", "projection_planar"}},
     {"mpar::projector_output::ProjectorOutputComponent", {"sim_planar.yaml", "projector_output"}},
     {"mpar::sim_rig::SimRigComponent", {"sim_planar.yaml", "sim_rig"}},
     {"mpar::projection_evaluator::ProjectionEvaluatorComponent", {"sim_planar.yaml", "projection_evaluator"}},
@@ -111,6 +115,10 @@ std::function<void()> publisher_for(rt::Node& node, const std::string& type, con
   if (type == "sensor_msgs/msg/Image") return make(sensor_msgs::msg::Image{});
   if (type == "sensor_msgs/msg/CameraInfo") return make(sensor_msgs::msg::CameraInfo{});
   if (type == "sensor_msgs/msg/PointCloud2") return make(sensor_msgs::msg::PointCloud2{});
+  if (type == "nav_msgs/msg/Odometry") return make(nav_msgs::msg::Odometry{});
+  if (type == "sensor_msgs/msg/Imu") return make(sensor_msgs::msg::Imu{});
+  if (type == "mpar_msgs/msg/ProjectorShown") return make(mpar_msgs::msg::ProjectorShown{});
+  if (type == "mpar_msgs/msg/ProjectorFrameTiming") return make(mpar_msgs::msg::ProjectorFrameTiming{});
   if (type == "tf2_msgs/msg/TFMessage") return make(tf2_msgs::msg::TFMessage{});
   if (type == "apriltag_msgs/msg/AprilTagDetectionArray") return make(apriltag_msgs::msg::AprilTagDetectionArray{});
   if (type == "mpar_msgs/msg/TrackingStatus") return make(mpar_msgs::msg::TrackingStatus{});

@@ -49,6 +49,10 @@ PosePredictionInput::PosePredictionInput(rt::Node& node, std::mutex& mutex)
   }
   if (!enabled()) return;
   predictor_ = std::make_unique<pp::PosePredictor>(predictor_parameters_->current());
+  if (settings_.latency_file.empty() && settings_.publish_to_photon_s == 0.0)
+    node.logger().warn(
+        "prediction: no display latency measured (prediction.latency_file empty, "
+        "publish_to_photon_s 0): predicting to the publish time only; run latency_calibration");
   node.logger().info(
       "predicting the pose to photon time (%s): display latency %.1f ms, pipeline at least %.1f ms",
       settings_.mode == projection_planar::PredictionMode::odometry ? "vision + odometry" : "vision only",

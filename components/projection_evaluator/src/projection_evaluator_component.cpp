@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstring>
 #include <deque>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <optional>
@@ -201,8 +202,11 @@ class ProjectionEvaluatorComponent : public rt::Node {
           }));
     }
     if (!run.output_dir.empty()) {
-      if (mkdir(run.output_dir.c_str(), 0755) != 0 && errno != EEXIST) {
-        throw std::runtime_error("output_dir '" + run.output_dir + "': " + std::strerror(errno));
+      // Parents too (mkdir -p): side-by-side evaluators write into sub-folders of one run folder.
+      std::error_code ec;
+      std::filesystem::create_directories(run.output_dir, ec);
+      if (ec) {
+        throw std::runtime_error("output_dir '" + run.output_dir + "': " + ec.message());
       }
       image_sub_ = create_subscription<sensor_msgs::msg::Image>(
           "camera/image_raw", rt::QoS::sensor_data(),

@@ -10,6 +10,7 @@
 
 #include "mpar/projection_planar/generator.hpp"
 #include "mpar/projection_planar/node_settings.hpp"
+#include "mpar/projection_planar/photon_timing.hpp"
 #include "pose_fixture.hpp"
 
 namespace mpar::projection_planar {
@@ -34,6 +35,14 @@ std::vector<params::Row> all_rows() {
 TEST(ProjectionPlanarParameters, ReadmeTableIsTheTables) {
   EXPECT_TRUE(mpar::testing::readme_has_parameter_table(MPAR_COMPONENT_README, "projection_planar",
                                                         params::markdown_table(all_rows())));
+}
+
+TEST(ProjectionPlanarParameters, ReadmePredictionTableIsTheTable) {
+  std::vector<params::Row> rows;
+  add_rows(rows, photon_timing_parameters());
+  EXPECT_TRUE(
+      mpar::testing::readme_has_parameter_table(MPAR_COMPONENT_README, "photon_timing", params::markdown_table(rows)));
+  EXPECT_NO_THROW(PhotonTimingSettings{}.validate());
 }
 
 TEST(ProjectionPlanarParameters, DefaultsKeepEveryRuleAndEachNameIsDeclaredOnce) {
