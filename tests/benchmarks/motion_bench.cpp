@@ -6,15 +6,17 @@
 //     from the three evaluators' photon_error.csv;
 //  2. real time (params/sim_motion_realtime.yaml on top): sim time runs with the wall clock, so the
 //     pipeline's own processing time counts. While it runs this process subscribes (loopback only)
-//     to the loop's projection/frame_timing and the sim's ground_truth/projector/shown and reports
-//     the latency of every stage from the camera stamp (mid-exposure); plus that run's photon table.
+//     to camera/camera_info, tags/detections, pose/tracking, the loop's projection/frame_timing and
+//     the sim's ground_truth/projector/shown and reports the latency of every stage from the camera
+//     stamp (mid-exposure; arrival here on the system clock, which real time stamps with); plus that
+//     run's photon table.
 //
 //   mpar_motion_bench [--json FILE] [--realtime-seconds S] [--only lockstep|realtime]
 //
-// --realtime-seconds: length of the real-time run (camera steps = S x the sim's rate; default 31 s,
-// the 30.4 s trajectory). Figures per frame: the evaluator's frame median (mm) of the
-// mean-position error over the interval the frame is on the wall; the table's median / p95 are
-// over those frame medians.
+// --realtime-seconds: length of the real-time run in sim (= wall) time from the first camera frame
+// (default 30 s: the 30.4 s trajectory; the run stops 1 s after that). Figures per frame: the evaluator's frame median
+// (mm) of the mean-position error over the interval the frame is on the wall; the table's median / p95 are over those
+// frame medians.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -34,8 +36,10 @@
 #include <vector>
 
 #include <mpar/bench/json_report.hpp>
+#include <mpar/msgs/apriltag_msgs/AprilTagDetectionArray.hpp>
 #include <mpar/msgs/mpar_msgs/ProjectorFrameTiming.hpp>
 #include <mpar/msgs/mpar_msgs/ProjectorShown.hpp>
+#include <mpar/msgs/mpar_msgs/TrackingStatus.hpp>
 #include <mpar/msgs/sensor_msgs/CameraInfo.hpp>
 #include <mpar/runtime/component.hpp>
 #include <mpar/runtime/executor.hpp>
@@ -179,7 +183,10 @@ struct Heard {
   std::map<std::int64_t, mpar_msgs::msg::ProjectorFrameTiming> timing;
   std::map<std::int64_t, mpar_msgs::msg::ProjectorShown> shown;
   std::vector<std::int64_t> camera_stamps_ns;
-  std::atomic<std::int64_t> last_heard_ns{0};
+  // Arrival in this process (system clock, the stamps' clock in real time) minus the stamp, per
+  // stage and stamp (ns).
+  std::map<std::int64_t, double> camera_ms, detections_ms, tracking_ms;
+  std::atomic<std::int64_t> last_heard_ns{0}, first_camera_ns{0};  // steady clock
 };
 
 int run_lockstep(bench::JsonReport& report, const std::string& work) {
@@ -246,8 +253,23 @@ int run_realtime(bench::JsonReport& report, const std::string& work, double run_
   auto info_sub = node->create_subscription<sensor_msgs::msg::CameraInfo>(
       "camera/camera_info", rt::QoS().keep_last(5), [&](const auto& m) {
         std::lock_guard<std::mutex> l(heard.mutex);
-        heard.camera_stamps_ns.push_back(rt::Time::from_msg(m->header().stamp()).ns);
+        const std::int64_t stamp_ns = rt::Time::from_msg(m->header().stamp()).ns;
+        heard.camera_stamps_ns.push_back(stamp_ns);
+        heard.camera_ms[stamp_ns] = static_cast<double>(rt::system_now_ns() - stamp_ns) * 1e-6;
+        if (heard.first_camera_ns == 0) heard.first_camera_ns = rt::steady_now_ns();
         heard_now();
+      });
+  auto detections_sub = node->create_subscription<apriltag_msgs::msg::AprilTagDetectionArray>(
+      "tags/detections", rt::QoS().keep_last(10), [&](const auto& m) {
+        std::lock_guard<std::mutex> l(heard.mutex);
+        const std::int64_t stamp_ns = rt::Time::from_msg(m->header().stamp()).ns;
+        heard.detections_ms[stamp_ns] = static_cast<double>(rt::system_now_ns() - stamp_ns) * 1e-6;
+      });
+  auto tracking_sub = node->create_subscription<mpar_msgs::msg::TrackingStatus>(
+      "pose/tracking", rt::QoS().keep_last(10), [&](const auto& m) {
+        std::lock_guard<std::mutex> l(heard.mutex);
+        const std::int64_t stamp_ns = rt::Time::from_msg(m->header().stamp()).ns;
+        heard.tracking_ms[stamp_ns] = static_cast<double>(rt::system_now_ns() - stamp_ns) * 1e-6;
       });
   rt::Executor executor(1);
   executor.add_node(node);
@@ -260,40 +282,45 @@ int run_realtime(bench::JsonReport& report, const std::string& work, double run_
                                {std::string(MPAR_BRINGUP_DIR) + "/sim_motion.launch.yaml", "output_dir:=" + dir,
                                 "ns:=" + ns, "overrides:=" + overrides, "frames:=" + std::to_string(steps)},
                                work + "/realtime.log");
-  // The run ends by itself when the first evaluator has counted `frames` results. If the pipeline
-  // dropped camera frames it never does: once the sim has stopped (nothing heard for 5 s after
-  // the first frame) the launcher is interrupted, and the evaluators write their CSVs on exit.
+  // The run ends by itself when the first evaluator has counted `frames` results: at the set rate
+  // after run_s. A camera slower than its rate (real time not kept) or a dropped frame would make
+  // the sim time run past the trajectory or the run never end, so the launcher is interrupted
+  // (SIGINT: the evaluators write their CSVs on exit) once run_s of sim time have passed since the
+  // first camera frame (+ 1 s for the last frames to reach the wall), or once nothing was heard
+  // for 5 s (the sim stopped), or at a deadline.
   bool interrupted = false;
+  int code = 0;
   const auto deadline = t0 + std::chrono::duration<double>(run_s * 2.0 + 90.0);
+  const auto run_ns = static_cast<std::int64_t>((run_s + 1.0) * 1e9);
   for (;;) {
-    if (waitpid(pid, nullptr, WNOHANG) == pid) {
-      // Already reaped: mark it so the wait below does not wait for it again.
-      interrupted = false;
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
       break;
     }
-    const std::int64_t last = heard.last_heard_ns;
-    const bool silent = last > 0 && rt::steady_now_ns() - last > 5'000'000'000LL;
-    if (silent || std::chrono::steady_clock::now() > deadline) {
+    const std::int64_t now = rt::steady_now_ns(), last = heard.last_heard_ns, first = heard.first_camera_ns;
+    const bool silent = last > 0 && now - last > 5'000'000'000LL;
+    const bool done = first > 0 && now - first > run_ns;
+    if (silent || done || std::chrono::steady_clock::now() > deadline) {
       interrupted = true;
       kill(pid, SIGINT);
+      code = mpar_test::wait_process(pid, 60);
       break;
     }
-    std::this_thread::sleep_for(200ms);
+    std::this_thread::sleep_for(100ms);
   }
-  int code = 0;
-  if (interrupted) code = mpar_test::wait_process(pid, 60);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   executor.stop();
 
   report.setting("realtime_steps", steps);
   report.setting("realtime_wall_s", wall_s);
-  report.setting("realtime_interrupted_after_sim_stopped", interrupted);
+  report.setting("realtime_interrupted", interrupted);
   report.setting("realtime_exposure_samples", cam.exposure_samples);
   if (code != 0) report.note("real-time run: mpar_launch exit code " + std::to_string(code));
   if (interrupted) {
     report.note(
-        "real-time run: the evaluator did not count every step's result (frames dropped on the way), so "
-        "the run was interrupted after the sim stopped");
+        "real-time run: ended by SIGINT after the run's time (the evaluator had not counted a result per "
+        "camera step: the camera ran slower than its rate or frames were dropped on the way)");
   }
 
   std::lock_guard<std::mutex> l(heard.mutex);
@@ -305,12 +332,17 @@ int run_realtime(bench::JsonReport& report, const std::string& work, double run_
     rate_hz = static_cast<double>(heard.camera_stamps_ns.size() - 1) / span_s;
   }
   std::vector<double> pose_ms, published_ms, predicted_ms, first_light_ms, middle_ms, on_wall_ms, photon_err_ms,
-      publish_to_light_ms;
+      publish_to_light_ms, camera_ms, detections_ms, tracking_ms;
   std::size_t content = 0, shown_content = 0;
   for (const auto& [stamp_ns, t] : heard.timing) {
     if (!t.content()) continue;
     ++content;
     const double stamp_s = static_cast<double>(stamp_ns) * 1e-9;
+    // The same frames in every row: the content frames (this process heard most of their stages).
+    for (auto [from, to] : {std::pair{&heard.camera_ms, &camera_ms}, std::pair{&heard.detections_ms, &detections_ms},
+                            std::pair{&heard.tracking_ms, &tracking_ms}}) {
+      if (const auto it = from->find(stamp_ns); it != from->end()) to->push_back(it->second);
+    }
     pose_ms.push_back(t.pose_received_s() * 1e3);
     published_ms.push_back(t.published_s() * 1e3);
     predicted_ms.push_back((seconds(t.photon_time()) - stamp_s) * 1e3);
@@ -347,6 +379,11 @@ int run_realtime(bench::JsonReport& report, const std::string& work, double run_
     lat.row({name, quantile(v, 0.5), quantile(v, 0.95), v.size()});
   };
   row("exposure/2 + transfer (modelled)", std::vector<double>(content, modelled_s * 1e3));
+  // Heard by this process: includes the delivery to another process (and its scheduling on the
+  // loaded machine), which the pipeline's own nodes, composed in one container, do not pay.
+  row("camera frame published (camera_info, heard by the bench)", camera_ms);
+  row("tags/detections (heard by the bench)", detections_ms);
+  row("pose/tracking (heard by the bench)", tracking_ms);
   row("pose received by projection_planar", pose_ms);
   row("projector frame published", published_ms);
   row("photon time predicted (frame_timing.photon_time)", predicted_ms);
@@ -369,7 +406,7 @@ int main(int argc, char** argv) {
   setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST", 1);
   setenv("ROS_LOCALHOST_ONLY", "1", 1);
   const std::string json = bench::take_json_flag(argc, argv);
-  double realtime_s = 31.0;
+  double realtime_s = 30.0;
   std::string only;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];

@@ -60,7 +60,7 @@ BENCHES = [
      "tests/benchmarks/corner_pipeline_bench.cpp"),
     ("record", "mpar_record_bench", ["--seconds", "20", "--json", "JSON_FILE", "--out", "MCAP_FILE"], 600,
      "tests/benchmarks/record_bench.cpp"),
-    ("motion", "mpar_motion_bench", ["--realtime-seconds", "31", "--json", "JSON_FILE"], 900,
+    ("motion", "mpar_motion_bench", ["--realtime-seconds", "30", "--json", "JSON_FILE"], 900,
      "tests/benchmarks/motion_bench.cpp"),
 ]
 
