@@ -359,11 +359,14 @@ int run_realtime(bench::JsonReport& report, const std::string& work, double run_
   std::printf("\nreal time (params/sim_motion_realtime.yaml on params/sim_motion.yaml), %.0f s wall, exit %d\n", wall_s,
               code);
   std::printf(
-      "camera frames heard %zu at %.2f Hz (set %.1f Hz); projector frames with content %zu, of them shown %zu\n",
-      heard.camera_stamps_ns.size(), rate_hz, cam.rate_hz, content, shown_content);
+      "camera frames heard %zu at %.2f Hz (set %.1f Hz); projector frames %zu: fail-safe %zu, with content %zu, "
+      "of them shown %zu\n",
+      heard.camera_stamps_ns.size(), rate_hz, cam.rate_hz, heard.timing.size(), heard.timing.size() - content, content,
+      shown_content);
   report.setting("realtime_camera_frames", heard.camera_stamps_ns.size());
   report.setting("realtime_camera_rate_hz", rate_hz);
   report.setting("realtime_content_frames", content);
+  report.setting("realtime_fail_safe_frames", heard.timing.size() - content);
   report.setting("realtime_content_frames_shown", shown_content);
   if (std::isfinite(rate_hz) && rate_hz < 0.98 * cam.rate_hz) {
     char buf[200];
