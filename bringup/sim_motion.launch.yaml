@@ -9,12 +9,12 @@
 # the wall (mean-position error and smear) per phase of the trajectory.
 #   mpar_launch bringup/sim_motion.launch.yaml [loop:=odometry|vision|off] [frames:=900]
 #     [output_dir:=mpar_motion_output] [latency_file:=params/latency_sim_motion.yaml]
-#     [rig_file:=params/sim_rig_motion.yaml] [overrides:=params/sim_motion_realtime.yaml (real time)]
+#     [rig_file:=params/sim_rig_motion.yaml] [overrides:=params/overrides/sim_motion_realtime.yaml (real time)]
 launch:
   - arg: {name: ns, default: /mpar}
   - arg: {name: params, default: $(find-pkg-share mpar)/params/sim_motion.yaml}
   - arg: {name: overrides, default: $(var params),
-          description: "a second parameter file on top of params (e.g. params/sim_motion_realtime.yaml)"}
+          description: "a second parameter file on top of params (e.g. params/overrides/sim_motion_realtime.yaml)"}
   - arg: {name: frames, default: "900"}
   - arg: {name: output_dir, default: mpar_motion_output}
   - arg: {name: rig_file, default: params/sim_rig_motion.yaml, description: "the moving simulated rig"}

@@ -4,7 +4,10 @@
 # stop-and-go at 1 m/s^2) in lock-step with a modelled time line, so every run gives the same
 # figures: the camera exposes 8 ms (3 sub-frames averaged: motion blur), its frame is published
 # 5 ms after the exposure, the pipeline is modelled to take 15 ms, and the projector shows a frame
-# from its next 60 Hz refresh plus a 1-frame + 4 ms display lag, until the next one replaces it.
+# from its next 60 Hz refresh plus a display lag of two refreshes (33.3 ms, a DLP projector's
+# frame processing), until the next one replaces it: first light 66.7 ms after mid-exposure. The
+# camera is locked to the projector's refresh (triggered by it, as camera-projector rigs are), so
+# the latency is the same for every frame.
 # Three projection nodes draw each camera frame's content side by side: for the measured pose
 # (no prediction), predicted from vision alone, and fused with the odometry; the one named by the
 # launch argument closes the loop.
@@ -23,7 +26,7 @@ sim_rig:
     exposure_samples: 3
     transfer_delay_s: 0.005
     processing_delay_s: 0.015
-    display_lag_s: 0.0207
+    display_lag_s: 0.033333
     wait_for_subscribers: 1
 
 apriltag_detector:

@@ -4,7 +4,7 @@
 //  1. lock-step with the modelled time line (params/sim_motion.yaml): the photon table per
 //     trajectory phase and projection mode (odometry-fused prediction, vision-only, none) read
 //     from the three evaluators' photon_error.csv;
-//  2. real time (params/sim_motion_realtime.yaml on top): sim time runs with the wall clock, so the
+//  2. real time (params/overrides/sim_motion_realtime.yaml on top): sim time runs with the wall clock, so the
 //     pipeline's own processing time counts. While it runs this process subscribes (loopback only)
 //     to camera/camera_info, tags/detections, pose/tracking, the loop's projection/frame_timing and
 //     the sim's ground_truth/projector/shown and reports the latency of every stage from the camera
@@ -222,7 +222,7 @@ int run_lockstep(bench::JsonReport& report, const std::string& work) {
 
 int run_realtime(bench::JsonReport& report, const std::string& work, double run_s) {
   const std::string share = rt::share_dir();
-  const std::string overrides = share + "/params/sim_motion_realtime.yaml";
+  const std::string overrides = share + "/params/overrides/sim_motion_realtime.yaml";
   CameraModel cam;
   read_camera_model(share + "/params/sim_motion.yaml", cam);
   read_camera_model(overrides, cam);
@@ -275,7 +275,8 @@ int run_realtime(bench::JsonReport& report, const std::string& work, double run_
   executor.add_node(node);
   executor.start();
 
-  std::fprintf(stderr, "real-time run (%ld camera steps, params/sim_motion_realtime.yaml on top)...\n", steps);
+  std::fprintf(stderr, "real-time run (%ld camera steps, params/overrides/sim_motion_realtime.yaml on top)...\n",
+               steps);
   const auto t0 = std::chrono::steady_clock::now();
   const pid_t pid =
       mpar_test::spawn_process(rt::executable_dir() + "/mpar_launch",
@@ -356,8 +357,9 @@ int run_realtime(bench::JsonReport& report, const std::string& work, double run_
     on_wall_ms.push_back((until_s - from_s) * 1e3);
     photon_err_ms.push_back((seconds(t.photon_time()) - (from_s + until_s) / 2.0) * 1e3);
   }
-  std::printf("\nreal time (params/sim_motion_realtime.yaml on params/sim_motion.yaml), %.0f s wall, exit %d\n", wall_s,
-              code);
+  std::printf(
+      "\nreal time (params/overrides/sim_motion_realtime.yaml on params/sim_motion.yaml), %.0f s wall, exit %d\n",
+      wall_s, code);
   std::printf(
       "camera frames heard %zu at %.2f Hz (set %.1f Hz); projector frames %zu: fail-safe %zu, with content %zu, "
       "of them shown %zu\n",

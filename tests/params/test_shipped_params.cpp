@@ -61,7 +61,6 @@ const std::map<std::string, std::string> kNodes{
     {"recorder", "mpar::bag::RecorderComponent"},
     {"icp_tracker", "mpar::icp::IcpTrackerComponent"},
     {"projection_render", "mpar::projection_render::ProjectionRenderComponent"},
-    {"projection_render_off", "mpar::projection_render::ProjectionRenderComponent"},
     {"calibration", "mpar::calibration::CalibrationComponent"},
     {"projection_check", "mpar::projection_check::ProjectionCheckComponent"},
 };
@@ -142,6 +141,25 @@ TEST(ShippedParams, EveryFileLoads) {
     covered.insert(name);
   }
   EXPECT_GE(covered.size(), 8u);
+  // Overlays (params/overrides/) go on top of a base file and may set a value back to its
+  // default, so they are built on their base, params/sim_motion.yaml (the only one today).
+  for (const auto& name : yaml_files(kParams + "/overrides")) {
+    const std::string path = kParams + "/overrides/" + name;
+    SCOPED_TRACE(path);
+    const YAML::Node root = YAML::LoadFile(path);
+    ASSERT_TRUE(is_ros_parameter_file(root));
+    for (const auto& kv : root) {
+      const std::string node = kv.first.as<std::string>();
+      if (node == "/**") continue;
+      ASSERT_NE(kNodes.find(node), kNodes.end()) << "no component known for node '" << node << "' in " << name;
+      rt::NodeOptions o;
+      o.name = node;
+      o.namespace_ = "/params_test";
+      o.parameter_files = {kParams + "/sim_motion.yaml", path};
+      if (node == "projector_output") o.parameter_overrides = {{"sink", "null"}};
+      EXPECT_NO_THROW(rt::make_component(kNodes.at(node), o)) << name << ": node '" << node << "'";
+    }
+  }
   for (const auto& name : yaml_files(kParams + "/calibration")) {
     const std::string path = kParams + "/calibration/" + name;
     SCOPED_TRACE(path);

@@ -180,6 +180,36 @@ struct PosePredictor::Impl {
 
   // Odometry fusion: the current odometry segment (no jump or gap inside), T_world_odom.
   std::deque<OdometrySample> odometry;
+
+  // The odometry position's displacement h past the newest sample from a quadratic fitted (least
+  // squares, per axis of odom) to the samples of the last accel_window_s: the robot's acceleration
+  // is in it. Held at the fitted stop: a decelerating robot is not predicted to reverse. Nullopt
+  // (the twist is held) with fewer than 4 samples in the window or the window off.
+  std::optional<Eigen::Vector3d> fitted_displacement(double h) const {
+    if (s.accel_window_s <= 0.0 || odometry.size() < 4) return std::nullopt;
+    const OdometrySample& newest = odometry.back();
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    Eigen::Matrix<double, 3, 3> b = Eigen::Matrix3d::Zero();  // column per axis
+    int n = 0;
+    for (auto it = odometry.rbegin(); it != odometry.rend(); ++it) {
+      const double tau = it->stamp_s - newest.stamp_s;
+      if (tau < -s.accel_window_s) break;
+      const Eigen::Vector3d phi(1.0, tau, tau * tau);
+      A += phi * phi.transpose();
+      b += phi * (it->T_odom_base.translation() - newest.T_odom_base.translation()).transpose();
+      ++n;
+    }
+    if (n < 4) return std::nullopt;
+    const Eigen::Matrix3d c = A.ldlt().solve(b);  // rows: c0, c1 (velocity), c2 (half the acceleration)
+    if (!c.allFinite()) return std::nullopt;
+    const Eigen::Vector3d v = c.row(1).transpose();
+    const Eigen::Vector3d half_a = c.row(2).transpose();
+    // The fitted speed along the motion reaches zero at h_stop when decelerating.
+    double h_used = h;
+    const double va = v.dot(half_a);
+    if (va < 0.0 && half_a.squaredNorm() > 0.0) h_used = std::min(h, -va / (2.0 * half_a.squaredNorm()));
+    return Eigen::Vector3d(v * h_used + half_a * h_used * h_used);
+  }
   bool odometry_seen = false;    ///< accepted since the last reset
   std::string odometry_refused;  ///< the last refusal when none was accepted since the last reset
   std::string odometry_problem;  ///< why the segment cannot be used (a jump), empty otherwise
@@ -299,6 +329,8 @@ struct PosePredictor::Impl {
       xi << w, newest.linear_base_mps;
       extrapolated_s = t - newest.stamp_s;
       T_odom_base = newest.T_odom_base * detail::se3_exp(xi * extrapolated_s);
+      if (const auto dp = fitted_displacement(extrapolated_s))
+        T_odom_base.translation() = newest.T_odom_base.translation() + *dp;
     } else {
       why = "target " + num(t) + " s before the odometry buffer (" + num(odometry.front().stamp_s) + " s)";
       return std::nullopt;

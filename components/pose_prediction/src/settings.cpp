@@ -62,6 +62,10 @@ const params::Table<PredictorSettings>& predictor_parameters() {
           .range(0.0, 1.0),
       params::field("buffer_length", &S::buffer_length, "", "odometry samples kept for the delayed vision poses")
           .range(2, 100000),
+      params::field("accel_window_s", &S::accel_window_s, "s",
+                    "past the newest odometry: quadratic fit to the odometry positions of this window, up to the "
+                    "fitted stop (0 = the newest twist held)")
+          .range(0.0, 1.0),
   };
   return table;
 }

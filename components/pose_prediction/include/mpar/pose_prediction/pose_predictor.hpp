@@ -75,6 +75,11 @@ struct PredictorSettings {
   bool use_imu = true;                   ///< IMU angular rate for extrapolation past the odometry
   double gyro_bias_rate = 0.02;          ///< weight of each IMU sample in the gyro bias estimate
   int buffer_length = 400;               ///< odometry samples kept (4 s at 100 Hz)
+  /// Past the newest odometry, the position follows a quadratic fitted to the odometry positions
+  /// of this last window (the robot's acceleration, which a held twist misses: 3 mm over 80 ms at
+  /// 1 m/s^2), never past the moment the fitted speed reaches zero (no overshoot after a stop).
+  /// 0 = the newest twist held.
+  double accel_window_s = 0.1;
 
   /// Throws one std::invalid_argument naming `source` and every rule broken (table + cross-field).
   void validate(const std::string& source = "") const;

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
 # The moving planar rig in real time (tests/benchmarks/motion_bench.cpp), on top of
 # params/sim_motion.yaml:
-#   mpar_launch bringup/sim_motion.launch.yaml overrides:=$PWD/params/sim_motion_realtime.yaml frames:=900
+#   mpar_launch bringup/sim_motion.launch.yaml overrides:=$PWD/params/overrides/sim_motion_realtime.yaml frames:=900
+# (tests/params/test_shipped_params builds its nodes on params/sim_motion.yaml)
 #   (an absolute path: a relative overrides file is opened from the working directory)
 # Sim time runs with the wall clock, so the pipeline's own processing time counts (in lock-step it
 # is modelled by processing_delay_s, which real time ignores): the projector frame counts as
