@@ -40,7 +40,6 @@ class OsmesaContext final : public GlContext {
     }
     const char* threads = std::getenv("LP_NUM_THREADS");
     threads_ = threads != nullptr ? threads : "default";
-    make_current();
   }
   ~OsmesaContext() override { OSMesaDestroyContext(context_); }
   OsmesaContext(const OsmesaContext&) = delete;
@@ -52,6 +51,9 @@ class OsmesaContext final : public GlContext {
     if (OSMesaMakeCurrent(context_, placeholder_.data(), GL_UNSIGNED_BYTE, kPlaceholderSize, kPlaceholderSize) == 0) {
       throw std::runtime_error("renderer: OSMesaMakeCurrent failed");
     }
+  }
+  void release() override {
+    if (OSMesaGetCurrentContext() == context_) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
   }
   void* get_proc_address(const char* name) const override {
     return reinterpret_cast<void*>(OSMesaGetProcAddress(name));

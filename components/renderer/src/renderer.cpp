@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -47,6 +48,26 @@ void RendererSettings::validate(const std::string& source) const {
 }
 
 namespace {
+
+// Every GL call of every Renderer in the process runs under one lock with its context bound to
+// the calling thread, and unbinds it after: two renderers in one process (the sim and a
+// projection node, or two projection nodes) on an executor's threads crashed llvmpipe when their
+// calls overlapped or a context stayed bound to a thread another one then used.
+class GlScope {
+ public:
+  explicit GlScope(GlContext& context) : lock_(mutex()), context_(context) { context_.make_current(); }
+  ~GlScope() { context_.release(); }
+  GlScope(const GlScope&) = delete;
+  GlScope& operator=(const GlScope&) = delete;
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  GlContext& context_;
+};
 
 Eigen::Matrix4f to_gl(const Eigen::Matrix4d& m) { return m.cast<float>(); }
 
@@ -311,7 +332,7 @@ Renderer::Renderer(const RendererSettings& settings, std::unique_ptr<GlContext> 
   Impl& d = *impl_;
   d.settings = settings;
   d.context = context ? std::move(context) : create_osmesa_context(settings.llvmpipe_threads);
-  d.context->make_current();
+  const GlScope gl_scope(*d.context);
   d.gl.load(*d.context);
   GlApi& gl = d.gl;
   for (int textured = 0; textured < 2; ++textured) {
@@ -335,7 +356,7 @@ Renderer::Renderer(const RendererSettings& settings, std::unique_ptr<GlContext> 
 Renderer::~Renderer() {
   if (!impl_ || !impl_->context) return;
   Impl& d = *impl_;
-  d.context->make_current();
+  const GlScope gl_scope(*d.context);
   GlApi& gl = d.gl;
   for (GpuMesh& m : d.meshes) {
     gl.DeleteVertexArrays(1, &m.vao);
@@ -379,7 +400,7 @@ void Renderer::add_mesh(const Mesh& mesh) {
     throw std::invalid_argument("renderer: mesh '" + mesh.name + "' texture must be CV_8UC3 (BGR)");
   }
   Impl& d = *impl_;
-  d.context->make_current();
+  const GlScope gl_scope(*d.context);
   GlApi& gl = d.gl;
   GpuMesh m;
   gl.GenVertexArrays(1, &m.vao);
@@ -427,7 +448,7 @@ void Renderer::set_projector_image(const cv::Mat& image_bgr) {
     throw std::invalid_argument("renderer: projector image must be a non-empty CV_8UC3 (BGR) image");
   }
   Impl& d = *impl_;
-  d.context->make_current();
+  const GlScope gl_scope(*d.context);
   d.gl.BindTexture(GL_TEXTURE_2D, d.projector_texture);
   const bool allocate = image_bgr.size() != d.projector_texture_size;
   d.upload(image_bgr, d.settings.projector_mipmaps, allocate);
@@ -464,7 +485,7 @@ void Renderer::render_into(const PinholeIntrinsics& intrinsics, const Eigen::Iso
   const bool want_depth = depth_m != nullptr;
   if (!want_colour && !want_depth) return;
   Impl& d = *impl_;
-  d.context->make_current();
+  const GlScope gl_scope(*d.context);
   GlApi& gl = d.gl;
   const bool projector_on = want_colour && d.projector_enabled && d.projector_posed;
   if (projector_on && d.shadow_dirty) d.render_shadow_map();
@@ -518,7 +539,7 @@ void Renderer::render_into(const PinholeIntrinsics& intrinsics, const Eigen::Iso
 
 std::string Renderer::backend_description() const {
   Impl& d = *impl_;
-  d.context->make_current();
+  const GlScope gl_scope(*d.context);
   const auto* renderer = reinterpret_cast<const char*>(d.gl.GetString(GL_RENDERER));
   const auto* version = reinterpret_cast<const char*>(d.gl.GetString(GL_VERSION));
   return d.context->description() + ", " + (renderer ? renderer : "?") + ", GL " + (version ? version : "?");

@@ -13,6 +13,9 @@ class GlContext {
   virtual ~GlContext() = default;
   /// Binds the context to the calling thread (cheap if it already is).
   virtual void make_current() = 0;
+  /// Unbinds it from the calling thread, so that another thread may bind it next (a GL context is
+  /// current in one thread at a time; an executor runs a node's callbacks on any of its threads).
+  virtual void release() {}
   /// Resolves a GL entry point through the backend (never through a process-wide libGL).
   virtual void* get_proc_address(const char* name) const = 0;
   /// Human-readable backend name, e.g. "OSMesa (llvmpipe, 2 threads)".
