@@ -36,10 +36,11 @@ depth_noise: {sigma_a_m: 0.001, sigma_b_per_m: 0.0015}                  # sigma_
 projector_focal_change: {enabled: false, reference_distance_m: 1.0, relative_change_per_m: -0.02}
 
 # --- robot base (REP 103 base_link: x forward, y left, z up) -----------------------------------
-# The camera looks level to the base's left, 0.8 m above base_link (on the floor, z = 0) and
-# 0.2 m left of the base's centre (its turn axis).
+# The camera looks to the base's left and 25 deg down, 0.8 m above base_link (on the floor, z = 0)
+# and 0.2 m left of the base's centre (its turn axis): it sees wall_a, wall_b and the floor, the
+# three planes ICP needs (looking level it sees the walls only, and ICP refuses the view).
 base:
-  T_base_camera: {translation_m: [0.0, 0.2, 0.8], rotation_rpy_deg: [-90.0, 0.0, 0.0]}
+  T_base_camera: {translation_m: [0.0, 0.2, 0.8], rotation_rpy_deg: [-115.0, 0.0, 0.0]}
 odometry: {rate_hz: 100.0, linear_noise_mps: 0.01, angular_noise_deg_s: 0.5, scale_error: 0.01, yaw_drift_deg_s: 0.05}
 imu: {rate_hz: 200.0, gyro_noise_deg_s: 0.1, accel_noise_mps2: 0.05, gyro_bias_deg_s: 0.05, accel_bias_mps2: 0.02}
 

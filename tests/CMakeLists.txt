@@ -194,7 +194,8 @@ add_dependencies(test_experiments mpar_launch mpar_container mpar_sim_rig_compon
 mpar_add_gtest(test_sim_motion SOURCES motion/test_sim_motion.cpp LIBS mpar::runtime TIMEOUT 900)
 target_compile_definitions(test_sim_motion PRIVATE MPAR_BRINGUP_DIR="${MPAR_SOURCE_DIR}/bringup")
 add_dependencies(test_sim_motion mpar_launch mpar_container mpar_sim_rig_component mpar_apriltag_detector
-                 mpar_planar_pose mpar_projection_planar mpar_projector_output mpar_projection_evaluator)
+                 mpar_planar_pose mpar_projection_planar mpar_projector_output mpar_projection_evaluator
+                 mpar_icp_tracker mpar_projection_render)
 mpar_add_gtest(test_prediction_node SOURCES motion/test_prediction_node.cpp
                LIBS mpar_projection_planar mpar::conversions mpar::runtime TIMEOUT 120)
 target_compile_definitions(test_prediction_node PRIVATE MPAR_SHARE_DIR="${CMAKE_BINARY_DIR}/share/mpar")

@@ -74,21 +74,22 @@ struct MotionRun {
   std::string log;
 };
 
-MotionRun run_motion(const std::string& name, const std::vector<std::string>& extra) {
+MotionRun run_motion(const std::string& launch, const std::string& name, const std::vector<std::string>& modes,
+                     std::size_t min_frames, const std::vector<std::string>& extra = {}) {
   const std::string dir = ::testing::TempDir() + "sim_motion_" + name + "_" + std::to_string(getpid());
   const std::string log = dir + ".log";
-  std::vector<std::string> args = {std::string(MPAR_BRINGUP_DIR) + "/sim_motion.launch.yaml", "output_dir:=" + dir,
+  std::vector<std::string> args = {std::string(MPAR_BRINGUP_DIR) + "/" + launch, "output_dir:=" + dir,
                                    "ns:=/motion_" + name};
   args.insert(args.end(), extra.begin(), extra.end());
   const int code = mpar_test::run_launch(args, log, 900);
   MotionRun r;
   r.log = mpar_test::slurp(log);
   EXPECT_EQ(code, 0) << r.log;
-  for (const std::string mode : {"odometry", "vision", "off"}) {
+  for (const std::string& mode : modes) {
     std::string bad;
     const auto rows = mpar_test::read_csv_rows(dir + "/" + mode + "/photon_error.csv", bad);
     EXPECT_TRUE(bad.empty()) << bad;
-    EXPECT_GT(rows.size(), 600u) << mode << ": shown frames scored";
+    EXPECT_GT(rows.size(), min_frames) << mode << ": shown frames scored";
     r.by_mode[mode] = phases_of(rows);
   }
   return r;
@@ -107,7 +108,7 @@ void print(const MotionRun& r) {
 }
 
 TEST(SimMotion, PredictionKeepsTheContentRegisteredWhileMoving) {
-  const MotionRun r = run_motion("planar", {});
+  const MotionRun r = run_motion("sim_motion.launch.yaml", "planar", {"odometry", "vision", "off"}, 600);
   print(r);
   const auto& odo = r.by_mode.at("odometry");
   const auto& vis = r.by_mode.at("vision");
@@ -139,6 +140,25 @@ TEST(SimMotion, PredictionKeepsTheContentRegisteredWhileMoving) {
     EXPECT_LT(quantile(odo.at(phase).median_mm, 0.5), quantile(off.at(phase).median_mm, 0.5)) << phase;
     EXPECT_LT(quantile(vis.at(phase).median_mm, 0.5), quantile(off.at(phase).median_mm, 0.5)) << phase;
   }
+}
+
+// The corner (experiment 4's scene, ICP on every depth frame at 15 Hz, the BIM model rendered from
+// the tracked projector pose) moving the same way: prediction with odometry against none.
+TEST(SimMotion, CornerWithIcpPredictedAgainstNone) {
+  const MotionRun r = run_motion("sim_corner_motion.launch.yaml", "corner", {"odometry", "off"}, 300);
+  print(r);
+  const auto& odo = r.by_mode.at("odometry");
+  const auto& off = r.by_mode.at("off");
+  for (const std::string phase : {"lateral_0.25", "lateral_0.5", "turn_20", "stop_and_go"}) {
+    SCOPED_TRACE(phase);
+    ASSERT_TRUE(odo.count(phase) && off.count(phase));
+    EXPECT_GE(odo.at(phase).content, odo.at(phase).frames * 9 / 10);
+    EXPECT_LT(quantile(odo.at(phase).median_mm, 0.5), 0.5 * quantile(off.at(phase).median_mm, 0.5));
+  }
+  // Measured (table, points pooled): lateral_0.5 1.75, turn 2.38, stop-and-go 1.58 mm; none 41.2 / 38.4 / 18.3.
+  EXPECT_LE(quantile(odo.at("lateral_0.5").median_mm, 0.5), 3.5);
+  EXPECT_LE(quantile(odo.at("turn_20").median_mm, 0.5), 4.5);
+  EXPECT_LE(quantile(odo.at("stop_and_go").median_mm, 0.5), 3.0);
 }
 
 }  // namespace

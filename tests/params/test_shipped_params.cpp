@@ -61,6 +61,7 @@ const std::map<std::string, std::string> kNodes{
     {"recorder", "mpar::bag::RecorderComponent"},
     {"icp_tracker", "mpar::icp::IcpTrackerComponent"},
     {"projection_render", "mpar::projection_render::ProjectionRenderComponent"},
+    {"projection_render_off", "mpar::projection_render::ProjectionRenderComponent"},
     {"calibration", "mpar::calibration::CalibrationComponent"},
     {"projection_check", "mpar::projection_check::ProjectionCheckComponent"},
 };
