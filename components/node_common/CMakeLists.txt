@@ -4,7 +4,7 @@
 # generated messages so that no *_core library has to; see README.md for the rule.
 find_package(OpenCV REQUIRED COMPONENTS core)
 
-add_library(mpar_node_common SHARED src/pose_prediction_input.cpp src/projection_node.cpp src/settings_parameters.cpp)
+add_library(mpar_node_common SHARED src/limited_log.cpp src/pose_prediction_input.cpp src/projection_node.cpp src/settings_parameters.cpp)
 add_library(mpar::node_common ALIAS mpar_node_common)
 target_include_directories(mpar_node_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(mpar_node_common

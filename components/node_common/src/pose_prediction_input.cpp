@@ -16,23 +16,6 @@ Eigen::Vector3d vec(const geometry_msgs::msg::Vector3& v) { return {v.x(), v.y()
 
 }  // namespace
 
-void LimitedLog::warn(const std::string& key, const std::string& text) {
-  const std::int64_t t = rt::steady_now_ns();
-  auto& [last_ns, suppressed] = last_[key];
-  if (last_ns != 0 && t - last_ns < 1'000'000'000) {
-    ++suppressed;
-    return;
-  }
-  if (suppressed > 0) {
-    logger_.warn("%s (%llu more like it in the last second)", text.c_str(),
-                 static_cast<unsigned long long>(suppressed));
-  } else {
-    logger_.warn("%s", text.c_str());
-  }
-  last_ns = t;
-  suppressed = 0;
-}
-
 PosePredictionInput::PosePredictionInput(rt::Node& node, std::mutex& mutex)
     : node_(node),
       mutex_(mutex),

@@ -8,6 +8,7 @@
 // correction/projector/camera_info and correction/tf_static (tf_static with camera -> projector
 // replaced) for the pose and projection nodes to use.
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -28,6 +29,7 @@
 #include <mpar/msgs/std_msgs/Header.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
 #include <mpar/node_common/camera_info_msg.hpp>
+#include <mpar/node_common/limited_log.hpp>
 #include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/planar_pose/rig_extrinsics.hpp>
 #include <mpar/projection_check/check_measurement.hpp>
@@ -683,14 +685,12 @@ class ProjectionCheckComponent : public rt::Node {
     errors_pub_->publish(std::move(msg));
   }
 
-  // The same kind of warning at most once a second.
+  // Formats and hands the warning to the node side's one rate limiter (node_common::LimitedLog).
   template <class... A>
   void warn_limited(const std::string& key, const char* fmt, A... args) {
-    const std::int64_t t = rt::steady_now_ns();
-    auto& last = last_warn_ns_[key];
-    if (last != 0 && t - last < 1'000'000'000) return;
-    last = t;
-    logger().warn(fmt, args...);
+    char text[1024];
+    std::snprintf(text, sizeof text, fmt, args...);
+    limited_log_.warn(key, text);
   }
 
   node_common::SettingsParameters<CheckNodeSettings> node_settings_;
@@ -733,7 +733,7 @@ class ProjectionCheckComponent : public rt::Node {
   std::optional<Pending> pending_;
   std::uint64_t checks_ = 0;
   double draw_ms_ = 0.0, measure_ms_ = 0.0;
-  std::map<std::string, std::int64_t> last_warn_ns_;
+  node_common::LimitedLog limited_log_{logger()};
 
   std::shared_ptr<rt::Publisher<ImageMsg>> projector_pub_;
   std::shared_ptr<rt::Publisher<mpar_msgs::msg::ProjectionCheck>> errors_pub_;

@@ -19,6 +19,7 @@
 #include <mpar/msgs/nav_msgs/Odometry.hpp>
 #include <mpar/msgs/sensor_msgs/Imu.hpp>
 #include <mpar/msgs/tf2_msgs/TFMessage.hpp>
+#include <mpar/node_common/limited_log.hpp>
 #include <mpar/node_common/settings_parameters.hpp>
 #include <mpar/pose_prediction/pose_predictor.hpp>
 #include <mpar/projection_planar/fail_safe.hpp>
@@ -26,18 +27,6 @@
 #include <mpar/runtime/node.hpp>
 
 namespace mpar::node_common {
-
-/// Warnings of one kind at most once per second (bad input must not flood the log).
-class LimitedLog {
- public:
-  explicit LimitedLog(const rt::Logger& logger) : logger_(logger) {}
-  /// Logs `text` under `key` unless the same key was logged less than a second ago; counts the rest.
-  void warn(const std::string& key, const std::string& text);
-
- private:
-  const rt::Logger& logger_;
-  std::map<std::string, std::pair<std::int64_t, std::uint64_t>> last_;  // key -> (time, suppressed)
-};
 
 /// The pose a projector frame is drawn for, and what it was made for.
 struct FramePose {
